@@ -1,0 +1,119 @@
+"""The checker: small rules that turn a ``Document`` into ``Diagnostic`` data.
+
+``check_document`` needs nothing but the document; ``check_textures`` asks a
+resolver about each map's file (it never opens one).
+"""
+
+from __future__ import annotations
+
+import os
+
+from . import diagnostics as dg
+from . import resolver as rs
+from . import statements as st
+from .document import STATEMENT, Document, display_text, parse
+from .semantics import effective_opacity
+
+
+def _line_problems(doc: Document):
+    out = []
+    seen_newmtl = False
+    for ln in doc.lines:
+        if ln.kind != STATEMENT:
+            continue
+        if ln.key == "newmtl":
+            seen_newmtl = True
+        elif not seen_newmtl:
+            indent = len(ln.split_layout()[0])
+            out.append(dg.make("before-newmtl", f"'{display_text(ln.keyword)}' before the first newmtl is ignored",
+                               ln.lineno, indent + 1))
+            continue
+        if ln.key is None:
+            indent = len(ln.split_layout()[0])
+            out.append(dg.make("unknown-statement", f"unknown statement '{display_text(ln.keyword)}' (kept as it is)",
+                               ln.lineno, indent + 1))
+            continue
+        if ln.problems:
+            vcol = ln.value_col
+            for code, message, offset in ln.problems:
+                out.append(dg.make(code, display_text(message), ln.lineno, vcol + offset))
+    return out
+
+
+def _material_rules(doc: Document):
+    out = []
+    first: dict[str, int] = {}
+    for mat in doc.materials:
+        name = mat.name
+        if mat.head.value is not None:
+            if name in first:
+                out.append(dg.make("duplicate-material",
+                                   f"material '{mat.display_name}' is defined again (first at line {first[name]}); "
+                                   "the first one wins", mat.line, mat.head.value_col))
+            else:
+                first[name] = mat.line
+        seen: dict[str, int] = {}
+        for ln in mat.lines:
+            if ln.key is None:
+                continue
+            if ln.key in seen:
+                out.append(dg.make("duplicate-statement",
+                                   f"{ln.key} is given again in material '{mat.display_name}' (first at line "
+                                   f"{seen[ln.key]}); the last one wins", ln.lineno, len(ln.split_layout()[0]) + 1))
+            else:
+                seen[ln.key] = ln.lineno
+        if "d" in seen or "Tr" in seen:
+            _, notes = effective_opacity(mat)
+            for code, message, ln in notes:
+                out.append(dg.make(code, message, ln.lineno, ln.value_col))
+    return out
+
+
+def check_document(doc: Document) -> list[dg.Diagnostic]:
+    """Every diagnostic that the text alone gives, sorted by position."""
+    if doc.binary_at is not None:
+        line, col = doc.binary_at
+        return [dg.make("binary-file", "the file holds NUL bytes: not a text MTL file", line, col)]
+    out = _line_problems(doc) + _material_rules(doc)
+    out.sort(key=lambda d: (d.line, d.col))
+    return out
+
+
+_MESSAGES = {
+    rs.MISSING: ("texture-missing", "texture file '{}' does not exist"),
+    rs.OUTSIDE: ("texture-outside", "texture path '{}' leaves the MTL's folder; it is not read"),
+    rs.NOT_FILE: ("texture-not-file", "texture path '{}' is not a regular file"),
+    rs.CASE: ("texture-case", "texture file '{}' exists only with different letter case"),
+}
+
+
+def check_textures(doc: Document, resolver) -> list[dg.Diagnostic]:
+    """Ask ``resolver`` about each map's file: missing, outside, not a file."""
+    out = []
+    for mat in doc.materials:
+        for ln in mat.lines:
+            if ln.key is None or ln.value is None or st.BY_KEYWORD[ln.key].form != st.MAP:
+                continue
+            r = resolver.resolve(ln.value.path)
+            if r.status in _MESSAGES:
+                code, msg = _MESSAGES[r.status]
+                # column of the file name inside the line
+                col = ln.value_col + ln.text.rfind(ln.value.path) if ln.value.path in ln.text else ln.value_col
+                out.append(dg.make(code, msg.format(display_text(ln.value.path)), ln.lineno, col))
+    return out
+
+
+def check_file(path: str, *, allow_outside: bool = False):
+    """Read and check one MTL file: ``(document, diagnostics)``.
+
+    Raises ``OSError`` when the file cannot be read.
+    """
+    with open(path, "rb") as f:
+        data = f.read()
+    doc = parse(data)
+    diags = check_document(doc)
+    if doc.binary_at is None:
+        folder = os.path.dirname(os.path.abspath(path))
+        diags += check_textures(doc, rs.FileResolver(folder, allow_outside=allow_outside))
+        diags.sort(key=lambda d: (d.line, d.col))
+    return doc, diags

@@ -1,0 +1,77 @@
+"""Diagnostics are plain data: severity, code, message, line, col.
+
+Every code the checker can emit is listed in ``CODES`` with its severity and
+a one-line description; ``docs/diagnostics.md`` is generated from it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+ERROR = "error"
+WARNING = "warning"
+
+#: code -> (severity, description)
+CODES: dict[str, tuple[str, str]] = {
+    "binary-file": (ERROR, "the file holds NUL bytes: it is not a text MTL file"),
+    "bad-number": (ERROR, "a value that should be a number does not parse as one"),
+    "non-finite": (ERROR, "a number that is NaN or infinite (nan, inf, 1.#QNAN, -nan(ind), 1e400)"),
+    "bad-integer": (ERROR, "a value that should be an integer is not one"),
+    "arity": (ERROR, "a statement with the wrong number of values"),
+    "bad-value": (ERROR, "a value that is not one of the allowed words (on/off, channel, map type)"),
+    "unknown-option": (ERROR, "a texture option the spec does not define"),
+    "missing-file-name": (ERROR, "a map statement without a file name"),
+    "missing-name": (ERROR, "newmtl without a material name"),
+    "out-of-range": (WARNING, "a value outside its usual range"),
+    "unknown-statement": (WARNING, "a statement mtlstudio does not know; it is kept verbatim"),
+    "before-newmtl": (WARNING, "a statement before the first newmtl; it is ignored"),
+    "duplicate-material": (WARNING, "a second newmtl with the same name; the first one wins for look-ups"),
+    "duplicate-statement": (WARNING, "a statement given twice in one material; the last one wins"),
+    "option-after-file": (WARNING, "texture options written after the file name"),
+    "option-not-for-map": (WARNING, "a texture option that the spec does not list for this map"),
+    "d-and-tr": (WARNING, "both d and Tr are given; d wins"),
+    "tr-opaque": (WARNING, "Tr 1 on an opaque illum model: read as opaque (the MeshLab / 3ds Max convention)"),
+    "invisible": (WARNING, "the material's effective opacity is 0"),
+    "texture-missing": (WARNING, "a texture file that does not exist"),
+    "texture-outside": (WARNING, "a texture path that leaves the MTL's folder (absolute or ../); not read"),
+    "texture-not-file": (WARNING, "a texture path that names a folder or a device, not a regular file"),
+    "texture-case": (WARNING, "a texture file found only with different letter case"),
+    "illum-ray-traced": (WARNING, "an illum model that needs ray tracing; previews fall back to illum 2"),
+}
+
+
+@dataclass(frozen=True, slots=True)
+class Diagnostic:
+    """One finding about an MTL file.
+
+    ``line`` and ``col`` are 1-based; ``col`` counts characters of the
+    logical line (a ``\\``-continued statement is reported on its first
+    physical line).
+    """
+
+    severity: str
+    code: str
+    message: str
+    line: int
+    col: int = 1
+
+    def format(self, path: str, *, strict: bool = False) -> str:
+        sev = ERROR if strict else self.severity
+        return f"{path}:{self.line}:{self.col}: {sev}: {self.message} [{self.code}]"
+
+    def to_json(self) -> dict:
+        return {"line": self.line, "col": self.col, "severity": self.severity, "code": self.code,
+                "message": self.message}
+
+    @property
+    def is_error(self) -> bool:
+        return self.severity == ERROR
+
+
+def make(code: str, message: str, line: int, col: int = 1) -> Diagnostic:
+    """Build a diagnostic whose severity comes from ``CODES``."""
+    return Diagnostic(CODES[code][0], code, message, line, col)
+
+
+def has_errors(diags) -> bool:
+    return any(d.severity == ERROR for d in diags)

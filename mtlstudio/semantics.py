@@ -1,0 +1,48 @@
+"""What an MTL material means, beyond its literal statements.
+
+The rules (also in ``docs/mtl-semantics.md``):
+
+* ``Kd 0.5`` is (0.5, 0.5, 0.5) -- done by the colour parser.
+* Effective opacity is ``d``, else ``1 - Tr``; when both are present ``d``
+  wins, with a ``d-and-tr`` warning.
+* ``Tr 1`` (or more) without ``d`` on an opaque illum model (0-2, or no
+  illum) is the MeshLab / 3ds Max convention, where ``Tr`` means ``d``: it is
+  read as opaque, with a ``tr-opaque`` warning.  A material is never made
+  invisible silently: an effective opacity of 0 gives an ``invisible``
+  warning.
+"""
+
+from __future__ import annotations
+
+
+def _clamp01(x: float) -> float:
+    return 0.0 if x < 0.0 else 1.0 if x > 1.0 else x
+
+
+def effective_opacity(mat) -> tuple[float, list[tuple[str, str, object]]]:
+    """``(opacity, notes)`` for a ``Material``; a note is ``(code, message, line)``."""
+    notes = []
+    d_line = mat._find("d")
+    tr_line = mat._find("Tr")
+    d = d_line.value if d_line is not None else None
+    tr = tr_line.value if tr_line is not None else None
+    if d is not None:
+        opacity = _clamp01(d.factor)
+        if tr_line is not None:
+            notes.append(("d-and-tr", f"material '{mat.display_name}' has both d and Tr; d ({d.factor:g}) wins",
+                          tr_line))
+    elif tr is not None:
+        illum = mat.get("illum")
+        if tr >= 1.0 and (illum is None or 0 <= illum <= 2):
+            opacity = 1.0
+            notes.append(("tr-opaque", f"Tr {tr:g} on illum {illum if illum is not None else '(none)'} "
+                                       "read as opaque (the MeshLab / 3ds Max convention, Tr = d); "
+                                       "write d for an explicit opacity", tr_line))
+        else:
+            opacity = _clamp01(1.0 - tr)
+    else:
+        opacity = 1.0
+    if opacity <= 0.0:
+        src = d_line if d is not None else tr_line
+        notes.append(("invisible", f"material '{mat.display_name}' is fully transparent (opacity 0)", src))
+    return opacity, notes
