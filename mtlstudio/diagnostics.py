@@ -36,7 +36,6 @@ CODES: dict[str, tuple[str, str]] = {
     "texture-outside": (WARNING, "a texture path that leaves the MTL's folder (absolute or ../); not read"),
     "texture-not-file": (WARNING, "a texture path that names a folder or a device, not a regular file"),
     "texture-case": (WARNING, "a texture file found only with different letter case"),
-    "illum-ray-traced": (WARNING, "an illum model that needs ray tracing; previews fall back to illum 2"),
 }
 
 

@@ -328,10 +328,6 @@ def _parse_options(toks, i, row, opts, offsets=None):
             while len(vals) < 3 and i < n and looks_numeric(toks[i][1]):
                 vals.append(num(i))
                 i += 1
-            # keep the file name when it is itself a number (``-o 1 2`` with file ``2``)
-            if i == n and len(vals) > 1:
-                vals.pop()
-                i -= 1
             opts[name] = tuple(vals) + tuple(opt.default[len(vals):])
         elif arg in ("chan", "type"):
             need(1)

@@ -1,0 +1,135 @@
+"""One test per diagnostic code: an input that triggers it, with its line and column."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+from mtlstudio import diagnostics as dg
+from mtlstudio import parse
+from mtlstudio.check import check_document, check_textures
+from mtlstudio.resolver import FileResolver
+
+# code -> (input, line, col); col is 1-based in the logical line
+TEXT_CASES = {
+    "binary-file": (b"newmtl a\nKd 1\x00 1 1\n", 2, 5),
+    "bad-number": (b"newmtl a\nKd 1 abc 1\n", 2, 6),
+    "non-finite": (b"newmtl a\nNs nan\n", 2, 4),
+    "bad-integer": (b"newmtl a\nillum 2.5\n", 2, 7),
+    "arity": (b"newmtl a\nKd 1 1\n", 2, 4),
+    "bad-value": (b"newmtl a\nmap_Kd -clamp maybe a.png\n", 2, 15),
+    "unknown-option": (b"newmtl a\nmap_Kd -foo 1 a.png\n", 2, 8),
+    "missing-file-name": (b"newmtl a\nmap_Kd -s 1 1 1\n", 2, 16),
+    "missing-name": (b"newmtl   \n", 1, 10),
+    "out-of-range": (b"newmtl a\nd 1.5\n", 2, 3),
+    "unknown-statement": (b"newmtl a\n  Kq 1 1 1\n", 2, 3),
+    "before-newmtl": (b"Kd 1 1 1\nnewmtl a\n", 1, 1),
+    "duplicate-material": (b"newmtl a\nKd 1\nnewmtl a\n", 3, 8),
+    "duplicate-statement": (b"newmtl a\nKd 1\nKd 0\n", 3, 1),
+    "option-after-file": (b"newmtl a\nbump x.png -bm 1\n", 2, 12),
+    "option-not-for-map": (b"newmtl a\nmap_Kd -bm 2 a.png\n", 2, 8),
+    "d-and-tr": (b"newmtl a\nd 0.5\nTr 0.2\n", 3, 4),
+    "tr-opaque": (b"newmtl a\nillum 2\nTr 1\n", 3, 4),
+    "invisible": (b"newmtl a\nillum 4\nd 0\n", 3, 3),
+}
+FILE_CASES = ("texture-missing", "texture-outside", "texture-not-file", "texture-case")
+
+
+def codes_of(data: bytes):
+    return [(d.code, d.line, d.col) for d in check_document(parse(data))]
+
+
+def test_every_code_has_a_case():
+    assert set(TEXT_CASES) | set(FILE_CASES) == set(dg.CODES)
+
+
+@pytest.mark.parametrize("code", sorted(TEXT_CASES))
+def test_code(code):
+    data, line, col = TEXT_CASES[code]
+    found = codes_of(data)
+    assert (code, line, col) in found, found
+    d = next(d for d in check_document(parse(data)) if d.code == code)
+    assert d.severity == dg.CODES[code][0]
+    assert d.message
+
+
+@pytest.mark.parametrize("token, code", [
+    ("nan", "non-finite"), ("inf", "non-finite"), ("-inf", "non-finite"), ("1.#QNAN", "non-finite"),
+    ("-1.#IND", "non-finite"), ("-nan(ind)", "non-finite"), ("1e400", "non-finite"), ("Infinity", "non-finite"),
+    ("1,5", "bad-number"), ("0x10", "bad-number"), ("1_0", "bad-number"), ("abc", "bad-number"),
+    ("\u0661", "bad-number"),
+])
+def test_numbers_that_are_refused(token, code):
+    found = codes_of(f"newmtl a\nNs {token}\n".encode())
+    assert found == [(code, 2, 4)]
+
+
+@pytest.mark.parametrize("line", ["Kd", "Kd 1 1", "Kd 1 1 1 1", "Ns", "Ns 1 2", "d", "illum", "map_aat",
+                                  "Ka spectral", "Ka xyz", "Ka xyz 1 2"])
+def test_wrong_arity(line):
+    assert [c for c, *_ in codes_of(f"newmtl a\n{line}\n".encode())] == ["arity"]
+
+
+@pytest.mark.parametrize("line, ok", [
+    ("Kd -0.1 0 0", False), ("Kd 2 2 2", True), ("d -0.1", False), ("d 1.01", False), ("Ns -1", False),
+    ("Ns 100000", True), ("illum -1", False), ("illum 10", True), ("illum 11", False), ("Ni 0", False),
+])
+def test_ranges(line, ok):
+    codes = [c for c, *_ in codes_of(f"newmtl a\n{line}\n".encode())]
+    assert codes[:1] == ([] if ok else ["out-of-range"])
+
+
+def test_continuation_points_at_the_first_physical_line():
+    found = codes_of(b"newmtl a\nKd 1 \\\n 1 \\\n abc\nKs 1 1\n")
+    assert found == [("bad-number", 2, 12), ("arity", 5, 4)]
+
+
+def test_binary_file_gives_one_error():
+    data = b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR"
+    assert [c for c, *_ in codes_of(data)] == ["binary-file"]
+
+
+def test_format():
+    d = dg.make("arity", "Kd expects 1 or 3 numbers, got 2", 3, 4)
+    assert d.format("a.mtl") == "a.mtl:3:4: error: Kd expects 1 or 3 numbers, got 2 [arity]"
+    w = dg.make("unknown-statement", "unknown statement 'Kq'", 3, 1)
+    assert w.format("a.mtl", strict=True).startswith("a.mtl:3:1: error: ")
+
+
+# -- texture files, through the resolver ----------------------------------------
+@pytest.fixture
+def folder(tmp_path):
+    (tmp_path / "tex").mkdir()
+    (tmp_path / "tex" / "ok.png").write_bytes(b"x")
+    (tmp_path / "tex" / "Upper.PNG").write_bytes(b"x")
+    (tmp_path / "adir").mkdir()
+    os.symlink("/dev/null", tmp_path / "dev.png")
+    os.symlink("/etc/hostname", tmp_path / "escape.png")
+    return tmp_path
+
+
+@pytest.mark.parametrize("name, code", [
+    ("tex/ok.png", None), ("tex\\ok.png", None), (".\\tex\\ok.png", None), ("tex/missing.png", "texture-missing"),
+    ("../secret.png", "texture-outside"), ("/etc/passwd", "texture-outside"), ("C:\\tex\\ok.png", "texture-outside"),
+    ("tex/../../x.png", "texture-outside"), ("escape.png", "texture-outside"), ("dev.png", "texture-outside"),
+    ("adir", "texture-not-file"), ("tex/upper.png", "texture-case"), ("TEX/OK.PNG", "texture-case"),
+])
+def test_texture_resolution(folder, name, code):
+    doc = parse(f"newmtl a\nmap_Kd {name}\n".encode())
+    found = [d.code for d in check_textures(doc, FileResolver(str(folder)))]
+    assert found == ([] if code is None else [code])
+
+
+def test_device_files_are_never_opened(folder):
+    os.mkfifo(folder / "fifo.png")  # opening a FIFO would block: the resolver must only stat it
+    r = FileResolver(str(folder))
+    assert r.resolve("fifo.png").status == "not-file"
+    with pytest.raises(FileNotFoundError):
+        r.read_bytes("fifo.png")
+
+
+def test_allow_outside_reads_outside(folder):
+    r = FileResolver(str(folder / "tex"), allow_outside=True)
+    assert r.resolve("../adir").status == "not-file"
+    assert r.resolve("../escape.png").status == "ok"
