@@ -152,6 +152,7 @@ class Document:
         self.eol = eol
         self.binary_at = binary_at  # (line, col) of the first NUL byte, or None
         self._materials = None
+        self._statements = None  # id(newmtl line) -> its statement lines
 
     # -- reading ----------------------------------------------------------
     def write(self) -> bytes:
@@ -163,8 +164,16 @@ class Document:
     @property
     def materials(self) -> list["Material"]:
         if self._materials is None:
-            self._materials = _build_materials(self)
+            self._materials, self._statements = _build_materials(self)
         return self._materials
+
+    def _statements_of(self, head: Line) -> list[Line]:
+        if self._statements is None:
+            self._materials, self._statements = _build_materials(self)
+        try:
+            return self._statements[id(head)]
+        except KeyError:
+            raise EditError("this material is no longer in the document") from None
 
     def material(self, name: str) -> "Material":
         """The first material called ``name`` (exact name, or its Latin-1 reading)."""
@@ -197,6 +206,7 @@ class Document:
             ln.lineno = n
             n += ln.raw.count("\n") + ln.raw.count("\r") - ln.raw.count("\r\n")
         self._materials = None
+        self._statements = None
 
     def _ends_with_eol(self) -> bool:
         return not self.lines or self.lines[-1].raw.endswith(_EOLS)
@@ -209,6 +219,9 @@ class Document:
                 last.raw += self.eol
             elif not had_final_eol and last.raw.endswith(_EOLS):
                 last.raw = last.raw[: len(last.raw) - len(last.eol)]
+                if not last.raw:
+                    self.lines.pop()
+                    self._fix_final_eol(had_final_eol)
 
     def _insert_lines(self, index: int, new: list[Line]):
         """Insert ``new`` (each ending with an eol) before ``lines[index]``."""
@@ -245,8 +258,18 @@ class Document:
         return start, end
 
     def remove_material(self, mat: "Material") -> None:
+        """Delete the material's block, with the comments glued above its newmtl
+        (not the file's header comments)."""
         had = self._ends_with_eol()
         start, end = self._block(mat)
+        k = start
+        while k > 0 and self.lines[k - 1].kind == COMMENT:
+            k -= 1
+        if k > 0:
+            start = k
+        if end == len(self.lines):  # the last material: its separating blank lines go too
+            while start > 0 and self.lines[start - 1].kind == BLANK:
+                start -= 1
         del self.lines[start:end]
         self._fix_final_eol(had)
         self._changed()
@@ -285,12 +308,16 @@ class Material:
     ``mat.set_text("map_Kd", "-s 2 2 wood.png")`` and ``mat.remove("Ks")``.
     """
 
-    __slots__ = ("doc", "head", "lines")
+    __slots__ = ("doc", "head")
 
-    def __init__(self, doc: Document, head: Line, lines: list[Line]):
+    def __init__(self, doc: Document, head: Line):
         self.doc = doc
-        self.head = head  # the newmtl line
-        self.lines = lines  # its statement lines (known and unknown), in order
+        self.head = head  # the newmtl line; edits keep its identity
+
+    @property
+    def lines(self) -> list[Line]:
+        """Its statement lines (known and unknown), in file order; always current."""
+        return self.doc._statements_of(self.head)
 
     def __repr__(self):
         return f"Material({self.name!r}, line {self.line})"
@@ -378,7 +405,7 @@ class Material:
         errors = [p for p in problems if dg.CODES[p[0]][0] == dg.ERROR]
         if errors:
             raise EditError(errors[0][1])
-        if row.form == st.MAP and value is not None:
+        if value is not None:  # canonical text: shortest numbers, options in order
             text = vl.render_value(row, value)
         ln = self._find(key)
         if ln is not None:
@@ -439,18 +466,19 @@ def display_text(s: str) -> str:
         if any("\udc80" <= c <= "\udcff" for c in s) else s
 
 
-def _build_materials(doc: Document) -> list[Material]:
+def _build_materials(doc: Document):
     mats: list[Material] = []
+    by_head: dict[int, list[Line]] = {}
     cur = None
     for ln in doc.lines:
         if ln.kind != STATEMENT:
             continue
         if ln.key == "newmtl":
-            cur = Material(doc, ln, [])
-            mats.append(cur)
+            mats.append(Material(doc, ln))
+            cur = by_head[id(ln)] = []
         elif cur is not None:
-            cur.lines.append(ln)
-    return mats
+            cur.append(ln)
+    return mats, by_head
 
 
 def parse(data: bytes | str) -> Document:

@@ -1,0 +1,203 @@
+"""The CLI contract: check / dump / set, exit codes, output format, atomic writes, no tracebacks."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as hs
+
+from helpers import STUDIO, corpus_params
+from mtlstudio.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.fixture
+def lib(tmp_path):
+    p = tmp_path / "lib.mtl"
+    p.write_bytes(b"# lib\nnewmtl red\nKd 1 0 0  # red\nNs 10\n\nnewmtl blue\nKd 0 0 1\n")
+    return p
+
+
+# -- check ---------------------------------------------------------------------
+def test_check_clean_file(capsys):
+    code, out, err = run(capsys, "check", STUDIO)
+    assert (code, out) == (0, "")
+
+
+def test_check_reports_errors(capsys, tmp_path):
+    p = tmp_path / "bad.mtl"
+    p.write_bytes(b"newmtl a\nKd 1 1\nfoo 1\n")
+    code, out, _ = run(capsys, "check", str(p))
+    assert code == 1
+    assert out.splitlines() == [
+        f"{p}:2:4: error: Kd expects 1 or 3 numbers, got 2 [arity]",
+        f"{p}:3:1: warning: unknown statement 'foo' (kept as it is) [unknown-statement]",
+    ]
+
+
+def test_check_warnings_only_exit_0_and_strict_exit_1(capsys, tmp_path):
+    p = tmp_path / "w.mtl"
+    p.write_bytes(b"newmtl a\nfoo 1\n")
+    assert run(capsys, "check", str(p))[0] == 0
+    code, out, _ = run(capsys, "check", "--strict", str(p))
+    assert code == 1 and ": error: unknown statement" in out
+
+
+def test_check_many_files_and_missing_file(capsys, lib, tmp_path):
+    code, out, _ = run(capsys, "check", str(lib), str(tmp_path / "nope.mtl"))
+    assert code == 1
+    assert out.startswith(f"{tmp_path / 'nope.mtl'}:1:1: error: cannot read the file")
+
+
+def test_usage_errors_exit_2(capsys):
+    assert run(capsys, "check")[0] == 2
+    assert run(capsys, "frobnicate")[0] == 2
+    assert run(capsys)[0] == 2
+    assert run(capsys, "set", "only-a-file")[0] == 2
+
+
+@pytest.mark.parametrize("path", corpus_params())
+def test_check_corpus_has_no_errors(capsys, path):
+    code, out, _ = run(capsys, "check", path)
+    assert code == 0, out
+
+
+# -- dump ------------------------------------------------------------------------
+def test_dump_contract(capsys, tmp_path):
+    p = tmp_path / "d.mtl"
+    p.write_bytes(b"newmtl a\nKd 0.5\nNs 64\nTr 0.25\nillum 2\nmap_Kd -s 2 -o 0.1 0.2 -clamp on -blendu off t.png\n"
+                  b"map_Bump -bm 0.5 -mm 0.1 0.9 -imfchan r h.png\nKq 1\n")
+    code, out, _ = run(capsys, "dump", str(p))
+    j = json.loads(out)
+    assert code == 0
+    m = j["materials"][0]
+    assert m["name"] == "a" and m["line"] == 1
+    assert m["Kd"] == [0.5, 0.5, 0.5] and m["Ns"] == 64 and m["illum"] == 2 and isinstance(m["illum"], int)
+    assert m["d"] == 0.75 and m["Tr"] == 0.25
+    assert m["maps"]["map_Kd"] == {"path": "t.png", "options": {"s": [2.0, 1.0, 1.0], "o": [0.1, 0.2, 0.0],
+                                                                "clamp": True, "blendu": False}}
+    assert m["maps"]["bump"] == {"path": "h.png", "options": {"bm": 0.5, "mm": [0.1, 0.9], "imfchan": "r"}}
+    codes = {d["code"] for d in j["diagnostics"]}
+    assert codes == {"unknown-statement", "texture-missing"}
+    assert set(j["diagnostics"][0]) == {"line", "col", "severity", "code", "message"}
+
+
+def test_dump_exit_1_on_errors_still_prints(capsys, tmp_path):
+    p = tmp_path / "e.mtl"
+    p.write_bytes(b"newmtl a\nKd nan\n")
+    code, out, _ = run(capsys, "dump", str(p))
+    assert code == 1
+    assert json.loads(out)["diagnostics"][0]["code"] == "non-finite"
+
+
+def test_dump_latin1_name(capsys, tmp_path):
+    p = tmp_path / "l.mtl"
+    p.write_bytes(b"newmtl Terraind\xe6k\n")
+    code, out, _ = run(capsys, "dump", str(p))
+    assert json.loads(out)["materials"][0]["name"] == "Terraind\u00e6k"
+
+
+# -- set ---------------------------------------------------------------------------
+def test_set_in_place_minimal_diff(capsys, lib):
+    before = lib.read_bytes()
+    code, out, err = run(capsys, "set", str(lib), "red", "Kd", "0.5", "0.25", "1")
+    assert code == 0, err
+    assert lib.read_bytes() == before.replace(b"Kd 1 0 0  # red", b"Kd 0.5 0.25 1  # red")
+
+
+def test_set_adds_a_statement(capsys, lib):
+    before = lib.read_bytes()
+    assert run(capsys, "set", str(lib), "red", "Ks", "1")[0] == 0
+    assert lib.read_bytes() == before.replace(b"Ns 10\n", b"Ns 10\nKs 1 1 1\n")
+
+
+def test_set_numbers_shortest_form(capsys, lib):
+    assert run(capsys, "set", str(lib), "red", "ns", "64.000")[0] == 0
+    assert b"\nNs 64\n" in lib.read_bytes()
+    assert run(capsys, "set", str(lib), "red", "Ns", "1e-1")[0] == 0
+    assert b"\nNs 0.1\n" in lib.read_bytes()
+
+
+def test_set_map_with_options_and_output_file(capsys, lib, tmp_path):
+    before = lib.read_bytes()
+    out = tmp_path / "out.mtl"
+    code, _, err = run(capsys, "set", str(lib), "blue", "map_Kd", "-s", "2", "2", "-o", "0.5", "wood grain.png",
+                       "-o", str(out))
+    assert code == 0, err
+    assert lib.read_bytes() == before
+    assert out.read_bytes() == before + b"map_Kd -s 2 2 -o 0.5 wood grain.png\n"
+
+
+def test_set_negative_numbers_are_values(capsys, lib):
+    assert run(capsys, "set", str(lib), "red", "Kd", "-0.5", "0", "0")[0] == 0
+    assert b"Kd -0.5 0 0  # red" in lib.read_bytes()
+
+
+def test_set_rename(capsys, lib):
+    assert run(capsys, "set", str(lib), "red", "newmtl", "deep", "red")[0] == 0
+    assert b"newmtl deep red\n" in lib.read_bytes()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["nosuch", "Kd", "1"], "no material named 'nosuch'"),
+    (["red", "Kd", "abc"], "expected a number, found 'abc'"),
+    (["red", "Kd", "1", "2"], "Kd expects 1 or 3 numbers, got 2"),
+    (["red", "Ns"], "Ns expects 1 number, got 0"),
+    (["red", "Ns", "inf"], "not a finite number"),
+    (["red", "Kq", "1"], "unknown statement 'Kq'"),
+    (["red", "map_Kd", "-foo", "x.png"], "unknown texture option '-foo'"),
+])
+def test_set_refusals_leave_the_file_untouched(capsys, lib, argv, message):
+    before = lib.read_bytes()
+    mtime = os.stat(lib).st_mtime_ns
+    code, out, err = run(capsys, "set", str(lib), *argv)
+    assert code == 1
+    assert message in err and "Traceback" not in err
+    assert lib.read_bytes() == before and os.stat(lib).st_mtime_ns == mtime
+    assert os.listdir(lib.parent) == ["lib.mtl"]  # no temp file left behind
+
+
+def test_set_keeps_file_mode(capsys, lib):
+    os.chmod(lib, 0o640)
+    assert run(capsys, "set", str(lib), "red", "Ns", "2")[0] == 0
+    assert os.stat(lib).st_mode & 0o777 == 0o640
+
+
+def test_set_missing_file(capsys, tmp_path):
+    code, _, err = run(capsys, "set", str(tmp_path / "x.mtl"), "a", "Kd", "1")
+    assert code == 1 and "cannot read" in err
+
+
+# -- the real console script ------------------------------------------------------
+def _exe():
+    exe = shutil.which("mtlstudio", path=os.path.dirname(sys.executable))
+    return [exe] if exe else [sys.executable, "-m", "mtlstudio"]
+
+
+def test_console_script_runs(tmp_path):
+    p = tmp_path / "x.mtl"
+    p.write_bytes(b"newmtl a\nKd 1\n")
+    r = subprocess.run(_exe() + ["dump", str(p)], capture_output=True)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["materials"][0]["Kd"] == [1.0, 1.0, 1.0]
+
+
+@settings(max_examples=40, deadline=None)
+@given(hs.binary(max_size=300))
+def test_no_input_gives_a_traceback(tmp_path_factory, data):
+    p = tmp_path_factory.mktemp("fuzz") / "f.mtl"
+    p.write_bytes(data)
+    for argv in (["check", str(p)], ["dump", str(p)], ["set", str(p), "a", "Kd", "1"]):
+        code = main(argv)
+        assert code in (0, 1)
