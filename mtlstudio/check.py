@@ -11,7 +11,7 @@ import os
 from . import diagnostics as dg
 from . import resolver as rs
 from . import statements as st
-from .document import STATEMENT, Document, display_text, parse
+from .document import STATEMENT, Document, Material, display_text, no_gc, parse
 from .semantics import effective_opacity
 
 
@@ -19,9 +19,10 @@ def _line_problems(doc: Document):
     out = []
     seen_newmtl = False
     for ln in doc.lines:
-        if ln.kind != STATEMENT:
+        kind, _, key, _, _, problems = ln.info
+        if kind is not STATEMENT or key is not None and not problems and seen_newmtl:
             continue
-        if ln.key == "newmtl":
+        if key == "newmtl":
             seen_newmtl = True
         elif not seen_newmtl:
             indent = len(ln.split_layout()[0])
@@ -43,17 +44,21 @@ def _line_problems(doc: Document):
 def _material_rules(doc: Document):
     out = []
     first: dict[str, int] = {}
-    for mat in doc.materials:
-        name = mat.name
-        if mat.head.value is not None:
+    for head, lines in doc.blocks():
+        name = head.info[4]
+        if name is not None:
             if name in first:
                 out.append(dg.make("duplicate-material",
-                                   f"material '{mat.display_name}' is defined again (first at line {first[name]}); "
-                                   "the first one wins", mat.line, mat.head.value_col))
+                                   f"material '{display_text(name)}' is defined again (first at line {first[name]}); "
+                                   "the first one wins", head.lineno, head.value_col))
             else:
-                first[name] = mat.line
+                first[name] = head.lineno
+        keys = [ln.info[2] for ln in lines]
+        if len(set(keys)) == len(keys) and "d" not in keys and "Tr" not in keys:
+            continue  # the common case: nothing given twice, no opacity rules
+        mat = Material(doc, head)
         seen: dict[str, int] = {}
-        for ln in mat.lines:
+        for ln in lines:
             if ln.key is None:
                 continue
             if ln.key in seen:
@@ -74,7 +79,8 @@ def check_document(doc: Document) -> list[dg.Diagnostic]:
     if doc.binary_at is not None:
         line, col = doc.binary_at
         return [dg.make("binary-file", "the file holds NUL bytes: not a text MTL file", line, col)]
-    out = _line_problems(doc) + _material_rules(doc)
+    with no_gc():
+        out = _line_problems(doc) + _material_rules(doc)
     out.sort(key=lambda d: (d.line, d.col))
     return out
 

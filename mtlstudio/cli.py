@@ -14,7 +14,7 @@ import sys
 from . import __version__
 from . import diagnostics as dg
 from .check import check_file
-from .document import EditError, display_text
+from .document import EditError, display_text, no_gc
 from .dump import document_to_json
 from .fileio import write_atomic
 
@@ -163,6 +163,13 @@ def _setup_streams():
 def main(argv: list[str] | None = None) -> int:
     _setup_streams()
     argv = list(sys.argv[1:] if argv is None else argv)
+    # a command over possibly huge files: the cyclic GC would only re-scan the
+    # document's objects (documents make no reference cycles)
+    with no_gc():
+        return _main(argv)
+
+
+def _main(argv: list[str]) -> int:
     try:
         if argv and argv[0] == "set":
             return cmd_set(argv[1:])

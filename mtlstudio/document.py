@@ -16,6 +16,8 @@ This module never opens files and never imports a renderer or exporter.
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import re
 
 from . import diagnostics as dg
@@ -27,6 +29,8 @@ BLANK, COMMENT, STATEMENT = "blank", "comment", "statement"
 _PHYS = re.compile(r"[^\r\n]*(?:\r\n|[\r\n])|[^\r\n]+")
 _WS = " \t\v\f"
 _EOLS = ("\n", "\r")
+_BLANK_INFO = (BLANK, None, None, "", None, ())
+_COMMENT_INFO = (COMMENT, None, None, "", None, ())
 
 
 class EditError(ValueError):
@@ -41,17 +45,26 @@ class Line:
     (``None`` when it has errors or the line is not a known statement).
     """
 
-    __slots__ = ("raw", "lineno", "kind", "keyword", "key", "text", "value", "problems")
+    __slots__ = ("raw", "lineno", "info")
 
-    def __init__(self, raw: str, lineno: int):
+    def __init__(self, raw: str, lineno: int, info: tuple = None):
         self.raw = raw
         self.lineno = lineno
-        self.kind = BLANK
-        self.keyword = None  # as written
-        self.key = None  # canonical
-        self.text = ""  # value text
-        self.value = None
-        self.problems = ()
+        # (kind, keyword as written, canonical key, value text or None, value, problems);
+        # one tuple, shared by identical lines
+        self.info = info or _BLANK_INFO
+
+    kind = property(lambda self: self.info[0], doc="blank, comment or statement")
+    keyword = property(lambda self: self.info[1], doc="the keyword as written")
+    key = property(lambda self: self.info[2], doc="the canonical keyword of a known statement, else None")
+    value = property(lambda self: self.info[4], doc="the typed value, None when it has errors")
+    problems = property(lambda self: self.info[5], doc="(code, message, offset) findings of the value parser")
+
+    @property
+    def text(self) -> str:
+        """The value text: everything after the keyword, less comment and trailing blanks."""
+        t = self.info[3]
+        return self.split_layout()[3] if t is None else t
 
     def __repr__(self):
         return f"Line({self.lineno}, {self.raw!r})"
@@ -117,30 +130,62 @@ def _physical_lines(text: str) -> list[str]:
     return _PHYS.findall(text)
 
 
-def _classify(line: Line, content: str):
-    """Fill ``line``'s keyword / key / text / value / problems from its logical content."""
+_ROW_BY_CASE: dict[str, st.Statement | None] = {}  # keyword as written -> row (memo of BY_SPELLING)
+
+
+def _analyze(content: str) -> tuple:
+    """``(kind, keyword, key, text, value, problems)`` of one logical line's content.
+
+    The common shapes (three or one plain number for a colour, one number for
+    a scalar, a small integer, a name) take a fast path that checks the same
+    rules as the full parsers in ``values.py`` and falls back to them on
+    anything unusual.
+    """
+    body = content
     if "#" in content:
-        content, _ = _split_comment(content)
-    parts = content.split(None, 1)
+        body = _split_comment(content)[0]
+    parts = body.split()
     if not parts:
-        line.kind = COMMENT if line.raw.lstrip(_WS).startswith("#") else BLANK
-        return
-    line.kind = STATEMENT
+        return _COMMENT_INFO if content.lstrip(_WS).startswith("#") else _BLANK_INFO
     kw = parts[0]
-    line.keyword = kw
-    row = st.BY_SPELLING.get(kw.lower())
+    try:
+        row = _ROW_BY_CASE[kw]
+    except KeyError:
+        row = _ROW_BY_CASE[kw] = st.BY_SPELLING.get(kw.lower())
+    n = len(parts)
     if row is None:
-        line.text = parts[1].rstrip(_WS) if len(parts) > 1 else ""
-        return
-    line.key = row.keyword
-    if row.form == st.NAME:
-        text = content.lstrip(_WS)[len(kw):].strip(_WS)
+        return (STATEMENT, kw, None, body.split(None, 1)[1].rstrip(_WS) if n > 1 else "", None, ())
+    form = row.form
+    if body.isascii() and "_" not in body:
+        try:
+            if form is st.COLOR and (n == 4 or n == 2):
+                a = float(parts[1])
+                if n == 4:
+                    b, c = float(parts[2]), float(parts[3])
+                else:
+                    b = c = a
+                t = a + b + c
+                if t - t == 0.0 and a >= 0.0 and b >= 0.0 and c >= 0.0:
+                    return (STATEMENT, kw, row.keyword, None, vl.Color((a, b, c)), ())
+            elif n == 2 and (form is st.SCALAR or form is st.OPACITY):
+                a = float(parts[1])
+                lo, hi = row.valid
+                if a - a == 0.0 and lo <= a <= hi:
+                    return (STATEMENT, kw, row.keyword, None, a if form is st.SCALAR else vl.Opacity(a), ())
+            elif n == 2 and form is st.INT and parts[1].isdigit():
+                a = int(parts[1])
+                if a <= row.valid[1]:
+                    return (STATEMENT, kw, row.keyword, None, a, ())
+        except ValueError:
+            pass
+    if form is st.NAME:
+        text = body.lstrip(_WS)[len(kw):].strip(_WS)
+        if text:
+            return (STATEMENT, kw, "newmtl", text, text, ())
     else:
-        text = parts[1].rstrip() if len(parts) > 1 else ""
-    line.text = text
-    line.value, problems = vl.PARSERS[row.form](text, row)
-    if problems:
-        line.problems = tuple(problems)
+        text = body.split(None, 1)[1].rstrip() if n > 1 else ""
+    value, problems = vl.PARSERS[form](text, row)
+    return (STATEMENT, kw, row.keyword, text, value, tuple(problems))
 
 
 class Document:
@@ -151,7 +196,7 @@ class Document:
         self.bom = bom
         self.eol = eol
         self.binary_at = binary_at  # (line, col) of the first NUL byte, or None
-        self._materials = None
+        self._blocks = None  # [(newmtl line, its statement lines)], in file order
         self._statements = None  # id(newmtl line) -> its statement lines
 
     # -- reading ----------------------------------------------------------
@@ -163,13 +208,20 @@ class Document:
 
     @property
     def materials(self) -> list["Material"]:
-        if self._materials is None:
-            self._materials, self._statements = _build_materials(self)
-        return self._materials
+        # fresh views each time: a cached list would make a doc <-> view
+        # reference cycle, and a large document would then wait for the GC
+        with no_gc():
+            return [Material(self, head) for head, _ in self.blocks()]
+
+    def blocks(self) -> list[tuple[Line, list[Line]]]:
+        """``(newmtl line, its statement lines)`` pairs in file order, for fast whole-file passes."""
+        if self._blocks is None:
+            self._blocks = _index(self.lines)
+        return self._blocks
 
     def _statements_of(self, head: Line) -> list[Line]:
         if self._statements is None:
-            self._materials, self._statements = _build_materials(self)
+            self._statements = {id(h): lines for h, lines in self.blocks()}
         try:
             return self._statements[id(head)]
         except KeyError:
@@ -205,7 +257,7 @@ class Document:
         for ln in self.lines:
             ln.lineno = n
             n += ln.raw.count("\n") + ln.raw.count("\r") - ln.raw.count("\r\n")
-        self._materials = None
+        self._blocks = None
         self._statements = None
 
     def _ends_with_eol(self) -> bool:
@@ -294,10 +346,7 @@ def _check_name(name: str):
 
 
 def _make_line(raw: str, lineno: int) -> Line:
-    line = Line(raw, lineno)
-    content, _ = _content_eol(raw)
-    _classify(line, content)
-    return line
+    return Line(raw, lineno, _analyze(_content_eol(raw)[0]))
 
 
 class Material:
@@ -321,6 +370,12 @@ class Material:
 
     def __repr__(self):
         return f"Material({self.name!r}, line {self.line})"
+
+    def __eq__(self, other):
+        return isinstance(other, Material) and other.doc is self.doc and other.head is self.head
+
+    def __hash__(self):
+        return hash((id(self.doc), id(self.head)))
 
     @property
     def name(self) -> str:
@@ -466,19 +521,100 @@ def display_text(s: str) -> str:
         if any("\udc80" <= c <= "\udcff" for c in s) else s
 
 
-def _build_materials(doc: Document):
-    mats: list[Material] = []
-    by_head: dict[int, list[Line]] = {}
+@contextlib.contextmanager
+def no_gc():
+    """Pause the cyclic GC: parsing and indexing make about one object per line
+    and no cycles, and GC passes over a large heap would cost more than the work."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
+def _index(lines: list[Line]) -> list[tuple[Line, list[Line]]]:
+    blocks = []
     cur = None
-    for ln in doc.lines:
-        if ln.kind != STATEMENT:
-            continue
-        if ln.key == "newmtl":
-            mats.append(Material(doc, ln))
-            cur = by_head[id(ln)] = []
-        elif cur is not None:
-            cur.append(ln)
-    return mats, by_head
+    with no_gc():
+        for ln in lines:
+            info = ln.info
+            if info[0] is not STATEMENT:
+                continue
+            if info[2] == "newmtl":
+                cur = []
+                blocks.append((ln, cur))
+            elif cur is not None:
+                cur.append(ln)
+    return blocks
+
+
+def _parse_lf(text: str) -> list[Line]:
+    """Fast path: LF line endings only and no continuations."""
+    contents = text.split("\n")
+    last = contents.pop()
+    lines: list[Line] = []
+    append = lines.append
+    analyze = _analyze
+    # Real files repeat lines a lot (`illum 2`, `Ka 0 0 0`, `d 1`): parse each
+    # distinct content once; values are immutable, so lines can share them.
+    memo: dict[str, tuple] = {}
+    memo_get = memo.get
+    blocks: list[tuple[Line, list[Line]]] = []  # the material index, built on the way
+    cur = None
+    lineno = 0
+    for lineno, content in enumerate(contents, 1):
+        info = memo_get(content)
+        if info is None:
+            info = memo[content] = analyze(content)
+        line = Line(content + "\n", lineno, info)
+        append(line)
+        if info[0] is STATEMENT:
+            if info[2] == "newmtl":
+                cur = []
+                blocks.append((line, cur))
+            elif cur is not None:
+                cur.append(line)
+    if last:
+        append(Line(last, lineno + 1, analyze(last)))
+        blocks = None  # let the index be rebuilt with the last line
+    return lines, blocks
+
+
+def _parse_general(phys: list[str]) -> list[Line]:
+    """Any line endings, ``\\`` continuations (joined with a space)."""
+    lines: list[Line] = []
+    append = lines.append
+    n = len(phys)
+    i = 0
+    lineno = 1
+    memo: dict[str, tuple] = {}
+    while i < n:
+        raw = phys[i]
+        content = _content_eol(raw)[0]
+        first = lineno
+        i += 1
+        lineno += 1
+        if content.endswith("\\") and not content.lstrip(_WS).startswith("#"):
+            pieces = [content[:-1]]
+            while i < n:
+                nxt = phys[i]
+                raw += nxt
+                c2 = _content_eol(nxt)[0]
+                i += 1
+                lineno += 1
+                if c2.endswith("\\"):
+                    pieces.append(c2[:-1])
+                    continue
+                pieces.append(c2)
+                break
+            content = " ".join(pieces)
+        info = memo.get(content)
+        if info is None:
+            info = memo[content] = _analyze(content)
+        append(Line(raw, first, info))
+    return lines
 
 
 def parse(data: bytes | str) -> Document:
@@ -490,7 +626,6 @@ def parse(data: bytes | str) -> Document:
     bom = ""
     if text.startswith("\ufeff"):
         bom, text = "\ufeff", text[1:]
-    phys = _physical_lines(text)
     crlf = text.count("\r\n")
     lf = text.count("\n") - crlf
     cr = text.count("\r") - crlf
@@ -500,50 +635,21 @@ def parse(data: bytes | str) -> Document:
     nul = text.find("\0")
     if nul >= 0:
         # a binary file: keep the bytes, read nothing
+        phys = _physical_lines(text)
         lines = []
         offset = 0
         for n, raw in enumerate(phys, 1):
             if binary_at is None and offset + len(raw) > nul:
                 binary_at = (n, nul - offset + 1)
             offset += len(raw)
-            ln = Line(raw, n)
-            ln.kind = COMMENT
-            lines.append(ln)
+            lines.append(Line(raw, n, _COMMENT_INFO))
         return Document(lines, bom=bom, eol=eol, binary_at=binary_at)
 
-    lines: list[Line] = []
-    append = lines.append
-    n = len(phys)
-    i = 0
-    lineno = 1
-    classify = _classify
-    while i < n:
-        raw = phys[i]
-        # content without the line ending
-        if raw.endswith("\n"):
-            content = raw[:-2] if raw.endswith("\r\n") else raw[:-1]
-        elif raw.endswith("\r"):
-            content = raw[:-1]
+    with no_gc():
+        if "\r" not in text and "\\\n" not in text and not text.endswith("\\"):
+            lines, blocks = _parse_lf(text)
         else:
-            content = raw
-        first = lineno
-        i += 1
-        lineno += 1
-        if content.endswith("\\") and not content.lstrip(_WS).startswith("#"):
-            pieces = [content[:-1]]
-            while i < n:
-                nxt = phys[i]
-                raw += nxt
-                c2 = nxt.rstrip("\r\n")
-                i += 1
-                lineno += 1
-                if c2.endswith("\\"):
-                    pieces.append(c2[:-1])
-                    continue
-                pieces.append(c2)
-                break
-            content = " ".join(pieces)
-        line = Line(raw, first)
-        classify(line, content)
-        append(line)
-    return Document(lines, bom=bom, eol=eol)
+            lines, blocks = _parse_general(_physical_lines(text)), None
+    doc = Document(lines, bom=bom, eol=eol)
+    doc._blocks = blocks
+    return doc

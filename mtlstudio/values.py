@@ -11,8 +11,10 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field
+from collections.abc import Mapping
 from decimal import Decimal
+from types import MappingProxyType
+from typing import NamedTuple
 
 from . import statements as st
 
@@ -75,9 +77,12 @@ def format_number(x: float) -> str:
 # value types
 
 
-@dataclass(frozen=True)
-class Color:
-    """A colour statement: ``rgb`` values, ``xyz`` values, or a ``spectral`` file and factor."""
+class Color(NamedTuple):
+    """A colour statement: ``rgb`` values, ``xyz`` values, or a ``spectral`` file and factor.
+
+    Values are immutable (named tuples), so the parser can share one value
+    between identical lines.
+    """
 
     values: tuple[float, float, float]
     kind: str = "rgb"  # rgb | xyz | spectral
@@ -106,26 +111,39 @@ class Color:
         return {"spectral": self.file, "factor": self.factor}
 
 
-@dataclass(frozen=True)
-class Opacity:
+class Opacity(NamedTuple):
     """``d [-halo] factor``."""
 
     factor: float
     halo: bool = False
 
 
-@dataclass(frozen=True)
-class TextureMap:
+class TextureMap(NamedTuple):
     """A map statement: the file name as written and the texture options.
 
     ``options`` maps option names without the dash to values: ``bool`` for
     on/off options, ``float`` for ``bm boost texres``, ``(base, gain)`` for
     ``mm``, a 3-tuple for ``o s t`` (missing v, w filled with the defaults),
-    a string for ``imfchan`` and ``type``.
+    a string for ``imfchan`` and ``type``.  It is read-only; build a new
+    map with ``with_options`` to change it.
     """
 
     path: str
-    options: dict = field(default_factory=dict)
+    options: Mapping = MappingProxyType({})
+
+    @classmethod
+    def make(cls, path: str, options: Mapping | None = None) -> "TextureMap":
+        return cls(path, MappingProxyType(dict(options or {})))
+
+    def with_options(self, **changes) -> "TextureMap":
+        """A copy with options changed; ``name=None`` removes one."""
+        opts = dict(self.options)
+        for k, v in changes.items():
+            if v is None:
+                opts.pop(k, None)
+            else:
+                opts[k] = v
+        return TextureMap.make(self.path, opts)
 
     def option(self, name: str):
         """The option's value, or its default when absent."""
@@ -375,7 +393,7 @@ def parse_map(text: str, row: st.Statement):
         if name not in row.options:
             problems.append(("option-not-for-map", f"{row.keyword}: the spec does not list -{name} for this map",
                              offsets.get(name, 0)))
-    return TextureMap(path, opts), problems
+    return TextureMap(path, MappingProxyType(opts)), problems
 
 
 PARSERS = {
