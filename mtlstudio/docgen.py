@@ -1,0 +1,95 @@
+"""Generate the reference pages of docs/ from the tables in the code.
+
+``python -m mtlstudio.docgen`` rewrites ``docs/statements.md`` (from
+``statements.STATEMENTS`` and ``TEXTURE_OPTIONS``) and
+``docs/diagnostics.md`` (from ``diagnostics.CODES``).  A test fails when the
+committed pages differ from what this writes.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+
+from . import diagnostics as dg
+from . import statements as st
+
+DOCS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "docs")
+
+
+def _fmt(v) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "on" if v else "off"
+    if isinstance(v, float):
+        return "∞" if math.isinf(v) else f"{v:g}"
+    if isinstance(v, tuple):
+        return " ".join(_fmt(x) for x in v)
+    return str(v)
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|")
+
+
+def _range(r) -> str:
+    return "" if r is None else f"{_fmt(r[0])} .. {_fmt(r[1])}"
+
+
+def statements_md() -> str:
+    out = ["# MTL statements", "",
+           "Generated from `mtlstudio/statements.py` by `python -m mtlstudio.docgen`; do not edit by hand.", "",
+           "Keywords are matched case-insensitively (`map_kd`, `NS`); a rewrite keeps the file's spelling. "
+           "*Default* is what the preview assumes when a material lacks the statement. "
+           "A value outside *Usual range* is read, with an `out-of-range` warning.", "",
+           "| Keyword | Aliases | Syntax | Meaning | Default | Usual range | UI range | Map colour space |",
+           "|---|---|---|---|---|---|---|---|"]
+    for r in st.STATEMENTS:
+        out.append(f"| `{r.keyword}` | {' '.join(f'`{a}`' for a in r.aliases)} | `{_cell(r.syntax)}` | {r.doc} | "
+                   f"{_fmt(r.default)} | {_range(r.valid)} | {_range(r.ui_range)} | {r.colorspace or ''} |")
+    out += ["", "## Texture options", "",
+            "Options come before the file name; the file name is the rest of the line (spaces kept). "
+            "`-o`, `-s` and `-t` take `u [v [w]]`: v and w are read only when the next word is a number, "
+            "so `-s 0.5 1.Value.png` keeps its file name. Options written after the file name "
+            "(`bump x.png -bm 1`) are read, with an `option-after-file` warning. "
+            "An option the spec does not list for a map gives an `option-not-for-map` warning.", "",
+            "| Option | Arguments | Default | Meaning | Maps |", "|---|---|---|---|---|"]
+    args = {"bool": "on \\| off", "float": "value", "float2": "base gain", "uvw": "u [v [w]]",
+            "chan": "r \\| g \\| b \\| m \\| l \\| z", "type": "sphere \\| cube_top \\| cube_bottom \\| cube_front "
+            "\\| cube_back \\| cube_left \\| cube_right"}
+    for o in st.TEXTURE_OPTIONS.values():
+        maps = [r.keyword for r in st.STATEMENTS if o.name in r.options]
+        out.append(f"| `-{o.name}` | {args[o.arg]} | {_fmt(o.default)} | {o.doc} | "
+                   f"{' '.join(f'`{m}`' for m in maps)} |")
+    out += ["", "## Illumination models", "", "| illum | Meaning |", "|---|---|"]
+    out += [f"| {k} | {v} |" for k, v in st.ILLUM_MODELS.items()]
+    return "\n".join(out) + "\n"
+
+
+def diagnostics_md() -> str:
+    out = ["# Diagnostics", "",
+           "Generated from `mtlstudio/diagnostics.py` by `python -m mtlstudio.docgen`; do not edit by hand.", "",
+           "`mtlstudio check` prints each as `path:line:col: severity: message [code]`; lines and columns "
+           "count from 1, and a statement continued with `\\` is reported on its first physical line. "
+           "Any error makes the exit status 1; `--strict` counts warnings as errors.", "",
+           "| Code | Severity | Meaning |", "|---|---|---|"]
+    out += [f"| `{code}` | {sev} | {desc} |" for code, (sev, desc) in dg.CODES.items()]
+    return "\n".join(out) + "\n"
+
+
+PAGES = {"statements.md": statements_md, "diagnostics.md": diagnostics_md}
+
+
+def main(argv=None) -> int:
+    os.makedirs(DOCS, exist_ok=True)
+    for name, fn in PAGES.items():
+        with open(os.path.join(DOCS, name), "w", encoding="utf-8") as f:
+            f.write(fn())
+        print(f"wrote docs/{name}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
