@@ -1,0 +1,296 @@
+"""The OpenGL preview renderer (moderngl): headless on EGL, unchanged on a real GPU.
+
+``GLRenderer.render(...)`` returns a float32 (size, size, 4) array: linear,
+premultiplied RGBA, alpha = coverage x opacity, row 0 at the top, background
+transparent black.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import features as ft
+from .programs import ProgramCache
+from .scene import DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
+from .textures import TextureImage, TextureLoader
+from .transforms import look_at, normal_matrix, perspective, scale_matrix
+
+GL_SRGB8_ALPHA8 = 0x8C43
+GL_RGBA8 = 0x8058
+GL_RGBA32F = 0x8814
+
+MAP_UNITS = {"map_Ka": 0, "map_Kd": 1, "map_Ks": 2, "map_Ke": 3, "map_Ns": 4, "map_d": 5, "norm": 6, "bump": 7}
+_UNIFORM_SUFFIX = {"map_Ka": "Ka", "map_Kd": "Kd", "map_Ks": "Ks", "map_Ke": "Ke", "map_Ns": "Ns", "map_d": "d",
+                   "norm": "norm", "bump": "bump"}
+_NEUTRAL = {"norm": (0.5, 0.5, 1.0, 1.0), "bump": (0.0, 0.0, 0.0, 1.0)}
+
+
+def create_context(standalone: bool = True):
+    """A GL 3.3+ context: EGL when headless (Mesa llvmpipe in CI), else the platform default."""
+    import moderngl
+
+    errors = []
+    for kwargs in ({"backend": "egl"}, {}):
+        try:
+            return moderngl.create_context(standalone=standalone, require=330, **kwargs)
+        except Exception as e:  # no EGL: try the default backend
+            errors.append(f"{kwargs or 'default'}: {e}")
+    raise RuntimeError("no OpenGL 3.3 context could be created (" + "; ".join(errors) + ")")
+
+
+def _light_arrays(lights):
+    out = {}
+    by_type = {t: [lt for lt in lights if lt.type == t] for t in (DIRECTIONAL, POINT, SPOT)}
+    for t, ls in by_type.items():
+        if len(ls) > MAX_LIGHTS_PER_TYPE:
+            raise ValueError(f"at most {MAX_LIGHTS_PER_TYPE} {t} lights, got {len(ls)}")
+    z = np.zeros((MAX_LIGHTS_PER_TYPE, 3), np.float64)
+
+    def arr(rows, width=3):
+        a = np.zeros((MAX_LIGHTS_PER_TYPE, width))
+        if rows:
+            a[: len(rows)] = rows
+        return a
+
+    def unit(v):
+        v = np.asarray(v, np.float64)
+        n = np.linalg.norm(v)
+        return v / n if n > 0 else v
+
+    d = by_type[DIRECTIONAL]
+    out["u_dir_L"] = arr([unit(lt.vector) for lt in d]) if d else z
+    out["u_dir_Id"] = arr([lt.Id for lt in d]) if d else z
+    out["u_dir_Is"] = arr([lt.Is for lt in d]) if d else z
+    p = by_type[POINT]
+    out["u_point_P"] = arr([lt.vector for lt in p])
+    out["u_point_Id"] = arr([lt.Id for lt in p])
+    out["u_point_Is"] = arr([lt.Is for lt in p])
+    out["u_point_att"] = arr([lt.attenuation for lt in p])
+    s = by_type[SPOT]
+    out["u_spot_P"] = arr([lt.vector for lt in s])
+    out["u_spot_D"] = arr([unit(lt.spot_dir) for lt in s])
+    out["u_spot_Id"] = arr([lt.Id for lt in s])
+    out["u_spot_Is"] = arr([lt.Is for lt in s])
+    out["u_spot_att"] = arr([lt.attenuation for lt in s])
+    out["u_spot_cos"] = arr([(math.cos(math.radians(lt.inner_deg)), math.cos(math.radians(lt.outer_deg)))
+                             for lt in s], 2)
+    out["u_num_dir"], out["u_num_point"], out["u_num_spot"] = len(d), len(p), len(s)
+    return out
+
+
+class GLRenderer:
+    """One GL context, its program cache, textures and meshes; reuse it for many renders."""
+
+    def __init__(self, ctx=None):
+        self.ctx = ctx or create_context()
+        self.programs = ProgramCache(self.ctx)
+        self._textures: dict = {}
+        self._vaos: dict = {}
+        self._meshes: dict = {}
+        self._fbos: dict = {}
+        self._neutral: dict = {}
+        self.warnings: list[str] = []
+
+    # -- resources --------------------------------------------------------
+    def _mesh_buffers(self, mesh):
+        key = id(mesh)
+        hit = self._meshes.get(key)
+        if hit is None or hit[0] is not mesh:
+            vbo = self.ctx.buffer(mesh.interleaved().tobytes())
+            ibo = self.ctx.buffer(np.ascontiguousarray(mesh.indices, np.uint32).tobytes())
+            hit = self._meshes[key] = (mesh, vbo, ibo)
+        return hit[1], hit[2]
+
+    def _vao(self, prog, mesh):
+        key = (id(prog), id(mesh))
+        vao = self._vaos.get(key)
+        if vao is None:
+            vbo, ibo = self._mesh_buffers(mesh)
+            vao = self.ctx.vertex_array(prog, [(vbo, "3f 3f 2f 4f", "in_position", "in_normal", "in_uv",
+                                                "in_tangent")], ibo, skip_errors=True)
+            self._vaos[key] = vao
+        return vao
+
+    def texture(self, image: TextureImage, srgb: bool, clamp: bool, filtering: str = "trilinear"):
+        key = (id(image), srgb, clamp, filtering)
+        hit = self._textures.get(key)
+        if hit is not None and hit[0] is image:
+            return hit[1]
+        import moderngl
+
+        h, w = image.pixels.shape[:2]
+        if image.is_float:
+            tex = self.ctx.texture((w, h), 4, image.pixels.astype(np.float32).tobytes(), dtype="f4",
+                                   internal_format=GL_RGBA32F)
+        else:
+            data = np.clip(np.rint(image.pixels * 255.0), 0, 255).astype(np.uint8)
+            tex = self.ctx.texture((w, h), 4, data.tobytes(), internal_format=GL_SRGB8_ALPHA8 if srgb else GL_RGBA8)
+        tex.repeat_x = tex.repeat_y = not clamp
+        if filtering == "nearest":
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        elif filtering == "bilinear":
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        else:
+            tex.build_mipmaps()
+            tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+            tex.anisotropy = 8.0
+        self._textures[key] = (image, tex)
+        return tex
+
+    def _neutral_texture(self, key):
+        tex = self._neutral.get(key)
+        if tex is None:
+            value = np.array(_NEUTRAL.get(key, (1.0, 1.0, 1.0, 1.0)), np.float32)
+            tex = self.ctx.texture((1, 1), 4, value.tobytes(), dtype="f4", internal_format=GL_RGBA32F)
+            self._neutral[key] = tex
+        return tex
+
+    def _fbo(self, size, samples):
+        """(draw framebuffer, framebuffer to read): float32 colour; with MSAA the
+        multisampled one is resolved into a texture-backed one (reading float
+        renderbuffers directly is refused by some drivers)."""
+        key = (size, samples)
+        hit = self._fbos.get(key)
+        if hit is None:
+            ctx = self.ctx
+            target = ctx.framebuffer(ctx.texture((size, size), 4, dtype="f4"),
+                                     ctx.depth_renderbuffer((size, size)) if samples == 1 else None)
+            draw = target
+            if samples > 1:
+                draw = ctx.framebuffer(ctx.renderbuffer((size, size), 4, samples=samples, dtype="f4"),
+                                       ctx.depth_renderbuffer((size, size), samples=samples))
+            hit = self._fbos[key] = (draw, target)
+        return hit
+
+    # -- rendering ----------------------------------------------------------
+    def features_for(self, mat, scene, settings) -> frozenset:
+        return ft.scene_features(mat, scene.lights, scene.ambient, settings)
+
+    def render(self, mat, scene, mesh, settings, textures: TextureLoader | None = None, *, all_features=False,
+               filtering: str = "trilinear") -> np.ndarray:
+        """Render ``mat`` (a ``PreviewMaterial``) on ``mesh`` and read the image back."""
+        ctx = self.ctx
+        samples = max(1, min(int(settings.msaa), ctx.max_samples))
+        if samples != settings.msaa and settings.msaa > 1:
+            self._warn(f"MSAA {settings.msaa} is not available here; using {samples}")
+        feats = ft.all_features(settings) if all_features else self.features_for(mat, scene, settings)
+        prog = self.programs.get("preview", feats)
+        draw_mesh = mesh
+        if settings.shading == "flat":
+            draw_mesh = self._flat_cache(mesh)
+        vao = self._vao(prog, draw_mesh)
+        fbo, target = self._fbo(settings.size, samples)
+
+        cam = scene.camera
+        view = look_at(cam.position, cam.target)
+        proj = perspective(cam.fov_deg)
+        model = scale_matrix(*settings.scale)
+        u = {
+            "u_model": model, "u_normal_matrix": normal_matrix(model), "u_view_proj": proj @ view,
+            "u_camera": cam.position, "u_ambient": scene.ambient, "u_Ka": mat.Ka, "u_Kd": mat.Kd, "u_Ks": mat.Ks,
+            "u_Ke": mat.Ke, "u_Ns": mat.Ns, "u_opacity": mat.opacity, "u_lighting": mat.lighting,
+            "u_use_norm": int("HAS_NORM" in self.features_for(mat, scene, settings)),
+            "u_use_bump": int("HAS_BUMP" in self.features_for(mat, scene, settings)),
+        }
+        u.update(_light_arrays(scene.lights))
+        for name, value in u.items():
+            self._set(prog, name, value)
+        self._bind_maps(prog, mat, textures, feats, filtering)
+
+        fbo.use()
+        ctx.viewport = (0, 0, settings.size, settings.size)
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        ctx.enable(ctx.DEPTH_TEST)
+        import moderngl
+
+        translucent = "HAS_ALPHA" in feats
+        if translucent:
+            ctx.enable(ctx.BLEND)
+            ctx.blend_func = (moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
+            # back faces first, then front faces: right for convex shapes
+            ctx.enable(ctx.CULL_FACE)
+            ctx.cull_face = "front"
+            vao.render(moderngl.TRIANGLES)
+            ctx.cull_face = "back"
+            vao.render(moderngl.TRIANGLES)
+            ctx.disable(ctx.CULL_FACE)
+            ctx.disable(ctx.BLEND)
+        else:
+            ctx.disable(ctx.BLEND)
+            ctx.disable(ctx.CULL_FACE)
+            vao.render(moderngl.TRIANGLES)
+        if target is not fbo:
+            ctx.copy_framebuffer(target, fbo)
+        data = target.read(components=4, dtype="f4")
+        img = np.frombuffer(data, np.float32).reshape(settings.size, settings.size, 4)
+        return np.ascontiguousarray(img[::-1])
+
+    def _flat_cache(self, mesh):
+        key = ("flat", id(mesh))
+        hit = self._meshes.get(key)
+        if hit is None or hit[0] is not mesh:
+            hit = self._meshes[key] = (mesh, mesh.flat())
+        return hit[1]
+
+    def _bind_maps(self, prog, mat, textures, feats, filtering):
+        for key, unit in MAP_UNITS.items():
+            sfx = _UNIFORM_SUFFIX[key]
+            sampler = f"u_map_{sfx}"
+            if sampler not in prog:
+                continue
+            slot = mat.maps.get(key)
+            channels = 4
+            if slot is None:
+                tex = self._neutral_texture(key)
+                xf = (1.0, 1.0, 0.0, 0.0)
+                weights = (1.0, 0.0, 0.0, 0.0)
+                bm = 1.0
+            else:
+                if textures is None:
+                    image, warning = None, f"{key} '{slot.path}': no texture loader; using a fallback"
+                else:
+                    image, warning = textures.load(slot)
+                if warning:
+                    self._warn(warning)
+                if image is None:
+                    from .textures import fallback
+
+                    image = fallback(key, slot.srgb)
+                channels = image.channels
+                tex = self.texture(image, slot.srgb and not image.is_float, slot.clamp, filtering)
+                xf = (slot.scale[0], slot.scale[1], slot.offset[0], slot.offset[1])
+                weights = slot.channel_weights(channels)
+                bm = slot.bm
+            tex.use(unit)
+            prog[sampler].value = unit
+            self._set(prog, f"u_xf_{sfx}", xf)
+            self._set(prog, f"u_ch_{sfx}", weights)
+            self._set(prog, f"u_bm_{sfx}", bm)
+
+    def _warn(self, msg):
+        if msg not in self.warnings:
+            self.warnings.append(msg)
+
+    @staticmethod
+    def _set(prog, name, value):
+        if name not in prog:
+            return
+        u = prog[name]
+        if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+            u.value = int(value)
+            return
+        arr = np.asarray(value, np.float64)
+        if arr.ndim == 2 and arr.shape[0] == arr.shape[1] and arr.shape[0] in (3, 4) and name.startswith("u_") \
+                and ("model" in name or "matrix" in name or "proj" in name):
+            arr = arr.T  # GL matrices are column-major
+        data = np.ascontiguousarray(arr, np.float32).reshape(-1)
+        n = u.array_length * (u.element_size // 4)  # the driver may keep fewer array elements than declared
+        u.write(data[:n].tobytes())
+
+    def release(self):
+        for vao in self._vaos.values():
+            vao.release()
+        self.programs.release()
+        self.ctx.release()

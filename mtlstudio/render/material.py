@@ -1,0 +1,116 @@
+"""What the preview needs of an MTL material, as plain data.
+
+``preview_material(mat)`` reads a ``Material`` view through the statement
+table's defaults and the semantics of ``semantics.py``, and clamps what a
+renderer cannot use (negative colours, non-finite numbers) with a warning.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from .. import statements as st
+from ..semantics import effective_opacity
+
+#: maps the preview uses, and whether each is a colour (sRGB) map
+PREVIEW_MAPS = ("map_Ka", "map_Kd", "map_Ks", "map_Ke", "map_Ns", "map_d", "norm", "bump")
+
+LUMINANCE = (0.2126, 0.7152, 0.0722, 0.0)
+_CHANNEL_WEIGHTS = {"r": (1.0, 0.0, 0.0, 0.0), "g": (0.0, 1.0, 0.0, 0.0), "b": (0.0, 0.0, 1.0, 0.0),
+                    "m": (0.0, 0.0, 0.0, 1.0), "l": LUMINANCE, "z": (1.0, 0.0, 0.0, 0.0)}
+
+
+@dataclass(frozen=True)
+class MapSlot:
+    """One texture as the preview samples it."""
+
+    key: str  # map_Kd, bump...
+    path: str  # as written in the MTL
+    srgb: bool
+    scale: tuple[float, float] = (1.0, 1.0)  # -s u v
+    offset: tuple[float, float] = (0.0, 0.0)  # -o u v
+    clamp: bool = False  # -clamp on: clamp to edge, else repeat
+    bm: float = 1.0  # -bm, for bump and norm
+    channel: str | None = None  # -imfchan, for scalar maps (None: alpha if any, else r)
+
+    def channel_weights(self, n_channels: int) -> tuple[float, float, float, float]:
+        if self.channel is not None:
+            return _CHANNEL_WEIGHTS[self.channel]
+        if self.key == "map_d" and n_channels == 4:
+            return _CHANNEL_WEIGHTS["m"]
+        return _CHANNEL_WEIGHTS["r"]
+
+
+@dataclass(frozen=True)
+class PreviewMaterial:
+    name: str = "default"
+    Ka: tuple = (0.0, 0.0, 0.0)
+    Kd: tuple = (0.8, 0.8, 0.8)
+    Ks: tuple = (0.0, 0.0, 0.0)
+    Ke: tuple = (0.0, 0.0, 0.0)
+    Ns: float = 0.0
+    opacity: float = 1.0
+    illum: int = 2  # 0 unlit, 1 no specular, 2 full (3..10 fall back to 2)
+    maps: dict = field(default_factory=dict)  # key -> MapSlot
+    notes: tuple = ()  # warnings from reading it
+
+    @property
+    def lighting(self) -> int:
+        return min(self.illum, 2)
+
+
+def _colour(v, default, what, notes):
+    rgb = tuple(v.rgb) if v is not None else tuple(default)
+    out = []
+    for c in rgb:
+        if not math.isfinite(c):
+            notes.append(f"{what}: non-finite value replaced by 0")
+            c = 0.0
+        elif c < 0:
+            notes.append(f"{what}: negative component {c:g} clamped to 0")
+            c = 0.0
+        out.append(float(c))
+    return tuple(out)
+
+
+def preview_material(mat) -> PreviewMaterial:
+    """Build the preview's view of a ``Material``."""
+    notes: list[str] = []
+    get = mat.get
+    maps = {}
+    for key in PREVIEW_MAPS:
+        tm = get(key)
+        if tm is None:
+            continue
+        s = tm.option("s")
+        o = tm.option("o")
+        chan = tm.options.get("imfchan")
+        maps[key] = MapSlot(key, tm.path, st.BY_KEYWORD[key].colorspace == "srgb", (s[0], s[1]), (o[0], o[1]),
+                            bool(tm.option("clamp")), float(tm.option("bm")), chan)
+    colours = {}
+    for key in ("Ka", "Kd", "Ks", "Ke"):
+        v = get(key)
+        c = _colour(v, st.BY_KEYWORD[key].default, key, notes)
+        mkey = "map_" + key
+        if mkey in maps and (v is None or max(c) == 0.0):
+            # a map with no (or a black) factor: the map alone (Maya writes Kd 0 0 0 next to map_Kd)
+            if v is not None:
+                notes.append(f"{key} is 0 0 0 next to {mkey}: the map is used at full strength")
+            c = (1.0, 1.0, 1.0)
+        colours[key] = c
+    ns = get("Ns")
+    ns = st.BY_KEYWORD["Ns"].default if ns is None else ns
+    if not math.isfinite(ns) or ns < 0:
+        notes.append(f"Ns {ns:g} clamped to 0")
+        ns = 0.0
+    illum = get("illum")
+    illum = st.BY_KEYWORD["illum"].default if illum is None else illum
+    if illum < 0:
+        notes.append(f"illum {illum} read as 0")
+        illum = 0
+    if illum > 2:
+        notes.append(f"illum {illum} needs ray tracing: the preview shows it as illum 2")
+    opacity, _ = effective_opacity(mat)
+    return PreviewMaterial(mat.display_name, colours["Ka"], colours["Kd"], colours["Ks"], colours["Ke"], float(ns),
+                           float(opacity), int(illum), maps, tuple(notes))

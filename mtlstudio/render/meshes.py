@@ -1,0 +1,165 @@
+"""Preview meshes as plain float64 arrays: the built-in sphere, cube and plane, and OBJ files.
+
+The ``sphere`` has radius 1 at the origin; 256 x 128 segments keep Phong
+shading within 1/255 of the exact sphere away from the silhouette
+(``tests/test_render_contract.py`` measures it).  ``cube`` is [-1, 1]^3,
+``plane`` the square [-1, 1]^2 in the XY plane facing +Z (the camera).
+Triangles wind counter-clockwise seen from outside.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Mesh:
+    positions: np.ndarray  # (n, 3) float64
+    normals: np.ndarray  # (n, 3)
+    uvs: np.ndarray  # (n, 2)
+    tangents: np.ndarray  # (n, 4): xyz along +u, w = handedness of +v
+    indices: np.ndarray  # (m, 3) int
+    name: str = "mesh"
+
+    def flat(self) -> "Mesh":
+        """The same triangles with unshared vertices and facet normals (flat shading)."""
+        idx = self.indices.reshape(-1)
+        p = self.positions[self.indices]
+        fn = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+        ln = np.linalg.norm(fn, axis=1, keepdims=True)
+        fn = np.divide(fn, ln, out=np.zeros_like(fn), where=ln > 0)
+        return Mesh(self.positions[idx], np.repeat(fn, 3, axis=0), self.uvs[idx], self.tangents[idx],
+                    np.arange(len(idx)).reshape(-1, 3), self.name + ":flat")
+
+    def interleaved(self) -> np.ndarray:
+        """float32 vertex data: position, normal, uv, tangent (12 floats per vertex)."""
+        return np.hstack([self.positions, self.normals, self.uvs, self.tangents]).astype(np.float32)
+
+
+def _orient(positions, normals, indices):
+    """Make each triangle counter-clockwise around its vertex normals."""
+    p = positions[indices]
+    fn = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    flip = np.einsum("ij,ij->i", fn, normals[indices].sum(axis=1)) < 0
+    indices = indices.copy()
+    indices[flip] = indices[flip][:, ::-1]
+    return indices
+
+
+def sphere(segments: int = 256, rings: int = 128) -> Mesh:
+    j = np.arange(segments + 1)
+    i = np.arange(rings + 1)
+    u = j / segments
+    v = 1.0 - i / rings
+    theta = np.pi * i / rings  # from +Y
+    phi = 2.0 * np.pi * u - np.pi  # u = 0.5 faces +Z
+    th, ph = np.meshgrid(theta, phi, indexing="ij")
+    pos = np.stack([np.sin(th) * np.sin(ph), np.cos(th), np.sin(th) * np.cos(ph)], axis=-1).reshape(-1, 3)
+    # exact unit normals (and exact poles)
+    pos[np.abs(pos) < 1e-15] = 0.0
+    nrm = pos / np.linalg.norm(pos, axis=1, keepdims=True)
+    uu, vv = np.meshgrid(u, v, indexing="xy")
+    uvs = np.stack([uu, vv], axis=-1).reshape(-1, 2)
+    tan = np.stack([np.cos(ph), np.zeros_like(ph), -np.sin(ph)], axis=-1).reshape(-1, 3)
+    tangents = np.hstack([tan, np.ones((len(tan), 1))])
+    w = segments + 1
+    a = (i[:-1, None] * w + j[None, :-1]).reshape(-1)
+    b, c, d = a + w, a + w + 1, a + 1
+    # skip the degenerate triangles at the poles
+    top = np.repeat(np.arange(rings) == 0, segments)
+    bottom = np.repeat(np.arange(rings) == rings - 1, segments)
+    t1 = np.stack([a, b, c], axis=1)[~bottom]
+    t2 = np.stack([a, c, d], axis=1)[~top]
+    tris = np.vstack([t1, t2])
+    return Mesh(pos, nrm, uvs, tangents, _orient(pos, nrm, tris), "sphere")
+
+
+def plane() -> Mesh:
+    pos = np.array([[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], np.float64)
+    nrm = np.tile([0.0, 0.0, 1.0], (4, 1))
+    uvs = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], np.float64)
+    tan = np.tile([1.0, 0.0, 0.0, 1.0], (4, 1))
+    return Mesh(pos, nrm, uvs, tan, np.array([[0, 1, 2], [0, 2, 3]]), "plane")
+
+
+def cube() -> Mesh:
+    faces = []  # (normal, u axis, v axis)
+    for axis in range(3):
+        for sign in (1.0, -1.0):
+            n = np.zeros(3)
+            n[axis] = sign
+            u = np.zeros(3)
+            u[(axis + 1) % 3] = 1.0
+            v = np.cross(n, u)
+            faces.append((n, u, v))
+    pos, nrm, uvs, tan, idx = [], [], [], [], []
+    for k, (n, u, v) in enumerate(faces):
+        for (a, b) in ((0, 0), (1, 0), (1, 1), (0, 1)):
+            pos.append(n + (2 * a - 1) * u + (2 * b - 1) * v)
+            nrm.append(n)
+            uvs.append((a, b))
+            tan.append(np.append(u, 1.0))
+        o = 4 * k
+        idx += [[o, o + 1, o + 2], [o, o + 2, o + 3]]
+    pos, nrm = np.array(pos), np.array(nrm)
+    return Mesh(pos, nrm, np.array(uvs, np.float64), np.array(tan), _orient(pos, nrm, np.array(idx)), "cube")
+
+
+def compute_tangents(positions, normals, uvs, indices) -> np.ndarray:
+    """Per-vertex tangents from UVs (accumulated per triangle, then Gram-Schmidt)."""
+    p = positions[indices]
+    t = uvs[indices]
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+    r = np.divide(1.0, det, out=np.zeros_like(det), where=np.abs(det) > 1e-20)
+    tu = (e1 * d2[:, 1:2] - e2 * d1[:, 1:2]) * r[:, None]
+    tv = (e2 * d1[:, 0:1] - e1 * d2[:, 0:1]) * r[:, None]
+    T = np.zeros_like(positions)
+    B = np.zeros_like(positions)
+    for k in range(3):
+        np.add.at(T, indices[:, k], tu)
+        np.add.at(B, indices[:, k], tv)
+    T = T - normals * np.einsum("ij,ij->i", T, normals)[:, None]
+    ln = np.linalg.norm(T, axis=1, keepdims=True)
+    fallback = np.cross(normals, [0.0, 1.0, 0.0])
+    fallback[np.linalg.norm(fallback, axis=1) < 1e-6] = [1.0, 0.0, 0.0]
+    T = np.where(ln > 1e-12, T / np.where(ln > 0, ln, 1), fallback / np.linalg.norm(fallback, axis=1, keepdims=True))
+    w = np.where(np.einsum("ij,ij->i", np.cross(normals, T), B) < 0, -1.0, 1.0)
+    return np.hstack([T, w[:, None]])
+
+
+def load_obj(path: str, *, fit: bool = True) -> Mesh:
+    """Read an OBJ file (all its objects as one mesh) through trimesh; with
+    ``fit``, centre it and scale it into the unit sphere."""
+    import trimesh
+
+    m = trimesh.load(path, force="mesh", process=False)
+    pos = np.asarray(m.vertices, np.float64)
+    idx = np.asarray(m.faces, np.int64)
+    if len(idx) == 0:
+        raise ValueError(f"{path}: the OBJ has no faces")
+    nrm = np.asarray(m.vertex_normals, np.float64)
+    uv = getattr(m.visual, "uv", None)
+    uvs = np.zeros((len(pos), 2)) if uv is None or len(uv) != len(pos) else np.asarray(uv, np.float64)
+    if fit:
+        lo, hi = pos.min(axis=0), pos.max(axis=0)
+        centre = (lo + hi) / 2
+        radius = float(np.linalg.norm(pos - centre, axis=1).max()) or 1.0
+        pos = (pos - centre) / radius
+    return Mesh(pos, nrm, uvs, compute_tangents(pos, nrm, uvs, idx), idx, path)
+
+
+def builtin(name: str) -> Mesh:
+    try:
+        return {"sphere": sphere, "cube": cube, "plane": plane}[name]()
+    except KeyError:
+        raise ValueError(f"unknown mesh '{name}': sphere, cube, plane or a path to an .obj") from None
+
+
+def get_mesh(spec: str) -> Mesh:
+    if spec in ("sphere", "cube", "plane"):
+        return builtin(spec)
+    return load_obj(spec)
