@@ -146,6 +146,10 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--allow-outside", action="store_true",
                    help="look up texture paths that leave the MTL's folder")
 
+    from .render_cli import add_parser as add_render
+
+    add_render(sub)
+
     sub.add_parser("set", help="set one statement of one material (atomic, minimal diff)", add_help=False,
                    usage=SET_USAGE[len("usage: "):])
     return p
@@ -178,6 +182,10 @@ def _main(argv: list[str]) -> int:
         if args.command is None:
             parser.print_help()
             return 2
+        if args.command == "render":
+            from .render_cli import cmd_render
+
+            return cmd_render(args)
         return {"check": cmd_check, "dump": cmd_dump}[args.command](args)
     except UsageError as e:
         print(f"mtlstudio: error: {e}\n{SET_USAGE}", file=sys.stderr)

@@ -168,14 +168,17 @@ class GLRenderer:
     def features_for(self, mat, scene, settings) -> frozenset:
         return ft.scene_features(mat, scene.lights, scene.ambient, settings)
 
-    def render(self, mat, scene, mesh, settings, textures: TextureLoader | None = None, *, all_features=False,
-               filtering: str = "trilinear") -> np.ndarray:
-        """Render ``mat`` (a ``PreviewMaterial``) on ``mesh`` and read the image back."""
+    def render(self, mat, scene, mesh, settings, textures: TextureLoader | None = None, *,
+               all_features=False) -> np.ndarray:
+        """Render ``mat`` (a ``PreviewMaterial``) on ``mesh`` and read the image back.
+        ``self.warnings`` then holds this render's warnings (missing textures...)."""
+        self.warnings = []
         ctx = self.ctx
         samples = max(1, min(int(settings.msaa), ctx.max_samples))
         if samples != settings.msaa and settings.msaa > 1:
             self._warn(f"MSAA {settings.msaa} is not available here; using {samples}")
-        feats = ft.all_features(settings) if all_features else self.features_for(mat, scene, settings)
+        scene_feats = self.features_for(mat, scene, settings)
+        feats = ft.all_features(settings) if all_features else scene_feats
         prog = self.programs.get("preview", feats)
         draw_mesh = mesh
         if settings.shading == "flat":
@@ -191,13 +194,12 @@ class GLRenderer:
             "u_model": model, "u_normal_matrix": normal_matrix(model), "u_view_proj": proj @ view,
             "u_camera": cam.position, "u_ambient": scene.ambient, "u_Ka": mat.Ka, "u_Kd": mat.Kd, "u_Ks": mat.Ks,
             "u_Ke": mat.Ke, "u_Ns": mat.Ns, "u_opacity": mat.opacity, "u_lighting": mat.lighting,
-            "u_use_norm": int("HAS_NORM" in self.features_for(mat, scene, settings)),
-            "u_use_bump": int("HAS_BUMP" in self.features_for(mat, scene, settings)),
+            "u_use_norm": int("HAS_NORM" in scene_feats), "u_use_bump": int("HAS_BUMP" in scene_feats),
         }
         u.update(_light_arrays(scene.lights))
         for name, value in u.items():
             self._set(prog, name, value)
-        self._bind_maps(prog, mat, textures, feats, filtering)
+        self._bind_maps(prog, mat, textures, settings.filtering)
 
         fbo.use()
         ctx.viewport = (0, 0, settings.size, settings.size)
@@ -234,7 +236,7 @@ class GLRenderer:
             hit = self._meshes[key] = (mesh, mesh.flat())
         return hit[1]
 
-    def _bind_maps(self, prog, mat, textures, feats, filtering):
+    def _bind_maps(self, prog, mat, textures, filtering):
         for key, unit in MAP_UNITS.items():
             sfx = _UNIFORM_SUFFIX[key]
             sampler = f"u_map_{sfx}"

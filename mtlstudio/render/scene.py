@@ -72,6 +72,7 @@ class Settings:
     msaa: int = 1
     energy_normalized: bool = False
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    filtering: str = "trilinear"  # nearest | bilinear | trilinear (mipmapped); the reference is bilinear
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,79 @@
+"""Writing rendered images with OpenImageIO.
+
+Renders are linear, premultiplied RGBA float.  EXR keeps exactly that (linear
+float RGBA, alpha = coverage, HDR values kept).  PNG, TIFF and JPEG are
+display images: colour is un-premultiplied, clamped to [0, 1] and
+sRGB-encoded; JPEG has no alpha, so it gets the image over black.
+Every file is written to a temporary name and renamed into place.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+
+import numpy as np
+
+FORMATS = {".png": "png", ".exr": "exr", ".jpg": "jpg", ".jpeg": "jpg", ".tif": "tif", ".tiff": "tif"}
+
+
+def linear_to_srgb(c):
+    c = np.clip(np.asarray(c, np.float64), 0.0, 1.0)
+    return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1.0 / 2.4) - 0.055)
+
+
+def display_pixels(rgba: np.ndarray, *, alpha: bool = True) -> np.ndarray:
+    """uint8 sRGB pixels of a premultiplied linear image (straight alpha when ``alpha``)."""
+    rgba = np.asarray(rgba, np.float64)
+    a = np.clip(rgba[..., 3:4], 0.0, 1.0)
+    if alpha:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rgb = np.where(a > 0, rgba[..., :3] / np.where(a > 0, a, 1.0), 0.0)
+        out = np.concatenate([linear_to_srgb(rgb), a], axis=-1)
+    else:
+        out = linear_to_srgb(rgba[..., :3])
+    return np.clip(np.rint(out * 255.0), 0, 255).astype(np.uint8)
+
+
+def image_format(path: str) -> str:
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in FORMATS:
+        raise ValueError(f"{path}: unknown image format '{ext}' (use .png, .exr, .jpg or .tif)")
+    return FORMATS[ext]
+
+
+def write_image(path: str, rgba: np.ndarray) -> None:
+    """Write a premultiplied linear RGBA float image; the format follows the extension."""
+    import OpenImageIO as oiio
+
+    fmt = image_format(path)
+    h, w = rgba.shape[:2]
+    if fmt == "exr":
+        pixels = np.ascontiguousarray(rgba, np.float32)
+        spec = oiio.ImageSpec(w, h, 4, oiio.FLOAT)
+        spec.attribute("compression", "zip")
+    else:
+        pixels = display_pixels(rgba, alpha=fmt != "jpg")
+        spec = oiio.ImageSpec(w, h, pixels.shape[2], oiio.UINT8)
+        if fmt != "jpg":
+            spec.attribute("oiio:UnassociatedAlpha", 1)  # the alpha is straight already
+        if fmt == "jpg":
+            spec.attribute("Compression", "jpeg:95")
+    spec.attribute("Software", "mtlstudio")
+    spec.attribute("DateTime", "")  # same input, same bytes
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".render.", suffix=os.path.splitext(path)[1], dir=folder)
+    os.close(fd)
+    try:
+        out = oiio.ImageOutput.create(tmp)
+        if out is None or not out.open(tmp, spec):
+            raise OSError(f"{path}: cannot write: {oiio.geterror()}")
+        ok = out.write_image(pixels)
+        out.close()
+        if not ok:
+            raise OSError(f"{path}: cannot write: {oiio.geterror()}")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise

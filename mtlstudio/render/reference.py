@@ -1,0 +1,315 @@
+"""The float64 reference renderer: the preview's equations in numpy, rasterised in numpy.
+
+Same mesh, camera, lights, shading mode and guards as the GPU path
+(``gpu.py``), with every value in float64.  Triangles are rasterised at pixel
+centres with perspective-correct interpolation and a depth buffer; MSAA N is
+approximated by ceil(sqrt(N))^2 supersampling; textures are sampled
+bilinearly from the full-resolution image (no mipmaps); bump derivatives are
+forward differences of the triangle's own interpolation (like fine
+``dFdx`` / ``dFdy``).  Translucent materials draw back faces, then front
+faces over them, as the GPU path does.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import lighting64 as lg
+from .textures import TextureImage, fallback
+from .transforms import look_at, normal_matrix, perspective, scale_matrix
+
+BUMP_SCALE = 0.05  # as in preview.frag
+
+
+def srgb_to_linear(c):
+    c = np.asarray(c, np.float64)
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+class _Sampler:
+    """Bilinear sampling with repeat or clamp, texel centres at (i + 0.5) / n, like GL."""
+
+    def __init__(self, image: TextureImage, srgb: bool, clamp: bool):
+        px = np.asarray(image.pixels, np.float64)
+        if not image.is_float:
+            px = np.clip(np.rint(px * 255.0), 0, 255) / 255.0  # what an 8-bit texture holds
+            if srgb:
+                px = np.concatenate([srgb_to_linear(px[..., :3]), px[..., 3:]], axis=-1)
+        self.px = px
+        self.clamp = clamp
+
+    def __call__(self, uv):
+        h, w = self.px.shape[:2]
+        x = uv[..., 0] * w - 0.5
+        y = uv[..., 1] * h - 0.5
+        x0 = np.floor(x)
+        y0 = np.floor(y)
+        fx = (x - x0)[..., None]
+        fy = (y - y0)[..., None]
+        x0 = x0.astype(np.int64)
+        y0 = y0.astype(np.int64)
+
+        def idx(i, n):
+            return np.clip(i, 0, n - 1) if self.clamp else np.mod(i, n)
+
+        xa, xb = idx(x0, w), idx(x0 + 1, w)
+        ya, yb = idx(y0, h), idx(y0 + 1, h)
+        p = self.px
+        return ((p[ya, xa] * (1 - fx) + p[ya, xb] * fx) * (1 - fy) + (p[yb, xa] * (1 - fx) + p[yb, xb] * fx) * fy)
+
+
+def _rasterize(win, depth, tris, size, keep):
+    """Visible (pixel index, triangle, barycentrics) at pixel centres; ``keep`` masks triangles."""
+    tri_ids = np.nonzero(keep)[0]
+    best_depth = np.full(size * size, np.inf)
+    best_tri = np.full(size * size, -1, np.int64)
+    best_bary = np.zeros((size * size, 3))
+    chunk = 4096
+    for start in range(0, len(tri_ids), chunk):
+        ids = tri_ids[start:start + chunk]
+        v = win[tris[ids]]  # (k, 3, 2)
+        lo = np.clip(np.ceil(v.min(axis=1) - 0.5), 0, size - 1).astype(np.int64)
+        hi = np.clip(np.floor(v.max(axis=1) - 0.5), 0, size - 1).astype(np.int64)
+        nx = hi[:, 0] - lo[:, 0] + 1
+        ny = hi[:, 1] - lo[:, 1] + 1
+        ok = (nx > 0) & (ny > 0) & (v.max(axis=1)[:, 0] >= 0.5) & (v.max(axis=1)[:, 1] >= 0.5) & \
+             (v.min(axis=1)[:, 0] <= size - 0.5) & (v.min(axis=1)[:, 1] <= size - 0.5)
+        ids, v, lo, nx, ny = ids[ok], v[ok], lo[ok], nx[ok], ny[ok]
+        counts = nx * ny
+        if counts.sum() == 0:
+            continue
+        owner = np.repeat(np.arange(len(ids)), counts)
+        local = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+        px = lo[owner, 0] + local % nx[owner]
+        py = lo[owner, 1] + local // nx[owner]
+        cx, cy = px + 0.5, py + 0.5
+        a, b, c = v[owner, 0], v[owner, 1], v[owner, 2]
+        area = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+        w0 = (b[:, 0] - cx) * (c[:, 1] - cy) - (b[:, 1] - cy) * (c[:, 0] - cx)
+        w1 = (c[:, 0] - cx) * (a[:, 1] - cy) - (c[:, 1] - cy) * (a[:, 0] - cx)
+        w2 = area - w0 - w1
+        with np.errstate(divide="ignore", invalid="ignore"):
+            l0, l1, l2 = w0 / area, w1 / area, w2 / area
+        inside = (area != 0) & (l0 >= 0) & (l1 >= 0) & (l2 >= 0)
+        owner, px, py, l0, l1, l2 = owner[inside], px[inside], py[inside], l0[inside], l1[inside], l2[inside]
+        tri = ids[owner]
+        z = depth[tris[tri, 0]] * l0 + depth[tris[tri, 1]] * l1 + depth[tris[tri, 2]] * l2
+        pix = py * size + px
+        order = np.lexsort((z, pix))
+        pix, z, tri = pix[order], z[order], tri[order]
+        bary = np.stack([l0, l1, l2], axis=1)[order]
+        first = np.ones(len(pix), bool)
+        first[1:] = pix[1:] != pix[:-1]
+        pix, z, tri, bary = pix[first], z[first], tri[first], bary[first]
+        better = z < best_depth[pix]
+        best_depth[pix[better]] = z[better]
+        best_tri[pix[better]] = tri[better]
+        best_bary[pix[better]] = bary[better]
+    hit = np.nonzero(best_tri >= 0)[0]
+    return hit, best_tri[hit], best_bary[hit]
+
+
+class ReferenceRenderer:
+    """``render(...)`` has the signature and output of ``GLRenderer.render``, in float64."""
+
+    def __init__(self):
+        self.warnings: list[str] = []
+        self._samplers: dict = {}
+
+    def _sampler(self, key, slot, textures):
+        if slot is None:
+            return None
+        ck = (slot.path, slot.srgb, slot.clamp)
+        s = self._samplers.get(ck)
+        if s is None:
+            image, warning = (textures.load(slot) if textures is not None else (None, "no texture loader"))
+            if warning and warning not in self.warnings:
+                self.warnings.append(warning)
+            if image is None:
+                image = fallback(key, slot.srgb)
+            s = self._samplers[ck] = (_Sampler(image, slot.srgb and not image.is_float, slot.clamp), image.channels)
+        return s
+
+    def render(self, mat, scene, mesh, settings, textures=None, **_ignored) -> np.ndarray:
+        self.warnings = []
+        self._samplers = {}
+        k = max(1, math.ceil(math.sqrt(max(1, int(settings.msaa))))) if settings.msaa > 1 else 1
+        big = self._render(mat, scene, mesh, settings, textures, settings.size * k)
+        if k > 1:
+            big = big.reshape(settings.size, k, settings.size, k, 4).mean(axis=(1, 3))
+        return big
+
+    def _render(self, mat, scene, mesh, settings, textures, size):
+        from .features import scene_features
+
+        feats = scene_features(mat, scene.lights, scene.ambient, settings)
+        if settings.shading == "flat":
+            mesh = mesh.flat()
+        cam = scene.camera
+        model = scale_matrix(*settings.scale)
+        nmat = normal_matrix(model)
+        vp = perspective(cam.fov_deg) @ look_at(cam.position, cam.target)
+        P = mesh.positions @ model[:3, :3].T + model[:3, 3]
+        Nv = mesh.normals @ nmat.T
+        Tv = mesh.tangents[:, :3] @ model[:3, :3].T
+        clip = np.hstack([P, np.ones((len(P), 1))]) @ vp.T
+        w = clip[:, 3]
+        front_ok = w > 1e-9
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ndc = clip[:, :3] / w[:, None]
+        win = (ndc[:, :2] + 1.0) * 0.5 * size
+        depth = ndc[:, 2]
+        tris = mesh.indices
+        keep = front_ok[tris].all(axis=1)
+        v = win[tris]
+        area = (v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 1, 1] - v[:, 0, 1]) * (
+            v[:, 2, 0] - v[:, 0, 0])
+        facing = area > 0  # counter-clockwise on screen: front-facing (GL's default)
+
+        gouraud = None
+        eye = np.asarray(cam.position, np.float64)
+        if settings.shading == "gouraud" and mat.lighting > 0:
+            Nn = lg.safe_normalize(Nv)
+            Vn = lg.safe_normalize(eye - P)
+            gouraud = lg.accumulate_lights(P, Nn, Vn, mat.Ns, scene.lights, specular="HAS_SPECULAR" in feats,
+                                           model=settings.model, energy=settings.energy_normalized)
+
+        ctx = dict(mat=mat, scene=scene, feats=feats, textures=textures, settings=settings, P=P, Nv=Nv, Tv=Tv,
+                   uv=mesh.uvs, tan_w=mesh.tangents[:, 3], invw=1.0 / np.where(front_ok, w, 1.0), tris=tris,
+                   gouraud=gouraud, vp=vp, size=size, win=win)
+        out = np.zeros((size * size, 4))
+        if "HAS_ALPHA" in feats:
+            layers = [keep & ~facing, keep & facing]  # back faces, then front faces over them
+        else:
+            layers = [keep]
+        for layer in layers:
+            pix, tri, bary = _rasterize(win, depth, tris, size, layer)
+            if len(pix) == 0:
+                continue
+            rgba = self._shade(ctx, pix, tri, bary, facing[tri])
+            a = rgba[:, 3:4]
+            out[pix] = rgba + (1.0 - a) * out[pix]
+        return out.reshape(size, size, 4)[::-1].copy()
+
+    def _interp(self, ctx, attr, tri, bary):
+        """Perspective-correct interpolation of a per-vertex attribute."""
+        t = ctx["tris"][tri]
+        iw = ctx["invw"][t] * bary
+        iw = iw / iw.sum(axis=1, keepdims=True)
+        a = attr[t]
+        return np.einsum("pk,pk...->p...", iw, a)
+
+    def _bary_at(self, ctx, tri, pix, dx, dy):
+        """Barycentrics of each pixel's triangle at the pixel centre shifted by (dx, dy)."""
+        size = ctx["size"]
+        cx = (pix % size) + 0.5 + dx
+        cy = (pix // size) + 0.5 + dy
+        v = ctx["win"][ctx["tris"][tri]]
+        a, b, c = v[:, 0], v[:, 1], v[:, 2]
+        area = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+        w0 = ((b[:, 0] - cx) * (c[:, 1] - cy) - (b[:, 1] - cy) * (c[:, 0] - cx)) / area
+        w1 = ((c[:, 0] - cx) * (a[:, 1] - cy) - (c[:, 1] - cy) * (a[:, 0] - cx)) / area
+        return np.stack([w0, w1, 1.0 - w0 - w1], axis=1)
+
+    def _map(self, ctx, key, uv):
+        mat = ctx["mat"]
+        slot = mat.maps.get(key)
+        s = self._sampler(key, slot, ctx["textures"])
+        sampler, channels = s
+        uvx = uv * np.asarray(slot.scale) + np.asarray(slot.offset)
+        return sampler(uvx), slot, channels
+
+    def _shade(self, ctx, pix, tri, bary, front):
+        mat, feats, scene, settings = ctx["mat"], ctx["feats"], ctx["scene"], ctx["settings"]
+        n = len(pix)
+        uv = self._interp(ctx, ctx["uv"], tri, bary)
+        Kd = np.broadcast_to(np.asarray(mat.Kd, np.float64), (n, 3)).copy()
+        if "HAS_MAP_KD" in feats:
+            Kd *= self._map(ctx, "map_Kd", uv)[0][:, :3]
+        alpha = np.ones(n)
+        if "HAS_ALPHA" in feats:
+            alpha = np.full(n, mat.opacity)
+            if "HAS_MAP_D" in feats:
+                t, slot, ch = self._map(ctx, "map_d", uv)
+                alpha = alpha * (t @ np.asarray(slot.channel_weights(ch)))
+            alpha = np.clip(alpha, 0.0, 1.0)
+        if "UNLIT" in feats:
+            color = Kd
+        else:
+            color = np.zeros((n, 3))
+            if "HAS_EMISSIVE" in feats:
+                Ke = np.broadcast_to(np.asarray(mat.Ke, np.float64), (n, 3)).copy()
+                if "HAS_MAP_KE" in feats:
+                    Ke *= self._map(ctx, "map_Ke", uv)[0][:, :3]
+                color += Ke
+            if "HAS_AMBIENT" in feats:
+                Ka = np.broadcast_to(np.asarray(mat.Ka, np.float64), (n, 3)).copy()
+                if "HAS_MAP_KA" in feats:
+                    Ka *= self._map(ctx, "map_Ka", uv)[0][:, :3]
+                color += Ka * np.asarray(scene.ambient, np.float64)
+            if ctx["gouraud"] is not None:
+                diffuse = self._interp(ctx, ctx["gouraud"][0], tri, bary)
+                specular = self._interp(ctx, ctx["gouraud"][1], tri, bary)
+            else:
+                P = self._interp(ctx, ctx["P"], tri, bary)
+                N = self._normal(ctx, pix, tri, bary, front, P, uv)
+                V = lg.safe_normalize(np.asarray(scene.camera.position, np.float64) - P)
+                Ns = np.full(n, mat.Ns)
+                if "HAS_MAP_NS" in feats:
+                    t, slot, ch = self._map(ctx, "map_Ns", uv)
+                    Ns = Ns * np.maximum(t @ np.asarray(slot.channel_weights(ch)), 0.0)
+                diffuse, specular = lg.accumulate_lights(P, N, V, Ns, scene.lights,
+                                                         specular="HAS_SPECULAR" in feats, model=settings.model,
+                                                         energy=settings.energy_normalized)
+            color += Kd * diffuse
+            if "HAS_SPECULAR" in feats:
+                Ks = np.broadcast_to(np.asarray(mat.Ks, np.float64), (n, 3)).copy()
+                if "HAS_MAP_KS" in feats:
+                    Ks *= self._map(ctx, "map_Ks", uv)[0][:, :3]
+                color += Ks * specular
+        color = np.maximum(color, 0.0)
+        return np.concatenate([color * alpha[:, None], alpha[:, None]], axis=1)
+
+    def _normal(self, ctx, pix, tri, bary, front, P, uv):
+        feats = ctx["feats"]
+        N = lg.safe_normalize(self._interp(ctx, ctx["Nv"], tri, bary))
+        N = np.where(front[:, None], N, -N)
+        if "HAS_NORM" in feats:
+            T0 = self._interp(ctx, ctx["Tv"], tri, bary)
+            wsign = np.where(self._interp(ctx, ctx["tan_w"], tri, bary) < 0, -1.0, 1.0)
+            T = lg.safe_normalize(T0 - N * lg.dot(N, T0)[:, None])
+            B = np.cross(N, T) * wsign[:, None]
+            t, slot, _ = self._map(ctx, "norm", uv)
+            tn = t[:, :3] * 2.0 - 1.0
+            tn[:, :2] *= slot.bm
+            n2 = lg.safe_normalize(T * tn[:, 0:1] + B * tn[:, 1:2] + N * tn[:, 2:3])
+            N = np.where((lg.dot(n2, n2) > 0)[:, None], n2, N)
+        elif "HAS_BUMP" in feats:
+            slot = ctx["mat"].maps["bump"]
+
+            def height(uvs):
+                t, _, ch = self._map(ctx, "bump", uvs)
+                return (t @ np.asarray(slot.channel_weights(ch))) * slot.bm * BUMP_SCALE
+
+            # derivatives over the 2x2 pixel quad, like GPU dFdx / dFdy: differences between the
+            # quad's columns (rows), evaluated on the pixel's own triangle
+            size = ctx["size"]
+            ox = -((pix % size) % 2).astype(np.float64)
+            oy = -((pix // size) % 2).astype(np.float64)
+            bx0 = self._bary_at(ctx, tri, pix, ox, 0.0)
+            b10 = self._bary_at(ctx, tri, pix, ox + 1.0, 0.0)
+            by0 = self._bary_at(ctx, tri, pix, 0.0, oy)
+            b01 = self._bary_at(ctx, tri, pix, 0.0, oy + 1.0)
+            dpdx = self._interp(ctx, ctx["P"], tri, b10) - self._interp(ctx, ctx["P"], tri, bx0)
+            dpdy = self._interp(ctx, ctx["P"], tri, b01) - self._interp(ctx, ctx["P"], tri, by0)
+            dhdx = height(self._interp(ctx, ctx["uv"], tri, b10)) - height(self._interp(ctx, ctx["uv"], tri, bx0))
+            dhdy = height(self._interp(ctx, ctx["uv"], tri, b01)) - height(self._interp(ctx, ctx["uv"], tri, by0))
+            r1 = np.cross(dpdy, N)
+            r2 = np.cross(N, dpdx)
+            det = lg.dot(dpdx, r1)
+            grad = np.where(det < 0, -1.0, 1.0)[:, None] * (dhdx[:, None] * r1 + dhdy[:, None] * r2)
+            nb = lg.safe_normalize(np.abs(det)[:, None] * N - grad)
+            N = np.where((lg.dot(nb, nb) > 0)[:, None], nb, N)
+        return N
