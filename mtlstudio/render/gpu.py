@@ -173,6 +173,10 @@ class GLRenderer:
         """Render ``mat`` (a ``PreviewMaterial``) on ``mesh`` and read the image back.
         ``self.warnings`` then holds this render's warnings (missing textures...)."""
         self.warnings = []
+        with self.ctx:  # make this renderer's context current (there may be others)
+            return self._render(mat, scene, mesh, settings, textures, all_features)
+
+    def _render(self, mat, scene, mesh, settings, textures, all_features):
         ctx = self.ctx
         samples = max(1, min(int(settings.msaa), ctx.max_samples))
         if samples != settings.msaa and settings.msaa > 1:

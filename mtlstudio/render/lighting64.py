@@ -108,9 +108,10 @@ def accumulate_lights(P, N, V, Ns, lights, *, specular=True, model="blinn-phong"
                 att = att * spot_factor(L, _unit(lt.spot_dir), math.cos(math.radians(lt.inner_deg)),
                                         math.cos(math.radians(lt.outer_deg)))
             att = np.asarray(att)[..., None]
-        diffuse = diffuse + att * Id * lambert(N, L)[..., None]
-        if specular:
-            spec = spec + att * Is * specular_term(N, L, V, Ns, model, energy)[..., None]
+        with np.errstate(under="ignore"):  # tiny highlights (Ns = 1e5) flush to 0, as in float32
+            diffuse = diffuse + att * Id * lambert(N, L)[..., None]
+            if specular:
+                spec = spec + att * Is * specular_term(N, L, V, Ns, model, energy)[..., None]
     return diffuse, spec
 
 
