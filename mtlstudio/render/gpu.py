@@ -92,6 +92,7 @@ class GLRenderer:
         self._fbos: dict = {}
         self._neutral: dict = {}
         self.warnings: list[str] = []
+        self.target = None  # the framebuffer of the last render
 
     # -- resources --------------------------------------------------------
     def _mesh_buffers(self, mesh):
@@ -135,7 +136,6 @@ class GLRenderer:
         else:
             tex.build_mipmaps()
             tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
-            tex.anisotropy = 8.0
         self._textures[key] = (image, tex)
         return tex
 
@@ -169,14 +169,16 @@ class GLRenderer:
         return ft.scene_features(mat, scene.lights, scene.ambient, settings)
 
     def render(self, mat, scene, mesh, settings, textures: TextureLoader | None = None, *,
-               all_features=False) -> np.ndarray:
+               all_features=False, read=True) -> np.ndarray | None:
         """Render ``mat`` (a ``PreviewMaterial``) on ``mesh`` and read the image back.
-        ``self.warnings`` then holds this render's warnings (missing textures...)."""
+        ``self.warnings`` then holds this render's warnings (missing textures...).  With
+        ``read=False`` the frame is drawn and finished but not read back (``self.target``
+        holds it, for a GUI that shows the texture)."""
         self.warnings = []
         with self.ctx:  # make this renderer's context current (there may be others)
-            return self._render(mat, scene, mesh, settings, textures, all_features)
+            return self._render(mat, scene, mesh, settings, textures, all_features, read)
 
-    def _render(self, mat, scene, mesh, settings, textures, all_features):
+    def _render(self, mat, scene, mesh, settings, textures, all_features, read):
         ctx = self.ctx
         samples = max(1, min(int(settings.msaa), ctx.max_samples))
         if samples != settings.msaa and settings.msaa > 1:
@@ -229,6 +231,10 @@ class GLRenderer:
             vao.render(moderngl.TRIANGLES)
         if target is not fbo:
             ctx.copy_framebuffer(target, fbo)
+        self.target = target
+        if not read:
+            ctx.finish()
+            return None
         data = target.read(components=4, dtype="f4")
         img = np.frombuffer(data, np.float32).reshape(settings.size, settings.size, 4)
         return np.ascontiguousarray(img[::-1])

@@ -1,0 +1,117 @@
+"""`mtlstudio render`: the command, its outputs and its refusals."""
+
+from __future__ import annotations
+
+import numpy as np
+import OpenImageIO as oiio
+import pytest
+
+from gl_helpers import gpu
+from helpers import STUDIO, corpus_file
+from mtlstudio.cli import main
+
+
+def read(path):
+    buf = oiio.ImageBuf(str(path))
+    return buf.spec(), buf.get_pixels(oiio.FLOAT)
+
+
+@pytest.fixture(autouse=True)
+def _needs_gl():
+    gpu()
+
+
+def test_png_is_srgb_with_alpha(tmp_path, capsys):
+    out = tmp_path / "a.png"
+    assert main(["render", STUDIO, "--material", "glossy_plastic", "-o", str(out), "--size", "64"]) == 0
+    spec, px = read(out)
+    assert (spec.width, spec.height, spec.nchannels) == (64, 64, 4)
+    assert px[0, 0, 3] == 0 and px[32, 32, 3] == 1  # transparent background, opaque sphere
+
+
+def test_exr_is_linear_float_rgba_and_matches_png(tmp_path):
+    png, exr = tmp_path / "a.png", tmp_path / "a.exr"
+    for out in (png, exr):
+        assert main(["render", STUDIO, "-m", "glossy_plastic", "-o", str(out), "--size", "48"]) == 0
+    spec, lin = read(exr)
+    assert spec.format == oiio.FLOAT and spec.nchannels == 4
+    _, srgb = read(png)
+    c = np.clip(lin[24, 24, :3], 0, 1)
+    enc = np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
+    assert np.allclose(enc, srgb[24, 24, :3], atol=1 / 255 + 1e-6)
+
+
+def test_hdr_survives_in_exr_and_clamps_in_png(tmp_path):
+    mtl = tmp_path / "hdr.mtl"
+    mtl.write_bytes(b"newmtl hot\nKe 8 4 2\nKd 0 0 0\nillum 1\n")
+    assert main(["render", str(mtl), "-o", str(tmp_path / "h.exr"), "--size", "16"]) == 0
+    assert main(["render", str(mtl), "-o", str(tmp_path / "h.png"), "--size", "16"]) == 0
+    assert read(tmp_path / "h.exr")[1][8, 8, 0] == pytest.approx(8.0, rel=1e-5)
+    assert read(tmp_path / "h.png")[1][8, 8, 0] == 1.0
+
+
+def test_reference_and_gpu_agree_from_the_cli(tmp_path):
+    args = ["render", STUDIO, "-m", "glossy_plastic", "--size", "64", "--light", "point:2,2,2:1,1,1:1,0,0.1",
+            "--light", "directional:-1,0,1:0.3,0.3,0.3", "--ambient", "0.2,0.2,0.2"]
+    assert main(args + ["-o", str(tmp_path / "g.exr")]) == 0
+    assert main(args + ["--reference", "-o", str(tmp_path / "r.exr")]) == 0
+    g, r = read(tmp_path / "g.exr")[1], read(tmp_path / "r.exr")[1]
+    inner = (g[..., 3] == 1) & (r[..., 3] == 1)
+    assert np.percentile(np.abs(g - r)[inner], 99) < 2e-3
+
+
+def test_every_option(tmp_path):
+    out = tmp_path / "o.jpg"
+    assert main(["render", STUDIO, "-m", "bumpy_stone", "-o", str(out), "--size", "40", "--mesh", "cube",
+                 "--scale", "1,0.5,1", "--camera", "2,2,3", "--fov", "35", "--shading", "flat", "--model", "phong",
+                 "--msaa", "4", "--energy-normalized", "--filter", "bilinear",
+                 "--light", "spot:0,3,3:0,-1,-1:1,1,1:10,25:1,0,0.05"]) == 0
+    spec, _ = read(out)
+    assert spec.nchannels == 3
+
+
+def test_obj_mesh_from_the_corpus(tmp_path):
+    obj = corpus_file("trimesh/fuze/fuze.obj")
+    mtl = corpus_file("trimesh/fuze/fuze.obj.mtl")
+    assert main(["render", mtl, "-o", str(tmp_path / "f.png"), "--mesh", obj, "--size", "64"]) == 0
+
+
+def test_missing_texture_warns_and_still_renders(tmp_path, capsys):
+    mtl = corpus_file("threejs/male02/male02.mtl")
+    assert main(["render", mtl, "-o", str(tmp_path / "m.png"), "--size", "16"]) == 0
+    assert "using a fallback" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["-m", "nope"], "no material named 'nope'"),
+    (["--light", "laser:1,2,3"], "directional, point or spot"),
+    (["--light", "point:1,2"], "expected 3 numbers"),
+    (["--light", "directional:nan,1,1"], "finite"),
+    (["--camera", "1,2"], "expected 3 numbers"),
+    (["--fov", "200"], "--fov"),
+    (["--mesh", "nowhere.obj"], "--mesh"),
+])
+def test_refusals(tmp_path, capsys, argv, message):
+    out = tmp_path / "x.png"
+    assert main(["render", STUDIO, "-o", str(out), "--size", "8", *argv]) == 1
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_bad_output_extension(tmp_path, capsys):
+    assert main(["render", STUDIO, "-o", str(tmp_path / "x.gif")]) == 1
+    assert "unknown image format" in capsys.readouterr().err
+
+
+def test_mtl_with_errors_is_refused(tmp_path, capsys):
+    mtl = tmp_path / "bad.mtl"
+    mtl.write_bytes(b"newmtl a\nKd 1 1\n")
+    assert main(["render", str(mtl), "-o", str(tmp_path / "x.png")]) == 1
+    assert "[arity]" in capsys.readouterr().err
+
+
+def test_output_is_deterministic(tmp_path):
+    for name in ("a.png", "b.png"):
+        assert main(["render", STUDIO, "-m", "checker_wood", "-o", str(tmp_path / name), "--size", "32"]) == 0
+    assert (tmp_path / "a.png").read_bytes() == (tmp_path / "b.png").read_bytes()
