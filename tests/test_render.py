@@ -287,3 +287,11 @@ def test_cube_renders():
 
 def test_mesh_is_fine_enough():
     assert isinstance(SPHERE, Mesh) and len(SPHERE.indices) > 15_000
+
+
+def test_non_finite_api_inputs_are_clamped_with_warnings():
+    pm = PreviewMaterial(Kd=(float("nan"), 0.5, float("inf")), Ks=(-1, 1, 1), Ns=float("nan"), opacity=float("inf"))
+    for reference in (False, True):
+        img, warnings = render_material(pm, SAMPLES, SPHERE, Scene(DEFAULT_LIGHTS), Settings(size=16),
+                                        reference=reference)
+        assert np.isfinite(img).all() and len(warnings) == 4

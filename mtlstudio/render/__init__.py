@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import os
 
-from .material import PreviewMaterial, preview_material
+from .material import PreviewMaterial, preview_material, sanitize_material
 from .scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Light, Scene, Settings, parse_light, sanitize_light
 
 __all__ = ["Camera", "DEFAULT_AMBIENT", "DEFAULT_LIGHTS", "Light", "PreviewMaterial", "Scene", "Settings",
@@ -33,15 +33,17 @@ def shared_gpu_renderer():
 
 def render_material(material, folder: str, mesh, scene: Scene, settings: Settings, *, reference: bool = False,
                     renderer=None):
-    """Render a ``Material`` view.  ``folder`` is where its textures are looked up.
+    """Render a ``Material`` view (or a ``PreviewMaterial``).  ``folder`` is where its textures are
+    looked up.  Negative or non-finite values are clamped here, with a warning for each.
 
     Returns ``(image, warnings)``: a float (size, size, 4) premultiplied linear image, row 0 at the top.
     """
     from ..resolver import FileResolver
     from .textures import TextureLoader
 
-    pm = preview_material(material)
-    warnings = list(pm.notes)
+    pm = material if isinstance(material, PreviewMaterial) else preview_material(material)
+    pm, notes = sanitize_material(pm)
+    warnings = list(pm.notes) + notes
     lights = []
     for lt in scene.lights:
         lt2, notes = sanitize_light(lt)

@@ -114,3 +114,28 @@ def preview_material(mat) -> PreviewMaterial:
     opacity, _ = effective_opacity(mat)
     return PreviewMaterial(mat.display_name, colours["Ka"], colours["Kd"], colours["Ks"], colours["Ke"], float(ns),
                            float(opacity), int(illum), maps, tuple(notes))
+
+
+def sanitize_material(pm: PreviewMaterial) -> tuple[PreviewMaterial, list[str]]:
+    """Clamp what a renderer cannot use in a ``PreviewMaterial`` built by hand (the API):
+    negative or non-finite colours, Ns and opacity.  ``preview_material`` output is already clean."""
+    notes: list[str] = []
+    changes = {}
+    for key in ("Ka", "Kd", "Ks", "Ke"):
+        c = getattr(pm, key)
+        fixed = tuple(float(x) if math.isfinite(x) and x >= 0 else 0.0 for x in c)
+        if fixed != tuple(c):
+            notes.append(f"{key} {tuple(c)}: negative or non-finite components set to 0")
+            changes[key] = fixed
+    if not math.isfinite(pm.Ns) or pm.Ns < 0:
+        notes.append(f"Ns {pm.Ns}: set to 0")
+        changes["Ns"] = 0.0
+    if not math.isfinite(pm.opacity) or not 0.0 <= pm.opacity <= 1.0:
+        o = 1.0 if not math.isfinite(pm.opacity) else min(max(pm.opacity, 0.0), 1.0)
+        notes.append(f"opacity {pm.opacity}: set to {o:g}")
+        changes["opacity"] = o
+    if not changes:
+        return pm, notes
+    from dataclasses import replace
+
+    return replace(pm, **changes), notes
