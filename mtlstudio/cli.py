@@ -149,6 +149,9 @@ def build_parser() -> argparse.ArgumentParser:
     from .render_cli import add_parser as add_render
 
     add_render(sub)
+    from .thumbs_cli import add_parser as add_thumbs
+
+    add_thumbs(sub)
 
     sub.add_parser("set", help="set one statement of one material (atomic, minimal diff)", add_help=False,
                    usage=SET_USAGE[len("usage: "):])
@@ -186,6 +189,10 @@ def _main(argv: list[str]) -> int:
             from .render_cli import cmd_render
 
             return cmd_render(args)
+        if args.command == "thumbs":
+            from .thumbs_cli import cmd_thumbs
+
+            return cmd_thumbs(args)
         return {"check": cmd_check, "dump": cmd_dump}[args.command](args)
     except UsageError as e:
         print(f"mtlstudio: error: {e}\n{SET_USAGE}", file=sys.stderr)

@@ -174,30 +174,49 @@ class GLRenderer:
         ``self.warnings`` then holds this render's warnings (missing textures...).  With
         ``read=False`` the frame is drawn and finished but not read back (``self.target``
         holds it, for a GUI that shows the texture)."""
+        return self.render_parts([(mat, mesh)], scene, settings, textures, all_features=all_features, read=read)
+
+    def render_parts(self, parts, scene, settings, textures: TextureLoader | None = None, *,
+                     all_features=False, read=True) -> np.ndarray | None:
+        """Render several ``(PreviewMaterial, Mesh)`` parts into one image (a model with its
+        materials): opaque parts first, then translucent ones over them."""
         self.warnings = []
         with self.ctx:  # make this renderer's context current (there may be others)
-            return self._render(mat, scene, mesh, settings, textures, all_features, read)
+            ctx = self.ctx
+            samples = max(1, min(int(settings.msaa), ctx.max_samples))
+            if samples != settings.msaa and settings.msaa > 1:
+                self._warn(f"MSAA {settings.msaa} is not available here; using {samples}")
+            fbo, target = self._fbo(settings.size, samples)
+            fbo.use()
+            ctx.viewport = (0, 0, settings.size, settings.size)
+            fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+            ctx.enable(ctx.DEPTH_TEST)
+            drawn = [(self.features_for(mat, scene, settings), mat, mesh) for mat, mesh in parts]
+            drawn.sort(key=lambda d: "HAS_ALPHA" in d[0])  # stable: opaque parts keep their order
+            for scene_feats, mat, mesh in drawn:
+                self._draw(mat, mesh, scene, settings, textures, scene_feats, all_features)
+            if target is not fbo:
+                ctx.copy_framebuffer(target, fbo)
+            self.target = target
+            if not read:
+                ctx.finish()
+                return None
+            data = target.read(components=4, dtype="f4")
+        img = np.frombuffer(data, np.float32).reshape(settings.size, settings.size, 4)
+        return np.ascontiguousarray(img[::-1])
 
-    def _render(self, mat, scene, mesh, settings, textures, all_features, read):
+    def _draw(self, mat, mesh, scene, settings, textures, scene_feats, all_features):
+        import moderngl
+
         ctx = self.ctx
-        samples = max(1, min(int(settings.msaa), ctx.max_samples))
-        if samples != settings.msaa and settings.msaa > 1:
-            self._warn(f"MSAA {settings.msaa} is not available here; using {samples}")
-        scene_feats = self.features_for(mat, scene, settings)
         feats = ft.all_features(settings) if all_features else scene_feats
         prog = self.programs.get("preview", feats)
-        draw_mesh = mesh
-        if settings.shading == "flat":
-            draw_mesh = self._flat_cache(mesh)
-        vao = self._vao(prog, draw_mesh)
-        fbo, target = self._fbo(settings.size, samples)
-
+        vao = self._vao(prog, self._flat_cache(mesh) if settings.shading == "flat" else mesh)
         cam = scene.camera
-        view = look_at(cam.position, cam.target)
-        proj = perspective(cam.fov_deg)
         model = scale_matrix(*settings.scale)
         u = {
-            "u_model": model, "u_normal_matrix": normal_matrix(model), "u_view_proj": proj @ view,
+            "u_model": model, "u_normal_matrix": normal_matrix(model),
+            "u_view_proj": perspective(cam.fov_deg) @ look_at(cam.position, cam.target),
             "u_camera": cam.position, "u_ambient": scene.ambient, "u_Ka": mat.Ka, "u_Kd": mat.Kd, "u_Ks": mat.Ks,
             "u_Ke": mat.Ke, "u_Ns": mat.Ns, "u_opacity": mat.opacity, "u_lighting": mat.lighting,
             "u_use_norm": int("HAS_NORM" in scene_feats), "u_use_bump": int("HAS_BUMP" in scene_feats),
@@ -206,15 +225,7 @@ class GLRenderer:
         for name, value in u.items():
             self._set(prog, name, value)
         self._bind_maps(prog, mat, textures, settings.filtering)
-
-        fbo.use()
-        ctx.viewport = (0, 0, settings.size, settings.size)
-        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
-        ctx.enable(ctx.DEPTH_TEST)
-        import moderngl
-
-        translucent = "HAS_ALPHA" in feats
-        if translucent:
+        if "HAS_ALPHA" in feats:
             ctx.enable(ctx.BLEND)
             ctx.blend_func = (moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
             # back faces first, then front faces: right for convex shapes
@@ -229,15 +240,6 @@ class GLRenderer:
             ctx.disable(ctx.BLEND)
             ctx.disable(ctx.CULL_FACE)
             vao.render(moderngl.TRIANGLES)
-        if target is not fbo:
-            ctx.copy_framebuffer(target, fbo)
-        self.target = target
-        if not read:
-            ctx.finish()
-            return None
-        data = target.read(components=4, dtype="f4")
-        img = np.frombuffer(data, np.float32).reshape(settings.size, settings.size, 4)
-        return np.ascontiguousarray(img[::-1])
 
     def _flat_cache(self, mesh):
         key = ("flat", id(mesh))

@@ -1,0 +1,41 @@
+"""An OBJ model with its own materials, ready for the renderer."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..obj import parse_obj, smooth_normals
+from .meshes import Mesh, compute_tangents
+
+
+@dataclass
+class Model:
+    parts: list[tuple[str | None, Mesh]]  # (usemtl name, mesh)
+    mtllibs: list[str]
+    warnings: list[str]
+
+
+def load_model(path: str, *, fit: bool = True) -> Model:
+    """Read an OBJ file into one mesh per material; with ``fit``, centre the whole model and
+    scale it into the unit sphere (so the default camera frames it).  Raises ``ObjError``."""
+    with open(path, "rb") as f:
+        model = parse_obj(f.read())
+    smooth_normals(model)
+    warnings = [f"line {ln}: {msg}" if ln else msg for ln, msg in model.warnings]
+    parts = []
+    if model.parts:
+        allpos = np.vstack([p.positions for p in model.parts])
+        lo, hi = allpos.min(axis=0), allpos.max(axis=0)
+        centre = (lo + hi) / 2 if fit else np.zeros(3)
+        radius = float(np.linalg.norm(allpos - centre, axis=1).max()) if fit else 1.0
+        radius = radius if radius > 0 else 1.0
+        for p in model.parts:
+            pos = (p.positions - centre) / radius
+            uvs = p.uvs if p.uvs is not None else np.zeros((len(pos), 2))
+            idx = np.arange(len(pos)).reshape(-1, 3)
+            parts.append((p.material, Mesh(pos, p.normals, uvs, compute_tangents(pos, p.normals, uvs, idx), idx,
+                                           f"{os.path.basename(path)}:{p.material}")))
+    return Model(parts, model.mtllibs, warnings)

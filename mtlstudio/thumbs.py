@@ -1,0 +1,409 @@
+"""``mtlstudio thumbs``: batch preview images of materials and models, and contact sheets.
+
+* ``LIB.mtl`` -> ``OUTDIR/LIB/<material>.<ext>``, one sphere (or ``--mesh``) per material, and with
+  ``--sheet`` a labelled contact sheet ``OUTDIR/LIB.<ext>``.
+* ``MODEL.obj`` -> ``OUTDIR/MODEL.<ext>``, the model with its own materials, framed automatically.
+
+Each worker process keeps one GL context, its program cache and its texture cache for the whole
+batch.  Output is deterministic: the same input gives the same bytes on the same machine.
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+import re
+import sys
+import unicodedata
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .document import display_text
+
+FORMATS = ("png", "jpg", "exr", "tif")
+#: the camera of model thumbnails: a three-quarter view from above, distance 3 (frames the unit sphere)
+MODEL_CAMERA = tuple(3.0 * c / np.linalg.norm((1.6, 1.1, 2.2)) for c in (1.6, 1.1, 2.2))
+_WINDOWS_RESERVED = {"con", "prn", "aux", "nul", *(f"com{i}" for i in range(1, 10)), *(f"lpt{i}" for i in range(1, 10))}
+
+
+def safe_name(name: str) -> str:
+    """A file-name-safe version of a material name: letters (any script), digits, ``. _ -``."""
+    name = unicodedata.normalize("NFC", display_text(name))
+    out = "".join(c if (c.isalnum() or c in "._-") else "_" for c in name).strip(" .")
+    out = re.sub(r"_+", "_", out) or "material"
+    if out.split(".")[0].lower() in _WINDOWS_RESERVED:
+        out = "_" + out
+    return out[:120]
+
+
+def unique_names(names: list[str]) -> tuple[list[str], list[str]]:
+    """File names for ``names``, collisions resolved with -2, -3...; and notes about each collision
+    (case-insensitive, so the output works on every file system)."""
+    used: dict[str, str] = {}
+    out, notes = [], []
+    for n in names:
+        base = safe_name(n)
+        cand, k = base, 2
+        while cand.lower() in used:
+            cand = f"{base}-{k}"
+            k += 1
+        if cand != base:
+            notes.append(f"material '{display_text(n)}' is written as '{cand}' ('{base}' is taken by "
+                         f"'{display_text(used[base.lower()])}')")
+        used[cand.lower()] = n
+        out.append(cand)
+    return out, notes
+
+
+def expand_inputs(inputs: list[str]) -> tuple[list[str], list[str]]:
+    """Files from files, folders (recursively: *.mtl, *.obj) and globs; and inputs that matched nothing."""
+    files, missing = [], []
+    for item in inputs:
+        if os.path.isdir(item):
+            found = sorted(p for p in glob.glob(os.path.join(item, "**", "*"), recursive=True)
+                           if p.lower().endswith((".mtl", ".obj")) and os.path.isfile(p))
+        elif any(c in item for c in "*?["):
+            found = sorted(p for p in glob.glob(item, recursive=True) if os.path.isfile(p))
+        else:
+            found = [item] if os.path.exists(item) else []
+        if not found:
+            missing.append(item)
+        files += found
+    seen = set()
+    return [f for f in files if not (f in seen or seen.add(f))], missing
+
+
+@dataclass
+class Options:
+    size: int = 256
+    mesh: str = "sphere"
+    fmt: str = "png"
+    sheet: bool = False
+    lights: tuple = ()
+    ambient: tuple = (0.1, 0.1, 0.1)
+    msaa: int = 4
+    allow_outside: bool = False
+
+
+@dataclass
+class Job:
+    kind: str  # "material" | "model"
+    source: str  # the .mtl or .obj
+    out: str
+    index: int = 0  # material index in the .mtl
+    want_tile: bool = False  # return the display tile for a contact sheet
+
+
+@dataclass
+class Result:
+    job: Job
+    ok: bool
+    warnings: list = field(default_factory=list)
+    error: str | None = None
+    tile: np.ndarray | None = None
+
+
+# -- the worker side ------------------------------------------------------------------
+_STATE: dict = {}
+
+
+def _worker_init(opts: Options):
+    _STATE.clear()
+    _STATE["opts"] = opts
+    _STATE["docs"] = {}
+    _STATE["loaders"] = {}
+    _STATE["meshes"] = {}
+
+
+def _loader(folder: str):
+    from .render.textures import TextureLoader
+    from .resolver import FileResolver
+
+    opts = _STATE["opts"]
+    ld = _STATE["loaders"].get(folder)
+    if ld is None:
+        ld = _STATE["loaders"][folder] = TextureLoader(FileResolver(folder, allow_outside=opts.allow_outside))
+    return ld
+
+
+def _doc(path: str):
+    from .document import parse
+
+    doc = _STATE["docs"].get(path)
+    if doc is None:
+        with open(path, "rb") as f:
+            doc = _STATE["docs"][path] = parse(f.read())
+    return doc
+
+
+def _scene(camera):
+    from .render import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene, sanitize_light
+
+    opts = _STATE["opts"]
+    lights = tuple(sanitize_light(lt)[0] for lt in (opts.lights or DEFAULT_LIGHTS))
+    return Scene(lights, tuple(max(0.0, a) for a in (opts.ambient or DEFAULT_AMBIENT)), Camera(camera))
+
+
+def _material_job(job: Job) -> Result:
+    from .render import Settings, preview_material, shared_gpu_renderer
+    from .render.meshes import get_mesh
+
+    opts = _STATE["opts"]
+    doc = _doc(job.source)
+    mat = doc.materials[job.index]
+    mesh = _STATE["meshes"].get(opts.mesh)
+    if mesh is None:
+        mesh = _STATE["meshes"][opts.mesh] = get_mesh(opts.mesh)
+    pm = preview_material(mat)
+    r = shared_gpu_renderer()
+    img = r.render(pm, _scene((0.0, 0.0, 3.0)), mesh, Settings(size=opts.size, msaa=opts.msaa),
+                   _loader(os.path.dirname(os.path.abspath(job.source))))
+    return _finish(job, img, list(pm.notes) + r.warnings)
+
+
+def _model_job(job: Job) -> Result:
+    from .check import check_document
+    from .document import parse
+    from .render import PreviewMaterial, Settings, preview_material, shared_gpu_renderer
+    from .render.model import load_model
+
+    opts = _STATE["opts"]
+    model = load_model(job.source)
+    warnings = list(model.warnings)
+    folder = os.path.dirname(os.path.abspath(job.source))
+    materials = {}
+    for lib in model.mtllibs:
+        path = os.path.normpath(os.path.join(folder, lib.replace("\\", "/")))
+        try:
+            with open(path, "rb") as f:
+                doc = parse(f.read())
+        except OSError as e:
+            warnings.append(f"mtllib '{display_text(lib)}': cannot read ({e.strerror or e}); default material used")
+            continue
+        errors = [d for d in check_document(doc) if d.is_error]
+        if errors:
+            warnings.append(f"mtllib '{display_text(lib)}' has {len(errors)} error(s); its readable materials are used")
+        for m in doc.materials:
+            materials.setdefault(m.name, (m, os.path.dirname(path)))
+    parts = []
+    loaders = {}
+    for name, mesh in model.parts:
+        if name in materials:
+            m, mfolder = materials[name]
+            pm = preview_material(m)
+            warnings += [f"material '{m.display_name}': {n}" for n in pm.notes]
+            loaders[id(pm)] = mfolder
+        else:
+            if name is not None:
+                warnings.append(f"usemtl '{display_text(name)}' is not in any mtllib; default material used")
+            pm = PreviewMaterial()
+        parts.append((pm, mesh))
+    r = shared_gpu_renderer()
+    # one loader per part folder: all libraries usually share the OBJ's folder
+    loader = _loader(next(iter(loaders.values()), folder))
+    img = r.render_parts(parts, _scene(MODEL_CAMERA), Settings(size=opts.size, msaa=opts.msaa), loader)
+    return _finish(job, img, warnings + r.warnings)
+
+
+def _finish(job: Job, img, warnings) -> Result:
+    from .render.imageio import display_pixels, write_image
+
+    os.makedirs(os.path.dirname(os.path.abspath(job.out)), exist_ok=True)
+    write_image(job.out, img)
+    tile = None
+    if job.want_tile:
+        tile = img if _STATE["opts"].fmt == "exr" else display_pixels(img)
+    return Result(job, True, warnings, tile=tile)
+
+
+def run_job(job: Job) -> Result:
+    try:
+        return _material_job(job) if job.kind == "material" else _model_job(job)
+    except Exception as e:  # one bad input never stops the batch
+        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        return Result(job, False, error=msg)
+
+
+# -- contact sheets ------------------------------------------------------------------------
+def contact_sheet(tiles: list, labels: list[str], size: int, *, linear: bool) -> np.ndarray:
+    """A grid of tiles with a label under each; float (linear, premultiplied) for EXR, else uint8 sRGB."""
+    import OpenImageIO as oiio
+
+    n = len(tiles)
+    cols = max(1, int(np.ceil(np.sqrt(n))))
+    rows = int(np.ceil(n / cols))
+    label_h = max(14, size // 10)
+    pad = max(4, size // 32)
+    cw, ch = size + 2 * pad, size + label_h + 2 * pad
+    bg = 0.18 if linear else 0.35
+    sheet = oiio.ImageBuf(oiio.ImageSpec(cols * cw, rows * ch, 4, oiio.FLOAT))
+    oiio.ImageBufAlgo.fill(sheet, (bg, bg, bg, 1.0))
+    canvas = np.array(sheet.get_pixels(oiio.FLOAT))
+    for k, tile in enumerate(tiles):
+        r, c = divmod(k, cols)
+        t = np.asarray(tile, np.float32)
+        if not linear:
+            t = t / 255.0
+            rgb, a = t[..., :3], t[..., 3:4]
+            t = np.concatenate([rgb * a + bg * (1 - a), np.ones_like(a)], axis=-1)
+        else:
+            t = np.concatenate([t[..., :3] + bg * (1 - t[..., 3:4]), np.ones_like(t[..., 3:4])], axis=-1)
+        y, x = r * ch + pad, c * cw + pad
+        canvas[y:y + size, x:x + size] = t
+    sheet.set_pixels(oiio.ROI(0, cols * cw, 0, rows * ch, 0, 1, 0, 4), canvas)
+    font = max(10, label_h - 4)
+    for k, label in enumerate(labels):
+        r, c = divmod(k, cols)
+        text = label if len(label) <= 2 * size // font + 4 else label[: 2 * size // font + 1] + "..."
+        oiio.ImageBufAlgo.render_text(sheet, c * cw + pad, r * ch + pad + size + label_h - 3, text, font,
+                                      "", (0.92, 0.92, 0.92, 1.0))
+    out = np.array(sheet.get_pixels(oiio.FLOAT))
+    if linear:
+        return out
+    return np.clip(np.rint(out * 255.0), 0, 255).astype(np.uint8)
+
+
+def write_sheet(path: str, pixels: np.ndarray):
+    """Write a contact sheet: uint8 display pixels as they are, float pixels as linear EXR."""
+    from .render.imageio import write_image
+
+    if pixels.dtype == np.uint8:
+        # write_image takes linear premultiplied data: undo the sRGB encoding exactly enough for 8 bits
+        lin = np.asarray(pixels, np.float64) / 255.0
+        rgb = np.where(lin[..., :3] <= 0.04045, lin[..., :3] / 12.92, ((lin[..., :3] + 0.055) / 1.055) ** 2.4)
+        write_image(path, np.concatenate([rgb, lin[..., 3:4]], axis=-1))
+    else:
+        write_image(path, pixels)
+
+
+# -- the batch -----------------------------------------------------------------------------
+class Progress:
+    """A one-line progress bar on stderr, only when stderr is a terminal."""
+
+    def __init__(self, total: int, stream=None):
+        self.total = max(total, 1)
+        self.done = 0
+        self.stream = stream or sys.stderr
+        self.on = self.stream.isatty()
+
+    def step(self, what: str = ""):
+        self.done += 1
+        if self.on:
+            w = 30
+            k = int(w * self.done / self.total)
+            self.stream.write(f"\r[{'#' * k}{'.' * (w - k)}] {self.done}/{self.total} {what[:40]:40s}")
+            self.stream.flush()
+
+    def close(self):
+        if self.on:
+            self.stream.write("\n")
+
+
+def plan(files: list[str], outdir: str, opts: Options):
+    """Jobs for the inputs, and per-file problems found while planning (unreadable, errors)."""
+    from .check import check_file
+
+    jobs, problems, notes, sheets = [], [], [], []
+    ext = opts.fmt
+    files_taken: set[str] = set()  # top-level images: model thumbnails and contact sheets
+    folders_taken: set[str] = set()  # per-library folders
+
+    def claim(stem: str, path: str, what: str, taken: set) -> str:
+        base = safe_name(stem)
+        cand, k = base, 2
+        while cand.lower() in taken:
+            cand = f"{base}-{k}"
+            k += 1
+        if cand != base:
+            notes.append(f"{display_text(path)}: its {what} is written as '{cand}' ('{base}' is taken by "
+                         "another input)")
+        taken.add(cand.lower())
+        return cand
+
+    # model images first: OUTDIR/<stem>.<ext> is theirs; a contact sheet of the same stem gives way
+    for path in files:
+        if path.lower().endswith(".obj"):
+            stem = os.path.splitext(os.path.basename(path))[0]
+            jobs.append(Job("model", path, os.path.join(outdir, f"{claim(stem, path, 'image', files_taken)}.{ext}")))
+    for path in files:
+        if path.lower().endswith(".obj"):
+            continue
+        stem = os.path.splitext(os.path.basename(path))[0]
+        try:
+            doc, diags = check_file(path, allow_outside=opts.allow_outside)
+        except OSError as e:
+            problems.append((path, [f"cannot read the file: {e.strerror or e}"]))
+            continue
+        errors = [d for d in diags if d.is_error]
+        if errors:
+            problems.append((path, [d.format(display_text(path)) for d in errors]))
+            continue
+        if not doc.materials:
+            problems.append((path, ["the file defines no material"]))
+            continue
+        names, collisions = unique_names([m.name for m in doc.materials])
+        notes += [f"{display_text(path)}: {c}" for c in collisions]
+        folder = os.path.join(outdir, claim(stem, path, "folder", folders_taken))
+        first = len(jobs)
+        for i, n in enumerate(names):
+            jobs.append(Job("material", path, os.path.join(folder, f"{n}.{ext}"), i, want_tile=opts.sheet))
+        if opts.sheet:
+            sheet = claim(stem, path, "contact sheet", files_taken)
+            sheets.append((path, os.path.join(outdir, f"{sheet}.{ext}"), first, len(names),
+                           [m.display_name for m in doc.materials]))
+    return jobs, problems, notes, sheets
+
+
+def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *, out=None, err=None) -> int:
+    out = out or sys.stdout
+    err = err or sys.stderr
+    files, missing = expand_inputs(inputs)
+    failed = 0
+    for m in missing:
+        print(f"{display_text(m)}: error: no such file, folder or match", file=err)
+        failed += 1
+    jobs, problems, notes, sheets = plan(files, outdir, opts)
+    for path, msgs in problems:
+        for m in msgs:
+            print(m if m.startswith(display_text(path)) else f"{display_text(path)}: error: {m}", file=err)
+        print(f"{display_text(path)}: skipped", file=err)
+        failed += 1
+    for n in notes:
+        print(f"warning: {n}", file=err)
+    os.makedirs(outdir, exist_ok=True)
+    progress = Progress(len(jobs), err)
+    results: list[Result] = []
+    if jobs_n <= 1 or len(jobs) < 2:
+        _worker_init(opts)
+        for job in jobs:
+            results.append(run_job(job))
+            progress.step(os.path.basename(job.out))
+    else:
+        import multiprocessing as mp
+
+        ctx = mp.get_context("spawn")  # a fresh GL context per worker; never fork one
+        chunk = max(1, min(16, len(jobs) // (jobs_n * 4) or 1))
+        with ctx.Pool(jobs_n, initializer=_worker_init, initargs=(opts,)) as pool:
+            for res in pool.imap(run_job, jobs, chunksize=chunk):
+                results.append(res)
+                progress.step(os.path.basename(res.job.out))
+    progress.close()
+    bad_sources = set()
+    for res in results:
+        where = display_text(res.job.source)
+        for w in dict.fromkeys(res.warnings):
+            print(f"{where}: warning: {os.path.basename(res.job.out)}: {w}", file=err)
+        if not res.ok:
+            print(f"{where}: error: {os.path.basename(res.job.out)}: {res.error}", file=err)
+            bad_sources.add(res.job.source)
+    failed += len(bad_sources)
+    for path, sheet_path, first, n, labels in sheets:
+        tiles = [results[i].tile for i in range(first, first + n)]
+        if any(t is None for t in tiles):
+            print(f"{display_text(path)}: error: contact sheet not written (a tile failed)", file=err)
+            continue
+        write_sheet(sheet_path, contact_sheet(tiles, labels, opts.size, linear=opts.fmt == "exr"))
+    ok = sum(r.ok for r in results)
+    print(f"{ok} thumbnail(s) written to {outdir}" + (f", {failed} input(s) failed" if failed else ""), file=out)
+    return 1 if failed else 0
