@@ -12,6 +12,7 @@ are skipped.  Like the MTL parser it never opens a file itself.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -54,8 +55,266 @@ def _num(tok, lineno, col):
     return x
 
 
+class _Irregular(Exception):
+    """The fast path met something it does not handle; the careful parser takes over."""
+
+
 def parse_obj(data: bytes) -> ObjModel:
-    """Parse OBJ bytes.  Raises ``ObjError`` (with line and column) on malformed geometry."""
+    """Parse OBJ bytes.  Raises ``ObjError`` (with line and column) on malformed geometry.
+
+    Well-formed files take a vectorised path (numbers parsed in bulk by numpy); anything unusual
+    (a malformed number or face, mixed face formats) goes through the line-by-line parser, which
+    reports the exact line.
+    """
+    try:
+        return _parse_fast(data)
+    except _Irregular:
+        return _parse_careful(data)
+
+
+def _corner_array(tokens: list[str], nv: int, nt: int, nn: int) -> np.ndarray:
+    """(n, 3) zero-based (v, vt, vn) indices, -1 where absent, from face corner tokens of one format."""
+    joined = " ".join(tokens)
+    n = len(tokens)
+    slashes = joined.count("/")
+    doubles = joined.count("//")
+    if slashes == 0:
+        cols, k = (0,), 1
+    elif doubles == n and slashes == 2 * n:
+        cols, k = (0, 2), 2
+        joined = joined.replace("//", " ")
+    elif doubles == 0 and slashes == n:
+        cols, k = (0, 1), 2
+    elif doubles == 0 and slashes == 2 * n:
+        cols, k = (0, 1, 2), 3
+    else:
+        raise _Irregular
+    try:
+        vals = np.array(joined.replace("/", " ").split(), np.int64)
+    except ValueError:
+        raise _Irregular from None
+    if len(vals) != n * k:
+        raise _Irregular
+    vals = vals.reshape(n, k)
+    out = np.full((n, 3), -1, np.int64)
+    for j, col in enumerate(cols):
+        size = (nv, nt, nn)[col]
+        x = vals[:, j]
+        x = np.where(x > 0, x - 1, size + x)
+        if ((x < 0) | (x >= size)).any() or (vals[:, j] == 0).any():
+            raise _Irregular
+        out[:, col] = x
+    return out
+
+
+def _floats(lines: list[str], skip: int, width: int, minimum: int) -> np.ndarray:
+    if not lines:
+        return np.zeros((0, width))
+    joined = " ".join(lines).split()
+    if len(joined) == minimum * len(lines):  # the common case: exactly the numbers needed
+        try:
+            arr = np.array(joined, np.float64).reshape(-1, minimum)
+        except ValueError:
+            raise _Irregular from None
+        if not np.isfinite(arr).all():
+            raise _Irregular
+        return arr if minimum == width else np.hstack([arr, np.zeros((len(arr), width - minimum))])[:, :width]
+    parts = [ln[skip:].split() for ln in lines]
+    if any(len(p) != minimum for p in parts):
+        if any(len(p) < minimum for p in parts):
+            raise _Irregular
+        parts = [p[:minimum] for p in parts]
+    try:
+        arr = np.array([x for p in parts for x in p], np.float64).reshape(-1, minimum)
+    except ValueError:
+        raise _Irregular from None
+    if not np.isfinite(arr).all():
+        raise _Irregular
+    if minimum < width:
+        arr = np.hstack([arr, np.zeros((len(arr), width - minimum))])
+    return arr[:, :width]
+
+
+def _line_table(buf: bytes):
+    arr = np.frombuffer(buf, np.uint8)
+    nl = np.flatnonzero(arr == 10)
+    starts = np.r_[0, nl + 1]
+    ends = np.r_[nl, len(arr)]
+    return arr, starts, ends
+
+
+def _select(arr, starts, ends, mask, skip):
+    """The bytes of the selected lines, without their first ``skip`` bytes, each ended by a space."""
+    s, e = starts[mask] + skip, ends[mask]
+    if len(s) == 0:
+        return b""
+    lengths = e - s + 1  # + the line end, turned into a space
+    offsets = np.repeat(s - np.r_[0, np.cumsum(lengths)[:-1]], lengths) + np.arange(int(lengths.sum()))
+    out = np.take(arr, np.minimum(offsets, len(arr) - 1))
+    out[np.cumsum(lengths) - 1] = 32
+    return out.tobytes()
+
+
+def _parse_numbers(text: bytes, dtype, count: int) -> np.ndarray:
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        try:
+            vals = np.fromstring(text, dtype=dtype, sep=" ")
+        except ValueError:  # a word that is no number: the careful parser says where
+            raise _Irregular from None
+    if len(vals) != count:
+        raise _Irregular
+    return vals
+
+
+def _rows(arr, starts, ends, mask, skip: int, minimum: int, width: int) -> np.ndarray:
+    """(lines, width) floats of the selected lines: the first ``width`` numbers of each, missing
+    ones (``vt u`` without v) as 0; a line with fewer than ``minimum`` numbers is irregular."""
+    text = _select(arr, starts, ends, mask, skip)
+    n_lines = int(mask.sum())
+    if n_lines == 0:
+        return np.zeros((0, width))
+    b = np.frombuffer(text, np.uint8)
+    sp = b == 32
+    tok_start = ~sp & np.r_[True, sp[:-1]]
+    lengths = ends[mask] - starts[mask] - skip + 1
+    per_line = np.add.reduceat(tok_start.astype(np.int64), np.r_[0, np.cumsum(lengths)[:-1]])
+    vals = _parse_numbers(text, np.float64, int(per_line.sum()))
+    if not np.isfinite(vals).all() or per_line.min() < minimum:
+        raise _Irregular
+    if (per_line == width).all():
+        return vals.reshape(-1, width)
+    out = np.zeros((n_lines, width))
+    first = np.cumsum(per_line) - per_line
+    for j in range(width):
+        has = per_line > j
+        out[has, j] = vals[first[has] + j]
+    return out
+
+
+def _parse_fast(data: bytes) -> ObjModel:
+    if b"\0" in data or b"\\" in data or b"\t" in data:
+        raise _Irregular
+    if b"\r" in data:
+        data = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
+    arr, starts, ends = _line_table(data)
+    ext = np.r_[arr, np.zeros(3, np.uint8)]
+    indented = np.flatnonzero((ext[starts] == 32) & (starts < ends))
+    if len(indented):  # few lines: skip their leading blanks one by one
+        starts = starts.copy()
+        for r in indented.tolist():
+            while starts[r] < ends[r] and arr[starts[r]] == 32:
+                starts[r] += 1
+    b0, b1, b2 = ext[starts], ext[starts + 1], ext[starts + 2]
+    empty = starts >= ends
+    b0 = np.where(empty, 0, b0)
+    is_v = (b0 == 118) & (b1 == 32)
+    is_vt = (b0 == 118) & (b1 == 116) & (b2 == 32)
+    is_vn = (b0 == 118) & (b1 == 110) & (b2 == 32)
+    is_f = (b0 == 102) & (b1 == 32)
+    # every token count must be regular: 3 per v / vn, 2 per vt (checked by the totals)
+    nv, nt, nn = int(is_v.sum()), int(is_vt.sum()), int(is_vn.sum())
+    v = _rows(arr, starts, ends, is_v, 2, 3, 3)
+    vt = _rows(arr, starts, ends, is_vt, 3, 1, 2)
+    vn = _rows(arr, starts, ends, is_vn, 3, 3, 3)
+    # state lines, read one by one (few)
+    state_rows = np.flatnonzero(~(is_v | is_vt | is_vn | is_f | empty | (b0 == 35)))
+    mats: list = []
+    mat_index: dict = {}
+    groups: list = []
+    mtllibs: list[str] = []
+    objects: list[str] = []
+    mat_rows, mat_ids, grp_rows, grp_ids = [], [], [], []
+    for r in state_rows.tolist():
+        line = data[starts[r]:ends[r]].decode("utf-8", "surrogateescape").strip()
+        kw = line.split(None, 1)[0] if line else ""
+        rest = line[len(kw):].strip()
+        if kw == "usemtl":
+            name = rest or None
+            if name not in mat_index:
+                mat_index[name] = len(mats)
+                mats.append(name)
+            mat_rows.append(r)
+            mat_ids.append(mat_index[name])
+        elif kw == "mtllib":
+            if rest:
+                mtllibs.append(rest)
+        elif kw in ("o", "g") and rest:
+            objects.append(rest)
+            groups.append(rest)
+            grp_rows.append(r)
+            grp_ids.append(len(groups) - 1)
+    face_rows = np.flatnonzero(is_f)
+    faces_text = _select(arr, starts, ends, is_f, 2)
+    # corners per face: spaces between tokens (single spaces only on this path)
+    fa = np.frombuffer(faces_text, np.uint8)
+    if len(face_rows):
+        line_len = ends[is_f] - starts[is_f] - 2 + 1
+        is_space = fa == 32
+        # a corner starts at a non-space byte after a space (each line body ends with one space)
+        starts_tok = ~is_space & np.r_[True, is_space[:-1]]
+        counts = np.add.reduceat(starts_tok.astype(np.int64), np.r_[0, np.cumsum(line_len)[:-1]])
+        total = int(counts.sum())
+        token = np.cumsum(starts_tok) - 1  # corner index of every byte
+        # numbers per corner: v (1), v/vt (2), v/vt/vn or v//vn (3, the missing vt read as 0)
+        slashes = np.bincount(token[fa == 47], minlength=total)
+        if slashes.max(initial=0) > 2:
+            raise _Irregular
+        nums = slashes + 1
+        vals = _parse_numbers(faces_text.replace(b"//", b" 0 ").replace(b"/", b" "), np.int64, int(nums.sum()))
+        off = np.cumsum(nums) - nums
+        corners = np.full((total, 3), -1, np.int64)
+        corner_row = np.repeat(face_rows, counts)  # the file line of each corner
+        for col, kind in enumerate((is_v, is_vt, is_vn)):
+            has = nums > col
+            size = (nv, nt, nn)[col]
+            x = vals[off[has] + col]
+            if col == 0 and (x == 0).any():
+                raise _Irregular
+            present = x != 0
+            # a negative index counts back from the vertices read so far, not from the file's total
+            before = np.searchsorted(np.flatnonzero(kind), corner_row[has]) if (x < 0).any() else size
+            x2 = np.where(x > 0, x - 1, before + x)
+            if ((present & ((x2 < 0) | (x2 >= size)))).any():
+                raise _Irregular
+            corners[np.flatnonzero(has)[present], col] = x2[present]
+        if counts.min() < 3:
+            raise _Irregular
+    else:
+        counts = np.zeros(0, np.int64)
+        corners = np.zeros((0, 3), np.int64)
+    ntri = counts - 2
+    first = np.cumsum(counts) - counts
+    face_of_tri = np.repeat(np.arange(len(counts)), ntri)
+    kk = np.arange(int(ntri.sum())) - np.repeat(np.cumsum(ntri) - ntri, ntri) + 1
+    tri = np.stack([first[face_of_tri], first[face_of_tri] + kk, first[face_of_tri] + kk + 1], axis=1)
+    # the material / group in force at each face: the last usemtl / o / g line above it
+    def state(rows, ids):
+        if not rows:
+            return np.full(len(face_rows), -1, np.int64)
+        pos = np.searchsorted(np.asarray(rows), face_rows) - 1
+        return np.where(pos >= 0, np.asarray(ids, np.int64)[np.maximum(pos, 0)], -1)
+
+    fmat = state(mat_rows, mat_ids)[face_of_tri]
+    fgrp = state(grp_rows, grp_ids)[face_of_tri]
+    parts = []
+    for m in dict.fromkeys(fmat.tolist()):
+        sel_t = fmat == m
+        c = corners[tri[sel_t].reshape(-1)]
+        uv = None
+        if (c[:, 1] >= 0).any():
+            uv = vt[np.maximum(c[:, 1], 0)]
+            uv[c[:, 1] < 0] = 0.0
+        nrm = vn[c[:, 2]] if len(vn) and (c[:, 2] >= 0).all() else None
+        gids = sorted(set(fgrp[sel_t].tolist()) - {-1})
+        parts.append(ObjPart(mats[m] if m >= 0 else None, v[c[:, 0]], uv, nrm, c[:, 0], [groups[g] for g in gids]))
+    warnings = [] if parts else [(0, "the OBJ has no faces")]
+    return ObjModel(mtllibs, parts, v, warnings, objects)
+
+
+def _parse_careful(data: bytes) -> ObjModel:
     text = data.decode("utf-8", "surrogateescape")
     if "\0" in text:
         raise ObjError(text.count("\n", 0, text.index("\0")) + 1, 1, "the file holds NUL bytes: not a text OBJ file")
@@ -159,11 +418,13 @@ def parse_obj(data: bytes) -> ObjModel:
 def smooth_normals(model: ObjModel) -> None:
     """Fill missing normals with area-weighted vertex normals shared across parts."""
     acc = np.zeros_like(model.vertices)
+    n = len(model.vertices)
     for part in model.parts:
+        if part.normals is not None:
+            continue
         p = part.positions.reshape(-1, 3, 3)
-        fn = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-        for k in range(3):
-            np.add.at(acc, part.position_index.reshape(-1, 3)[:, k], fn)
+        fn = np.repeat(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), 3, axis=0)
+        acc += np.stack([np.bincount(part.position_index, fn[:, j], minlength=n) for j in range(3)], axis=1)
     ln = np.linalg.norm(acc, axis=1, keepdims=True)
     unit = np.divide(acc, ln, out=np.zeros_like(acc), where=ln > 0)
     for part in model.parts:

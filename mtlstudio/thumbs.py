@@ -11,6 +11,7 @@ batch.  Output is deterministic: the same input gives the same bytes on the same
 from __future__ import annotations
 
 import glob
+import math
 import os
 import re
 import sys
@@ -82,8 +83,9 @@ class Options:
     sheet: bool = False
     lights: tuple = ()
     ambient: tuple = (0.1, 0.1, 0.1)
-    msaa: int = 4
+    msaa: int = 1
     allow_outside: bool = False
+    workers: int = 1
 
 
 @dataclass
@@ -101,6 +103,7 @@ class Result:
     ok: bool
     warnings: list = field(default_factory=list)
     error: str | None = None
+    where: str = ""  # ":line:col" of an error in the input, when known
     tile: np.ndarray | None = None
 
 
@@ -109,11 +112,23 @@ _STATE: dict = {}
 
 
 def _worker_init(opts: Options):
+    if opts.workers > 1:
+        # one rasteriser thread per worker: the workers already use every core
+        os.environ.setdefault("LP_NUM_THREADS", "1")
     _STATE.clear()
     _STATE["opts"] = opts
     _STATE["docs"] = {}
     _STATE["loaders"] = {}
     _STATE["meshes"] = {}
+
+
+def reset_caches() -> None:
+    """Forget loaded documents and textures (GPU copies too); the GL context and programs stay."""
+    from .render import shared_gpu_renderer
+
+    _STATE["docs"].clear()
+    _STATE["loaders"].clear()
+    shared_gpu_renderer().release_textures()
 
 
 def _loader(folder: str):
@@ -123,7 +138,10 @@ def _loader(folder: str):
     opts = _STATE["opts"]
     ld = _STATE["loaders"].get(folder)
     if ld is None:
-        ld = _STATE["loaders"][folder] = TextureLoader(FileResolver(folder, allow_outside=opts.allow_outside))
+        if len(_STATE["loaders"]) >= 8:  # a new folder: forget the textures of the old ones
+            reset_caches()
+        ld = _STATE["loaders"][folder] = TextureLoader(FileResolver(folder, allow_outside=opts.allow_outside),
+                                                       max_size=max(256, 4 * opts.size))
     return ld
 
 
@@ -145,6 +163,18 @@ def _scene(camera):
     return Scene(lights, tuple(max(0.0, a) for a in (opts.ambient or DEFAULT_AMBIENT)), Camera(camera))
 
 
+def thumbnail_sphere(size: int):
+    """The unit sphere tessellated for the thumbnail size: the fewest segments whose silhouette
+    stays within a quarter pixel of a circle (48 x 24 at 256 pixels; at most the 128 x 64 of
+    ``render``).  Fewer triangles draw much faster on a software rasteriser."""
+    from .render.meshes import sphere
+
+    r_px = 0.43 * size  # the sphere's radius on screen with the default camera
+    seg = math.pi / math.acos(max(-1.0, 1.0 - 0.25 / max(r_px, 1.0)))
+    seg = int(min(128, max(16, 8 * math.ceil(seg / 8))))
+    return sphere(seg, seg // 2)
+
+
 def _material_job(job: Job) -> Result:
     from .render import Settings, preview_material, shared_gpu_renderer
     from .render.meshes import get_mesh
@@ -154,12 +184,13 @@ def _material_job(job: Job) -> Result:
     mat = doc.materials[job.index]
     mesh = _STATE["meshes"].get(opts.mesh)
     if mesh is None:
-        mesh = _STATE["meshes"][opts.mesh] = get_mesh(opts.mesh)
+        mesh = _STATE["meshes"][opts.mesh] = thumbnail_sphere(opts.size) if opts.mesh == "sphere" else \
+            get_mesh(opts.mesh)
     pm = preview_material(mat)
     r = shared_gpu_renderer()
     img = r.render(pm, _scene((0.0, 0.0, 3.0)), mesh, Settings(size=opts.size, msaa=opts.msaa),
-                   _loader(os.path.dirname(os.path.abspath(job.source))))
-    return _finish(job, img, list(pm.notes) + r.warnings)
+                   _loader(os.path.dirname(os.path.abspath(job.source))), read=opts.fmt == "exr")
+    return _finish(job, img, list(pm.notes) + r.warnings, r)
 
 
 def _model_job(job: Job) -> Result:
@@ -202,24 +233,37 @@ def _model_job(job: Job) -> Result:
     r = shared_gpu_renderer()
     # one loader per part folder: all libraries usually share the OBJ's folder
     loader = _loader(next(iter(loaders.values()), folder))
-    img = r.render_parts(parts, _scene(MODEL_CAMERA), Settings(size=opts.size, msaa=opts.msaa), loader)
-    return _finish(job, img, warnings + r.warnings)
+    try:
+        img = r.render_parts(parts, _scene(MODEL_CAMERA), Settings(size=opts.size, msaa=opts.msaa), loader,
+                             read=opts.fmt == "exr")
+        return _finish(job, img, warnings + r.warnings, r)
+    finally:
+        for _, mesh in parts:
+            r.forget(mesh)
 
 
-def _finish(job: Job, img, warnings) -> Result:
-    from .render.imageio import display_pixels, write_image
+def _finish(job: Job, img, warnings, renderer) -> Result:
+    """Write the image: EXR from the float read-back; PNG / TIFF / JPEG encoded on the GPU."""
+    from .render.imageio import write_image
 
+    if img is None:
+        img = renderer.read_display(alpha=_STATE["opts"].fmt != "jpg")
     os.makedirs(os.path.dirname(os.path.abspath(job.out)), exist_ok=True)
     write_image(job.out, img)
     tile = None
     if job.want_tile:
-        tile = img if _STATE["opts"].fmt == "exr" else display_pixels(img)
+        tile = img if img.shape[-1] == 4 else np.concatenate([img, np.full(img.shape[:2] + (1,), 255, np.uint8)],
+                                                             axis=-1)
     return Result(job, True, warnings, tile=tile)
 
 
 def run_job(job: Job) -> Result:
+    from .obj import ObjError
+
     try:
         return _material_job(job) if job.kind == "material" else _model_job(job)
+    except ObjError as e:
+        return Result(job, False, error=e.message, where=f":{e.line}:{e.col}")
     except Exception as e:  # one bad input never stops the batch
         msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
         return Result(job, False, error=msg)
@@ -374,7 +418,8 @@ def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *,
     os.makedirs(outdir, exist_ok=True)
     progress = Progress(len(jobs), err)
     results: list[Result] = []
-    if jobs_n <= 1 or len(jobs) < 2:
+    opts.workers = jobs_n if len(jobs) >= 2 else 1
+    if opts.workers <= 1:
         _worker_init(opts)
         for job in jobs:
             results.append(run_job(job))
@@ -395,7 +440,7 @@ def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *,
         for w in dict.fromkeys(res.warnings):
             print(f"{where}: warning: {os.path.basename(res.job.out)}: {w}", file=err)
         if not res.ok:
-            print(f"{where}: error: {os.path.basename(res.job.out)}: {res.error}", file=err)
+            print(f"{where}{res.where}: error: {res.error} (no {os.path.basename(res.job.out)})", file=err)
             bad_sources.add(res.job.source)
     failed += len(bad_sources)
     for path, sheet_path, first, n, labels in sheets:

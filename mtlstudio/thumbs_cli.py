@@ -19,7 +19,8 @@ def add_parser(sub):
     t.add_argument("--format", choices=("png", "jpg", "exr", "tif"), default="png")
     t.add_argument("--light", action="append", default=[], metavar="SPEC", help="as in `render` (default: studio rig)")
     t.add_argument("--ambient", default=None, metavar="R,G,B", help="as in `render` (default 0.1,0.1,0.1)")
-    t.add_argument("--msaa", type=int, choices=(1, 2, 4, 8), default=4, help="samples per pixel (default 4)")
+    t.add_argument("--msaa", type=int, choices=(1, 2, 4, 8), default=1,
+                   help="samples per pixel (default 1; 4 gives smoother edges at about 2.5x the time)")
     t.add_argument("--allow-outside", action="store_true", help="read textures outside an MTL's folder")
     return t
 

@@ -2,3 +2,16 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
+
+
+def pytest_addoption(parser):
+    parser.addoption("--update-golden", action="store_true", default=False,
+                     help="rewrite the golden images of tests/golden from the current renders")
+
+
+import pytest  # noqa: E402
+
+
+@pytest.fixture
+def update_golden(request):
+    return bool(request.config.getoption("--update-golden") or os.environ.get("MTLSTUDIO_UPDATE_GOLDEN"))

@@ -122,11 +122,12 @@ class GLRenderer:
         import moderngl
 
         h, w = image.pixels.shape[:2]
-        if image.is_float:
-            tex = self.ctx.texture((w, h), 4, image.pixels.astype(np.float32).tobytes(), dtype="f4",
+        px = image.pixels
+        if image.is_float or (px.dtype != np.uint8 and not srgb):
+            tex = self.ctx.texture((w, h), 4, np.ascontiguousarray(px, np.float32).tobytes(), dtype="f4",
                                    internal_format=GL_RGBA32F)
         else:
-            data = np.clip(np.rint(image.pixels * 255.0), 0, 255).astype(np.uint8)
+            data = px if px.dtype == np.uint8 else np.clip(np.rint(px * 255.0), 0, 255).astype(np.uint8)
             tex = self.ctx.texture((w, h), 4, data.tobytes(), internal_format=GL_SRGB8_ALPHA8 if srgb else GL_RGBA8)
         tex.repeat_x = tex.repeat_y = not clamp
         if filtering == "nearest":
@@ -240,6 +241,52 @@ class GLRenderer:
             ctx.disable(ctx.BLEND)
             ctx.disable(ctx.CULL_FACE)
             vao.render(moderngl.TRIANGLES)
+
+    def read_display(self, *, alpha: bool = True) -> np.ndarray:
+        """The last render (``render(..., read=False)``) as uint8 sRGB pixels, encoded on the GPU:
+        straight alpha (PNG, TIFF) or, with ``alpha=False``, over black (JPEG).  Row 0 at the top."""
+        with self.ctx:
+            ctx = self.ctx
+            tex = self.target.color_attachments[0]
+            size = tex.size
+            key = ("encode", size)
+            hit = self._fbos.get(key)
+            if hit is None:
+                hit = self._fbos[key] = (ctx.framebuffer(ctx.texture(size, 4)), ctx.vertex_array(
+                    self.programs.get("encode", frozenset()), []))
+            fbo, vao = hit
+            prog = self.programs.get("encode", frozenset())
+            fbo.use()
+            ctx.viewport = (0, 0, *size)
+            ctx.disable(ctx.DEPTH_TEST)
+            ctx.disable(ctx.BLEND)
+            tex.use(0)
+            prog["u_image"].value = 0
+            prog["u_keep_alpha"].value = bool(alpha)
+            import moderngl
+
+            vao.render(moderngl.TRIANGLES, vertices=3)
+            data = fbo.read(components=4)
+        img = np.frombuffer(data, np.uint8).reshape(size[1], size[0], 4)[::-1]
+        return np.ascontiguousarray(img if alpha else img[..., :3])
+
+    def release_textures(self) -> None:
+        """Drop every cached texture (a batch moving on to other folders)."""
+        for _, tex in self._textures.values():
+            tex.release()
+        self._textures.clear()
+
+    def forget(self, mesh) -> None:
+        """Release the GPU buffers of a mesh that will not be drawn again (batch jobs)."""
+        for key in [k for k in self._vaos if k[1] == id(mesh)]:
+            self._vaos.pop(key).release()
+        for key in (id(mesh), ("flat", id(mesh))):
+            hit = self._meshes.pop(key, None)
+            if hit is not None and key == id(mesh):
+                hit[1].release()
+                hit[2].release()
+            elif hit is not None:
+                self.forget(hit[1])
 
     def _flat_cache(self, mesh):
         key = ("flat", id(mesh))

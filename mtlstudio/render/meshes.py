@@ -109,6 +109,13 @@ def cube() -> Mesh:
     return Mesh(pos, nrm, np.array(uvs, np.float64), np.array(tan), _orient(pos, nrm, np.array(idx)), "cube")
 
 
+def _accumulate(n: int, indices: np.ndarray, per_triangle: np.ndarray) -> np.ndarray:
+    """Sum a per-triangle vector onto each triangle's three vertices (bincount: far faster than add.at)."""
+    idx = indices.reshape(-1)
+    vals = np.repeat(per_triangle, 3, axis=0)
+    return np.stack([np.bincount(idx, vals[:, j], minlength=n) for j in range(3)], axis=1)
+
+
 def compute_tangents(positions, normals, uvs, indices) -> np.ndarray:
     """Per-vertex tangents from UVs (accumulated per triangle, then Gram-Schmidt)."""
     p = positions[indices]
@@ -119,11 +126,8 @@ def compute_tangents(positions, normals, uvs, indices) -> np.ndarray:
     r = np.divide(1.0, det, out=np.zeros_like(det), where=np.abs(det) > 1e-20)
     tu = (e1 * d2[:, 1:2] - e2 * d1[:, 1:2]) * r[:, None]
     tv = (e2 * d1[:, 0:1] - e1 * d2[:, 0:1]) * r[:, None]
-    T = np.zeros_like(positions)
-    B = np.zeros_like(positions)
-    for k in range(3):
-        np.add.at(T, indices[:, k], tu)
-        np.add.at(B, indices[:, k], tv)
+    T = _accumulate(len(positions), indices, tu)
+    B = _accumulate(len(positions), indices, tv)
     T = T - normals * np.einsum("ij,ij->i", T, normals)[:, None]
     ln = np.linalg.norm(T, axis=1, keepdims=True)
     fallback = np.cross(normals, [0.0, 1.0, 0.0])

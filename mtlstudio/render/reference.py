@@ -34,7 +34,8 @@ class _Sampler:
     def __init__(self, image: TextureImage, srgb: bool, clamp: bool):
         px = np.asarray(image.pixels, np.float64)
         if not image.is_float:
-            px = np.clip(np.rint(px * 255.0), 0, 255) / 255.0  # what an 8-bit texture holds
+            # what the GPU's 8-bit texture holds
+            px = px / 255.0 if image.pixels.dtype == np.uint8 else np.clip(np.rint(px * 255.0), 0, 255) / 255.0
             if srgb:
                 px = np.concatenate([srgb_to_linear(px[..., :3]), px[..., 3:]], axis=-1)
         self.px = px

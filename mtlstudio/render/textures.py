@@ -19,25 +19,45 @@ FALLBACK_SIZE = 8
 
 @dataclass(frozen=True)
 class TextureImage:
-    pixels: np.ndarray  # (h, w, 4) float32, values as stored (sRGB-encoded for 8-bit colour maps)
+    pixels: np.ndarray  # (h, w, 4): uint8 as stored (sRGB-encoded for colour maps), or float32 (linear)
     is_float: bool  # float data: linear, never sRGB-decoded
     channels: int  # channels in the file (1..4)
     fallback: bool = False
 
 
 def _expand(px: np.ndarray) -> np.ndarray:
+    """Any channel count to RGBA (grey to RGB, opaque when there is no alpha), rows flipped."""
     h, w, c = px.shape
-    if c == 1:
-        return np.concatenate([np.repeat(px, 3, axis=2), np.ones((h, w, 1), px.dtype)], axis=2)
-    if c == 2:
-        return np.concatenate([np.repeat(px[..., :1], 3, axis=2), px[..., 1:2]], axis=2)
-    if c == 3:
-        return np.concatenate([px, np.ones((h, w, 1), px.dtype)], axis=2)
-    return px[..., :4]
+    one = 255 if px.dtype == np.uint8 else 1.0
+    out = np.empty((h, w, 4), px.dtype)
+    src = px[::-1]
+    if c <= 2:
+        out[..., :3] = src[..., :1]
+    else:
+        out[..., :3] = src[..., :3]
+    if c in (2, 4):
+        out[..., 3] = src[..., c - 1]
+    else:
+        out[..., 3] = one
+    return out
 
 
-def read_image(path: str) -> TextureImage:
-    """Read an image file; raises ``OSError`` with OpenImageIO's message when it cannot."""
+def _halve(px: np.ndarray) -> np.ndarray:
+    """A 2 x 2 box reduction (odd edges dropped)."""
+    h, w = px.shape[0] // 2 * 2, px.shape[1] // 2 * 2
+    wide = np.uint16 if px.dtype == np.uint8 else np.float32
+    a = px[0:h:2, 0:w:2].astype(wide)
+    a += px[1:h:2, 0:w:2]
+    a += px[0:h:2, 1:w:2]
+    a += px[1:h:2, 1:w:2]
+    if px.dtype == np.uint8:
+        return ((a + 2) // 4).astype(np.uint8)
+    return a * np.float32(0.25)
+
+
+def read_image(path: str, max_size: int | None = None) -> TextureImage:
+    """Read an image file (8-bit data stays 8-bit); with ``max_size``, halve it until it fits.
+    Raises ``OSError`` with OpenImageIO's message when it cannot."""
     import OpenImageIO as oiio
 
     inp = oiio.ImageInput.open(path)
@@ -46,14 +66,21 @@ def read_image(path: str) -> TextureImage:
     try:
         spec = inp.spec()
         is_float = spec.format.basetype in (oiio.FLOAT, oiio.HALF, oiio.DOUBLE)
-        px = inp.read_image(0, 0, 0, spec.nchannels, oiio.FLOAT)
+        eight_bit = spec.format.basetype in (oiio.UINT8, oiio.INT8)
+        px = inp.read_image(0, 0, 0, spec.nchannels, oiio.UINT8 if eight_bit else oiio.FLOAT)
         if px is None:
             raise OSError(inp.geterror() or f"cannot read {path}")
     finally:
         inp.close()
-    px = np.asarray(px, np.float32).reshape(spec.height, spec.width, spec.nchannels)
-    px = np.nan_to_num(px, nan=0.0, posinf=65504.0, neginf=0.0)
-    return TextureImage(np.ascontiguousarray(_expand(px)[::-1]), bool(is_float), int(spec.nchannels))
+    px = np.asarray(px).reshape(spec.height, spec.width, spec.nchannels)
+    if not eight_bit:
+        px = np.nan_to_num(px.astype(np.float32), nan=0.0, posinf=65504.0, neginf=0.0)
+        if not is_float:  # 16-bit integer data: keep it as floats in [0, 1], sRGB-encoded like 8-bit
+            px = np.clip(px, 0.0, 1.0)
+    while max_size and max(px.shape[:2]) > max_size and min(px.shape[:2]) >= 2:
+        px = _halve(px)
+    px = _expand(px)
+    return TextureImage(np.ascontiguousarray(px), bool(is_float), int(spec.nchannels))
 
 
 def fallback(key: str, srgb: bool) -> TextureImage:
@@ -71,8 +98,9 @@ def fallback(key: str, srgb: bool) -> TextureImage:
 class TextureLoader:
     """Loads each texture once, through a resolver (``resolver.FileResolver``)."""
 
-    def __init__(self, resolver):
+    def __init__(self, resolver, max_size: int | None = None):
         self.resolver = resolver
+        self.max_size = max_size  # thumbnails need no 4K textures
         self._cache: dict[str, TextureImage | str] = {}
 
     def load(self, slot) -> tuple[TextureImage, str | None]:
@@ -92,6 +120,6 @@ class TextureLoader:
             return {"missing": "file not found", "outside": "path leaves the MTL's folder (not read)",
                     "not-file": "not a regular file"}.get(r.status, r.status)
         try:
-            return read_image(r.path)
+            return read_image(r.path, self.max_size)
         except Exception as e:  # OIIO raises various things for broken files
             return f"unreadable ({str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__})"

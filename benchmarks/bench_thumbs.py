@@ -1,0 +1,130 @@
+"""Thumbnail speed: model thumbnails against f3d, and material spheres per second.
+
+* Model thumbnails of the corpus OBJ files at 256 x 256, in one process each, side by side with
+  f3d 4.0 (``pip install f3d``; offscreen EGL, its engine reused across the batch). Goal: at
+  least 3x faster than f3d per model thumbnail.
+* Material-sphere thumbnails at 256 x 256 through the real batch path (``thumbs.run_batch``, PNG
+  files written), one worker per core.  Goal: at least 100 thumbnails per second on 2 cores.
+
+Run: ``python benchmarks/bench_thumbs.py [--materials 400] [--corpus ../shared/corpus]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import io
+import os
+import statistics
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+from mtlstudio import thumbs  # noqa: E402
+
+
+def bench_models(objs, size, repeat):
+    opts = thumbs.Options(size=size)
+    thumbs._worker_init(opts)
+    ours, theirs = {}, {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for path in objs:  # warm-up: contexts, programs
+            thumbs.run_job(thumbs.Job("model", path, os.path.join(tmp, "warm.png")))
+        for path in objs:
+            ts = []
+            for _ in range(repeat):
+                thumbs.reset_caches()  # each model as if first met in the batch: textures read again
+                t = time.perf_counter()
+                res = thumbs.run_job(thumbs.Job("model", path, os.path.join(tmp, "ours.png")))
+                ts.append(time.perf_counter() - t)
+                assert res.ok, res.error
+            ours[path] = statistics.median(ts)
+        try:
+            import f3d
+        except ImportError:
+            print("f3d is not installed (pip install f3d==4.0.0): no baseline")
+            return ours, None
+        f3d.Log.set_verbose_level(f3d.Log.VerboseLevel.QUIET)
+        f3d.Engine.autoload_plugins()
+        eng = f3d.Engine.create_egl()
+        eng.window.size = (size, size)
+        for path in objs:
+            eng.scene.clear()
+            eng.scene.add(path)
+            eng.window.render_to_image()
+        for path in objs:
+            ts = []
+            for _ in range(repeat):
+                t = time.perf_counter()
+                eng.scene.clear()
+                eng.scene.add(path)
+                eng.window.render_to_image().save(os.path.join(tmp, "f3d.png"))
+                ts.append(time.perf_counter() - t)
+            theirs[path] = statistics.median(ts)
+    return ours, theirs
+
+
+def bench_materials(n, size, jobs):
+    lib = io.StringIO()
+    with open(os.path.join(ROOT, "samples", "studio.mtl"), encoding="utf-8") as f:
+        sample = f.read()
+    lib.write(sample)
+    for i in range(n - 12):
+        lib.write(f"\nnewmtl gen_{i:05d}\nKa 0.05 0.05 0.05\nKd {(i % 7) / 7:.3f} {(i % 5) / 5:.3f} 0.4\n"
+                  f"Ks 0.5 0.5 0.5\nNs {8 + i % 300}\nillum 2\n")
+        if i % 3 == 0:
+            lib.write("map_Kd textures/checker_diffuse.png\n")
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(ROOT, "samples", ".bench_library.mtl")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(lib.getvalue())
+        try:
+            t = time.perf_counter()
+            code = thumbs.run_batch([path], os.path.join(tmp, "out"), thumbs.Options(size=size), jobs,
+                                    out=open(os.devnull, "w"), err=open(os.devnull, "w"))
+            dt = time.perf_counter() - t
+            written = len(glob.glob(os.path.join(tmp, "out", "*", "*.png")))
+        finally:
+            os.unlink(path)
+    assert code == 0 and written == n, (code, written)
+    return n / dt, dt
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--corpus", default=os.path.join(os.path.dirname(ROOT), "shared", "corpus"))
+    ap.add_argument("--materials", type=int, default=400)
+    ap.add_argument("--size", type=int, default=256)
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args()
+    objs = sorted(glob.glob(os.path.join(args.corpus, "**", "*.obj"), recursive=True))
+    if objs:
+        ours, theirs = bench_models(objs, args.size, args.repeat)
+        print(f"model thumbnails at {args.size}x{args.size}, median of {args.repeat}, in-process batch:")
+        print(f"{'model':30s} {'mtlstudio ms':>12s} {'f3d ms':>9s} {'speed-up':>9s}")
+        for p in objs:
+            o = ours[p] * 1e3
+            if theirs:
+                f = theirs[p] * 1e3
+                print(f"{os.path.basename(p):30s} {o:12.1f} {f:9.1f} {f / o:8.1f}x")
+            else:
+                print(f"{os.path.basename(p):30s} {o:12.1f}")
+        if theirs:
+            tot_o, tot_f = sum(ours.values()), sum(theirs.values())
+            worst = min(theirs[p] / ours[p] for p in objs)
+            print(f"total: mtlstudio {tot_o * 1e3:.0f} ms, f3d {tot_f * 1e3:.0f} ms: {tot_f / tot_o:.1f}x faster "
+                  f"(worst model {worst:.1f}x; goal >= 3x: {'met' if worst >= 3 else 'NOT met'})")
+    else:
+        print(f"no corpus at {args.corpus}: model thumbnails skipped")
+    for jobs in (1, os.cpu_count() or 1):
+        rate, dt = bench_materials(args.materials, args.size, jobs)
+        print(f"material spheres, {args.materials} at {args.size}x{args.size}, PNG written, --jobs {jobs}: "
+              f"{rate:.0f}/s ({dt:.2f} s)" + (f" (goal >= 100/s: {'met' if rate >= 100 else 'NOT met'})"
+                                             if jobs > 1 else ""))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,8 @@
+// Display encoding pass: a full-screen triangle over the rendered (linear, premultiplied) image.
+out vec2 v_uv;
+
+void main() {
+    vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+    v_uv = p;
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}

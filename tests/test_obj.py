@@ -1,0 +1,80 @@
+"""The OBJ reader: the vectorised path against the careful line-by-line one, and its errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from helpers import corpus_params
+from mtlstudio.obj import ObjError, _Irregular, _parse_careful, _parse_fast, parse_obj
+
+
+def same(a, b):
+    assert [p.material for p in a.parts] == [p.material for p in b.parts]
+    assert a.mtllibs == b.mtllibs and a.objects == b.objects
+    for pa, pb in zip(a.parts, b.parts):
+        assert np.array_equal(pa.positions, pb.positions)
+        assert (pa.uvs is None) == (pb.uvs is None) and (pa.uvs is None or np.array_equal(pa.uvs, pb.uvs))
+        assert (pa.normals is None) == (pb.normals is None)
+        if pa.normals is not None:
+            assert np.array_equal(pa.normals, pb.normals)
+        assert pa.groups == pb.groups
+
+
+CASES = {
+    "triangles": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+    "quad fan": b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n",
+    "negative": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 5 5 5\nv 6 5 5\nv 5 6 5\nf -3 -2 -1\n",
+    "mixed formats": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\n"
+                     b"f 1 2 3\nf 1/1 2/2 3/3\nf 1//1 2//1 3//1\nf 1/1/1 2/2/1 3/3/1\n",
+    "vt widths": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.5\nvt 1 0 0\nvt 0 1\nf 1/1 2/2 3/3\n",
+    "materials": b"mtllib a lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red paint\nf 1 2 3\nusemtl blue\nf 1 3 2\n"
+                 b"usemtl red paint\nf 2 1 3\n",
+    "groups": b"o first\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\ng second\nf 3 2 1\n",
+    "indent and blanks": b"  v 0 0 0\n\tv 1 0 0\nv  0   1 0\n   \n# c\nf 1 2 3   \n",
+    "crlf": b"v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 3\r\n",
+    "continuation": b"v 0 0 \\\n0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n3\n",
+    "latin1 name": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl caf\xe9\nf 1 2 3\n",
+}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_fast_and_careful_agree(name):
+    data = CASES[name]
+    careful = _parse_careful(data)
+    try:
+        fast = _parse_fast(data)
+    except _Irregular:
+        fast = careful  # the fast path declined: parse_obj uses the careful one
+    same(fast, careful)
+    same(parse_obj(data), careful)
+
+
+@pytest.mark.parametrize("path", corpus_params("**/*.obj"))
+def test_corpus_fast_path(path):
+    data = open(path, "rb").read()
+    same(_parse_fast(data), _parse_careful(data))
+
+
+def test_values():
+    m = parse_obj(CASES["materials"])
+    assert m.mtllibs == ["a lib.mtl"] and [p.material for p in m.parts] == ["red paint", "blue"]
+    assert len(m.parts[0].positions) == 6
+    neg = parse_obj(CASES["negative"])
+    assert neg.parts[0].positions[3:].tolist() == [[5, 5, 5], [6, 5, 5], [5, 6, 5]]
+    vt = parse_obj(CASES["vt widths"])
+    assert vt.parts[0].uvs.tolist() == [[0.5, 0.0], [1.0, 0.0], [0.0, 1.0]]
+
+
+@pytest.mark.parametrize("data, line, col, message", [
+    (b"v 0 0\n", 1, 3, "v expects 3 numbers"),
+    (b"v 0 0 nan\n", 1, 3, "not a finite number"),
+    (b"v 0 0 0\nf 1 2\n", 2, 3, "needs 3 corners"),
+    (b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", 4, 3, "missing vertex"),
+    (b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 x 3\n", 4, 3, "bad face corner"),
+    (b"v 0 0 0\x00", 1, 1, "NUL"),
+])
+def test_errors_name_the_line(data, line, col, message):
+    with pytest.raises(ObjError) as e:
+        parse_obj(data)
+    assert (e.value.line, e.value.col) == (line, col) and message in e.value.message

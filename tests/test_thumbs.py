@@ -1,0 +1,159 @@
+"""`mtlstudio thumbs`: layout, names, formats, batches, determinism, golden images."""
+
+from __future__ import annotations
+
+import io
+import os
+
+import numpy as np
+import pytest
+
+from gl_helpers import gpu
+from golden_helpers import compare, read8
+from helpers import SAMPLES, STUDIO, corpus_params
+from mtlstudio import thumbs
+from mtlstudio.cli import main
+
+SCENE = os.path.join(SAMPLES, "studio_scene.obj")
+STUDIO_NAMES = ["matte_clay", "glossy_plastic", "brushed_metal", "checker_wood", "striped_gloss", "bumpy_stone",
+                "normal_tiles", "cutout_leaf", "tinted_glass", "neon_sign", "pbr_copper", "unlit_marker"]
+
+
+@pytest.fixture(autouse=True)
+def _needs_gl():
+    gpu()
+
+
+def run(*argv):
+    return main(["thumbs", *argv, "--jobs", "1"])
+
+
+def test_library_layout_and_sheet(tmp_path):
+    out = tmp_path / "out"
+    assert run(STUDIO, "-o", str(out), "--sheet", "--size", "64") == 0
+    files = sorted(p.name for p in (out / "studio").iterdir())
+    assert files == sorted(f"{n}.png" for n in STUDIO_NAMES)
+    sheet = read8(str(out / "studio.png"))
+    assert sheet.shape[0] > 3 * 64 and sheet.shape[1] > 4 * 64
+    tile = read8(str(out / "studio" / "glossy_plastic.png"))
+    assert tile.shape == (64, 64, 4) and tile[0, 0, 3] == 0 and tile[32, 32, 3] == 1  # alpha kept
+
+
+def test_model_layout(tmp_path):
+    assert run(SCENE, "-o", str(tmp_path), "--size", "64") == 0
+    img = read8(str(tmp_path / "studio_scene.png"))
+    assert img.shape == (64, 64, 4) and (img[..., 3] > 0).mean() > 0.1
+
+
+@pytest.mark.parametrize("fmt, channels", [("jpg", 3), ("exr", 4), ("tif", 4), ("png", 4)])
+def test_formats(tmp_path, fmt, channels):
+    assert run(STUDIO, "-o", str(tmp_path), "--format", fmt, "--size", "32", "--sheet") == 0
+    img = read8(str(tmp_path / "studio" / f"neon_sign.{fmt}"))
+    assert img.shape == (32, 32, 4)  # read8 adds alpha to JPEG
+    assert (tmp_path / f"studio.{fmt}").exists()
+
+
+def test_folders_and_globs(tmp_path):
+    assert run(SAMPLES, "-o", str(tmp_path / "a"), "--size", "16") == 0
+    assert (tmp_path / "a" / "studio").is_dir() and (tmp_path / "a" / "studio_scene.png").exists()
+    assert run(os.path.join(SAMPLES, "*.obj"), "-o", str(tmp_path / "b"), "--size", "16") == 0
+    assert os.listdir(tmp_path / "b") == ["studio_scene.png"]
+
+
+def test_output_is_deterministic_and_the_same_with_workers(tmp_path):
+    for d in ("one", "two"):
+        assert run(STUDIO, SCENE, "-o", str(tmp_path / d), "--size", "48", "--sheet") == 0
+    assert main(["thumbs", STUDIO, SCENE, "-o", str(tmp_path / "par"), "--size", "48", "--sheet",
+                 "--jobs", "2"]) == 0
+    for rel in ["studio.png", "studio_scene.png"] + [f"studio/{n}.png" for n in STUDIO_NAMES]:
+        one = (tmp_path / "one" / rel).read_bytes()
+        assert one == (tmp_path / "two" / rel).read_bytes(), rel
+        a, b = read8(str(tmp_path / "one" / rel)), read8(str(tmp_path / "par" / rel))
+        assert np.abs(a - b).max() <= 2 / 255, rel  # one rasteriser thread per worker: same image
+
+
+def test_bad_inputs_are_reported_and_skipped(tmp_path, capsys):
+    bad = tmp_path / "bad.mtl"
+    bad.write_bytes(b"newmtl a\nKd 1 1\n")
+    broken = tmp_path / "broken.obj"
+    broken.write_bytes(b"v 0 0 0\nf 1 2 3\n")
+    code = run(str(bad), str(broken), STUDIO, str(tmp_path / "nothere.mtl"), "-o", str(tmp_path / "o"),
+               "--size", "16")
+    err = capsys.readouterr().err
+    assert code == 1
+    assert f"{bad}:2:4: error: Kd expects 1 or 3 numbers, got 2 [arity]" in err
+    assert f"{broken}:2:3: error: face corner '2' refers to a missing vertex" in err
+    assert "nothere.mtl: error: no such file" in err
+    assert "Traceback" not in err
+    assert len(os.listdir(tmp_path / "o" / "studio")) == 12
+
+
+def test_names_are_safe_and_collisions_reported(tmp_path, capsys):
+    lib = tmp_path / "names.mtl"
+    lib.write_bytes(b"newmtl a b\nnewmtl a_b\nnewmtl A\nnewmtl a\nnewmtl ../../evil\nnewmtl con\n"
+                    b"newmtl caf\xe9\nnewmtl x/y\\z\n")
+    assert run(str(lib), "-o", str(tmp_path / "o"), "--size", "8") == 0
+    names = sorted(os.listdir(tmp_path / "o" / "names"))
+    assert names == sorted(["a_b.png", "a_b-2.png", "A.png", "a-2.png", "_.._evil.png", "_con.png",
+                            "caf\u00e9.png", "x_y_z.png"]), names
+    assert not (tmp_path / "evil.png").exists()
+    err = capsys.readouterr().err
+    assert "material 'a_b' is written as 'a_b-2'" in err and "material 'a' is written as 'a-2'" in err
+
+
+def test_safe_name_function():
+    assert thumbs.safe_name("") == "material"
+    assert thumbs.safe_name("NUL.txt") == "_NUL.txt"
+    assert thumbs.safe_name("...") == "material"
+
+
+def test_progress_bar_only_on_a_terminal():
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    tty, pipe = Tty(), io.StringIO()
+    for stream in (tty, pipe):
+        p = thumbs.Progress(4, stream)
+        for _ in range(4):
+            p.step("x.png")
+        p.close()
+    assert "4/4" in tty.getvalue() and "#" * 30 in tty.getvalue()
+    assert pipe.getvalue() == ""
+
+
+def test_usage_errors(tmp_path, capsys):
+    assert main(["thumbs", STUDIO, "-o", str(tmp_path), "--light", "laser:1"]) == 2
+    assert main(["thumbs", STUDIO, "-o", str(tmp_path), "--size", "2"]) == 2
+    assert main(["thumbs", STUDIO, "-o", str(tmp_path), "--mesh", "nothere.obj"]) == 2
+
+
+@pytest.mark.parametrize("path", corpus_params("**/*.obj"))
+def test_corpus_models(tmp_path, path):
+    assert run(path, "-o", str(tmp_path), "--size", "32") == 0
+
+
+@pytest.mark.parametrize("name", ["glossy_plastic", "checker_wood", "normal_tiles", "cutout_leaf", "neon_sign"])
+def test_golden_material(tmp_path, update_golden, name):
+    assert run(STUDIO, "-o", str(tmp_path), "--size", "128") == 0
+    compare(str(tmp_path / "studio" / f"{name}.png"), f"studio_{name}.png", update_golden)
+
+
+def test_golden_model_and_sheet(tmp_path, update_golden):
+    assert run(STUDIO, SCENE, "-o", str(tmp_path), "--size", "128", "--sheet") == 0
+    compare(str(tmp_path / "studio_scene.png"), "studio_scene.png", update_golden)
+    compare(str(tmp_path / "studio.png"), "studio_sheet.png", update_golden)
+
+
+def test_golden_metric_catches_a_change(tmp_path):
+    import OpenImageIO as oiio
+
+    base = os.path.join(os.path.dirname(__file__), "golden", "studio_glossy_plastic.png")
+    px = read8(base)
+    px[40:60, 40:60, :3] = 1.0 - px[40:60, 40:60, :3]  # a visible blotch
+    out = oiio.ImageOutput.create(str(tmp_path / "x.png"))
+    out.open(str(tmp_path / "x.png"), oiio.ImageSpec(px.shape[1], px.shape[0], 4, oiio.UINT8))
+    out.write_image(px.astype(np.float32))
+    out.close()
+    with pytest.raises(AssertionError, match="of pixels off by more than"):
+        compare(str(tmp_path / "x.png"), "studio_glossy_plastic.png", False)
