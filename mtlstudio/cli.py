@@ -152,6 +152,9 @@ def build_parser() -> argparse.ArgumentParser:
     from .thumbs_cli import add_parser as add_thumbs
 
     add_thumbs(sub)
+    from .bench_cli import add_parser as add_bench
+
+    add_bench(sub)
 
     sub.add_parser("set", help="set one statement of one material (atomic, minimal diff)", add_help=False,
                    usage=SET_USAGE[len("usage: "):])
@@ -193,6 +196,10 @@ def _main(argv: list[str]) -> int:
             from .thumbs_cli import cmd_thumbs
 
             return cmd_thumbs(args)
+        if args.command == "bench":
+            from .bench_cli import cmd_bench
+
+            return cmd_bench(args)
         return {"check": cmd_check, "dump": cmd_dump}[args.command](args)
     except UsageError as e:
         print(f"mtlstudio: error: {e}\n{SET_USAGE}", file=sys.stderr)

@@ -4,6 +4,10 @@
 // see lighting.glsl for the equations, their references and their guards.
 // Output is premultiplied: (C * alpha, alpha), alpha = d x map_d (1 without HAS_ALPHA).
 
+#if defined(PRECISION_MEDIUMP)
+precision mediump float;  // honoured by GLES drivers; desktop GL (and llvmpipe) computes in float32 anyway
+#endif
+
 #include "lighting.glsl"
 #include "lights.glsl"
 

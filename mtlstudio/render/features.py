@@ -41,6 +41,8 @@ def settings_features(settings) -> set[str]:
         f.add("MODEL_PHONG")
     if settings.energy_normalized:
         f.add("ENERGY_NORM")
+    if getattr(settings, "precision", "highp") == "mediump":
+        f.add("PRECISION_MEDIUMP")
     return f
 
 

@@ -73,6 +73,7 @@ class Settings:
     energy_normalized: bool = False
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
     filtering: str = "trilinear"  # nearest | bilinear | trilinear (mipmapped); the reference is bilinear
+    precision: str = "highp"  # highp | mediump (fragment shader; honoured only where the driver does)
 
 
 @dataclass(frozen=True)
