@@ -221,7 +221,7 @@ def run(size: int = 256, *, quick: bool = False, ss: int = 8, frames: int | None
             label = f"{samples}" + ("" if samples <= gpu.ctx.max_samples else f" (2x2 supersampling x {samples // 4})")
             add("msaa", label, lambda k=samples: _supersampled(gpu, GLOSSY, scene, base_mesh, base, None, k))
         msaa_rows = [r for r in rows if r.knob == "msaa"]
-        if np.array_equal(msaa_rows[1].image, msaa_rows[2].image):
+        if np.allclose(msaa_rows[1].image, msaa_rows[2].image, atol=1e-6):
             msaa_rows[1].setting = "2 (the driver renders 4)"  # llvmpipe offers only 1 or 4 samples
     if "precision" in wanted:
         add("precision", "mediump (not honoured here)",
