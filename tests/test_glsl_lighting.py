@@ -21,6 +21,11 @@ OUTS = [("out_normalized", 3), ("out_lambert", 1), ("out_blinn", 1), ("out_phong
 
 def run_gpu(table: dict) -> dict:
     r = gpu()
+    with r.ctx:  # make the renderer's context current
+        return _run_gpu(r, table)
+
+
+def _run_gpu(r, table: dict) -> dict:
     prog = r.programs.get("lighting_test", frozenset(), varyings=[n for n, _ in OUTS])
     n = len(table["in_N"])
     cols = [np.asarray(table[name], np.float32).reshape(n, k) for name, k in FIELDS]

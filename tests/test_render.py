@@ -50,11 +50,12 @@ def test_a_scene_without_specular_compiles_no_specular_code():
     pm = preview_material(DOC.material("matte_clay"))  # illum 1, Ks 0
     feats = scene_features(pm, DEFAULT_LIGHTS, (0.1, 0.1, 0.1), Settings())
     assert "HAS_SPECULAR" not in feats
-    prog = r.programs.get("preview", feats)
+    with r.ctx:
+        prog = r.programs.get("preview", feats)
+        full = r.programs.get("preview", scene_features(preview_material(DOC.material("glossy_plastic")),
+                                                        DEFAULT_LIGHTS, (0.1, 0.1, 0.1), Settings()))
     for name in ("u_Ks", "u_dir_Is", "u_map_Ks"):
         assert name not in prog, name
-    full = r.programs.get("preview", scene_features(preview_material(DOC.material("glossy_plastic")),
-                                                    DEFAULT_LIGHTS, (0.1, 0.1, 0.1), Settings()))
     assert "u_Ks" in full and "u_dir_Is" in full
 
 

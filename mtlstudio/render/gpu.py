@@ -272,21 +272,23 @@ class GLRenderer:
 
     def release_textures(self) -> None:
         """Drop every cached texture (a batch moving on to other folders)."""
-        for _, tex in self._textures.values():
-            tex.release()
+        with self.ctx:
+            for _, tex in self._textures.values():
+                tex.release()
         self._textures.clear()
 
     def forget(self, mesh) -> None:
         """Release the GPU buffers of a mesh that will not be drawn again (batch jobs)."""
-        for key in [k for k in self._vaos if k[1] == id(mesh)]:
-            self._vaos.pop(key).release()
-        for key in (id(mesh), ("flat", id(mesh))):
-            hit = self._meshes.pop(key, None)
-            if hit is not None and key == id(mesh):
-                hit[1].release()
-                hit[2].release()
-            elif hit is not None:
-                self.forget(hit[1])
+        with self.ctx:
+            for key in [k for k in self._vaos if k[1] == id(mesh)]:
+                self._vaos.pop(key).release()
+            for key in (id(mesh), ("flat", id(mesh))):
+                hit = self._meshes.pop(key, None)
+                if hit is not None and key == id(mesh):
+                    hit[1].release()
+                    hit[2].release()
+                elif hit is not None:
+                    self.forget(hit[1])
 
     def _flat_cache(self, mesh):
         key = ("flat", id(mesh))
@@ -351,7 +353,8 @@ class GLRenderer:
         u.write(data[:n].tobytes())
 
     def release(self):
-        for vao in self._vaos.values():
-            vao.release()
-        self.programs.release()
+        with self.ctx:
+            for vao in self._vaos.values():
+                vao.release()
+            self.programs.release()
         self.ctx.release()
