@@ -35,6 +35,9 @@ def _read_error(path: str, e: OSError) -> str:
 def cmd_check(args) -> int:
     status = 0
     for path in args.files:
+        if path.lower().endswith((".usd", ".usda", ".usdc", ".usdz")):
+            status |= _check_usd(path)
+            continue
         try:
             _, diags = check_file(path, allow_outside=args.allow_outside)
         except OSError as e:
@@ -46,6 +49,22 @@ def cmd_check(args) -> int:
             if d.is_error or args.strict:
                 status = 1
     return status
+
+
+def _check_usd(path: str) -> int:
+    """usd-core's validators on a USD file, printed like MTL diagnostics."""
+    if not os.path.isfile(path):
+        print(f"{display_text(path)}:1:1: error: cannot read the file [io-error]")
+        return 1
+    from .usd_export import validate
+
+    try:
+        problems = validate(path)
+    except Exception as e:  # a file USD cannot open
+        problems = [f"USD cannot open it: {str(e).strip().splitlines()[-1] if str(e).strip() else e}"]
+    for p in problems:
+        print(f"{display_text(path)}:1:1: error: {p} [usd-validation]")
+    return 1 if problems else 0
 
 
 # -- dump --------------------------------------------------------------------
@@ -153,6 +172,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_thumbs(sub)
     from .bench_cli import add_parser as add_bench
+    from .convert_cli import add_parser as add_convert
+
+    add_convert(sub)
 
     add_bench(sub)
 
@@ -196,6 +218,10 @@ def _main(argv: list[str]) -> int:
             from .thumbs_cli import cmd_thumbs
 
             return cmd_thumbs(args)
+        if args.command == "convert":
+            from .convert_cli import cmd_convert
+
+            return cmd_convert(args)
         if args.command == "bench":
             from .bench_cli import cmd_bench
 

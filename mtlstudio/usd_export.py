@@ -1,0 +1,498 @@
+"""MTL -> USD: UsdPreviewSurface materials, authored through the Sdf layer API.
+
+Layout (the usdzconvert convention): ``/<Asset>`` an Xform, the default prim, of kind
+``component``; ``upAxis`` Y and ``metersPerUnit`` 1 authored; materials under
+``/<Asset>/Materials/<name>`` with the MTL name kept as ``displayName`` when the identifier
+differs; per material one ``UsdPreviewSurface`` wired to ``outputs:surface`` and one
+``UsdPrimvarReader_float2`` reading ``st``.  The mapping of each statement is the ``USD`` table
+of ``USD_MAPPING`` below, and docs/usd-mapping.md is generated from it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import tempfile
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .document import display_text
+from .semantics import effective_opacity
+
+#: statement -> (UsdPreviewSurface input or "customData", how) -- the docs table is generated from it
+USD_MAPPING: dict[str, tuple[str, str]] = {
+    "Kd": ("diffuseColor", "linear colour"),
+    "map_Kd": ("diffuseColor", "UsdUVTexture .rgb, sRGB, scale = Kd (1 with a warning when Kd is missing or 0 0 0)"),
+    "Ks": ("specularColor", "with useSpecularWorkflow = 1 (unless Pm or Pr is given)"),
+    "map_Ks": ("specularColor", "UsdUVTexture .rgb, sRGB, scale = Ks"),
+    "Ns": ("roughness", "(2/(Ns+2))^(1/4) (--roughness beckmann); 1-sqrt(Ns/1000) (blender); "
+                        "sqrt(2/(Ns lum(Ks)+2)) (adobe); not when Pr is given"),
+    "map_Ns": ("roughness", "a roughness texture baked through the same formula (PNG next to the output), raw"),
+    "Pr": ("roughness", "metallic workflow (useSpecularWorkflow = 0)"),
+    "map_Pr": ("roughness", "UsdUVTexture .r, raw"),
+    "Pm": ("metallic", "metallic workflow (useSpecularWorkflow = 0)"),
+    "map_Pm": ("metallic", "UsdUVTexture .r, raw"),
+    "d": ("opacity", "the effective opacity (d, else 1 - Tr; Tr 1 on illum 0-2 is opaque)"),
+    "Tr": ("opacity", "1 - Tr when there is no d"),
+    "map_d": ("opacity", "UsdUVTexture, raw, the channel -imfchan names (l or r: .r, m: .a; default .a with alpha)"),
+    "Ke": ("emissiveColor", "linear colour"),
+    "map_Ke": ("emissiveColor", "UsdUVTexture .rgb, sRGB, scale = Ke (or 1)"),
+    "Ni": ("ior", "as is"),
+    "Pc": ("clearcoat", "as is"),
+    "Pcr": ("clearcoatRoughness", "as is"),
+    "disp": ("displacement", "UsdUVTexture .r, raw, -mm base gain as bias and scale"),
+    "norm": ("normal", "UsdUVTexture .rgb, raw, scale (2,2,2,1) x -bm on x, y, bias (-1,-1,-1,0)"),
+    "bump": ("normal", "a 3-channel map: as norm; a 1-channel height map: baked into a tangent-space normal map "
+                       "(PNG next to the output)"),
+    "illum": ("customData", "kept (UsdPreviewSurface has no illumination model)"),
+    "Ka": ("customData", "kept"), "map_Ka": ("customData", "kept"), "Tf": ("customData", "kept"),
+    "sharpness": ("customData", "kept"), "decal": ("customData", "kept"), "refl": ("customData", "kept"),
+    "Ps": ("customData", "kept"), "map_Ps": ("customData", "kept"), "aniso": ("customData", "kept"),
+    "anisor": ("customData", "kept"), "map_aat": ("customData", "kept"),
+}
+#: texture options -> how they map
+OPTION_MAPPING = {
+    "s": "UsdTransform2d scale (u, v)", "o": "UsdTransform2d translation (u, v)",
+    "clamp": "wrapS / wrapT clamp when on, else repeat", "bm": "normal scale x, y",
+    "mm": "displacement bias and scale", "imfchan": "which output of the texture is connected",
+}
+ROUGHNESS_MODES = ("beckmann", "blender", "adobe")
+
+
+def roughness_from_ns(ns: float, mode: str = "beckmann", ks=(1.0, 1.0, 1.0)) -> float:
+    ns = max(float(ns), 0.0)
+    if mode == "blender":
+        return float(min(max(1.0 - math.sqrt(min(ns, 1000.0) / 1000.0), 0.0), 1.0))
+    if mode == "adobe":
+        lum = 0.2126 * ks[0] + 0.7152 * ks[1] + 0.0722 * ks[2]
+        return float(math.sqrt(2.0 / (ns * lum + 2.0)))
+    return float((2.0 / (ns + 2.0)) ** 0.25)
+
+
+def ns_from_roughness(r: float, mode: str = "beckmann", ks=(1.0, 1.0, 1.0)) -> float:
+    """The inverse of ``roughness_from_ns``."""
+    r = min(max(float(r), 1e-6), 1.0)
+    if mode == "blender":
+        return (1.0 - r) ** 2 * 1000.0
+    if mode == "adobe":
+        lum = max(0.2126 * ks[0] + 0.7152 * ks[1] + 0.0722 * ks[2], 1e-6)
+        return (2.0 / (r * r) - 2.0) / lum
+    return 2.0 / r ** 4 - 2.0
+
+
+@dataclass
+class Report:
+    materials: int = 0
+    warnings: list[str] = field(default_factory=list)
+    kept: dict = field(default_factory=dict)  # material -> [statements kept in customData]
+    errors: list[str] = field(default_factory=list)
+
+
+def _identifier(name: str, used: set) -> str:
+    from pxr import Tf
+
+    base = Tf.MakeValidIdentifier(display_text(name)) or "material"
+    cand, k = base, 2
+    while cand in used:
+        cand = f"{base}_{k}"
+        k += 1
+    used.add(cand)
+    return cand
+
+
+class _Author:
+    """Writes one material network into an Sdf layer."""
+
+    def __init__(self, layer, out_dir: str, resolver, report: Report, roughness: str, assets: dict):
+        self.layer, self.out_dir, self.resolver, self.report = layer, out_dir, resolver, report
+        self.roughness = roughness
+        self.assets = assets  # texture file on disk -> asset path written
+
+    # -- Sdf helpers ------------------------------------------------------------------------
+    def prim(self, parent, name, type_name):
+        from pxr import Sdf
+
+        return Sdf.PrimSpec(parent, name, Sdf.SpecifierDef, type_name)
+
+    def attr(self, prim, name, type_name, value=None, *, uniform=False):
+        from pxr import Sdf
+
+        a = Sdf.AttributeSpec(prim, name, type_name, Sdf.VariabilityUniform if uniform else Sdf.VariabilityVarying)
+        if value is not None:
+            a.default = value
+        return a
+
+    def connect(self, attr, path):
+        attr.connectionPathList.explicitItems.append(path)
+
+    # -- the network ------------------------------------------------------------------------
+    def material(self, parent, ident, mat):
+        from pxr import Gf, Sdf
+
+        T = Sdf.ValueTypeNames
+        m = self.prim(parent, ident, "Material")
+        if ident != display_text(mat.name):
+            m.SetInfo("displayName", display_text(mat.name))
+        shader = self.prim(m, "PreviewSurface", "Shader")
+        self.attr(shader, "info:id", T.Token, "UsdPreviewSurface", uniform=True)
+        out = self.attr(shader, "outputs:surface", T.Token)
+        self.connect(self.attr(m, "outputs:surface", T.Token), out.path)
+        reader = self.prim(m, "stReader", "Shader")
+        self.attr(reader, "info:id", T.Token, "UsdPrimvarReader_float2", uniform=True)
+        self.attr(reader, "inputs:varname", T.String, "st")
+        st_out = self.attr(reader, "outputs:result", T.Float2)
+        self.m, self.shader, self.st_out, self.mat = m, shader, st_out, mat
+        kept: dict = {"mtl_name": display_text(mat.name)}
+
+        get = mat.get
+        kd = _rgb(get("Kd"))
+        ks = _rgb(get("Ks"))
+        metallic = get("Pm") is not None or get("Pr") is not None
+        colour_inputs = (("diffuseColor", "Kd", "map_Kd"), ("emissiveColor", "Ke", "map_Ke"))
+        if not metallic:
+            colour_inputs += (("specularColor", "Ks", "map_Ks"),)
+        for inp, key, mkey in colour_inputs:
+            value = _rgb(get(key))
+            tex = self.texture(mkey, get(mkey), "sRGB", "rgb", scale=value, factor_key=key, kept=kept)
+            if tex is not None or value is not None:
+                a = self.attr(shader, f"inputs:{inp}", T.Color3f)
+                if tex is not None:
+                    self.connect(a, tex)
+                else:
+                    a.default = Gf.Vec3f(*value)
+        if metallic:
+            self.attr(shader, "inputs:useSpecularWorkflow", T.Int, 0)
+            for inp, key, mkey in (("metallic", "Pm", "map_Pm"), ("roughness", "Pr", "map_Pr")):
+                v = get(key)
+                tex = self.texture(mkey, get(mkey), "raw", "r", kept=kept)
+                if tex is not None or v is not None:
+                    a = self.attr(shader, f"inputs:{inp}", T.Float)
+                    if tex is not None:
+                        self.connect(a, tex)
+                    else:
+                        a.default = float(v)
+            if get("Ks") is not None:
+                kept["Ks"] = list(ks)
+        elif get("Ks") is not None or get("map_Ks") is not None:
+            self.attr(shader, "inputs:useSpecularWorkflow", T.Int, 1)
+        if not metallic or get("Pr") is None:
+            ns = get("Ns")
+            rough_tex = self.baked_roughness(get("map_Ns"), ns, ks, kept)
+            if rough_tex is not None or ns is not None:
+                a = self.attr(shader, "inputs:roughness", T.Float)
+                if rough_tex is not None:
+                    self.connect(a, rough_tex)
+                else:
+                    a.default = roughness_from_ns(ns, self.roughness, ks or (1.0, 1.0, 1.0))
+        if get("d") is not None or get("Tr") is not None or get("map_d") is not None:
+            opacity = effective_opacity(mat)[0]
+            dmap = get("map_d")
+            chan = None
+            if dmap is not None:
+                c = dmap.options.get("imfchan")
+                chan = "a" if c == "m" else "r" if c in ("l", "r", "g", "b", "z") else None
+            tex = self.texture("map_d", dmap, "raw", chan or "auto", scale=(opacity,) * 3, kept=kept)
+            a = self.attr(shader, "inputs:opacity", T.Float)
+            if tex is not None:
+                self.connect(a, tex)
+            else:
+                a.default = float(opacity)
+        for inp, key in (("ior", "Ni"), ("clearcoat", "Pc"), ("clearcoatRoughness", "Pcr")):
+            if get(key) is not None:
+                self.attr(shader, f"inputs:{inp}", T.Float, float(get(key)))
+        disp = get("disp")
+        if disp is not None:
+            base, gain = disp.option("mm")
+            tex = self.texture("disp", disp, "raw", "r", scale=(gain,) * 3, bias=(base,) * 3, kept=kept)
+            if tex is not None:
+                self.connect(self.attr(shader, "inputs:displacement", T.Float), tex)
+        normal = self.normal_map(get("norm"), get("bump"), kept)
+        if normal is not None:
+            self.connect(self.attr(shader, "inputs:normal", T.Normal3f), normal)
+        for key in ("illum", "Ka", "Tf", "sharpness", "Ps", "aniso", "anisor", "map_aat"):
+            v = get(key)
+            if v is not None:
+                kept[key] = _plain(v)
+        for key in ("map_Ka", "decal", "refl", "map_Ps"):
+            v = get(key)
+            if v is not None:
+                kept[key] = v.path
+        unknown = [display_text(ln.text and f"{ln.keyword} {ln.text}" or ln.keyword) for ln in mat.unknown_statements()]
+        if unknown:
+            kept["unknown"] = unknown
+        m.customData = {"mtlstudio": _usd_values(kept)}
+        self.report.kept[display_text(mat.name)] = sorted(k for k in kept if k != "mtl_name")
+        return m
+
+    def _asset(self, path: str) -> str:
+        """The asset path to write for a texture file: relative to the output's folder."""
+        hit = self.assets.get(path)
+        if hit is None:
+            hit = self.assets[path] = os.path.relpath(path, self.out_dir).replace(os.sep, "/")
+        return hit
+
+    def texture(self, key, tmap, colorspace, channel, *, scale=None, bias=None, factor_key=None, kept=None,
+                file_path=None):
+        """A UsdUVTexture for ``tmap`` (or an already baked ``file_path``); its output path, or None."""
+        from pxr import Gf, Sdf
+
+        if tmap is None:
+            return None
+        T = Sdf.ValueTypeNames
+        if file_path is None:
+            r = self.resolver.resolve(tmap.path)
+            if not r.found:
+                self.report.warnings.append(f"material '{display_text(self.mat.name)}': {key} "
+                                            f"'{display_text(tmap.path)}': {r.status}; not connected "
+                                            "(kept in customData)")
+                kept[f"{key}_missing"] = display_text(tmap.path)
+                return None
+            file_path = r.path
+        if factor_key is not None and (scale is None or max(scale) == 0.0):
+            if scale is not None:
+                self.report.warnings.append(f"material '{display_text(self.mat.name)}': {factor_key} is 0 0 0 "
+                                            f"next to {key}: texture scale 1")
+            scale = (1.0, 1.0, 1.0)
+        name = {"map_Kd": "diffuseTexture", "map_Ks": "specularTexture", "map_Ke": "emissiveTexture",
+                "map_d": "opacityTexture", "map_Pm": "metallicTexture", "map_Pr": "roughnessTexture",
+                "map_Ns": "roughnessTexture", "norm": "normalTexture", "bump": "normalTexture",
+                "disp": "displacementTexture"}[key]
+        tex = self.prim(self.m, name, "Shader")
+        self.attr(tex, "info:id", T.Token, "UsdUVTexture", uniform=True)
+        self.attr(tex, "inputs:file", T.Asset, Sdf.AssetPath(self._asset(file_path)))
+        self.attr(tex, "inputs:sourceColorSpace", T.Token, colorspace)
+        wrap = "clamp" if tmap.option("clamp") else "repeat"
+        self.attr(tex, "inputs:wrapS", T.Token, wrap)
+        self.attr(tex, "inputs:wrapT", T.Token, wrap)
+        if scale is not None and tuple(scale) != (1.0, 1.0, 1.0):
+            self.attr(tex, "inputs:scale", T.Float4, Gf.Vec4f(*scale, 1.0))
+        if bias is not None and tuple(bias) != (0.0, 0.0, 0.0):
+            self.attr(tex, "inputs:bias", T.Float4, Gf.Vec4f(*bias, 0.0))
+        st_in = self.attr(tex, "inputs:st", T.Float2)
+        s, o = tmap.option("s"), tmap.option("o")
+        if (s[0], s[1]) != (1.0, 1.0) or (o[0], o[1]) != (0.0, 0.0):
+            xf = self.prim(self.m, name + "Transform", "Shader")
+            self.attr(xf, "info:id", T.Token, "UsdTransform2d", uniform=True)
+            self.connect(self.attr(xf, "inputs:in", T.Float2), self.st_out.path)
+            if (s[0], s[1]) != (1.0, 1.0):
+                self.attr(xf, "inputs:scale", T.Float2, Gf.Vec2f(s[0], s[1]))
+            if (o[0], o[1]) != (0.0, 0.0):
+                self.attr(xf, "inputs:translation", T.Float2, Gf.Vec2f(o[0], o[1]))
+            self.connect(st_in, self.attr(xf, "outputs:result", T.Float2).path)
+        else:
+            self.connect(st_in, self.st_out.path)
+        if channel == "auto":
+            channel = "a" if _channels(file_path) in (2, 4) else "r"
+        if channel == "rgb":
+            return self.attr(tex, "outputs:rgb", T.Float3).path
+        return self.attr(tex, f"outputs:{channel}", T.Float).path
+
+    def baked_roughness(self, tmap, ns, ks, kept):
+        """map_Ns baked into a roughness texture (PNG next to the output) through the roughness formula."""
+        if tmap is None:
+            return None
+        r = self.resolver.resolve(tmap.path)
+        if not r.found:
+            return self.texture("map_Ns", tmap, "raw", "r", kept=kept)  # reports the missing file
+        from .render.textures import read_image
+
+        img = read_image(r.path)
+        px = img.pixels.astype(np.float64) / (1.0 if img.is_float or img.pixels.dtype != np.uint8 else 255.0)
+        chan = {"r": 0, "g": 1, "b": 2, "m": 3}.get(tmap.options.get("imfchan"), 0)
+        ns_px = px[..., chan] * (ns if ns is not None else 1000.0)
+        ks = ks or (1.0, 1.0, 1.0)
+        rough = _rough_array(ns_px, self.roughness, ks)
+        out = os.path.join(self.out_dir, f"{_stem(self.out_name)}_{_ident_file(self.mat.name)}_roughness.png")
+        _write_gray(out, rough[::-1])
+        return self.texture("map_Ns", tmap, "raw", "r", kept=kept, file_path=out)
+
+    def normal_map(self, norm, bump, kept):
+        from pxr import Gf, Sdf
+
+        tmap, key = (norm, "norm") if norm is not None else (bump, "bump")
+        if tmap is None:
+            return None
+        bm = float(tmap.option("bm"))
+        r = self.resolver.resolve(tmap.path)
+        path = None
+        if r.found and key == "bump" and _channels(r.path) == 1:
+            path = self.bake_normal(r.path, bm)
+            bm = 1.0
+        out = self.texture(key, tmap, "raw", "rgb", scale=(2.0 * bm, 2.0 * bm, 2.0), bias=(-bm, -bm, -1.0),
+                           kept=kept, file_path=path)
+        if out is not None:
+            tex = self.layer.GetPrimAtPath(out.GetPrimPath())
+            tex.attributes["inputs:scale"].default = Gf.Vec4f(2.0 * bm, 2.0 * bm, 2.0, 1.0)
+            if "inputs:bias" not in tex.attributes:
+                self.attr(tex, "inputs:bias", Sdf.ValueTypeNames.Float4, Gf.Vec4f(-bm, -bm, -1.0, 0.0))
+            else:
+                tex.attributes["inputs:bias"].default = Gf.Vec4f(-bm, -bm, -1.0, 0.0)
+        return out
+
+    def bake_normal(self, height_path: str, bm: float) -> str:
+        """A one-channel height map as a tangent-space normal map (PNG next to the output)."""
+        from .render.textures import read_image
+
+        img = read_image(height_path)
+        h = img.pixels[..., 0].astype(np.float64) / (255.0 if img.pixels.dtype == np.uint8 else 1.0)
+        h = h[::-1] * bm * 4.0  # back to file row order; 4: a unit height over the whole map is a gentle slope
+        gy, gx = np.gradient(h)
+        n = np.stack([-gx, gy, np.ones_like(h)], axis=-1)
+        n /= np.linalg.norm(n, axis=-1, keepdims=True)
+        out = os.path.join(self.out_dir, f"{_stem(self.out_name)}_{_ident_file(self.mat.name)}_normal.png")
+        _write_rgb(out, n * 0.5 + 0.5)
+        return out
+
+
+def _rough_array(ns, mode, ks):
+    ns = np.maximum(ns, 0.0)
+    if mode == "blender":
+        return np.clip(1.0 - np.sqrt(np.minimum(ns, 1000.0) / 1000.0), 0.0, 1.0)
+    if mode == "adobe":
+        lum = 0.2126 * ks[0] + 0.7152 * ks[1] + 0.0722 * ks[2]
+        return np.sqrt(2.0 / (ns * lum + 2.0))
+    return (2.0 / (ns + 2.0)) ** 0.25
+
+
+def _write_gray(path, values):
+    _write_png(path, np.clip(np.rint(values * 255.0), 0, 255).astype(np.uint8)[..., None])
+
+
+def _write_rgb(path, values):
+    _write_png(path, np.clip(np.rint(values * 255.0), 0, 255).astype(np.uint8))
+
+
+def _write_png(path, px):
+    import OpenImageIO as oiio
+
+    h, w, c = px.shape
+    fd, tmp = tempfile.mkstemp(suffix=".png", dir=os.path.dirname(os.path.abspath(path)))
+    os.close(fd)
+    out = oiio.ImageOutput.create(tmp)
+    out.open(tmp, oiio.ImageSpec(w, h, c, oiio.UINT8))
+    out.write_image(np.ascontiguousarray(px))
+    out.close()
+    os.replace(tmp, path)
+
+
+def _channels(path: str) -> int:
+    import OpenImageIO as oiio
+
+    inp = oiio.ImageInput.open(path)
+    if inp is None:
+        return 3
+    try:
+        return int(inp.spec().nchannels)
+    finally:
+        inp.close()
+
+
+def _stem(name: str) -> str:
+    return os.path.splitext(os.path.basename(name))[0]
+
+
+def _ident_file(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", display_text(name)) or "material"
+
+
+def _rgb(v):
+    return None if v is None else tuple(float(c) for c in v.rgb)
+
+
+def _usd_values(d: dict) -> dict:
+    """Python values as scene-description values (colours as Vec3f, lists of text as string arrays)."""
+    from pxr import Gf, Vt
+
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, list) and v and all(isinstance(x, str) for x in v):
+            out[k] = Vt.StringArray(v)
+        elif isinstance(v, list) and len(v) == 3:
+            out[k] = Gf.Vec3f(*v)
+        else:
+            out[k] = v
+    return out
+
+
+def _plain(v):
+    if hasattr(v, "rgb"):
+        return [float(c) for c in v.rgb]
+    if hasattr(v, "path"):
+        return v.path
+    return v if isinstance(v, (bool, int, float, str)) else str(v)
+
+
+def convert_document(doc, src_path: str, out_path: str, *, roughness: str = "beckmann", resolver=None) -> Report:
+    """Write the MTL document's materials to a USD file (usda or usdc by extension), atomically."""
+    from pxr import Sdf
+
+    from .resolver import FileResolver
+
+    report = Report()
+    out_dir = os.path.dirname(os.path.abspath(out_path))
+    resolver = resolver or FileResolver(os.path.dirname(os.path.abspath(src_path)))
+    layer = Sdf.Layer.CreateAnonymous(os.path.splitext(out_path)[1])
+    asset = _identifier(_stem(out_path), set()) or "Asset"
+    used: set = set()
+    author = _Author(layer, out_dir, resolver, report, roughness, {})
+    author.out_name = out_path
+    first = {}
+    with Sdf.ChangeBlock():
+        layer.pseudoRoot.SetInfo("upAxis", "Y")
+        layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
+        root = Sdf.PrimSpec(layer, asset, Sdf.SpecifierDef, "Xform")
+        root.SetInfo("kind", "component")
+        layer.defaultPrim = asset
+        scope = Sdf.PrimSpec(root, "Materials", Sdf.SpecifierDef, "Scope")
+        for mat in doc.materials:
+            if mat.name in first:
+                report.warnings.append(f"material '{mat.display_name}' (line {mat.line}) repeats the name of line "
+                                       f"{first[mat.name]}; written as a separate material")
+            first.setdefault(mat.name, mat.line)
+            author.material(scope, _identifier(mat.name, used), mat)
+            report.materials += 1
+    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(out_path) + ".", suffix=os.path.splitext(out_path)[1],
+                               dir=out_dir)
+    os.close(fd)
+    try:
+        if not layer.Export(tmp):
+            raise OSError(f"{out_path}: USD could not write the layer")
+        os.replace(tmp, out_path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return report
+
+
+def validate(path: str) -> list[str]:
+    """usd-core's validators on a USD file: the error messages (none when it is valid)."""
+    from pxr import Usd, UsdValidation
+
+    stage = Usd.Stage.Open(path)
+    ctx = UsdValidation.ValidationContext(UsdValidation.ValidationRegistry().GetOrLoadAllValidators())
+    out = []
+    for e in ctx.Validate(stage):
+        if e.GetType() == UsdValidation.ValidationErrorType.Error:
+            out.append(e.GetMessage())
+    return out
+
+
+def package_usdz(usd_path: str, usdz_path: str) -> None:
+    """A usdz package of ``usd_path`` and the textures it references (written atomically)."""
+    from pxr import UsdUtils
+
+    fd, tmp = tempfile.mkstemp(suffix=".usdz", dir=os.path.dirname(os.path.abspath(usdz_path)))
+    os.close(fd)
+    try:
+        if not UsdUtils.CreateNewUsdzPackage(usd_path, tmp):
+            raise OSError(f"{usdz_path}: the usdz package could not be written")
+        os.replace(tmp, usdz_path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+__all__ = ["USD_MAPPING", "Report", "convert_document", "package_usdz", "roughness_from_ns", "ns_from_roughness",
+           "validate"]

@@ -1,0 +1,201 @@
+"""MTL -> USD: layout, the mapping of every statement, validation, the CLI."""
+
+from __future__ import annotations
+
+import os
+import shutil
+
+import pytest
+from pxr import Sdf, Usd, UsdShade
+
+from helpers import SAMPLES, STUDIO, corpus_params
+from mtlstudio import parse
+from mtlstudio.cli import main
+from mtlstudio.usd_export import convert_document, ns_from_roughness, roughness_from_ns, validate
+
+# the inputs UsdPreviewSurface defines (UsdPreviewSurface spec 2.5)
+SPEC_INPUTS = {"diffuseColor", "emissiveColor", "useSpecularWorkflow", "specularColor", "metallic", "roughness",
+               "clearcoat", "clearcoatRoughness", "opacity", "opacityMode", "opacityThreshold", "ior", "normal",
+               "displacement", "occlusion"}
+
+
+def convert(tmp_path, text: bytes, name="lib", textures=None, **kw):
+    src = tmp_path / f"{name}.mtl"
+    src.write_bytes(text)
+    for t in textures or ():
+        shutil.copyfile(os.path.join(SAMPLES, "textures", t), tmp_path / t)
+    out = tmp_path / "out" / f"{name}.usda"
+    out.parent.mkdir(exist_ok=True)
+    report = convert_document(parse(text), str(src), str(out), **kw)
+    assert validate(str(out)) == []
+    return Usd.Stage.Open(str(out)), report
+
+
+def surface(stage, mat):
+    return UsdShade.Shader(stage.GetPrimAtPath(f"/lib/Materials/{mat}/PreviewSurface"))
+
+
+def value(stage, mat, inp):
+    return surface(stage, mat).GetInput(inp).Get()
+
+
+def source(stage, mat, inp):
+    src = surface(stage, mat).GetInput(inp).GetConnectedSources()[0]
+    return UsdShade.Shader(src[0].source.GetPrim()), src[0].sourceName
+
+
+@pytest.mark.parametrize("path", [STUDIO] + [p for p in corpus_params()])
+def test_every_library_converts_and_validates(tmp_path, path):
+    if path is None:
+        pytest.skip("no corpus")
+    out = tmp_path / "x.usda"
+    convert_document(parse(open(path, "rb").read()), path, str(out))
+    assert validate(str(out)) == []
+    stage = Usd.Stage.Open(str(out))
+    for prim in stage.Traverse():
+        if prim.GetTypeName() == "Shader" and UsdShade.Shader(prim).GetIdAttr().Get() == "UsdPreviewSurface":
+            assert {i.GetBaseName() for i in UsdShade.Shader(prim).GetInputs()} <= SPEC_INPUTS
+
+
+def test_layout(tmp_path):
+    stage, _ = convert(tmp_path, b"newmtl red paint\nKd 1 0 0\nnewmtl caf\xe9\nKd 0 1 0\n")
+    root = stage.GetDefaultPrim()
+    assert root.GetPath() == Sdf.Path("/lib") and root.GetTypeName() == "Xform"
+    assert Usd.ModelAPI(root).GetKind() == "component"
+    assert stage.GetMetadata("upAxis") == "Y" and stage.GetMetadata("metersPerUnit") == 1.0
+    m = stage.GetPrimAtPath("/lib/Materials/red_paint")
+    assert m.GetTypeName() == "Material" and m.GetDisplayName() == "red paint"
+    assert stage.GetPrimAtPath("/lib/Materials/caf__").GetDisplayName() == "caf\u00e9"
+    mat = UsdShade.Material(m)
+    assert mat.GetSurfaceOutput().GetConnectedSources()[0][0].source.GetPath() == "/lib/Materials/red_paint/PreviewSurface"
+    reader = UsdShade.Shader(stage.GetPrimAtPath("/lib/Materials/red_paint/stReader"))
+    assert reader.GetIdAttr().Get() == "UsdPrimvarReader_float2"
+    assert reader.GetInput("varname").Get() == "st" and reader.GetInput("varname").GetTypeName() == "string"
+
+
+def test_colours_and_scalars(tmp_path):
+    stage, _ = convert(tmp_path, b"newmtl m\nKd 0.5\nKs 0.2 0.3 0.4\nKe 1 0.5 0\nNs 64\nNi 1.5\nd 0.25\nPc 0.3\n"
+                                 b"Pcr 0.2\nKa 0.1 0.1 0.1\nTf 1 0.9 0.8\nsharpness 200\nillum 2\nfoo bar\n")
+    assert tuple(value(stage, "m", "diffuseColor")) == pytest.approx((0.5, 0.5, 0.5))
+    assert tuple(value(stage, "m", "specularColor")) == pytest.approx((0.2, 0.3, 0.4))
+    assert value(stage, "m", "useSpecularWorkflow") == 1
+    assert tuple(value(stage, "m", "emissiveColor")) == pytest.approx((1, 0.5, 0))
+    assert value(stage, "m", "roughness") == pytest.approx((2 / 66) ** 0.25, rel=1e-6)
+    assert value(stage, "m", "ior") == pytest.approx(1.5) and value(stage, "m", "opacity") == pytest.approx(0.25)
+    assert value(stage, "m", "clearcoat") == pytest.approx(0.3)
+    assert value(stage, "m", "clearcoatRoughness") == pytest.approx(0.2)
+    kept = stage.GetPrimAtPath("/lib/Materials/m").GetCustomData()["mtlstudio"]
+    assert tuple(kept["Ka"]) == pytest.approx((0.1, 0.1, 0.1)) and kept["sharpness"] == 200
+    assert list(kept["unknown"]) == ["foo bar"] and kept["illum"] == 2
+
+
+def test_tr_one_is_opaque(tmp_path):
+    stage, _ = convert(tmp_path, b"newmtl m\nTr 1\nillum 2\n")
+    assert value(stage, "m", "opacity") == 1.0
+
+
+def test_metallic_workflow(tmp_path):
+    stage, _ = convert(tmp_path, b"newmtl m\nKd 1 1 1\nKs 0.5 0.5 0.5\nNs 10\nPm 0.8\nPr 0.3\n")
+    assert value(stage, "m", "useSpecularWorkflow") == 0
+    assert value(stage, "m", "metallic") == pytest.approx(0.8) and value(stage, "m", "roughness") == pytest.approx(0.3)
+    assert not surface(stage, "m").GetInput("specularColor")
+
+
+def test_textures(tmp_path):
+    text = (b"newmtl m\nKd 0.5 0.6 0.7\nmap_Kd -s 2 3 -o 0.1 0.2 -clamp on checker_diffuse.png\n"
+            b"map_d -imfchan r disc_alpha.png\nnorm -bm 0.5 bumps_normal.png\nnewmtl maya\nKd 0 0 0\n"
+            b"map_Kd checker_diffuse.png\nnewmtl h\nbump -bm 2 bumps_height.png\n"
+            b"newmtl lost\nKd 0.3 0.3 0.3\nmap_Kd nowhere.png\n")
+    stage, report = convert(tmp_path, text, textures=["checker_diffuse.png", "disc_alpha.png", "bumps_normal.png",
+                                                      "bumps_height.png"])
+    tex, out = source(stage, "m", "diffuseColor")
+    assert tex.GetIdAttr().Get() == "UsdUVTexture" and out == "rgb"
+    assert tex.GetInput("sourceColorSpace").Get() == "sRGB"
+    assert tuple(tex.GetInput("scale").Get()) == pytest.approx((0.5, 0.6, 0.7, 1.0))
+    assert tex.GetInput("wrapS").Get() == "clamp" and tex.GetInput("wrapT").Get() == "clamp"
+    assert tex.GetInput("file").Get().path == "../checker_diffuse.png"
+    xf = UsdShade.Shader(tex.GetInput("st").GetConnectedSources()[0][0].source.GetPrim())
+    assert xf.GetIdAttr().Get() == "UsdTransform2d"
+    assert tuple(xf.GetInput("scale").Get()) == (2, 3) and tuple(xf.GetInput("translation").Get()) == \
+        pytest.approx((0.1, 0.2))
+    op, out = source(stage, "m", "opacity")
+    assert out == "r" and op.GetInput("sourceColorSpace").Get() == "raw"
+    nrm, out = source(stage, "m", "normal")
+    assert nrm.GetInput("sourceColorSpace").Get() == "raw"
+    assert tuple(nrm.GetInput("scale").Get()) == (1, 1, 2, 1) and tuple(nrm.GetInput("bias").Get()) == \
+        (-0.5, -0.5, -1, 0)
+    maya, _ = source(stage, "maya", "diffuseColor")
+    assert not maya.GetInput("scale") or tuple(maya.GetInput("scale").Get()) == (1, 1, 1, 1)
+    assert any("Kd is 0 0 0 next to map_Kd" in w for w in report.warnings)
+    baked, _ = source(stage, "h", "normal")
+    assert baked.GetInput("file").Get().path.endswith("_normal.png")
+    assert os.path.exists(tmp_path / "out" / os.path.basename(baked.GetInput("file").Get().path))
+    assert tuple(value(stage, "lost", "diffuseColor")) == pytest.approx((0.3, 0.3, 0.3))
+    assert stage.GetPrimAtPath("/lib/Materials/lost").GetCustomData()["mtlstudio"]["map_Kd_missing"] == "nowhere.png"
+    assert any("nowhere.png" in w for w in report.warnings)
+
+
+def test_displacement_and_baked_roughness(tmp_path):
+    text = b"newmtl m\nNs 200\nmap_Ns stripes_specular.png\ndisp -mm 0.1 0.5 bumps_height.png\n"
+    stage, _ = convert(tmp_path, text, textures=["stripes_specular.png", "bumps_height.png"])
+    d, out = source(stage, "m", "displacement")
+    assert out == "r" and tuple(d.GetInput("scale").Get())[:3] == pytest.approx((0.5,) * 3)
+    assert tuple(d.GetInput("bias").Get())[:3] == pytest.approx((0.1,) * 3)
+    r, _ = source(stage, "m", "roughness")
+    assert r.GetInput("file").Get().path.endswith("_roughness.png")
+
+
+@pytest.mark.parametrize("mode", ["beckmann", "blender", "adobe"])
+@pytest.mark.parametrize("ns", [0.0, 1.0, 10.0, 96.0, 500.0, 1000.0])
+def test_roughness_round_trip(mode, ns):
+    ks = (0.5, 0.4, 0.3)
+    r = roughness_from_ns(ns, mode, ks)
+    assert 0.0 <= r <= 1.0
+    if mode == "blender" and ns >= 1000:
+        return
+    assert ns_from_roughness(r, mode, ks) == pytest.approx(ns, abs=1e-4, rel=1e-6)
+
+
+def test_roughness_modes(tmp_path):
+    text = b"newmtl m\nKs 0.5 0.5 0.5\nNs 100\n"
+    for mode, expected in (("beckmann", (2 / 102) ** 0.25), ("blender", 1 - (0.1) ** 0.5),
+                           ("adobe", (2 / (100 * 0.5 + 2)) ** 0.5)):
+        stage, _ = convert(tmp_path, text, name=mode, roughness=mode)
+        assert UsdShade.Shader(stage.GetPrimAtPath(f"/{mode}/Materials/m/PreviewSurface")).GetInput(
+            "roughness").Get() == pytest.approx(expected, rel=1e-6)
+
+
+# -- the CLI ---------------------------------------------------------------------------------
+def test_convert_cli(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert main(["convert", STUDIO, "-o", str(out), "--jobs", "1"]) == 0
+    assert (out / "studio.usda").exists()
+    assert main(["check", str(out / "studio.usda")]) == 0
+    assert main(["convert", STUDIO, "-o", str(out), "--jobs", "1"]) == 1  # exists
+    assert "use --force" in capsys.readouterr().err
+    assert main(["convert", STUDIO, "-o", str(out), "--jobs", "1", "--force", "--format", "usdc"]) == 0
+    assert main(["convert", STUDIO, "-o", str(out), "--jobs", "1", "--format", "usdz"]) == 0
+    import zipfile
+
+    names = zipfile.ZipFile(out / "studio.usdz").namelist()
+    assert names[0].endswith(".usdc") and any(n.endswith("checker_diffuse.png") for n in names)
+
+
+def test_convert_batch_goes_on_past_bad_inputs(tmp_path, capsys):
+    bad = tmp_path / "bad.mtl"
+    bad.write_bytes(b"newmtl a\nKd 1 1\n")
+    assert main(["convert", str(bad), STUDIO, "-o", str(tmp_path / "o"), "--jobs", "2"]) == 1
+    err = capsys.readouterr().err
+    assert f"{bad}:2:4: error: Kd expects 1 or 3 numbers, got 2 [arity]" in err
+    assert (tmp_path / "o" / "studio.usda").exists() and not (tmp_path / "o" / "bad.usda").exists()
+
+
+def test_check_reports_invalid_usd(tmp_path, capsys):
+    broken = tmp_path / "b.usda"
+    broken.write_text("#usda 1.0\ndef Material \"m\" {\n}\n")
+    code = main(["check", str(broken)])
+    out = capsys.readouterr().out
+    assert code in (0, 1) and "Traceback" not in out
+    junk = tmp_path / "j.usda"
+    junk.write_text("not usd at all")
+    assert main(["check", str(junk)]) == 1
