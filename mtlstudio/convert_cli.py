@@ -28,29 +28,43 @@ def _one(task):
     from .resolver import FileResolver
     from .usd_export import convert_document, package_usdz, validate
 
+    from .obj import ObjError
+    from .usd_export import convert_obj
+
     where = display_text(path)
     msgs = []
-    try:
-        doc, diags = check_file(path, allow_outside=allow_outside)
-    except OSError as e:
-        return path, out, False, [f"{where}:1:1: error: cannot read the file: {e.strerror or e}"]
-    errors = [d for d in diags if d.is_error]
-    if errors:
-        return path, out, False, [d.format(where) for d in errors]
-    if not doc.materials:
-        return path, out, False, [f"{where}: error: the file defines no material"]
-    resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=allow_outside)
+    if path.lower().endswith(".obj"):
+        def write(target):
+            return convert_obj(path, target, roughness=roughness, allow_outside=allow_outside)
+    else:
+        try:
+            doc, diags = check_file(path, allow_outside=allow_outside)
+        except OSError as e:
+            return path, out, False, [f"{where}:1:1: error: cannot read the file: {e.strerror or e}"]
+        errors = [d for d in diags if d.is_error]
+        if errors:
+            return path, out, False, [d.format(where) for d in errors]
+        if not doc.materials:
+            return path, out, False, [f"{where}: error: the file defines no material"]
+        resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=allow_outside)
+
+        def write(target):
+            return convert_document(doc, path, target, resolver=resolver, roughness=roughness)
     try:
         if fmt == "usdz":
             import tempfile
 
             with tempfile.TemporaryDirectory(dir=os.path.dirname(os.path.abspath(out))) as tmp:
                 staged = os.path.join(tmp, os.path.splitext(os.path.basename(out))[0] + ".usdc")
-                report = convert_document(doc, path, staged, resolver=resolver, roughness=roughness)
+                report = write(staged)
                 package_usdz(staged, out)
         else:
-            report = convert_document(doc, path, out, resolver=resolver, roughness=roughness)
+            report = write(out)
         problems = validate(out)
+    except ObjError as e:
+        return path, out, False, [f"{where}:{e.line}:{e.col}: error: {e.message}"]
+    except OSError as e:
+        return path, out, False, [f"{where}: error: {e}"]
     except Exception as e:  # USD raises Tf errors of many kinds
         return path, out, False, [f"{where}: error: {str(e).strip().splitlines()[-1] if str(e).strip() else e}"]
     msgs += [f"{where}: warning: {w}" for w in report.warnings]
@@ -67,7 +81,6 @@ def cmd_convert(args) -> int:
     from .thumbs import Progress, expand_inputs, safe_name
 
     files, missing = expand_inputs(args.inputs)
-    named = {os.path.normpath(p) for p in args.inputs}
     failed = 0
     for m in missing:
         print(f"{m}: error: no such file, folder or match", file=sys.stderr)
@@ -75,13 +88,6 @@ def cmd_convert(args) -> int:
     os.makedirs(args.output, exist_ok=True)
     tasks, taken = [], set()
     for f in files:
-        if f.lower().endswith(".obj"):
-            if os.path.normpath(f) in named:  # asked for by name: say it cannot be done
-                print(f"{f}: error: OBJ geometry export is not available yet; convert its .mtl", file=sys.stderr)
-                failed += 1
-            else:
-                print(f"{f}: note: skipped (OBJ geometry export is not available yet)", file=sys.stderr)
-            continue
         stem = safe_name(os.path.splitext(os.path.basename(f))[0])
         name, k = stem, 2
         while name.lower() in taken:

@@ -79,7 +79,35 @@ def diagnostics_md() -> str:
     return "\n".join(out) + "\n"
 
 
-PAGES = {"statements.md": statements_md, "diagnostics.md": diagnostics_md}
+def usd_mapping_md() -> str:
+    from .usd_export import OPTION_MAPPING, USD_MAPPING
+
+    out = ["# MTL to USD mapping", "",
+           "Generated from `mtlstudio/usd_export.py` and `mtlstudio/statements.py` by "
+           "`python -m mtlstudio.docgen`; do not edit by hand.", "",
+           "How `mtlstudio convert` writes each MTL statement into a `UsdPreviewSurface` network. "
+           "What UsdPreviewSurface has no input for is kept in the Material prim's `customData` "
+           "(`mtlstudio` dictionary) and listed by the command, so nothing is lost.", "",
+           "| MTL statement | UsdPreviewSurface input | How |", "|---|---|---|"]
+    for row in st.STATEMENTS:
+        if row.keyword == "newmtl":
+            out.append("| `newmtl` | the Material prim `/<Asset>/Materials/<name>` | a valid identifier; the MTL name "
+                       "as `displayName` when they differ |")
+            continue
+        target, how = USD_MAPPING.get(row.keyword, ("customData", "kept"))
+        target = f"`inputs:{target}`" if target != "customData" else "customData"
+        out.append(f"| `{row.keyword}` | {target} | {_cell(how)} |")
+    out.append("| unknown statements | customData | kept verbatim (`unknown`) |")
+    out += ["", "## Texture options", "", "| Option | USD |", "|---|---|"]
+    out += [f"| `-{k}` | {_cell(v)} |" for k, v in OPTION_MAPPING.items()]
+    out += ["", "Other options are kept in the MTL only. Every texture reads `st` through the material's "
+            "`UsdPrimvarReader_float2`, through a `UsdTransform2d` when `-s` or `-o` is given. A texture file "
+            "that does not exist is not connected (the constant is used) and its path is kept in customData "
+            "as `<statement>_missing`."]
+    return "\n".join(out) + "\n"
+
+
+PAGES = {"statements.md": statements_md, "diagnostics.md": diagnostics_md, "usd-mapping.md": usd_mapping_md}
 
 
 def main(argv=None) -> int:

@@ -34,6 +34,7 @@ class ObjPart:
     normals: np.ndarray | None  # (3t, 3), or None when no corner has one
     position_index: np.ndarray  # (3t,) index into the file's vertex list (for smooth normals)
     groups: list[str] = field(default_factory=list)  # o / g names that contributed
+    triangle_group: np.ndarray | None = None  # (t,) index into ObjModel.objects of each triangle, -1: none
 
 
 @dataclass
@@ -241,11 +242,12 @@ def _parse_fast(data: bytes) -> ObjModel:
         elif kw == "mtllib":
             if rest:
                 mtllibs.append(rest)
-        elif kw in ("o", "g") and rest:
-            objects.append(rest)
-            groups.append(rest)
+        elif kw in ("o", "g"):
+            if rest:
+                objects.append(rest)
+                groups.append(rest)
             grp_rows.append(r)
-            grp_ids.append(len(groups) - 1)
+            grp_ids.append(len(groups) - 1 if rest else -1)
     face_rows = np.flatnonzero(is_f)
     faces_text = _select(arr, starts, ends, is_f, 2)
     # corners per face: spaces between tokens (single spaces only on this path)
@@ -309,7 +311,8 @@ def _parse_fast(data: bytes) -> ObjModel:
             uv[c[:, 1] < 0] = 0.0
         nrm = vn[c[:, 2]] if len(vn) and (c[:, 2] >= 0).all() else None
         gids = sorted(set(fgrp[sel_t].tolist()) - {-1})
-        parts.append(ObjPart(mats[m] if m >= 0 else None, v[c[:, 0]], uv, nrm, c[:, 0], [groups[g] for g in gids]))
+        parts.append(ObjPart(mats[m] if m >= 0 else None, v[c[:, 0]], uv, nrm, c[:, 0], [groups[g] for g in gids],
+                             fgrp[sel_t]))
     warnings = [] if parts else [(0, "the OBJ has no faces")]
     return ObjModel(mtllibs, parts, v, warnings, objects)
 
@@ -328,6 +331,7 @@ def _parse_careful(data: bytes) -> ObjModel:
     # material -> (pos idx, uv idx, normal idx) corner lists
     corners: dict = {}
     groups: dict = {}
+    tri_groups: dict = {}
     current = None
     group = None
     order: list = []
@@ -381,10 +385,12 @@ def _parse_careful(data: bytes) -> ObjModel:
             if current not in corners:
                 corners[current] = []
                 groups[current] = []
+                tri_groups[current] = []
                 order.append(current)
             lst = corners[current]
             for k in range(1, len(face) - 1):
                 lst.extend((face[0], face[k], face[k + 1]))
+            tri_groups[current].extend([len(objects) - 1 if group is not None else -1] * (len(face) - 2))
             if group is not None and group not in groups[current]:
                 groups[current].append(group)
         elif kw == "usemtl":
@@ -409,7 +415,7 @@ def _parse_careful(data: bytes) -> ObjModel:
         nrm = nrm_all[np.maximum(c[:, 2], 0)] if (c[:, 2] >= 0).any() else None
         if nrm is not None and (c[:, 2] < 0).any():
             nrm = None  # mixed: recompute all of them
-        parts.append(ObjPart(mat, pos, uv, nrm, c[:, 0], groups[mat]))
+        parts.append(ObjPart(mat, pos, uv, nrm, c[:, 0], groups[mat], np.asarray(tri_groups[mat], np.int64)))
     if not parts:
         warnings.append((0, "the OBJ has no faces"))
     return ObjModel(mtllibs, parts, vertices, warnings, objects)

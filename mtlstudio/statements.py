@@ -17,7 +17,7 @@ References
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 # Value forms.  The parser has one function per form (see ``values.py``).
 NAME = "name"  # newmtl: the rest of the line
@@ -83,6 +83,7 @@ class Statement:
     options: tuple[str, ...] = ()
     group: str = ""
     doc: str = ""
+    usd: tuple[str, str] = ()  # (UsdPreviewSurface input or "customData", how), see usd_export.py
     extra: dict = field(default_factory=dict, compare=False, hash=False)
 
     @property
@@ -212,6 +213,41 @@ STATEMENTS: tuple[Statement, ...] = (
     Statement("map_Ps", MAP, "Sheen map", colorspace="linear", options=_SCALAR_MAP, group="pbr",
               doc="Scalar sheen map."),
 )
+
+# The USD column of the table (issue "MTL -> USD"): written here, joined to the rows below, so a
+# statement's USD mapping lives with the rest of its row.
+_USD: dict[str, tuple[str, str]] = {
+    "Kd": ("diffuseColor", "linear colour"),
+    "map_Kd": ("diffuseColor", "UsdUVTexture .rgb, sRGB, scale = Kd (1 with a warning when Kd is missing or 0 0 0)"),
+    "Ks": ("specularColor", "with useSpecularWorkflow = 1 (unless Pm or Pr is given)"),
+    "map_Ks": ("specularColor", "UsdUVTexture .rgb, sRGB, scale = Ks"),
+    "Ns": ("roughness", "(2/(Ns+2))^(1/4) (--roughness beckmann); 1-sqrt(Ns/1000) (blender); "
+                        "sqrt(2/(Ns lum(Ks)+2)) (adobe); not when Pr is given"),
+    "map_Ns": ("roughness", "a roughness texture baked through the same formula (PNG next to the output), raw"),
+    "Pr": ("roughness", "metallic workflow (useSpecularWorkflow = 0)"),
+    "map_Pr": ("roughness", "UsdUVTexture .r, raw"),
+    "Pm": ("metallic", "metallic workflow (useSpecularWorkflow = 0)"),
+    "map_Pm": ("metallic", "UsdUVTexture .r, raw"),
+    "d": ("opacity", "the effective opacity (d, else 1 - Tr; Tr 1 on illum 0-2 is opaque)"),
+    "Tr": ("opacity", "1 - Tr when there is no d"),
+    "map_d": ("opacity", "UsdUVTexture, raw, the channel -imfchan names (l or r: .r, m: .a; default .a with alpha)"),
+    "Ke": ("emissiveColor", "linear colour"),
+    "map_Ke": ("emissiveColor", "UsdUVTexture .rgb, sRGB, scale = Ke (or 1)"),
+    "Ni": ("ior", "as is"),
+    "Pc": ("clearcoat", "as is"),
+    "Pcr": ("clearcoatRoughness", "as is"),
+    "disp": ("displacement", "UsdUVTexture .r, raw, -mm base gain as bias and scale"),
+    "norm": ("normal", "UsdUVTexture .rgb, raw, scale (2,2,2,1) x -bm on x, y, bias (-1,-1,-1,0)"),
+    "bump": ("normal", "a 3-channel map: as norm; a 1-channel height map: baked into a tangent-space normal map "
+                       "(PNG next to the output)"),
+    "illum": ("customData", "kept (UsdPreviewSurface has no illumination model)"),
+    "Ka": ("customData", "kept"), "map_Ka": ("customData", "kept"), "Tf": ("customData", "kept"),
+    "sharpness": ("customData", "kept"), "decal": ("customData", "kept"), "refl": ("customData", "kept"),
+    "Ps": ("customData", "kept"), "map_Ps": ("customData", "kept"), "aniso": ("customData", "kept"),
+    "anisor": ("customData", "kept"), "map_aat": ("customData", "kept"),
+}
+STATEMENTS = tuple(replace(row, usd=_USD.get(row.keyword, ("customData", "kept") if row.form != NAME else ()))
+                   for row in STATEMENTS)
 
 #: canonical keyword -> row
 BY_KEYWORD: dict[str, Statement] = {s.keyword: s for s in STATEMENTS}

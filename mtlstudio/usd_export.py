@@ -18,40 +18,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import statements as st
 from .document import display_text
 from .semantics import effective_opacity
 
-#: statement -> (UsdPreviewSurface input or "customData", how) -- the docs table is generated from it
-USD_MAPPING: dict[str, tuple[str, str]] = {
-    "Kd": ("diffuseColor", "linear colour"),
-    "map_Kd": ("diffuseColor", "UsdUVTexture .rgb, sRGB, scale = Kd (1 with a warning when Kd is missing or 0 0 0)"),
-    "Ks": ("specularColor", "with useSpecularWorkflow = 1 (unless Pm or Pr is given)"),
-    "map_Ks": ("specularColor", "UsdUVTexture .rgb, sRGB, scale = Ks"),
-    "Ns": ("roughness", "(2/(Ns+2))^(1/4) (--roughness beckmann); 1-sqrt(Ns/1000) (blender); "
-                        "sqrt(2/(Ns lum(Ks)+2)) (adobe); not when Pr is given"),
-    "map_Ns": ("roughness", "a roughness texture baked through the same formula (PNG next to the output), raw"),
-    "Pr": ("roughness", "metallic workflow (useSpecularWorkflow = 0)"),
-    "map_Pr": ("roughness", "UsdUVTexture .r, raw"),
-    "Pm": ("metallic", "metallic workflow (useSpecularWorkflow = 0)"),
-    "map_Pm": ("metallic", "UsdUVTexture .r, raw"),
-    "d": ("opacity", "the effective opacity (d, else 1 - Tr; Tr 1 on illum 0-2 is opaque)"),
-    "Tr": ("opacity", "1 - Tr when there is no d"),
-    "map_d": ("opacity", "UsdUVTexture, raw, the channel -imfchan names (l or r: .r, m: .a; default .a with alpha)"),
-    "Ke": ("emissiveColor", "linear colour"),
-    "map_Ke": ("emissiveColor", "UsdUVTexture .rgb, sRGB, scale = Ke (or 1)"),
-    "Ni": ("ior", "as is"),
-    "Pc": ("clearcoat", "as is"),
-    "Pcr": ("clearcoatRoughness", "as is"),
-    "disp": ("displacement", "UsdUVTexture .r, raw, -mm base gain as bias and scale"),
-    "norm": ("normal", "UsdUVTexture .rgb, raw, scale (2,2,2,1) x -bm on x, y, bias (-1,-1,-1,0)"),
-    "bump": ("normal", "a 3-channel map: as norm; a 1-channel height map: baked into a tangent-space normal map "
-                       "(PNG next to the output)"),
-    "illum": ("customData", "kept (UsdPreviewSurface has no illumination model)"),
-    "Ka": ("customData", "kept"), "map_Ka": ("customData", "kept"), "Tf": ("customData", "kept"),
-    "sharpness": ("customData", "kept"), "decal": ("customData", "kept"), "refl": ("customData", "kept"),
-    "Ps": ("customData", "kept"), "map_Ps": ("customData", "kept"), "aniso": ("customData", "kept"),
-    "anisor": ("customData", "kept"), "map_aat": ("customData", "kept"),
-}
+#: statement -> (UsdPreviewSurface input or "customData", how): read from the statement table's rows
+USD_MAPPING: dict[str, tuple[str, str]] = {row.keyword: row.usd for row in st.STATEMENTS if row.usd}
 #: texture options -> how they map
 OPTION_MAPPING = {
     "s": "UsdTransform2d scale (u, v)", "o": "UsdTransform2d translation (u, v)",
@@ -424,35 +396,44 @@ def _plain(v):
     return v if isinstance(v, (bool, int, float, str)) else str(v)
 
 
-def convert_document(doc, src_path: str, out_path: str, *, roughness: str = "beckmann", resolver=None) -> Report:
-    """Write the MTL document's materials to a USD file (usda or usdc by extension), atomically."""
+def _begin(out_path: str, report: Report, resolver, roughness: str):
+    """A new layer with the root Xform and its Materials scope, and the author for materials."""
     from pxr import Sdf
 
-    from .resolver import FileResolver
-
-    report = Report()
-    out_dir = os.path.dirname(os.path.abspath(out_path))
-    resolver = resolver or FileResolver(os.path.dirname(os.path.abspath(src_path)))
     layer = Sdf.Layer.CreateAnonymous(os.path.splitext(out_path)[1])
     asset = _identifier(_stem(out_path), set()) or "Asset"
-    used: set = set()
-    author = _Author(layer, out_dir, resolver, report, roughness, {})
+    author = _Author(layer, os.path.dirname(os.path.abspath(out_path)), resolver, report, roughness, {})
     author.out_name = out_path
-    first = {}
+    layer.pseudoRoot.SetInfo("upAxis", "Y")
+    layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
+    root = Sdf.PrimSpec(layer, asset, Sdf.SpecifierDef, "Xform")
+    root.SetInfo("kind", "component")
+    layer.defaultPrim = asset
+    scope = Sdf.PrimSpec(root, "Materials", Sdf.SpecifierDef, "Scope")
+    return layer, root, scope, author
+
+
+def _write_materials(materials, scope, author, report) -> dict:
+    """Author every material; returns MTL name (first definition wins) -> material prim path."""
+    from pxr import Sdf
+
+    used: set = set()
+    paths: dict = {}
+    first: dict = {}
     with Sdf.ChangeBlock():
-        layer.pseudoRoot.SetInfo("upAxis", "Y")
-        layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
-        root = Sdf.PrimSpec(layer, asset, Sdf.SpecifierDef, "Xform")
-        root.SetInfo("kind", "component")
-        layer.defaultPrim = asset
-        scope = Sdf.PrimSpec(root, "Materials", Sdf.SpecifierDef, "Scope")
-        for mat in doc.materials:
+        for mat in materials:
             if mat.name in first:
                 report.warnings.append(f"material '{mat.display_name}' (line {mat.line}) repeats the name of line "
                                        f"{first[mat.name]}; written as a separate material")
             first.setdefault(mat.name, mat.line)
-            author.material(scope, _identifier(mat.name, used), mat)
+            prim = author.material(scope, _identifier(mat.name, used), mat)
+            paths.setdefault(mat.name, prim.path)
             report.materials += 1
+    return paths
+
+
+def _save(layer, out_path: str) -> None:
+    out_dir = os.path.dirname(os.path.abspath(out_path))
     fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(out_path) + ".", suffix=os.path.splitext(out_path)[1],
                                dir=out_dir)
     os.close(fd)
@@ -463,6 +444,104 @@ def convert_document(doc, src_path: str, out_path: str, *, roughness: str = "bec
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def convert_document(doc, src_path: str, out_path: str, *, roughness: str = "beckmann", resolver=None) -> Report:
+    """Write the MTL document's materials to a USD file (usda or usdc by extension), atomically."""
+    from .resolver import FileResolver
+
+    report = Report()
+    resolver = resolver or FileResolver(os.path.dirname(os.path.abspath(src_path)))
+    layer, _, scope, author = _begin(out_path, report, resolver, roughness)
+    _write_materials(doc.materials, scope, author, report)
+    _save(layer, out_path)
+    return report
+
+
+def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", allow_outside: bool = False) -> Report:
+    """An OBJ asset: a Mesh per object / group (points, normals and st, face-varying), GeomSubsets
+    per material with MaterialBindingAPI, and the materials of its mtllibs.  Raises ``ObjError``."""
+    from pxr import Gf, Sdf, Usd, UsdGeom, UsdShade, Vt
+
+    from .document import parse
+    from .obj import parse_obj, smooth_normals
+    from .resolver import FileResolver
+
+    with open(obj_path, "rb") as f:
+        model = parse_obj(f.read())
+    smooth_normals(model)
+    report = Report()
+    folder = os.path.dirname(os.path.abspath(obj_path))
+    materials, resolvers = [], {}
+    for lib in model.mtllibs:
+        path = os.path.normpath(os.path.join(folder, lib.replace("\\", "/")))
+        try:
+            with open(path, "rb") as f:
+                doc = parse(f.read())
+        except OSError as e:
+            report.warnings.append(f"mtllib '{display_text(lib)}': cannot read ({e.strerror or e})")
+            continue
+        materials += doc.materials
+        resolvers[id(doc)] = path
+    resolver = FileResolver(folder, allow_outside=allow_outside)
+    layer, root, scope, author = _begin(out_path, report, resolver, roughness)
+    paths = _write_materials(materials, scope, author, report)
+    stage = Usd.Stage.Open(layer)
+    geom = UsdGeom.Scope.Define(stage, root.path.AppendChild("Geom"))
+    # one mesh per object / group, its faces in file order per material
+    groups = sorted({int(g) for p in model.parts for g in np.unique(p.triangle_group)})
+    used: set = set()
+    for g in groups:
+        name = _identifier(model.objects[g] if g >= 0 else "mesh", used)
+        pos, nrm, uv, mats, has_uv = [], [], [], [], False
+        for k, part in enumerate(model.parts):
+            sel = np.flatnonzero(part.triangle_group == g)
+            if not len(sel):
+                continue
+            corners = (sel[:, None] * 3 + np.arange(3)).reshape(-1)
+            pos.append(part.positions[corners])
+            nrm.append(part.normals[corners])
+            uv.append(part.uvs[corners] if part.uvs is not None else np.zeros((len(corners), 2)))
+            has_uv |= part.uvs is not None
+            mats.append(np.full(len(sel), k))
+        P, N, T, M = np.vstack(pos), np.vstack(nrm), np.vstack(uv), np.concatenate(mats)
+        mesh = UsdGeom.Mesh.Define(stage, geom.GetPath().AppendChild(name))
+        mesh.CreateSubdivisionSchemeAttr("none")
+        mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(P.astype(np.float32)))
+        mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(M), 3, np.int32)))
+        mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(np.arange(len(P), dtype=np.int32)))
+        mesh.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(*P.min(axis=0)), Gf.Vec3f(*P.max(axis=0))]))
+        mesh.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(N.astype(np.float32)))
+        mesh.SetNormalsInterpolation(UsdGeom.Tokens.faceVarying)
+        if has_uv:
+            st_pv = UsdGeom.PrimvarsAPI(mesh).CreatePrimvar("st", Sdf.ValueTypeNames.TexCoord2fArray,
+                                                            UsdGeom.Tokens.faceVarying)
+            st_pv.Set(Vt.Vec2fArray.FromNumpy(T.astype(np.float32)))
+        bind_api = UsdShade.MaterialBindingAPI.Apply(mesh.GetPrim())
+        kinds = list(dict.fromkeys(M.tolist()))
+
+        def material_of(k):
+            mname = model.parts[k].material
+            if mname in paths:
+                return UsdShade.Material(stage.GetPrimAtPath(paths[mname]))
+            if mname is not None:
+                report.warnings.append(f"usemtl '{display_text(mname)}' is not in any mtllib: faces left unbound")
+            return None
+
+        if len(kinds) == 1:
+            m = material_of(kinds[0])
+            if m is not None:
+                bind_api.Bind(m)
+            continue
+        for k in kinds:
+            m = material_of(k)
+            sub = UsdGeom.Subset.CreateGeomSubset(mesh, _identifier(model.parts[k].material or "unbound", set()),
+                                                  UsdGeom.Tokens.face,
+                                                  Vt.IntArray.FromNumpy(np.flatnonzero(M == k).astype(np.int32)),
+                                                  "materialBind", UsdGeom.Tokens.nonOverlapping)
+            if m is not None:
+                UsdShade.MaterialBindingAPI.Apply(sub.GetPrim()).Bind(m)
+    _save(layer, out_path)
     return report
 
 

@@ -19,6 +19,7 @@ def same(a, b):
         if pa.normals is not None:
             assert np.array_equal(pa.normals, pb.normals)
         assert pa.groups == pb.groups
+        assert np.array_equal(pa.triangle_group, pb.triangle_group)
 
 
 CASES = {

@@ -199,3 +199,64 @@ def test_check_reports_invalid_usd(tmp_path, capsys):
     junk = tmp_path / "j.usda"
     junk.write_text("not usd at all")
     assert main(["check", str(junk)]) == 1
+
+
+def test_obj_geometry(tmp_path):
+    from pxr import UsdGeom
+
+    from mtlstudio.usd_export import convert_obj
+
+    out = tmp_path / "scene.usda"
+    convert_obj(os.path.join(SAMPLES, "studio_scene.obj"), str(out))
+    assert validate(str(out)) == []
+    stage = Usd.Stage.Open(str(out))
+    meshes = [p for p in stage.Traverse() if p.GetTypeName() == "Mesh"]
+    assert [m.GetName() for m in meshes] == ["plinth", "crate", "pyramid"]
+    crate = UsdGeom.Mesh(meshes[1])
+    assert len(crate.GetFaceVertexCountsAttr().Get()) == 12  # 6 quads as triangles
+    st = UsdGeom.PrimvarsAPI(crate).GetPrimvar("st")
+    assert st and st.GetInterpolation() == "faceVarying"
+    assert crate.GetNormalsInterpolation() == "faceVarying"
+    bound = UsdShade.MaterialBindingAPI(crate.GetPrim()).GetDirectBinding().GetMaterialPath()
+    assert bound == "/scene/Materials/checker_wood"
+    assert stage.GetPrimAtPath("/scene/Materials/matte_clay")  # every material of the mtllib
+
+
+def test_obj_geometry_with_subsets(tmp_path):
+    from pxr import UsdGeom
+
+    from mtlstudio.usd_export import convert_obj
+
+    (tmp_path / "two.mtl").write_bytes(b"newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n")
+    (tmp_path / "two.obj").write_bytes(b"mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nusemtl red\nf 1 2 3\n"
+                                       b"usemtl blue\nf 2 4 3\nusemtl nothere\nf 1 3 4\n")
+    out = tmp_path / "two.usda"
+    report = convert_obj(str(tmp_path / "two.obj"), str(out))
+    assert validate(str(out)) == []
+    stage = Usd.Stage.Open(str(out))
+    mesh = UsdGeom.Mesh(stage.GetPrimAtPath("/two/Geom/mesh"))
+    subsets = UsdGeom.Subset.GetGeomSubsets(mesh, "face", "materialBind")
+    assert sorted(s.GetPrim().GetName() for s in subsets) == ["blue", "nothere", "red"]
+    red = next(s for s in subsets if s.GetPrim().GetName() == "red")
+    assert list(red.GetIndicesAttr().Get()) == [0]
+    assert UsdShade.MaterialBindingAPI(red.GetPrim()).GetDirectBinding().GetMaterialPath() == "/two/Materials/red"
+    assert any("nothere" in w for w in report.warnings)
+
+
+def test_convert_cli_obj(tmp_path, capsys):
+    assert main(["convert", os.path.join(SAMPLES, "studio_scene.obj"), "-o", str(tmp_path), "--jobs", "1",
+                 "--format", "usdz"]) == 0
+    assert (tmp_path / "studio_scene.usdz").exists()
+    broken = tmp_path / "broken.obj"
+    broken.write_bytes(b"v 0 0 0\nf 1 2 3\n")
+    assert main(["convert", str(broken), "-o", str(tmp_path / "o"), "--jobs", "1"]) == 1
+    assert f"{broken}:2:3: error:" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("path", corpus_params("**/*.obj"))
+def test_corpus_objs_convert_and_validate(tmp_path, path):
+    from mtlstudio.usd_export import convert_obj
+
+    out = tmp_path / "x.usdc"
+    convert_obj(path, str(out))
+    assert validate(str(out)) == []
