@@ -33,6 +33,14 @@ def _one(task):
 
     where = display_text(path)
     msgs = []
+    if path.lower().endswith((".usd", ".usda", ".usdc", ".usdz")):
+        from .usd_import import usd_to_mtl
+
+        try:
+            warnings = usd_to_mtl(path, out, roughness=roughness)
+        except Exception as e:  # a file USD cannot open
+            return path, out, False, [f"{where}: error: {str(e).strip().splitlines()[-1] if str(e).strip() else e}"]
+        return path, out, True, [f"{where}: warning: {w}" for w in warnings]
     if path.lower().endswith(".obj"):
         def write(target):
             return convert_obj(path, target, roughness=roughness, allow_outside=allow_outside)
@@ -93,7 +101,8 @@ def cmd_convert(args) -> int:
         while name.lower() in taken:
             name, k = f"{stem}-{k}", k + 1
         taken.add(name.lower())
-        out = os.path.join(args.output, f"{name}.{args.format}")
+        is_usd = f.lower().endswith((".usd", ".usda", ".usdc", ".usdz"))
+        out = os.path.join(args.output, f"{name}.{'mtl' if is_usd else args.format}")  # USD comes back as MTL
         if os.path.exists(out) and not args.force:
             print(f"{out}: error: exists (use --force to overwrite)", file=sys.stderr)
             failed += 1

@@ -260,3 +260,49 @@ def test_corpus_objs_convert_and_validate(tmp_path, path):
     out = tmp_path / "x.usdc"
     convert_obj(path, str(out))
     assert validate(str(out)) == []
+
+
+def test_mtl_usd_mtl_round_trip(tmp_path):
+    from mtlstudio.usd_import import usd_to_mtl
+
+    src = tmp_path / "lib.mtl"
+    textures = ["checker_diffuse.png", "stripes_specular.png", "bumps_normal.png", "disc_alpha.png"]
+    for t in textures:
+        shutil.copyfile(os.path.join(SAMPLES, "textures", t), tmp_path / t)
+    text = (b"newmtl a\nKa 0.1 0.1 0.1\nKd 0.5 0.25 0.125\nKs 0.3 0.3 0.3\nKe 0.1 0 0\nNs 96\nNi 1.45\nd 0.75\n"
+            b"illum 2\nTf 1 0.9 0.8\nmystery 1 2 3\nmap_Kd -s 2 3 -o 0.25 0.5 checker_diffuse.png\n"
+            b"map_Ks stripes_specular.png\nnorm -bm 0.5 bumps_normal.png\nmap_d -imfchan r disc_alpha.png\n"
+            b"newmtl b\nKd 1 0 0\nNs 7.5\n")
+    src.write_bytes(text)
+    for mode in ("beckmann", "blender", "adobe"):
+        usd = tmp_path / f"{mode}.usda"
+        convert_document(parse(text), str(src), str(usd), roughness=mode)
+        back = tmp_path / f"{mode}.mtl"
+        usd_to_mtl(str(usd), str(back), roughness=mode)
+        a, b = parse(text), parse(back.read_bytes())
+        for name in ("a", "b"):
+            ma, mb = a.material(name), b.material(name)
+            for key in ("Kd", "Ks", "Ke", "Ka", "Tf"):
+                if ma.get(key) is not None:
+                    assert mb[key].rgb == pytest.approx(ma[key].rgb, abs=1e-6), (mode, name, key)
+            assert mb["Ns"] == pytest.approx(ma["Ns"], abs=1e-4), (mode, name)
+            for key in ("Ni", "d", "illum"):
+                if ma.get(key) is not None:
+                    assert mb.get(key) == ma.get(key) or mb[key] == pytest.approx(ma[key])
+        for key in ("map_Kd", "map_Ks", "norm", "map_d"):
+            ta, tb = a.material("a")[key], b.material("a")[key]
+            assert os.path.basename(tb.path) == ta.path
+            assert tb.option("s")[:2] == pytest.approx(ta.option("s")[:2])
+            assert tb.option("o")[:2] == pytest.approx(ta.option("o")[:2])
+        assert b.material("a")["norm"].option("bm") == pytest.approx(0.5)
+        assert [ln.keyword for ln in b.material("a").unknown_statements()] == ["mystery"]
+
+
+def test_convert_cli_usd_to_mtl(tmp_path):
+    out = tmp_path / "o"
+    assert main(["convert", STUDIO, "-o", str(out), "--jobs", "1"]) == 0
+    assert main(["convert", str(out / "studio.usda"), "-o", str(tmp_path / "back"), "--jobs", "1"]) == 0
+    back = tmp_path / "back" / "studio.mtl"
+    assert main(["check", str(back)]) == 0
+    assert [m.name for m in parse(back.read_bytes()).materials] == [m.name for m in parse(open(STUDIO, "rb").read())
+                                                                     .materials]
