@@ -78,19 +78,20 @@ class _Author:
     """Writes one material network into an Sdf layer."""
 
     def __init__(self, layer, out_dir: str, resolver, report: Report, roughness: str, assets: dict):
+        from pxr import Gf, Sdf
+
+        self.Sdf, self.Gf, self.T = Sdf, Gf, Sdf.ValueTypeNames
         self.layer, self.out_dir, self.resolver, self.report = layer, out_dir, resolver, report
         self.roughness = roughness
         self.assets = assets  # texture file on disk -> asset path written
 
     # -- Sdf helpers ------------------------------------------------------------------------
     def prim(self, parent, name, type_name):
-        from pxr import Sdf
-
+        Sdf = self.Sdf
         return Sdf.PrimSpec(parent, name, Sdf.SpecifierDef, type_name)
 
     def attr(self, prim, name, type_name, value=None, *, uniform=False):
-        from pxr import Sdf
-
+        Sdf = self.Sdf
         a = Sdf.AttributeSpec(prim, name, type_name, Sdf.VariabilityUniform if uniform else Sdf.VariabilityVarying)
         if value is not None:
             a.default = value
@@ -101,9 +102,7 @@ class _Author:
 
     # -- the network ------------------------------------------------------------------------
     def material(self, parent, ident, mat):
-        from pxr import Gf, Sdf
-
-        T = Sdf.ValueTypeNames
+        Gf, T = self.Gf, self.T
         m = self.prim(parent, ident, "Material")
         if ident != display_text(mat.name):
             m.SetInfo("displayName", display_text(mat.name))
@@ -118,7 +117,8 @@ class _Author:
         self.m, self.shader, self.st_out, self.mat = m, shader, st_out, mat
         kept: dict = {"mtl_name": display_text(mat.name)}
 
-        get = mat.get
+        # one pass over the material's lines (the last of a repeated statement wins, as for look-ups)
+        get = {ln.key: ln.value for ln in mat.lines if ln.key is not None and ln.value is not None}.get
         kd = _rgb(get("Kd"))
         ks = _rgb(get("Ks"))
         metallic = get("Pm") is not None or get("Pr") is not None
@@ -208,11 +208,9 @@ class _Author:
     def texture(self, key, tmap, colorspace, channel, *, scale=None, bias=None, factor_key=None, kept=None,
                 file_path=None):
         """A UsdUVTexture for ``tmap`` (or an already baked ``file_path``); its output path, or None."""
-        from pxr import Gf, Sdf
-
+        Gf, Sdf, T = self.Gf, self.Sdf, self.T
         if tmap is None:
             return None
-        T = Sdf.ValueTypeNames
         if file_path is None:
             r = self.resolver.resolve(tmap.path)
             if not r.found:

@@ -1,0 +1,96 @@
+"""MTL/OBJ -> USD speed, against Blender 5 as a Python module, in the same run.
+
+* Every corpus OBJ (geometry and its materials) and a generated 10,000-material library.
+* mtlstudio: ``usd_export.convert_obj`` / ``convert_document`` in-process.
+* Blender: ``bpy.ops.wm.obj_import`` then ``bpy.ops.wm.usd_export``, in-process in a Python that has
+  ``bpy`` (``pip install bpy``; it pins its own numpy, so give it a venv of its own and pass
+  ``--blender-python PATH/bin/python``).  The library goes to Blender as an OBJ with one triangle
+  per material (Blender imports materials only with geometry).
+Goal (issue 4): at least 3x faster than Blender per asset.
+
+Run: ``python benchmarks/bench_convert.py --blender-python /tmp/bpyvenv/bin/python [--materials 10000]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+from mtlstudio import parse  # noqa: E402
+from mtlstudio.usd_export import convert_document, convert_obj  # noqa: E402
+
+
+def library(n: int, folder: str) -> tuple[str, str]:
+    mtl = os.path.join(folder, "lib.mtl")
+    obj = os.path.join(folder, "lib.obj")
+    with open(mtl, "w") as f:
+        for i in range(n):
+            f.write(f"newmtl m{i:05d}\nKa 0.1 0.1 0.1\nKd {i % 7 / 7:.3f} 0.5 0.2\nKs 0.5 0.5 0.5\nNs {10 + i % 500}\n"
+                    f"d 1\nillum 2\n\n")
+    with open(obj, "w") as f:
+        f.write("mtllib lib.mtl\n")
+        for i in range(n):
+            f.write(f"v {i} 0 0\nv {i} 1 0\nv {i} 0 1\nusemtl m{i:05d}\nf -3 -2 -1\n")
+    return mtl, obj
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--corpus", default=os.path.join(os.path.dirname(ROOT), "shared", "corpus"))
+    ap.add_argument("--materials", type=int, default=10_000)
+    ap.add_argument("--blender-python", default=None, help="a python with bpy (default: skip Blender)")
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args()
+    objs = sorted(glob.glob(os.path.join(args.corpus, "**", "*.obj"), recursive=True))
+    with tempfile.TemporaryDirectory() as tmp:
+        mtl, lib_obj = library(args.materials, tmp)
+        ours = {}
+        for path in objs:
+            ts = []
+            for _ in range(args.repeat):
+                t = time.perf_counter()
+                convert_obj(path, os.path.join(tmp, "ours.usdc"))
+                ts.append(time.perf_counter() - t)
+            ours[path] = min(ts)
+        t = time.perf_counter()
+        convert_document(parse(open(mtl, "rb").read()), mtl, os.path.join(tmp, "lib.usdc"))
+        ours["library"] = time.perf_counter() - t
+        t = time.perf_counter()
+        convert_obj(lib_obj, os.path.join(tmp, "libobj.usdc"))
+        ours["library as OBJ"] = time.perf_counter() - t
+        theirs = None
+        if args.blender_python:
+            out = subprocess.run([args.blender_python, os.path.join(ROOT, "benchmarks", "blender_convert.py"), tmp,
+                                  *objs, lib_obj], capture_output=True, text=True)
+            line = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
+            if out.returncode != 0 or not line:
+                print("Blender run failed:", out.stderr[-2000:])
+            else:
+                theirs = json.loads(line[-1])
+                theirs["library as OBJ"] = theirs.pop(lib_obj)
+    print(f"{'asset':32s} {'mtlstudio ms':>12s} {'Blender ms':>11s} {'speed-up':>9s}")
+    worst = None
+    for key in objs + ["library as OBJ", "library"]:
+        o = ours[key] * 1e3
+        name = os.path.basename(key) if key in objs else f"{key} ({args.materials} materials)"
+        if theirs and key in theirs:
+            b = theirs[key] * 1e3
+            worst = min(worst or 1e9, b / o)
+            print(f"{name:32s} {o:12.1f} {b:11.1f} {b / o:8.1f}x")
+        else:
+            print(f"{name:32s} {o:12.1f}")
+    if worst is not None:
+        print(f"worst speed-up {worst:.1f}x (goal >= 3x: {'met' if worst >= 3 else 'NOT met'})")
+
+
+if __name__ == "__main__":
+    main()
