@@ -43,7 +43,7 @@ def _one(task):
         return path, out, True, [f"{where}: warning: {w}" for w in warnings]
     if path.lower().endswith(".obj"):
         def write(target):
-            return convert_obj(path, target, roughness=roughness, allow_outside=allow_outside)
+            return convert_obj(path, target, roughness=roughness, allow_outside=allow_outside, usdz=fmt == "usdz")
     else:
         try:
             doc, diags = check_file(path, allow_outside=allow_outside)
@@ -57,7 +57,7 @@ def _one(task):
         resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=allow_outside)
 
         def write(target):
-            return convert_document(doc, path, target, resolver=resolver, roughness=roughness)
+            return convert_document(doc, path, target, resolver=resolver, roughness=roughness, usdz=fmt == "usdz")
     try:
         if fmt == "usdz":
             import tempfile

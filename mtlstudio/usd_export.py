@@ -31,6 +31,8 @@ OPTION_MAPPING = {
     "mm": "displacement bias and scale", "imfchan": "which output of the texture is connected",
 }
 ROUGHNESS_MODES = ("beckmann", "blender", "adobe")
+#: image formats a usdz package may hold (the usdz specification: PNG, JPEG, OpenEXR)
+USDZ_IMAGE_FORMATS = (".png", ".jpg", ".jpeg", ".exr")
 
 
 def roughness_from_ns(ns: float, mode: str = "beckmann", ks=(1.0, 1.0, 1.0)) -> float:
@@ -199,9 +201,17 @@ class _Author:
         return m
 
     def _asset(self, path: str) -> str:
-        """The asset path to write for a texture file: relative to the output's folder."""
+        """The asset path to write for a texture file: relative to the output's folder.  For a usdz
+        package, formats the usdz spec does not allow (TGA, BMP, TIFF, DDS...) are converted to PNG
+        next to the output first."""
         hit = self.assets.get(path)
         if hit is None:
+            if self.usdz and os.path.splitext(path)[1].lower() not in USDZ_IMAGE_FORMATS:
+                png = os.path.join(self.out_dir, f"{len(self.assets):03d}_{_stem(path)}.png")
+                _convert_to_png(path, png)
+                self.report.warnings.append(f"texture '{os.path.basename(path)}' converted to PNG for the usdz "
+                                            "package")
+                path = png
             hit = self.assets[path] = os.path.relpath(path, self.out_dir).replace(os.sep, "/")
         return hit
 
@@ -347,6 +357,23 @@ def _write_png(path, px):
     os.replace(tmp, path)
 
 
+def _convert_to_png(src: str, dst: str) -> None:
+    import OpenImageIO as oiio
+
+    buf = oiio.ImageBuf(src)
+    if buf.has_error:
+        raise OSError(f"{src}: cannot read the texture: {buf.geterror()}")
+    spec = buf.spec()
+    if spec.format not in (oiio.UINT8, oiio.UINT16):
+        buf = oiio.ImageBufAlgo.copy(buf, oiio.UINT16)  # float data: 16-bit PNG keeps most of it
+    fd, tmp = tempfile.mkstemp(suffix=".png", dir=os.path.dirname(os.path.abspath(dst)))
+    os.close(fd)
+    if not buf.write(tmp):
+        os.unlink(tmp)
+        raise OSError(f"{dst}: cannot write: {buf.geterror()}")
+    os.replace(tmp, dst)
+
+
 def _channels(path: str) -> int:
     import OpenImageIO as oiio
 
@@ -394,7 +421,7 @@ def _plain(v):
     return v if isinstance(v, (bool, int, float, str)) else str(v)
 
 
-def _begin(out_path: str, report: Report, resolver, roughness: str):
+def _begin(out_path: str, report: Report, resolver, roughness: str, usdz: bool = False):
     """A new layer with the root Xform and its Materials scope, and the author for materials."""
     from pxr import Sdf
 
@@ -402,6 +429,7 @@ def _begin(out_path: str, report: Report, resolver, roughness: str):
     asset = _identifier(_stem(out_path), set()) or "Asset"
     author = _Author(layer, os.path.dirname(os.path.abspath(out_path)), resolver, report, roughness, {})
     author.out_name = out_path
+    author.usdz = usdz
     layer.pseudoRoot.SetInfo("upAxis", "Y")
     layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
     root = Sdf.PrimSpec(layer, asset, Sdf.SpecifierDef, "Xform")
@@ -444,19 +472,22 @@ def _save(layer, out_path: str) -> None:
             os.unlink(tmp)
 
 
-def convert_document(doc, src_path: str, out_path: str, *, roughness: str = "beckmann", resolver=None) -> Report:
-    """Write the MTL document's materials to a USD file (usda or usdc by extension), atomically."""
+def convert_document(doc, src_path: str, out_path: str, *, roughness: str = "beckmann", resolver=None,
+                     usdz: bool = False) -> Report:
+    """Write the MTL document's materials to a USD file (usda or usdc by extension), atomically.
+    ``usdz``: the file will be packaged; textures in other formats than PNG / JPEG / EXR become PNG."""
     from .resolver import FileResolver
 
     report = Report()
     resolver = resolver or FileResolver(os.path.dirname(os.path.abspath(src_path)))
-    layer, _, scope, author = _begin(out_path, report, resolver, roughness)
+    layer, _, scope, author = _begin(out_path, report, resolver, roughness, usdz)
     _write_materials(doc.materials, scope, author, report)
     _save(layer, out_path)
     return report
 
 
-def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", allow_outside: bool = False) -> Report:
+def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", allow_outside: bool = False,
+                usdz: bool = False) -> Report:
     """An OBJ asset: a Mesh per object / group (points, normals and st, face-varying), GeomSubsets
     per material with MaterialBindingAPI, and the materials of its mtllibs.  Raises ``ObjError``."""
     from pxr import Gf, Sdf, Usd, UsdGeom, UsdShade, Vt
@@ -482,7 +513,7 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
         materials += doc.materials
         resolvers[id(doc)] = path
     resolver = FileResolver(folder, allow_outside=allow_outside)
-    layer, root, scope, author = _begin(out_path, report, resolver, roughness)
+    layer, root, scope, author = _begin(out_path, report, resolver, roughness, usdz)
     paths = _write_materials(materials, scope, author, report)
     stage = Usd.Stage.Open(layer)
     geom = UsdGeom.Scope.Define(stage, root.path.AppendChild("Geom"))

@@ -306,3 +306,32 @@ def test_convert_cli_usd_to_mtl(tmp_path):
     assert main(["check", str(back)]) == 0
     assert [m.name for m in parse(back.read_bytes()).materials] == [m.name for m in parse(open(STUDIO, "rb").read())
                                                                      .materials]
+
+
+def test_usdz_converts_other_texture_formats_to_png(tmp_path):
+    import zipfile
+
+    import OpenImageIO as oiio
+
+    buf = oiio.ImageBuf(os.path.join(SAMPLES, "textures", "checker_diffuse.png"))
+    buf.write(str(tmp_path / "wood.tga"))
+    (tmp_path / "t.mtl").write_bytes(b"newmtl m\nKd 1 1 1\nmap_Kd wood.tga\n")
+    assert main(["convert", str(tmp_path / "t.mtl"), "-o", str(tmp_path / "o"), "--format", "usdz",
+                 "--jobs", "1"]) == 0
+    names = zipfile.ZipFile(tmp_path / "o" / "t.usdz").namelist()
+    assert any(n.endswith("wood.png") for n in names) and not any(n.endswith(".tga") for n in names)
+    assert main(["check", str(tmp_path / "o" / "t.usdz")]) == 0
+
+
+def test_outside_textures_are_not_packed(tmp_path):
+    import zipfile
+
+    (tmp_path / "lib").mkdir()
+    shutil.copyfile(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), tmp_path / "outside.png")
+    (tmp_path / "lib" / "t.mtl").write_bytes(b"newmtl m\nKd 1 1 1\nmap_Kd ../outside.png\n")
+    assert main(["convert", str(tmp_path / "lib" / "t.mtl"), "-o", str(tmp_path / "o"), "--format", "usdz",
+                 "--jobs", "1"]) == 0
+    assert not any(n.endswith(".png") for n in zipfile.ZipFile(tmp_path / "o" / "t.usdz").namelist())
+    assert main(["convert", str(tmp_path / "lib" / "t.mtl"), "-o", str(tmp_path / "o2"), "--format", "usdz",
+                 "--jobs", "1", "--allow-outside"]) == 0
+    assert any(n.endswith("outside.png") for n in zipfile.ZipFile(tmp_path / "o2" / "t.usdz").namelist())
