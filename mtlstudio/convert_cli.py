@@ -86,7 +86,7 @@ def _one(task):
 
 
 def cmd_convert(args) -> int:
-    from .thumbs import Progress, expand_inputs, safe_name
+    from .thumbs import Progress, expand_inputs, next_free, safe_name
 
     files, missing = expand_inputs(args.inputs)
     failed = 0
@@ -96,10 +96,7 @@ def cmd_convert(args) -> int:
     os.makedirs(args.output, exist_ok=True)
     tasks, taken = [], set()
     for f in files:
-        stem = safe_name(os.path.splitext(os.path.basename(f))[0])
-        name, k = stem, 2
-        while name.lower() in taken:
-            name, k = f"{stem}-{k}", k + 1
+        name = next_free(safe_name(os.path.splitext(os.path.basename(f))[0]), taken)
         taken.add(name.lower())
         is_usd = f.lower().endswith((".usd", ".usda", ".usdc", ".usdz"))
         out = os.path.join(args.output, f"{name}.{'mtl' if is_usd else args.format}")  # USD comes back as MTL

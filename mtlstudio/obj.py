@@ -436,3 +436,24 @@ def smooth_normals(model: ObjModel) -> None:
     for part in model.parts:
         if part.normals is None:
             part.normals = unit[part.position_index]
+
+
+def read_mtllibs(obj_path: str, names: list[str]):
+    """Parse the material libraries an OBJ names (relative to its folder, ``\\`` read as ``/``).
+
+    Returns ``([(document, mtl path), ...], warnings)``; a library that cannot be read is a warning.
+    """
+    import os
+
+    from .document import display_text, parse
+
+    folder = os.path.dirname(os.path.abspath(obj_path))
+    docs, warnings = [], []
+    for lib in names:
+        path = os.path.normpath(os.path.join(folder, lib.replace("\\", "/")))
+        try:
+            with open(path, "rb") as f:
+                docs.append((parse(f.read()), path))
+        except OSError as e:
+            warnings.append(f"mtllib '{display_text(lib)}': cannot read ({e.strerror or e})")
+    return docs, warnings

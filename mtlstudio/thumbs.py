@@ -38,6 +38,15 @@ def safe_name(name: str) -> str:
     return out[:120]
 
 
+def next_free(base: str, taken) -> str:
+    """``base``, or ``base-2``, ``base-3``... the first not in ``taken`` (compared in lower case)."""
+    cand, k = base, 2
+    while cand.lower() in taken:
+        cand = f"{base}-{k}"
+        k += 1
+    return cand
+
+
 def unique_names(names: list[str]) -> tuple[list[str], list[str]]:
     """File names for ``names``, collisions resolved with -2, -3...; and notes about each collision
     (case-insensitive, so the output works on every file system)."""
@@ -45,10 +54,7 @@ def unique_names(names: list[str]) -> tuple[list[str], list[str]]:
     out, notes = [], []
     for n in names:
         base = safe_name(n)
-        cand, k = base, 2
-        while cand.lower() in used:
-            cand = f"{base}-{k}"
-            k += 1
+        cand = next_free(base, used)
         if cand != base:
             notes.append(f"material '{display_text(n)}' is written as '{cand}' ('{base}' is taken by "
                          f"'{display_text(used[base.lower()])}')")
@@ -195,26 +201,21 @@ def _material_job(job: Job) -> Result:
 
 def _model_job(job: Job) -> Result:
     from .check import check_document
-    from .document import parse
+    from .obj import read_mtllibs
     from .render import PreviewMaterial, Settings, preview_material, shared_gpu_renderer
     from .render.model import load_model
 
     opts = _STATE["opts"]
     model = load_model(job.source)
-    warnings = list(model.warnings)
     folder = os.path.dirname(os.path.abspath(job.source))
+    docs, warnings = read_mtllibs(job.source, model.mtllibs)
+    warnings = list(model.warnings) + [f"{w}; default material used" for w in warnings]
     materials = {}
-    for lib in model.mtllibs:
-        path = os.path.normpath(os.path.join(folder, lib.replace("\\", "/")))
-        try:
-            with open(path, "rb") as f:
-                doc = parse(f.read())
-        except OSError as e:
-            warnings.append(f"mtllib '{display_text(lib)}': cannot read ({e.strerror or e}); default material used")
-            continue
+    for doc, path in docs:
         errors = [d for d in check_document(doc) if d.is_error]
         if errors:
-            warnings.append(f"mtllib '{display_text(lib)}' has {len(errors)} error(s); its readable materials are used")
+            warnings.append(f"mtllib '{display_text(os.path.basename(path))}' has {len(errors)} error(s); its "
+                            "readable materials are used")
         for m in doc.materials:
             materials.setdefault(m.name, (m, os.path.dirname(path)))
     parts = []
@@ -355,10 +356,7 @@ def plan(files: list[str], outdir: str, opts: Options):
 
     def claim(stem: str, path: str, what: str, taken: set) -> str:
         base = safe_name(stem)
-        cand, k = base, 2
-        while cand.lower() in taken:
-            cand = f"{base}-{k}"
-            k += 1
+        cand = next_free(base, taken)
         if cand != base:
             notes.append(f"{display_text(path)}: its {what} is written as '{cand}' ('{base}' is taken by "
                          "another input)")

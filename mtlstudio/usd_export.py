@@ -492,8 +492,7 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
     per material with MaterialBindingAPI, and the materials of its mtllibs.  Raises ``ObjError``."""
     from pxr import Gf, Sdf, Usd, UsdGeom, UsdShade, Vt
 
-    from .document import parse
-    from .obj import parse_obj, smooth_normals
+    from .obj import parse_obj, read_mtllibs, smooth_normals
     from .resolver import FileResolver
 
     with open(obj_path, "rb") as f:
@@ -501,17 +500,8 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
     smooth_normals(model)
     report = Report()
     folder = os.path.dirname(os.path.abspath(obj_path))
-    materials, resolvers = [], {}
-    for lib in model.mtllibs:
-        path = os.path.normpath(os.path.join(folder, lib.replace("\\", "/")))
-        try:
-            with open(path, "rb") as f:
-                doc = parse(f.read())
-        except OSError as e:
-            report.warnings.append(f"mtllib '{display_text(lib)}': cannot read ({e.strerror or e})")
-            continue
-        materials += doc.materials
-        resolvers[id(doc)] = path
+    docs, report.warnings = read_mtllibs(obj_path, model.mtllibs)
+    materials = [m for doc, _ in docs for m in doc.materials]
     resolver = FileResolver(folder, allow_outside=allow_outside)
     layer, root, scope, author = _begin(out_path, report, resolver, roughness, usdz)
     paths = _write_materials(materials, scope, author, report)
