@@ -174,6 +174,12 @@ def build_parser() -> argparse.ArgumentParser:
     from .bench_cli import add_parser as add_bench
     from .convert_cli import add_parser as add_convert
 
+    e = sub.add_parser("edit", help="the material editor (a window; Dear ImGui)",
+                       description="Open an MTL library (default: the bundled sample library) in the editor.")
+    e.add_argument("file", nargs="?", metavar="FILE.mtl")
+    e.add_argument("--screenshot", metavar="OUT.png", help="run --frames frames, save the window, exit")
+    e.add_argument("--frames", type=int, default=None, help="frames to run before exiting (with --screenshot: 3)")
+
     add_convert(sub)
 
     add_bench(sub)
@@ -218,6 +224,14 @@ def _main(argv: list[str]) -> int:
             from .thumbs_cli import cmd_thumbs
 
             return cmd_thumbs(args)
+        if args.command == "edit":
+            from .editor.app import run
+
+            if args.file and not os.path.isfile(args.file):
+                print(f"mtlstudio edit: error: {display_text(args.file)}: no such file", file=sys.stderr)
+                return 1
+            run(args.file, screenshot=args.screenshot, frames=args.frames)
+            return 0
         if args.command == "convert":
             from .convert_cli import cmd_convert
 

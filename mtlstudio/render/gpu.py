@@ -242,9 +242,13 @@ class GLRenderer:
             ctx.disable(ctx.CULL_FACE)
             vao.render(moderngl.TRIANGLES)
 
-    def read_display(self, *, alpha: bool = True) -> np.ndarray:
-        """The last render (``render(..., read=False)``) as uint8 sRGB pixels, encoded on the GPU:
-        straight alpha (PNG, TIFF) or, with ``alpha=False``, over black (JPEG).  Row 0 at the top."""
+    def display_texture(self, *, alpha: bool = True):
+        """The last render encoded to an 8-bit sRGB texture on the GPU (for a GUI to show); rows
+        bottom-up as GL stores them."""
+        self._encode(alpha)
+        return self._fbos[("encode", self.target.color_attachments[0].size)][0].color_attachments[0]
+
+    def _encode(self, alpha: bool):
         with self.ctx:
             ctx = self.ctx
             tex = self.target.color_attachments[0]
@@ -266,6 +270,13 @@ class GLRenderer:
             import moderngl
 
             vao.render(moderngl.TRIANGLES, vertices=3)
+        return fbo, size
+
+    def read_display(self, *, alpha: bool = True) -> np.ndarray:
+        """The last render (``render(..., read=False)``) as uint8 sRGB pixels, encoded on the GPU:
+        straight alpha (PNG, TIFF) or, with ``alpha=False``, over black (JPEG).  Row 0 at the top."""
+        fbo, size = self._encode(alpha)
+        with self.ctx:
             data = fbo.read(components=4)
         img = np.frombuffer(data, np.uint8).reshape(size[1], size[0], 4)[::-1]
         return np.ascontiguousarray(img if alpha else img[..., :3])

@@ -93,6 +93,10 @@ DEFAULT_LIGHTS: tuple[Light, ...] = (
 DEFAULT_AMBIENT = (0.1, 0.1, 0.1)
 
 
+def replace_settings(settings: Settings, **changes) -> Settings:
+    return replace(settings, **changes)
+
+
 def _floats(text: str, n: tuple[int, ...], what: str) -> tuple[float, ...]:
     try:
         vals = tuple(float(x) for x in text.split(","))

@@ -1,0 +1,385 @@
+"""``mtlstudio edit``: the material editor (Dear ImGui through imgui-bundle, preview with moderngl).
+
+The panels are plain functions of the ``AppState`` (``state.py``); GL objects are made in
+``post_init`` (the window's own context) and freed in ``before_exit``.  Every change shows in the
+next frame; a slider only changes uniforms, so dragging compiles nothing.
+"""
+
+from __future__ import annotations
+
+import os
+
+from ..render import preview_material
+from ..render.scene import replace_settings
+from ..statements import BY_KEYWORD, ILLUM_MODELS
+from .state import AppState
+
+COLOURS = ("Ka", "Kd", "Ks", "Ke", "Tf")
+SCALARS = (("Ns", 0.0, 10000.0, True), ("d", 0.0, 1.0, False), ("Ni", 1.0, 3.0, False), ("Pr", 0.0, 1.0, False),
+           ("Pm", 0.0, 1.0, False), ("Pc", 0.0, 1.0, False), ("Pcr", 0.0, 1.0, False))
+MAPS = ("map_Kd", "map_Ks", "map_Ka", "map_Ke", "map_Ns", "map_d", "norm", "bump")
+
+
+class Editor:
+    """The running editor: its state, the window's GL renderer and the frame counter."""
+
+    def __init__(self, state: AppState, *, frames: int | None = None, screenshot: str | None = None):
+        self.state = state
+        self.frames = frames
+        self.screenshot = screenshot
+        self.frame = 0
+        self.renderer = None
+        self.meshes = {}
+        self.new_name = ""
+        self.view_px = 512
+
+    # -- lifetime -------------------------------------------------------------------------
+    def post_init(self):
+        import moderngl
+
+        from ..render.gpu import GLRenderer
+
+        self.ctx = moderngl.create_context()  # the window's context
+        self.renderer = GLRenderer(ctx=self.ctx)
+
+    def before_exit(self):
+        self.renderer = None
+
+    # -- the frame ----------------------------------------------------------------------
+    def draw_viewport(self):
+        from imgui_bundle import imgui
+
+        st = self.state
+        if self.renderer is None or st.material is None:
+            imgui.text("no material")
+            return
+        from ..render import Scene
+        from ..render.meshes import get_mesh
+        from ..render.textures import TextureLoader
+        from ..resolver import FileResolver
+
+        avail = imgui.get_content_region_avail()
+        size = int(max(64, min(avail.x, avail.y - 30, 1024)))
+        mesh = self.meshes.get(st.mesh)
+        if mesh is None:
+            mesh = self.meshes[st.mesh] = get_mesh(st.mesh)
+        if not hasattr(self, "_loader"):
+            self._loader = TextureLoader(FileResolver(os.path.dirname(os.path.abspath(st.path))))
+        pm = preview_material(st.material)
+        scene = Scene(tuple(st.lights), st.ambient, st.camera())
+        settings = replace_settings(st.settings, size=size)
+        self.renderer.render(pm, scene, mesh, settings, self._loader, read=False)
+        tex = self.renderer.display_texture()
+        self.ctx.screen.use()  # give the window's framebuffer back to ImGui
+        imgui.image(imgui.ImTextureRef(tex.glo), imgui.ImVec2(size, size), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+        if imgui.is_item_hovered():
+            io = imgui.get_io()
+            if imgui.is_mouse_dragging(0):
+                st.yaw -= io.mouse_delta.x * 0.5
+                st.pitch = max(-89.0, min(89.0, st.pitch + io.mouse_delta.y * 0.5))
+            if io.mouse_wheel:
+                st.distance = max(1.2, min(20.0, st.distance * (0.9 if io.mouse_wheel > 0 else 1.1)))
+        imgui.text(f"{pm.name}  |  features: {len(self.renderer.features_for(pm, scene, settings))}  |  "
+                   f"programs compiled: {self.renderer.programs.compiles}")
+
+    def draw_materials(self):
+        from imgui_bundle import imgui
+
+        st = self.state
+        _, st.search = imgui.input_text("search", st.search)
+        for i in st.visible():
+            m = st.materials[i]
+            if imgui.selectable(f"{m.display_name}##{i}", i == st.selected)[0]:
+                st.selected = i
+        imgui.separator()
+        _, self.new_name = imgui.input_text("name", self.new_name)
+        if imgui.button("add") and self.new_name.strip():
+            st.add_material(self.new_name.strip())
+        imgui.same_line()
+        if imgui.button("duplicate") and self.new_name.strip():
+            st.duplicate(self.new_name.strip())
+        imgui.same_line()
+        if imgui.button("rename") and self.new_name.strip():
+            st.rename(self.new_name.strip())
+        imgui.same_line()
+        if imgui.button("delete"):
+            st.delete()
+
+    def draw_inspector(self):
+        from imgui_bundle import imgui
+
+        st = self.state
+        mat = st.material
+        if mat is None:
+            return
+        imgui.text(mat.display_name)
+        for key in COLOURS:
+            v = mat.get(key)
+            rgb = list(v.rgb) if v is not None else list(BY_KEYWORD[key].default)
+            changed, rgb = imgui.color_edit3(f"{key}  {BY_KEYWORD[key].label}", rgb, imgui.ColorEditFlags_.float)
+            if imgui.is_item_activated():
+                st.snapshot()
+            if changed:
+                st.set_value(key, tuple(float(c) for c in rgb), snapshot=False)
+        for key, lo, hi, log in SCALARS:
+            v = mat.get(key)
+            x = v.factor if hasattr(v, "factor") else (v if v is not None else BY_KEYWORD[key].default)
+            flags = imgui.SliderFlags_.logarithmic if log else 0
+            changed, x = imgui.slider_float(f"{key}  {BY_KEYWORD[key].label}", float(x), lo, hi, "%.4g", flags)
+            if imgui.is_item_activated():
+                st.snapshot()
+            if changed:
+                st.set_value(key, float(x), snapshot=False)
+        illum = mat.get("illum")
+        illum = 2 if illum is None else illum
+        items = [f"{k}: {v}" for k, v in ILLUM_MODELS.items()]
+        changed, idx = imgui.combo("illum", min(max(illum, 0), 10), items)
+        if changed:
+            st.set_value("illum", idx)
+        imgui.separator()
+        for key in MAPS:
+            tm = mat.get(key)
+            text = "" if tm is None else _map_text(key, mat)
+            changed, text = imgui.input_text(f"{key}", text, imgui.InputTextFlags_.enter_returns_true)
+            if changed:
+                if text.strip():
+                    st.set_text(key, text.strip())
+                else:
+                    st.remove(key)
+
+    def draw_lights(self):
+        from imgui_bundle import imgui
+
+        st = self.state
+        changed, amb = imgui.color_edit3("ambient", list(st.ambient), imgui.ColorEditFlags_.float)
+        if changed:
+            st.ambient = tuple(amb)
+        for kind in ("directional", "point", "spot"):
+            if imgui.button(f"+ {kind}"):
+                st.add_light(kind)
+            imgui.same_line()
+        imgui.new_line()
+        for i, lt in enumerate(list(st.lights)):
+            imgui.push_id(i)
+            imgui.text(f"{i}: {lt.type}")
+            imgui.same_line()
+            if imgui.small_button("remove"):
+                st.lights.pop(i)
+                imgui.pop_id()
+                break
+            kw = {}
+            c, v = imgui.slider_float3("direction" if lt.type == "directional" else "position", list(lt.vector),
+                                       -5.0, 5.0)
+            if c:
+                kw["vector"] = tuple(v)
+            c, col = imgui.color_edit3("colour", list(lt.color), imgui.ColorEditFlags_.float)
+            if c:
+                kw["color"] = tuple(col)
+            c, d = imgui.slider_float("Id", lt.diffuse, 0.0, 4.0)
+            if c:
+                kw["diffuse"] = d
+            c, s = imgui.slider_float("Is", lt.specular, 0.0, 4.0)
+            if c:
+                kw["specular"] = s
+            if lt.type != "directional":
+                c, att = imgui.slider_float3("kc kl kq", list(lt.attenuation), 0.0, 2.0)
+                if c:
+                    kw["attenuation"] = tuple(att)
+            if lt.type == "spot":
+                c, dv = imgui.slider_float3("spot direction", list(lt.spot_dir), -1.0, 1.0)
+                if c:
+                    kw["spot_dir"] = tuple(dv)
+                c, cone = imgui.slider_float2("inner outer", [lt.inner_deg, lt.outer_deg], 0.0, 90.0)
+                if c:
+                    kw["inner_deg"], kw["outer_deg"] = cone
+            if kw:
+                from dataclasses import replace
+
+                st.lights[i] = replace(lt, **kw)
+            imgui.pop_id()
+
+    def draw_settings(self):
+        from imgui_bundle import imgui
+
+        st = self.state
+        models = ["blinn-phong", "phong"]
+        c, i = imgui.combo("specular model", models.index(st.settings.model), models)
+        if c:
+            st.settings = replace_settings(st.settings, model=models[i])
+        shadings = ["phong", "gouraud", "flat"]
+        c, i = imgui.combo("shading", shadings.index(st.settings.shading), shadings)
+        if c:
+            st.settings = replace_settings(st.settings, shading=shadings[i])
+        samples = [1, 2, 4, 8]
+        c, i = imgui.combo("MSAA", samples.index(st.settings.msaa), [str(s) for s in samples])
+        if c:
+            st.settings = replace_settings(st.settings, msaa=samples[i])
+        meshes = ["sphere", "cube", "plane"]
+        c, i = imgui.combo("mesh", meshes.index(st.mesh) if st.mesh in meshes else 0, meshes)
+        if c:
+            st.mesh = meshes[i]
+
+    def draw_text(self):
+        from imgui_bundle import imgui
+
+        imgui.text_unformatted(self.state.material_text())
+
+    def draw_diagnostics(self):
+        from imgui_bundle import imgui
+
+        st = self.state
+        heads = [m.line for m in st.materials]
+        for k, d in enumerate(st.diagnostics()):
+            if imgui.selectable(f"{d.line}:{d.col}: {d.severity}: {d.message} [{d.code}]##{k}", False)[0]:
+                owners = [i for i, line in enumerate(heads) if line <= d.line]
+                if owners:
+                    st.selected = owners[-1]
+        if st.message:
+            imgui.text_colored(imgui.ImVec4(1, 0.8, 0.3, 1), st.message)
+
+    def menus(self):
+        from imgui_bundle import imgui
+
+        st = self.state
+        if imgui.begin_menu("File"):
+            if imgui.menu_item("Save", "Ctrl+S", False)[0]:
+                st.save()
+            if imgui.menu_item("Reload", "", False)[0]:
+                st.load()
+            if imgui.menu_item("Export USD (usda next to the file)", "", False)[0]:
+                self.export_usd()
+            if imgui.menu_item("Render thumbnails (next to the file)", "", False)[0]:
+                self.thumbnails()
+            imgui.end_menu()
+        if imgui.begin_menu("Edit"):
+            if imgui.menu_item("Undo", "Ctrl+Z", False, bool(st.undo))[0]:
+                st.do_undo()
+            if imgui.menu_item("Redo", "Ctrl+Y", False, bool(st.redo))[0]:
+                st.do_redo()
+            imgui.end_menu()
+
+    def export_usd(self):
+        from ..usd_export import convert_document
+
+        st = self.state
+        out = os.path.splitext(st.path)[0] + ".usda"
+        convert_document(st.doc, st.path, out)
+        st.message = f"exported {os.path.basename(out)}"
+
+    def thumbnails(self):
+        from ..thumbs import Options, run_batch
+
+        st = self.state
+        if st.dirty:
+            st.save()
+        out = os.path.join(os.path.dirname(os.path.abspath(st.path)), "thumbs")
+        run_batch([st.path], out, Options(), 1, out=open(os.devnull, "w"), err=open(os.devnull, "w"))
+        st.message = f"thumbnails in {out}"
+
+    def shortcuts(self):
+        from imgui_bundle import imgui
+
+        st = self.state
+        ctrl = imgui.Key.mod_ctrl
+        if imgui.is_key_chord_pressed(ctrl | imgui.Key.s):
+            st.save()
+        if imgui.is_key_chord_pressed(ctrl | imgui.Key.z):
+            st.do_undo()
+        if imgui.is_key_chord_pressed(ctrl | imgui.Key.y):
+            st.do_redo()
+
+    def after_frame(self):
+        from imgui_bundle import hello_imgui
+
+        self.frame += 1
+        st = self.state
+        if st.changed_on_disk():
+            if st.dirty:
+                st.message = "the file changed on disk: File > Reload drops your edits"
+                st.mtime = os.stat(st.path).st_mtime
+            else:
+                st.load()
+                st.message = "reloaded: the file changed on disk"
+        if self.frames is not None and self.frame >= self.frames:
+            hello_imgui.get_runner_params().app_shall_exit = True
+
+
+def _map_text(key, mat) -> str:
+    from ..values import render_value
+
+    return render_value(BY_KEYWORD[key], mat.get(key))
+
+
+def run(path: str | None = None, *, screenshot: str | None = None, frames: int | None = None,
+        size=(1280, 800), register_tests=None) -> Editor:
+    from imgui_bundle import hello_imgui, imgui
+
+    state = AppState.open(path)
+    ed = Editor(state, frames=frames if frames is not None else (3 if screenshot else None), screenshot=screenshot)
+    rp = hello_imgui.RunnerParams()
+    rp.app_window_params.window_title = f"mtlstudio - {os.path.basename(state.path)}"
+    rp.app_window_params.window_geometry.size = size
+    rp.imgui_window_params.default_imgui_window_type = \
+        hello_imgui.DefaultImGuiWindowType.provide_full_screen_dock_space
+    rp.imgui_window_params.show_menu_bar = True
+    rp.ini_disable = True
+    rp.fps_idling.enable_idling = False
+    rp.callbacks.post_init = ed.post_init
+    rp.callbacks.before_exit = ed.before_exit
+    rp.callbacks.show_menus = ed.menus
+    rp.callbacks.pre_new_frame = lambda: None
+    rp.callbacks.after_swap = ed.after_frame
+
+    def splits():
+        s = []
+        for node, new, d, ratio in (("MainDockSpace", "Left", imgui.Dir.left, 0.22),
+                                    ("MainDockSpace", "Right", imgui.Dir.right, 0.34),
+                                    ("MainDockSpace", "Bottom", imgui.Dir.down, 0.25)):
+            sp = hello_imgui.DockingSplit()
+            sp.initial_dock, sp.new_dock, sp.direction, sp.ratio = node, new, d, ratio
+            s.append(sp)
+        return s
+
+    def window(label, dock, fn):
+        w = hello_imgui.DockableWindow()
+        w.label, w.dock_space_name, w.gui_function = label, dock, fn
+        return w
+
+    def viewport():
+        ed.shortcuts()
+        ed.draw_viewport()
+
+    rp.docking_params.docking_splits = splits()
+    rp.docking_params.dockable_windows = [
+        window("Materials", "Left", ed.draw_materials),
+        window("Lights", "Left", ed.draw_lights),
+        window("Viewport", "MainDockSpace", viewport),
+        window("Inspector", "Right", ed.draw_inspector),
+        window("Render settings", "Right", ed.draw_settings),
+        window("MTL text", "Bottom", ed.draw_text),
+        window("Diagnostics", "Bottom", ed.draw_diagnostics),
+    ]
+    if register_tests is not None:
+        rp.use_imgui_test_engine = True
+        rp.callbacks.register_tests = lambda: register_tests(ed)
+    hello_imgui.run(rp)
+    if screenshot:
+        img = hello_imgui.final_app_window_screenshot()
+        _write_screenshot(screenshot, img)
+    return ed
+
+
+def _write_screenshot(path, img):
+    import numpy as np
+
+    from ..render.imageio import write_image
+
+    if img is None:
+        raise RuntimeError("the window gave no screenshot")
+    px = np.ascontiguousarray(img, np.uint8)
+    if px.shape[-1] == 3:
+        px = np.concatenate([px, np.full(px.shape[:2] + (1,), 255, np.uint8)], axis=-1)
+    write_image(path, px)
+
+
+__all__ = ["Editor", "run"]

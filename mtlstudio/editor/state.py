@@ -1,0 +1,205 @@
+"""The editor's state: plain data and the edits on it, with no GUI or GL in sight.
+
+Every edit goes through the MTL document model, so a save writes the smallest diff; undo and redo
+keep whole-document snapshots (bytes), so they restore exactly what was there.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+
+from ..check import check_document
+from ..document import EditError, parse
+from ..fileio import write_atomic
+from ..render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Light, Settings
+
+SAMPLE = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "samples",
+                      "studio.mtl")
+
+
+@dataclass
+class AppState:
+    path: str
+    doc: object = None
+    selected: int = 0
+    search: str = ""
+    undo: list = field(default_factory=list)  # document bytes before each edit
+    redo: list = field(default_factory=list)
+    saved: bytes = b""  # the bytes on disk as of the last load / save
+    mtime: float = 0.0
+    lights: list = field(default_factory=lambda: list(DEFAULT_LIGHTS))
+    ambient: tuple = DEFAULT_AMBIENT
+    settings: Settings = field(default_factory=lambda: Settings(size=512, msaa=4))
+    mesh: str = "sphere"
+    yaw: float = 0.0  # orbit camera, degrees
+    pitch: float = 0.0
+    distance: float = 3.0
+    split: bool = False  # Blinn-Phong | Phong split-screen comparison
+    message: str = ""
+    reload_pending: bool = False
+
+    # -- files ------------------------------------------------------------------------
+    @classmethod
+    def open(cls, path: str | None) -> "AppState":
+        st = cls(path or SAMPLE)
+        st.load()
+        return st
+
+    def load(self):
+        with open(self.path, "rb") as f:
+            data = f.read()
+        self.doc = parse(data)
+        self.saved = data
+        self.mtime = os.stat(self.path).st_mtime
+        self.undo.clear()
+        self.redo.clear()
+        self.selected = min(self.selected, max(0, len(self.doc.materials) - 1))
+
+    @property
+    def dirty(self) -> bool:
+        return self.doc.write() != self.saved
+
+    def save(self, path: str | None = None):
+        data = self.doc.write()
+        write_atomic(path or self.path, data)
+        if path is None or path == self.path:
+            self.saved = data
+            self.mtime = os.stat(self.path).st_mtime
+        self.message = f"saved {os.path.basename(path or self.path)}"
+
+    def changed_on_disk(self) -> bool:
+        try:
+            return os.stat(self.path).st_mtime != self.mtime
+        except OSError:
+            return False
+
+    # -- selection ------------------------------------------------------------------------
+    @property
+    def materials(self):
+        return self.doc.materials
+
+    @property
+    def material(self):
+        mats = self.doc.materials
+        return mats[self.selected] if mats else None
+
+    def visible(self) -> list[int]:
+        q = self.search.lower()
+        return [i for i, m in enumerate(self.doc.materials) if q in m.display_name.lower()]
+
+    # -- edits -----------------------------------------------------------------------------
+    def snapshot(self):
+        """Remember the document before an edit (once per drag: call it when a widget activates)."""
+        data = self.doc.write()
+        if not self.undo or self.undo[-1] != data:
+            self.undo.append(data)
+            self.redo.clear()
+
+    def _restore(self, data: bytes):
+        self.doc = parse(data)
+        self.selected = min(self.selected, max(0, len(self.doc.materials) - 1))
+
+    def do_undo(self):
+        if self.undo:
+            self.redo.append(self.doc.write())
+            self._restore(self.undo.pop())
+
+    def do_redo(self):
+        if self.redo:
+            self.undo.append(self.doc.write())
+            self._restore(self.redo.pop())
+
+    def set_value(self, key: str, value, *, snapshot: bool = True) -> bool:
+        """Set a statement of the selected material; False (and a message) when refused."""
+        mat = self.material
+        if mat is None:
+            return False
+        if snapshot:
+            self.snapshot()
+        try:
+            mat.set(key, value)
+        except EditError as e:
+            self.message = str(e)
+            return False
+        return True
+
+    def set_text(self, key: str, text: str) -> bool:
+        mat = self.material
+        if mat is None:
+            return False
+        self.snapshot()
+        try:
+            mat.set_text(key, text)
+        except EditError as e:
+            self.message = str(e)
+            return False
+        return True
+
+    def remove(self, key: str):
+        if self.material is not None and key in self.material:
+            self.snapshot()
+            self.material.remove(key)
+
+    def add_material(self, name: str):
+        self.snapshot()
+        try:
+            self.doc.add_material(name)
+        except EditError as e:
+            self.message = str(e)
+            return
+        self.selected = len(self.doc.materials) - 1
+
+    def duplicate(self, name: str):
+        if self.material is None:
+            return
+        self.snapshot()
+        try:
+            new = self.doc.duplicate_material(self.material, name)
+        except EditError as e:
+            self.message = str(e)
+            return
+        self.selected = next(i for i, m in enumerate(self.doc.materials) if m == new)
+
+    def rename(self, name: str):
+        if self.material is None:
+            return
+        self.snapshot()
+        try:
+            self.material.rename(name)
+        except EditError as e:
+            self.message = str(e)
+
+    def delete(self):
+        if self.material is None:
+            return
+        self.snapshot()
+        self.doc.remove_material(self.material)
+        self.selected = max(0, min(self.selected, len(self.doc.materials) - 1))
+
+    # -- what the panels show ----------------------------------------------------------------
+    def diagnostics(self):
+        return check_document(self.doc)
+
+    def material_text(self) -> str:
+        """The raw MTL text of the selected material's block."""
+        mat = self.material
+        if mat is None:
+            return ""
+        start, end = self.doc._block(mat)
+        return "".join(ln.raw for ln in self.doc.lines[start:end]).encode("utf-8", "surrogateescape").decode(
+            "utf-8", "replace")
+
+    def camera(self) -> Camera:
+        import math
+
+        y, p = math.radians(self.yaw), math.radians(max(-89.0, min(89.0, self.pitch)))
+        d = self.distance
+        return Camera((d * math.sin(y) * math.cos(p), d * math.sin(p), d * math.cos(y) * math.cos(p)))
+
+    def add_light(self, kind: str):
+        defaults = {"directional": Light("directional", (1.0, 1.0, 1.0)),
+                    "point": Light("point", (2.0, 2.0, 2.0), attenuation=(1.0, 0.0, 0.05)),
+                    "spot": Light("spot", (0.0, 3.0, 3.0), spot_dir=(0.0, -1.0, -1.0))}
+        if sum(1 for lt in self.lights if lt.type == kind) < 8:
+            self.lights.append(defaults[kind])
