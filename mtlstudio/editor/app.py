@@ -120,7 +120,7 @@ class Editor:
             if imgui.is_item_activated():
                 st.snapshot()
             if changed:
-                st.set_value(key, tuple(float(c) for c in rgb), snapshot=False)
+                st.set_value(key, tuple(_f32(c) for c in rgb), snapshot=False)
         for key, lo, hi, log in SCALARS:
             v = mat.get(key)
             x = v.factor if hasattr(v, "factor") else (v if v is not None else BY_KEYWORD[key].default)
@@ -129,7 +129,7 @@ class Editor:
             if imgui.is_item_activated():
                 st.snapshot()
             if changed:
-                st.set_value(key, float(x), snapshot=False)
+                st.set_value(key, _f32(x), snapshot=False)
         illum = mat.get("illum")
         illum = 2 if illum is None else illum
         items = [f"{k}: {v}" for k, v in ILLUM_MODELS.items()]
@@ -302,6 +302,14 @@ class Editor:
                 st.message = "reloaded: the file changed on disk"
         if self.frames is not None and self.frame >= self.frames:
             hello_imgui.get_runner_params().app_shall_exit = True
+
+
+def _f32(x) -> float:
+    """ImGui edits in float32: keep the shortest decimal that float32 value stands for (0.9, not
+    0.8999999761581421), so the saved file reads as the artist typed or dragged it."""
+    import numpy as np
+
+    return float(str(np.float32(x)))
 
 
 def _map_text(key, mat) -> str:

@@ -1,0 +1,77 @@
+"""The real editor window, driven by the ImGui test engine under Xvfb (tests/gui_driver.py)."""
+
+from __future__ import annotations
+
+import difflib
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from helpers import ROOT, SAMPLES, STUDIO
+
+XVFB = shutil.which("xvfb-run")
+pytestmark = pytest.mark.skipif(XVFB is None, reason="xvfb-run is not installed (apt-get install -y xvfb)")
+
+
+def run_under_xvfb(args, timeout=180):
+    cmd = [XVFB, "-a", "-s", "-screen 0 1400x900x24", sys.executable, *args]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+
+
+@pytest.fixture(scope="module")
+def driven(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("gui")
+    lib = tmp / "studio.mtl"
+    shutil.copyfile(STUDIO, lib)
+    shutil.copytree(os.path.join(SAMPLES, "textures"), tmp / "textures")
+    out = tmp / "result.json"
+    r = run_under_xvfb([os.path.join(ROOT, "tests", "gui_driver.py"), str(lib), str(out)])
+    assert r.returncode == 0, r.stderr[-3000:]
+    return json.loads(out.read_text())
+
+
+def test_dragging_changes_the_model_and_the_preview_and_compiles_nothing(driven):
+    assert driven["selected"] == "glossy_plastic"
+    assert driven["ns_after"] > driven["ns_before"]
+    assert driven["kd_after"][0] == pytest.approx(0.9)
+    assert driven["preview_changed"] > 0
+    assert driven["compiled_during_edits"] == 0
+
+
+def test_save_writes_the_minimal_diff(driven):
+    original = open(STUDIO, encoding="utf-8").read().splitlines()
+    saved = driven["saved"].splitlines()
+    changed = [d for d in difflib.unified_diff(original, saved, lineterm="", n=0) if d[:1] in "+-"
+               and not d.startswith(("+++", "---"))]
+    from mtlstudio.values import format_number
+
+    ns = format_number(float(str(__import__("numpy").float32(driven["ns_after"]))))
+    assert sorted(changed) == sorted(["-Kd 0.1 0.3 0.8", "+Kd 0.9 0.3 0.8", "-Ns 96", f"+Ns {ns}"]), changed
+
+
+def test_undo_gives_back_the_original_bytes(driven):
+    assert driven["undo_steps"] >= 2
+    assert driven["after_undo"] == open(STUDIO, encoding="utf-8").read()
+
+
+def test_a_broken_file_opens_with_its_diagnostics(tmp_path):
+    bad = tmp_path / "bad.mtl"
+    bad.write_bytes(b"newmtl a\nKd 1 1\nfoo bar\nnewmtl b\nKd nan\n")
+    shot = tmp_path / "shot.png"
+    r = run_under_xvfb(["-m", "mtlstudio", "edit", str(bad), "--screenshot", str(shot), "--frames", "4"])
+    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr[-2000:]
+    assert shot.stat().st_size > 10_000
+
+
+def test_screenshot_mode_of_the_sample_library(tmp_path):
+    shot = tmp_path / "editor.png"
+    r = run_under_xvfb(["-m", "mtlstudio", "edit", "--screenshot", str(shot), "--frames", "3"])
+    assert r.returncode == 0, r.stderr[-2000:]
+    import OpenImageIO as oiio
+
+    spec = oiio.ImageInput.open(str(shot)).spec()
+    assert (spec.width, spec.height) == (1280, 800)

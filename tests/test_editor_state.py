@@ -1,0 +1,101 @@
+"""The editor's state and edits (no window): minimal-diff saves, exact undo, reload."""
+
+from __future__ import annotations
+
+import os
+import shutil
+
+import pytest
+
+from helpers import STUDIO
+from mtlstudio.editor.state import AppState
+
+
+@pytest.fixture
+def lib(tmp_path):
+    p = tmp_path / "studio.mtl"
+    shutil.copyfile(STUDIO, p)
+    return p
+
+
+def test_edit_save_is_a_minimal_diff(lib):
+    st = AppState.open(str(lib))
+    before = lib.read_bytes()
+    st.selected = [m.name for m in st.materials].index("glossy_plastic")
+    assert st.set_value("Kd", (0.9, 0.1, 0.1)) and st.set_value("Ns", 250.0)
+    assert st.dirty
+    st.save()
+    after = lib.read_bytes()
+    assert after == before.replace(b"Kd 0.1 0.3 0.8", b"Kd 0.9 0.1 0.1").replace(b"Ns 96\n", b"Ns 250\n")
+    assert not st.dirty
+
+
+def test_undo_and_redo_restore_exact_bytes(lib):
+    st = AppState.open(str(lib))
+    original = st.doc.write()
+    st.set_value("Kd", (1.0, 0.0, 0.0))
+    st.set_text("map_Kd", "-s 2 2 textures/checker_diffuse.png")
+    st.add_material("new one")
+    st.do_undo()
+    st.do_undo()
+    st.do_undo()
+    assert st.doc.write() == original
+    st.do_redo()
+    assert b"Kd 1 0 0" in st.doc.write()
+
+
+def test_one_snapshot_per_drag(lib):
+    st = AppState.open(str(lib))
+    st.snapshot()  # the widget activates
+    for ns in (10.0, 20.0, 30.0):
+        st.set_value("Ns", ns, snapshot=False)  # the drag
+    assert len(st.undo) == 1
+    st.do_undo()
+    assert st.doc.write() == lib.read_bytes()
+
+
+def test_bad_edits_leave_a_message(lib):
+    st = AppState.open(str(lib))
+    assert not st.set_text("Kd", "1 2")
+    assert "expects 1 or 3 numbers" in st.message
+    st.rename("")
+    assert "invalid material name" in st.message
+
+
+def test_material_management(lib):
+    st = AppState.open(str(lib))
+    n = len(st.materials)
+    st.duplicate("copy of clay")
+    assert len(st.materials) == n + 1 and st.material.name == "copy of clay"
+    st.rename("renamed")
+    assert st.material.name == "renamed"
+    st.delete()
+    assert len(st.materials) == n
+    st.search = "GLOSSY"
+    assert [st.materials[i].name for i in st.visible()] == ["glossy_plastic"]
+
+
+def test_reload_when_the_file_changes(lib):
+    st = AppState.open(str(lib))
+    lib.write_bytes(b"newmtl only\nKd 1 1 1\n")
+    os.utime(lib, (1, 1))
+    assert st.changed_on_disk()
+    st.load()
+    assert [m.name for m in st.materials] == ["only"]
+
+
+def test_broken_file_opens_with_diagnostics(tmp_path):
+    p = tmp_path / "broken.mtl"
+    p.write_bytes(b"newmtl a\nKd 1 1\nfoo\n\x00")
+    st = AppState.open(str(p))
+    assert [d.code for d in st.diagnostics()] == ["binary-file"]
+    p.write_bytes(b"newmtl a\nKd 1 1\nfoo\n")
+    st.load()
+    assert {d.code for d in st.diagnostics()} == {"arity", "unknown-statement"}
+
+
+def test_camera_orbit(lib):
+    st = AppState.open(str(lib))
+    assert st.camera().position == pytest.approx((0.0, 0.0, 3.0))
+    st.yaw, st.pitch = 90.0, 0.0
+    assert st.camera().position == pytest.approx((3.0, 0.0, 0.0), abs=1e-9)
