@@ -28,10 +28,13 @@ class Editor:
         self.frames = frames
         self.screenshot = screenshot
         self.frame = 0
+        self.frame_times: list[float] = []  # seconds between swaps (benchmarks/bench_editor.py)
+        self._last_swap = None
         self.renderer = None
         self.meshes = {}
         self.new_name = ""
-        self.view_px = 512
+        self.asking_exit = False  # the unsaved-changes prompt is open
+        self.asking_reload = False  # the file changed on disk while we have edits
 
     # -- lifetime -------------------------------------------------------------------------
     def post_init(self):
@@ -44,6 +47,47 @@ class Editor:
 
     def before_exit(self):
         self.renderer = None
+
+    def confirm_exit(self) -> bool:
+        """Called when the window is asked to close: with unsaved changes, ask first (a modal)."""
+        if self.state.dirty:
+            self.asking_exit = True
+            return False
+        return True
+
+    def prompts(self):
+        """The modal questions: unsaved changes on exit, a file changed on disk under our edits."""
+        from imgui_bundle import hello_imgui, imgui
+
+        st = self.state
+        if self.asking_exit:
+            imgui.open_popup("Unsaved changes")
+        if imgui.begin_popup_modal("Unsaved changes", None, imgui.WindowFlags_.always_auto_resize)[0]:
+            imgui.text(f"{os.path.basename(st.path)} has unsaved changes.")
+            if imgui.button("Save and quit"):
+                st.save()
+                hello_imgui.get_runner_params().app_shall_exit = True
+            imgui.same_line()
+            if imgui.button("Quit without saving"):
+                hello_imgui.get_runner_params().app_shall_exit = True
+            imgui.same_line()
+            if imgui.button("Cancel"):
+                self.asking_exit = False
+                imgui.close_current_popup()
+            imgui.end_popup()
+        if self.asking_reload:
+            imgui.open_popup("Changed on disk")
+        if imgui.begin_popup_modal("Changed on disk", None, imgui.WindowFlags_.always_auto_resize)[0]:
+            imgui.text(f"{os.path.basename(st.path)} changed on disk, and you have edits.")
+            if imgui.button("Reload (drop my edits)"):
+                st.load()
+                self.asking_reload = False
+                imgui.close_current_popup()
+            imgui.same_line()
+            if imgui.button("Keep my edits"):
+                self.asking_reload = False
+                imgui.close_current_popup()
+            imgui.end_popup()
 
     # -- the frame ----------------------------------------------------------------------
     def draw_viewport(self):
@@ -67,11 +111,29 @@ class Editor:
             self._loader = TextureLoader(FileResolver(os.path.dirname(os.path.abspath(st.path))))
         pm = preview_material(st.material)
         scene = Scene(tuple(st.lights), st.ambient, st.camera())
+        if st.split:  # the same material under both specular models, side by side
+            size = int(max(64, min(avail.x / 2 - 8, avail.y - 30, 1024)))
         settings = replace_settings(st.settings, size=size)
-        self.renderer.render(pm, scene, mesh, settings, self._loader, read=False)
-        tex = self.renderer.display_texture()
-        self.ctx.screen.use()  # give the window's framebuffer back to ImGui
-        imgui.image(imgui.ImTextureRef(tex.glo), imgui.ImVec2(size, size), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+        models = (("blinn-phong", "phong") if st.split else (st.settings.model,))
+        # draw again only when something the picture depends on changed (the same frame it changes)
+        key = (tuple(ln.raw for ln in st.material.lines), st.material.head.raw, tuple(st.lights), st.ambient,
+               settings, scene.camera, st.mesh, models)
+        redraw = key != getattr(self, "_last_key", None)
+        self._last_key = key
+        for k, model in enumerate(models):
+            if k:
+                imgui.same_line()
+            if redraw:
+                self.renderer.render(pm, scene, mesh, replace_settings(settings, model=model), self._loader,
+                                     read=False)
+                # a copy per panel: the renderer reuses its target for the next render
+                shown = self._panel_texture(k, self.renderer.display_texture())
+                self.redraws = getattr(self, "redraws", 0) + 1
+            else:
+                shown = self._panels[k][0]
+            self.ctx.screen.use()  # give the window's framebuffer back to ImGui
+            imgui.image(imgui.ImTextureRef(shown.glo), imgui.ImVec2(size, size), imgui.ImVec2(0, 1),
+                        imgui.ImVec2(1, 0))
         if imgui.is_item_hovered():
             io = imgui.get_io()
             if imgui.is_mouse_dragging(0):
@@ -81,6 +143,18 @@ class Editor:
                 st.distance = max(1.2, min(20.0, st.distance * (0.9 if io.mouse_wheel > 0 else 1.1)))
         imgui.text(f"{pm.name}  |  features: {len(self.renderer.features_for(pm, scene, settings))}  |  "
                    f"programs compiled: {self.renderer.programs.compiles}")
+
+    def _panel_texture(self, k, tex):
+        """Copy the encoded preview into this panel's own texture (so two panels can differ)."""
+        cache = self.__dict__.setdefault("_panels", {})
+        hit = cache.get(k)
+        if hit is None or hit[0].size != tex.size:
+            t = self.ctx.texture(tex.size, 4)
+            hit = cache[k] = (t, self.ctx.framebuffer(t))
+        src = self.renderer._fbos[("encode", tex.size)][0]
+        self.ctx.copy_framebuffer(hit[1], src)
+        self.ctx.screen.use()
+        return hit[0]
 
     def draw_materials(self):
         from imgui_bundle import imgui
@@ -214,6 +288,7 @@ class Editor:
         c, i = imgui.combo("MSAA", samples.index(st.settings.msaa), [str(s) for s in samples])
         if c:
             st.settings = replace_settings(st.settings, msaa=samples[i])
+        _, st.split = imgui.checkbox("compare Blinn-Phong | Phong", st.split)
         meshes = ["sphere", "cube", "plane"]
         c, i = imgui.combo("mesh", meshes.index(st.mesh) if st.mesh in meshes else 0, meshes)
         if c:
@@ -250,6 +325,10 @@ class Editor:
                 self.export_usd()
             if imgui.menu_item("Render thumbnails (next to the file)", "", False)[0]:
                 self.thumbnails()
+            if imgui.menu_item("Quit", "", False)[0] and self.confirm_exit():
+                from imgui_bundle import hello_imgui
+
+                hello_imgui.get_runner_params().app_shall_exit = True
             imgui.end_menu()
         if imgui.begin_menu("Edit"):
             if imgui.menu_item("Undo", "Ctrl+Z", False, bool(st.undo))[0]:
@@ -291,11 +370,17 @@ class Editor:
     def after_frame(self):
         from imgui_bundle import hello_imgui
 
+        import time
+
+        now = time.perf_counter()
+        if self._last_swap is not None:
+            self.frame_times.append(now - self._last_swap)
+        self._last_swap = now
         self.frame += 1
         st = self.state
         if st.changed_on_disk():
             if st.dirty:
-                st.message = "the file changed on disk: File > Reload drops your edits"
+                self.asking_reload = True
                 st.mtime = os.stat(st.path).st_mtime
             else:
                 st.load()
@@ -334,6 +419,7 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
     rp.fps_idling.enable_idling = False
     rp.callbacks.post_init = ed.post_init
     rp.callbacks.before_exit = ed.before_exit
+    rp.callbacks.confirm_exit = ed.confirm_exit
     rp.callbacks.show_menus = ed.menus
     rp.callbacks.pre_new_frame = lambda: None
     rp.callbacks.after_swap = ed.after_frame
@@ -355,6 +441,7 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
 
     def viewport():
         ed.shortcuts()
+        ed.prompts()
         ed.draw_viewport()
 
     rp.docking_params.docking_splits = splits()

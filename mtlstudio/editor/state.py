@@ -30,7 +30,7 @@ class AppState:
     mtime: float = 0.0
     lights: list = field(default_factory=lambda: list(DEFAULT_LIGHTS))
     ambient: tuple = DEFAULT_AMBIENT
-    settings: Settings = field(default_factory=lambda: Settings(size=512, msaa=4))
+    settings: Settings = field(default_factory=lambda: Settings(size=512, msaa=1))
     mesh: str = "sphere"
     yaw: float = 0.0  # orbit camera, degrees
     pitch: float = 0.0

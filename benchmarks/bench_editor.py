@@ -1,0 +1,64 @@
+"""Editor frame time: the whole GUI with the live preview at 1280 x 800, under Xvfb on llvmpipe.
+
+Goal (issue 6): 30 fps or more with the sample library.  Runs the real window for --frames frames
+(the first 10 are warm-up) and prints the median frame time and fps, once with the sample
+library's first material and once with the split Blinn-Phong | Phong comparison.
+
+Run: ``xvfb-run -a -s "-screen 0 1400x900x24" python benchmarks/bench_editor.py [--frames 120]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from mtlstudio.editor import app, state  # noqa: E402
+
+
+def measure(frames: int, split: bool, selected: int, editing: bool) -> float:
+    """Median frame time; with ``editing``, Kd changes every frame (a slider being dragged)."""
+    opened = state.AppState.open
+    holder = {}
+
+    def open_with(path):
+        st = holder["st"] = opened(path)
+        st.split, st.selected = split, selected
+        return st
+
+    app.AppState.open = open_with
+    original_after = app.Editor.after_frame
+
+    def after(self):
+        if editing:
+            k = self.frame % 50 / 50
+            self.state.set_value("Kd", (k, 0.3, 1 - k), snapshot=False)
+        original_after(self)
+
+    app.Editor.after_frame = after
+    try:
+        ed = app.run(None, frames=frames)
+    finally:
+        app.AppState.open = opened
+        app.Editor.after_frame = original_after
+    return statistics.median(ed.frame_times[10:])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--frames", type=int, default=120)
+    args = ap.parse_args()
+    for label, split, sel, editing in (("glossy_plastic, idle", False, 1, False),
+                                       ("glossy_plastic, dragging Kd", False, 1, True),
+                                       ("checker_wood (texture), dragging Kd", False, 3, True),
+                                       ("split comparison, dragging Kd", True, 1, True)):
+        t = measure(args.frames, split, sel, editing)
+        print(f"{label:38s} {t * 1e3:6.1f} ms per frame, {1 / t:5.1f} fps"
+              + ("" if split else f" (goal >= 30 fps: {'met' if 1 / t >= 30 else 'NOT met'})"))
+
+
+if __name__ == "__main__":
+    main()
