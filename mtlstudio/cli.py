@@ -176,7 +176,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     e = sub.add_parser("edit", help="the material editor (a window; Dear ImGui)",
                        description="Open an MTL library (default: the bundled sample library) in the editor.")
-    e.add_argument("file", nargs="?", metavar="FILE.mtl")
+    e.add_argument("file", nargs="?", metavar="FILE.mtl|FILE.obj")
     e.add_argument("--screenshot", metavar="OUT.png", help="run --frames frames, save the window, exit")
     e.add_argument("--frames", type=int, default=None, help="frames to run before exiting (with --screenshot: 3)")
 
@@ -230,7 +230,11 @@ def _main(argv: list[str]) -> int:
             if args.file and not os.path.isfile(args.file):
                 print(f"mtlstudio edit: error: {display_text(args.file)}: no such file", file=sys.stderr)
                 return 1
-            run(args.file, screenshot=args.screenshot, frames=args.frames)
+            try:
+                run(args.file, screenshot=args.screenshot, frames=args.frames)
+            except (OSError, ValueError) as e:
+                print(f"mtlstudio edit: error: {display_text(str(e))}", file=sys.stderr)
+                return 1
             return 0
         if args.command == "convert":
             from .convert_cli import cmd_convert

@@ -99,3 +99,17 @@ def test_camera_orbit(lib):
     assert st.camera().position == pytest.approx((0.0, 0.0, 3.0))
     st.yaw, st.pitch = 90.0, 0.0
     assert st.camera().position == pytest.approx((3.0, 0.0, 0.0), abs=1e-9)
+
+
+def test_open_an_obj_edits_its_library_and_shows_the_model():
+    from helpers import SAMPLES
+
+    st = AppState.open(os.path.join(SAMPLES, "studio_scene.obj"))
+    assert st.path == STUDIO and st.mesh == st.model and st.model.endswith("studio_scene.obj")
+
+
+def test_open_an_obj_without_library(tmp_path):
+    p = tmp_path / "x.obj"
+    p.write_bytes(b"mtllib nothere.mtl\nv 0 0 0\n")
+    with pytest.raises(FileNotFoundError):
+        AppState.open(str(p))

@@ -289,8 +289,9 @@ class Editor:
         if c:
             st.settings = replace_settings(st.settings, msaa=samples[i])
         _, st.split = imgui.checkbox("compare Blinn-Phong | Phong", st.split)
-        meshes = ["sphere", "cube", "plane"]
-        c, i = imgui.combo("mesh", meshes.index(st.mesh) if st.mesh in meshes else 0, meshes)
+        meshes = ["sphere", "cube", "plane"] + ([st.model] if st.model else [])
+        labels = meshes[:3] + ([os.path.basename(st.model)] if st.model else [])
+        c, i = imgui.combo("mesh", meshes.index(st.mesh) if st.mesh in meshes else 0, labels)
         if c:
             st.mesh = meshes[i]
 

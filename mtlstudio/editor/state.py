@@ -40,9 +40,26 @@ class AppState:
     reload_pending: bool = False
 
     # -- files ------------------------------------------------------------------------
+    model: str | None = None  # the OBJ opened with its library, shown in the viewport
+
     @classmethod
     def open(cls, path: str | None) -> "AppState":
+        """Open an MTL library, or an OBJ: then its first mtllib, with the model in the viewport."""
+        model = None
+        if path and path.lower().endswith(".obj"):
+            from ..obj import parse_obj
+
+            with open(path, "rb") as f:
+                libs = parse_obj(f.read()).mtllibs
+            folder = os.path.dirname(os.path.abspath(path))
+            found = [os.path.normpath(os.path.join(folder, lib.replace("\\", "/"))) for lib in libs]
+            found = [p for p in found if os.path.isfile(p)]
+            if not found:
+                raise FileNotFoundError(f"{path}: it names no material library that exists")
+            model, path = os.path.abspath(path), found[0]
         st = cls(path or SAMPLE)
+        if model:
+            st.model = st.mesh = model
         st.load()
         return st
 

@@ -138,24 +138,16 @@ def compute_tangents(positions, normals, uvs, indices) -> np.ndarray:
 
 
 def load_obj(path: str, *, fit: bool = True) -> Mesh:
-    """Read an OBJ file (all its objects as one mesh) through trimesh; with
-    ``fit``, centre it and scale it into the unit sphere."""
-    import trimesh
+    """Read an OBJ file (all its objects and materials as one mesh) with mtlstudio's OBJ reader;
+    with ``fit``, centre it and scale it into the unit sphere.  Raises ``ObjError``."""
+    from .model import load_model
 
-    m = trimesh.load(path, force="mesh", process=False)
-    pos = np.asarray(m.vertices, np.float64)
-    idx = np.asarray(m.faces, np.int64)
-    if len(idx) == 0:
+    parts = [m for _, m in load_model(path, fit=fit).parts]
+    if not parts:
         raise ValueError(f"{path}: the OBJ has no faces")
-    nrm = np.asarray(m.vertex_normals, np.float64)
-    uv = getattr(m.visual, "uv", None)
-    uvs = np.zeros((len(pos), 2)) if uv is None or len(uv) != len(pos) else np.asarray(uv, np.float64)
-    if fit:
-        lo, hi = pos.min(axis=0), pos.max(axis=0)
-        centre = (lo + hi) / 2
-        radius = float(np.linalg.norm(pos - centre, axis=1).max()) or 1.0
-        pos = (pos - centre) / radius
-    return Mesh(pos, nrm, uvs, compute_tangents(pos, nrm, uvs, idx), idx, path)
+    pos = np.vstack([m.positions for m in parts])
+    return Mesh(pos, np.vstack([m.normals for m in parts]), np.vstack([m.uvs for m in parts]),
+                np.vstack([m.tangents for m in parts]), np.arange(len(pos)).reshape(-1, 3), path)
 
 
 def builtin(name: str) -> Mesh:
