@@ -460,8 +460,10 @@ class Material:
         errors = [p for p in problems if dg.CODES[p[0]][0] == dg.ERROR]
         if errors:
             raise EditError(errors[0][1])
-        if value is not None:  # canonical text: shortest numbers, options in order
+        if value is not None and row.form == st.MAP:  # canonical: options in order, shortest numbers
             text = vl.render_value(row, value)
+        elif value is not None and row.form != st.NAME:  # the form as given, numbers in shortest form
+            text = vl.normalize_numbers(text)
         ln = self._find(key)
         if ln is not None:
             self._rerender(ln, text)

@@ -416,6 +416,18 @@ def parse_value(row: st.Statement, text: str):
 # renderers
 
 
+def normalize_numbers(text: str) -> str:
+    """The same words, each number in its shortest round-trip form (``64.000`` -> ``64``),
+    single spaces between: ``Kd 0.5`` stays one number, ``spectral file.rfl 1.0`` keeps its word."""
+    out = []
+    for tok in text.split():
+        try:
+            out.append(format_number(to_number(tok)))
+        except (NumberError, ValueError):
+            out.append(tok)
+    return " ".join(out)
+
+
 def _render_option(name, value) -> str:
     opt = st.TEXTURE_OPTIONS[name]
     if opt.arg == "bool":

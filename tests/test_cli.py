@@ -119,7 +119,7 @@ def test_set_in_place_minimal_diff(capsys, lib):
 def test_set_adds_a_statement(capsys, lib):
     before = lib.read_bytes()
     assert run(capsys, "set", str(lib), "red", "Ks", "1")[0] == 0
-    assert lib.read_bytes() == before.replace(b"Ns 10\n", b"Ns 10\nKs 1 1 1\n")
+    assert lib.read_bytes() == before.replace(b"Ns 10\n", b"Ns 10\nKs 1\n")  # the form as given
 
 
 def test_set_numbers_shortest_form(capsys, lib):
