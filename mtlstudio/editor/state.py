@@ -127,31 +127,27 @@ class AppState:
             self.undo.append(self.doc.write())
             self._restore(self.redo.pop())
 
-    def set_value(self, key: str, value, *, snapshot: bool = True) -> bool:
-        """Set a statement of the selected material; False (and a message) when refused."""
+    def _edit(self, apply, snapshot: bool) -> bool:
+        """Apply an edit to the selected material; False (and a message) when it is refused."""
         mat = self.material
         if mat is None:
             return False
         if snapshot:
             self.snapshot()
         try:
-            mat.set(key, value)
+            apply(mat)
         except EditError as e:
             self.message = str(e)
             return False
         return True
 
+    def set_value(self, key: str, value, *, snapshot: bool = True) -> bool:
+        """Set a statement from a Python value (numbers, colours)."""
+        return self._edit(lambda m: m.set(key, value), snapshot)
+
     def set_text(self, key: str, text: str) -> bool:
-        mat = self.material
-        if mat is None:
-            return False
-        self.snapshot()
-        try:
-            mat.set_text(key, text)
-        except EditError as e:
-            self.message = str(e)
-            return False
-        return True
+        """Set a statement from MTL value text (``-s 2 2 wood.png``)."""
+        return self._edit(lambda m: m.set_text(key, text), True)
 
     def remove(self, key: str):
         if self.material is not None and key in self.material:
