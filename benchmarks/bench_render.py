@@ -51,6 +51,8 @@ def time_frames(r, pm, scene, mesh, settings, loader, frames, *, all_features=Fa
     for _ in range(frames):
         t = time.perf_counter()
         r.render(pm, scene, mesh, settings, loader, all_features=all_features, read=read)
+        with r.ctx:
+            r.ctx.finish()  # the GPU work done, not just queued
         times.append(time.perf_counter() - t)
     return statistics.median(times)
 

@@ -169,15 +169,20 @@ def _scene(camera):
     return Scene(lights, tuple(max(0.0, a) for a in (opts.ambient or DEFAULT_AMBIENT)), Camera(camera))
 
 
+def sphere_segments(size: int) -> int:
+    """The fewest sphere segments whose silhouette stays within a quarter pixel of a circle at this
+    image size with the default camera (48 at 256 pixels), between 16 and 128."""
+    r_px = 0.43 * size  # the sphere's radius on screen
+    seg = math.pi / math.acos(max(-1.0, 1.0 - 0.25 / max(r_px, 1.0)))
+    return int(min(128, max(16, 8 * math.ceil(seg / 8))))
+
+
 def thumbnail_sphere(size: int):
-    """The unit sphere tessellated for the thumbnail size: the fewest segments whose silhouette
-    stays within a quarter pixel of a circle (48 x 24 at 256 pixels; at most the 128 x 64 of
-    ``render``).  Fewer triangles draw much faster on a software rasteriser."""
+    """The unit sphere tessellated for the thumbnail size (see ``sphere_segments``; at most the
+    128 x 64 of ``render``).  Fewer triangles draw much faster on a software rasteriser."""
     from .render.meshes import sphere
 
-    r_px = 0.43 * size  # the sphere's radius on screen with the default camera
-    seg = math.pi / math.acos(max(-1.0, 1.0 - 0.25 / max(r_px, 1.0)))
-    seg = int(min(128, max(16, 8 * math.ceil(seg / 8))))
+    seg = sphere_segments(size)
     return sphere(seg, seg // 2)
 
 

@@ -22,8 +22,12 @@ def register(ed):
     engine = hello_imgui.get_imgui_test_engine()
     test = te.register_test(engine, "editor", "tweak-save-undo")
 
-    def preview():
-        return ed.renderer.read_display().astype(np.int32)
+    def preview(ctx):
+        """The preview's pixels, read by the editor on its GL thread at its next redraw."""
+        ed.captured, ed.capture = None, True
+        ed._last_key = None  # force a redraw
+        ctx.yield_(3)
+        return ed.captured.astype(np.int32)
 
     def run(ctx):
         st = ed.state
@@ -31,7 +35,7 @@ def register(ed):
         ctx.item_click("**/glossy_plastic##1")
         ctx.yield_(2)
         result["selected"] = st.material.name
-        before_px = preview()
+        before_px = preview(ctx)
         compiles = ed.renderer.programs.compiles
         result["ns_before"] = st.material.get("Ns")
         ctx.set_ref("Inspector")
@@ -42,7 +46,9 @@ def register(ed):
         ctx.yield_(2)
         result["kd_after"] = list(st.material.get("Kd").rgb)
         result["compiled_during_edits"] = ed.renderer.programs.compiles - compiles
-        result["preview_changed"] = int(np.abs(preview() - before_px).max())
+        after_px = preview(ctx)
+        assert after_px.shape == before_px.shape
+        result["preview_changed"] = int(np.abs(after_px - before_px).max())
         ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.s)
         ctx.yield_(2)
         result["saved"] = open(lib, "rb").read().decode("utf-8", "replace")

@@ -33,6 +33,8 @@ class Editor:
         self.renderer = None
         self.meshes = {}
         self.new_name = ""
+        self.capture = False  # tests: read the preview's pixels at the next redraw
+        self.captured = None
         self.asking_exit = False  # the unsaved-changes prompt is open
         self.asking_reload = False  # the file changed on disk while we have edits
 
@@ -44,6 +46,22 @@ class Editor:
 
         self.ctx = moderngl.create_context()  # the window's context
         self.renderer = GLRenderer(ctx=self.ctx)
+
+    @staticmethod
+    def setup_style():
+        """The default theme, with window backgrounds drawn by the clear colour instead of by ImGui:
+        on a software rasteriser, filling every docked window again costs more than the rest of
+        the frame (36 ms against 11 ms per 1280 x 800 frame on llvmpipe, measured)."""
+        from imgui_bundle import hello_imgui, imgui
+
+        hello_imgui.imgui_default_settings.setup_default_imgui_style()
+        style = imgui.get_style()
+        bg = style.color_(imgui.Col_.window_bg)
+        hello_imgui.get_runner_params().imgui_window_params.background_color = imgui.ImVec4(bg.x, bg.y, bg.z, 1.0)
+        for c in (imgui.Col_.window_bg, imgui.Col_.child_bg, imgui.Col_.docking_empty_bg, imgui.Col_.menu_bar_bg,
+                  imgui.Col_.scrollbar_bg):
+            col = style.color_(c)
+            style.set_color_(c, imgui.ImVec4(col.x, col.y, col.z, 0.0))
 
     def before_exit(self):
         self.renderer = None
@@ -104,9 +122,16 @@ class Editor:
 
         avail = imgui.get_content_region_avail()
         size = int(max(64, min(avail.x, avail.y - 30, 1024)))
-        mesh = self.meshes.get(st.mesh)
+        mesh_key = st.mesh
+        if st.mesh == "sphere":  # as few segments as the size needs (a quarter-pixel outline)
+            from ..thumbs import sphere_segments, thumbnail_sphere
+
+            mesh_key = ("sphere", sphere_segments(size))
+            if mesh_key not in self.meshes:
+                self.meshes[mesh_key] = thumbnail_sphere(size)
+        mesh = self.meshes.get(mesh_key)
         if mesh is None:
-            mesh = self.meshes[st.mesh] = get_mesh(st.mesh)
+            mesh = self.meshes[mesh_key] = get_mesh(st.mesh)
         if not hasattr(self, "_loader"):
             self._loader = TextureLoader(FileResolver(os.path.dirname(os.path.abspath(st.path))))
         pm = preview_material(st.material)
@@ -118,8 +143,16 @@ class Editor:
         # draw again only when something the picture depends on changed (the same frame it changes)
         key = (tuple(ln.raw for ln in st.material.lines), st.material.head.raw, tuple(st.lights), st.ambient,
                settings, scene.camera, st.mesh, models)
-        redraw = key != getattr(self, "_last_key", None)
+        changed = key != getattr(self, "_last_key", None)
         self._last_key = key
+        # While something changes frame after frame (a slider or the camera being dragged) the
+        # preview is drawn at half resolution, then once at full resolution when it settles.
+        dragging = changed and getattr(self, "_changed_last_frame", False)
+        self._changed_last_frame = changed
+        redraw = changed or getattr(self, "_low_res", False)
+        self._low_res = dragging
+        if dragging:
+            settings = replace_settings(settings, size=max(64, size // 2))
         for k, model in enumerate(models):
             if k:
                 imgui.same_line()
@@ -128,9 +161,11 @@ class Editor:
                                      read=False)
                 # a copy per panel: the renderer reuses its target for the next render
                 shown = self._panel_texture(k, self.renderer.display_texture())
-                self.redraws = getattr(self, "redraws", 0) + 1
             else:
                 shown = self._panels[k][0]
+            if self.capture and k == 0:  # a test asked for the preview's pixels (read here, on the GL thread)
+                self.captured = self.renderer.read_display() if redraw else self.captured
+                self.capture = self.captured is None
             self.ctx.screen.use()  # give the window's framebuffer back to ImGui
             imgui.image(imgui.ImTextureRef(shown.glo), imgui.ImVec2(size, size), imgui.ImVec2(0, 1),
                         imgui.ImVec2(1, 0))
@@ -419,6 +454,7 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
     rp.ini_disable = True
     rp.fps_idling.enable_idling = False
     rp.callbacks.post_init = ed.post_init
+    rp.callbacks.setup_imgui_style = ed.setup_style
     rp.callbacks.before_exit = ed.before_exit
     rp.callbacks.confirm_exit = ed.confirm_exit
     rp.callbacks.show_menus = ed.menus

@@ -173,8 +173,8 @@ class GLRenderer:
                all_features=False, read=True) -> np.ndarray | None:
         """Render ``mat`` (a ``PreviewMaterial``) on ``mesh`` and read the image back.
         ``self.warnings`` then holds this render's warnings (missing textures...).  With
-        ``read=False`` the frame is drawn and finished but not read back (``self.target``
-        holds it, for a GUI that shows the texture)."""
+        ``read=False`` the frame is drawn but not read back or waited for (``self.target`` holds it,
+        for a GUI that shows the texture; call ``ctx.finish()`` to time it)."""
         return self.render_parts([(mat, mesh)], scene, settings, textures, all_features=all_features, read=read)
 
     def render_parts(self, parts, scene, settings, textures: TextureLoader | None = None, *,
@@ -199,8 +199,7 @@ class GLRenderer:
             if target is not fbo:
                 ctx.copy_framebuffer(target, fbo)
             self.target = target
-            if not read:
-                ctx.finish()
+            if not read:  # the caller uses the texture in this context: GL keeps the order, no wait
                 return None
             data = target.read(components=4, dtype="f4")
         img = np.frombuffer(data, np.float32).reshape(settings.size, settings.size, 4)
