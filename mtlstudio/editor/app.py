@@ -116,24 +116,14 @@ class Editor:
             imgui.text("no material")
             return
         from ..render import Scene
-        from ..render.meshes import get_mesh
         from ..render.textures import TextureLoader
         from ..resolver import FileResolver
 
         avail = imgui.get_content_region_avail()
         size = int(max(64, min(avail.x, avail.y - 30, 1024)))
-        mesh_key = st.mesh
-        if st.mesh == "sphere":  # as few segments as the size needs (a quarter-pixel outline)
-            from ..thumbs import sphere_segments, thumbnail_sphere
-
-            mesh_key = ("sphere", sphere_segments(size))
-            if mesh_key not in self.meshes:
-                self.meshes[mesh_key] = thumbnail_sphere(size)
-        mesh = self.meshes.get(mesh_key)
-        if mesh is None:
-            mesh = self.meshes[mesh_key] = get_mesh(st.mesh)
-        if not hasattr(self, "_loader"):
+        if getattr(self, "_loader_path", None) != st.path:  # textures relative to the library's folder
             self._loader = TextureLoader(FileResolver(os.path.dirname(os.path.abspath(st.path))))
+            self._loader_path = st.path
         pm = preview_material(st.material)
         scene = Scene(tuple(st.lights), st.ambient, st.camera())
         if st.split:  # the same material under both specular models, side by side
@@ -153,16 +143,18 @@ class Editor:
         self._low_res = dragging
         if dragging:
             settings = replace_settings(settings, size=max(64, size // 2))
+        mesh = self._mesh(st.mesh, settings.size)
+        shown_by_panel = self.__dict__.setdefault("_shown", {})
         for k, model in enumerate(models):
             if k:
                 imgui.same_line()
             if redraw:
                 self.renderer.render(pm, scene, mesh, replace_settings(settings, model=model), self._loader,
                                      read=False)
-                # a copy per panel: the renderer reuses its target for the next render
-                shown = self._panel_texture(k, self.renderer.display_texture())
-            else:
-                shown = self._panels[k][0]
+                # two panels need a copy each (the renderer reuses its target); one shows it as is
+                tex = self.renderer.display_texture()
+                shown_by_panel[k] = self._panel_texture(k, tex) if len(models) > 1 else tex
+            shown = shown_by_panel[k]
             if self.capture and k == 0:  # a test asked for the preview's pixels (read here, on the GL thread)
                 self.captured = self.renderer.read_display() if redraw else self.captured
                 self.capture = self.captured is None
@@ -178,6 +170,22 @@ class Editor:
                 st.distance = max(1.2, min(20.0, st.distance * (0.9 if io.mouse_wheel > 0 else 1.1)))
         imgui.text(f"{pm.name}  |  features: {len(self.renderer.features_for(pm, scene, settings))}  |  "
                    f"programs compiled: {self.renderer.programs.compiles}")
+
+    def _mesh(self, name: str, size: int):
+        """The viewport's mesh; the sphere with only the segments this size needs (a quarter-pixel
+        outline), so a half-resolution frame while dragging also draws fewer triangles."""
+        from ..render.meshes import get_mesh
+
+        if name == "sphere":
+            from ..thumbs import sphere_segments, thumbnail_sphere
+
+            key = ("sphere", sphere_segments(size))
+            if key not in self.meshes:
+                self.meshes[key] = thumbnail_sphere(size)
+            return self.meshes[key]
+        if name not in self.meshes:
+            self.meshes[name] = get_mesh(name)
+        return self.meshes[name]
 
     def _panel_texture(self, k, tex):
         """Copy the encoded preview into this panel's own texture (so two panels can differ)."""
