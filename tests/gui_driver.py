@@ -60,6 +60,15 @@ def register(ed):
         ctx.yield_(2)
         result["after_undo"] = open(lib, "rb").read().decode("utf-8", "replace")
         result["undo_steps"] = undo_steps
+        # the texture picker: "..." next to map_Ks, then a file of the library's folder
+        ctx.set_ref("Inspector")
+        ctx.item_click("**/map_Ks/...")
+        ctx.yield_(2)
+        ctx.set_ref("//Choose a texture")
+        ctx.item_click("**/textures\\/stripes_specular.png")
+        ctx.yield_(2)
+        tm = st.material.get("map_Ks")
+        result["picked"] = None if tm is None else tm.path
         hello_imgui.get_runner_params().app_shall_exit = True
 
     test.test_func = run

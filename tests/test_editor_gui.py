@@ -53,6 +53,10 @@ def test_save_writes_the_minimal_diff(driven):
     assert sorted(changed) == sorted(["-Kd 0.1 0.3 0.8", "+Kd 0.9 0.3 0.8", "-Ns 96", f"+Ns {ns}"]), changed
 
 
+def test_the_texture_picker_sets_the_map(driven):
+    assert driven["picked"] == "textures/stripes_specular.png"
+
+
 def test_undo_gives_back_the_original_bytes(driven):
     assert driven["undo_steps"] >= 2
     assert driven["after_undo"] == open(STUDIO, encoding="utf-8").read()

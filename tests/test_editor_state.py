@@ -113,3 +113,26 @@ def test_open_an_obj_without_library(tmp_path):
     p.write_bytes(b"mtllib nothere.mtl\nv 0 0 0\n")
     with pytest.raises(FileNotFoundError):
         AppState.open(str(p))
+
+
+def test_light_edits_undo_too(lib):
+    st = AppState.open(str(lib))
+    before = list(st.lights)
+    st.add_light("spot")
+    st.set_light(0, st.lights[0].__class__("point", (1.0, 2.0, 3.0)), snapshot=True)
+    st.ambient = (0.5, 0.5, 0.5)
+    st.do_undo()
+    st.do_undo()
+    assert st.lights == before
+
+
+def test_menu_actions_export_usd_and_thumbnails(lib):
+    from mtlstudio.editor.app import Editor
+    from mtlstudio.usd_export import validate
+
+    shutil.copytree(os.path.join(os.path.dirname(STUDIO), "textures"), lib.parent / "textures")
+    ed = Editor(AppState.open(str(lib)))
+    ed.export_usd()
+    assert validate(str(lib.parent / "studio.usda")) == []
+    ed.thumbnails()
+    assert len(os.listdir(lib.parent / "thumbs" / "studio")) == 12

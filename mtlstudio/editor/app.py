@@ -33,6 +33,7 @@ class Editor:
         self.renderer = None
         self.meshes = {}
         self.new_name = ""
+        self.picking = None  # the map slot whose file is being chosen
         self.capture = False  # tests: read the preview's pixels at the next redraw
         self.captured = None
         self.asking_exit = False  # the unsaved-changes prompt is open
@@ -255,22 +256,98 @@ class Editor:
             st.set_value("illum", idx)
         imgui.separator()
         for key in MAPS:
-            tm = mat.get(key)
-            text = "" if tm is None else _map_text(key, mat)
-            changed, text = imgui.input_text(f"{key}", text, imgui.InputTextFlags_.enter_returns_true)
-            if changed:
-                if text.strip():
-                    st.set_text(key, text.strip())
-                else:
-                    st.remove(key)
+            self.texture_slot(key, mat)
+        self.file_picker()
+
+    def texture_slot(self, key, mat):
+        """One map: its value text (options and file), a file picker, -s / -o / -bm / -clamp, a thumbnail."""
+        from imgui_bundle import imgui
+
+        st = self.state
+        tm = mat.get(key)
+        imgui.push_id(key)
+        text = "" if tm is None else _map_text(key, mat)
+        changed, text = imgui.input_text("##text", text, imgui.InputTextFlags_.enter_returns_true)
+        if changed:
+            if text.strip():
+                st.set_text(key, text.strip())
+            else:
+                st.remove(key)
+        imgui.same_line()
+        if imgui.small_button("..."):
+            self.picking = key
+        imgui.same_line()
+        imgui.text(key)
+        if tm is not None:
+            s, o = tm.option("s"), tm.option("o")
+            c1, s2 = imgui.input_float2("-s", [s[0], s[1]])
+            c2, o2 = imgui.input_float2("-o", [o[0], o[1]])
+            c3, clamp = imgui.checkbox("-clamp", bool(tm.option("clamp")))
+            c4, bm = (False, tm.option("bm"))
+            if key in ("bump", "norm"):
+                imgui.same_line()
+                imgui.set_next_item_width(80)
+                c4, bm = imgui.input_float("-bm", float(tm.option("bm")))
+            changes = {}
+            if c1:
+                changes["s"] = (_f32(s2[0]), _f32(s2[1]), s[2])
+            if c2:
+                changes["o"] = (_f32(o2[0]), _f32(o2[1]), o[2])
+            if c3:
+                changes["clamp"] = clamp
+            if c4:
+                changes["bm"] = _f32(bm)
+            if changes:
+                st.set_value(key, tm.with_options(**changes))
+            self.texture_thumbnail(key, tm)
+        imgui.pop_id()
+
+    def texture_thumbnail(self, key, tm):
+        from imgui_bundle import imgui
+
+        from ..render.material import MapSlot
+
+        slot = MapSlot(key, tm.path, BY_KEYWORD[key].colorspace == "srgb")
+        image, warning = self._loader.load(slot)
+        if warning:
+            imgui.text_colored(imgui.ImVec4(1, 0.6, 0.3, 1), warning)
+            return
+        tex = self.renderer.texture(image, False, False, "bilinear")  # raw texels, as the file holds them
+        self.ctx.screen.use()
+        imgui.image(imgui.ImTextureRef(tex.glo), imgui.ImVec2(64, 64), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+
+    def file_picker(self):
+        """A small file browser (images under the library's folder) for the slot being picked."""
+        from imgui_bundle import imgui
+
+        st = self.state
+        if self.picking:
+            imgui.open_popup("Choose a texture")
+        if imgui.begin_popup_modal("Choose a texture", None, imgui.WindowFlags_.always_auto_resize)[0]:
+            folder = os.path.dirname(os.path.abspath(st.path))
+            for rel in _images_under(folder):
+                if imgui.selectable(rel, False)[0]:
+                    tm = st.material.get(self.picking)
+                    if tm is not None:
+                        st.set_value(self.picking, type(tm)(rel, tm.options))
+                    else:
+                        st.set_text(self.picking, rel)
+                    self.picking = None
+                    imgui.close_current_popup()
+            if imgui.button("Cancel"):
+                self.picking = None
+                imgui.close_current_popup()
+            imgui.end_popup()
 
     def draw_lights(self):
         from imgui_bundle import imgui
 
         st = self.state
         changed, amb = imgui.color_edit3("ambient", list(st.ambient), imgui.ColorEditFlags_.float)
+        if imgui.is_item_activated():
+            st.snapshot()
         if changed:
-            st.ambient = tuple(amb)
+            st.ambient = tuple(_f32(a) for a in amb)
         for kind in ("directional", "point", "spot"):
             if imgui.button(f"+ {kind}"):
                 st.add_light(kind)
@@ -281,38 +358,48 @@ class Editor:
             imgui.text(f"{i}: {lt.type}")
             imgui.same_line()
             if imgui.small_button("remove"):
-                st.lights.pop(i)
+                st.remove_light(i)
                 imgui.pop_id()
                 break
+            activated = False
             kw = {}
             c, v = imgui.slider_float3("direction" if lt.type == "directional" else "position", list(lt.vector),
                                        -5.0, 5.0)
+            activated |= imgui.is_item_activated()
             if c:
                 kw["vector"] = tuple(v)
             c, col = imgui.color_edit3("colour", list(lt.color), imgui.ColorEditFlags_.float)
+            activated |= imgui.is_item_activated()
             if c:
                 kw["color"] = tuple(col)
             c, d = imgui.slider_float("Id", lt.diffuse, 0.0, 4.0)
+            activated |= imgui.is_item_activated()
             if c:
                 kw["diffuse"] = d
             c, s = imgui.slider_float("Is", lt.specular, 0.0, 4.0)
+            activated |= imgui.is_item_activated()
             if c:
                 kw["specular"] = s
             if lt.type != "directional":
                 c, att = imgui.slider_float3("kc kl kq", list(lt.attenuation), 0.0, 2.0)
+                activated |= imgui.is_item_activated()
                 if c:
                     kw["attenuation"] = tuple(att)
             if lt.type == "spot":
                 c, dv = imgui.slider_float3("spot direction", list(lt.spot_dir), -1.0, 1.0)
+                activated |= imgui.is_item_activated()
                 if c:
                     kw["spot_dir"] = tuple(dv)
                 c, cone = imgui.slider_float2("inner outer", [lt.inner_deg, lt.outer_deg], 0.0, 90.0)
+                activated |= imgui.is_item_activated()
                 if c:
                     kw["inner_deg"], kw["outer_deg"] = cone
+            if activated:
+                st.snapshot()
             if kw:
                 from dataclasses import replace
 
-                st.lights[i] = replace(lt, **kw)
+                st.set_light(i, replace(lt, **kw))
             imgui.pop_id()
 
     def draw_settings(self):
@@ -364,7 +451,10 @@ class Editor:
             if imgui.menu_item("Save", "Ctrl+S", False)[0]:
                 st.save()
             if imgui.menu_item("Reload", "", False)[0]:
-                st.load()
+                if st.dirty:
+                    self.asking_reload = True  # the same question as a change on disk
+                else:
+                    st.load()
             if imgui.menu_item("Export USD (usda next to the file)", "", False)[0]:
                 self.export_usd()
             if imgui.menu_item("Render thumbnails (next to the file)", "", False)[0]:
@@ -431,6 +521,22 @@ class Editor:
                 st.message = "reloaded: the file changed on disk"
         if self.frames is not None and self.frame >= self.frames:
             hello_imgui.get_runner_params().app_shall_exit = True
+
+
+_IMAGES = (".png", ".jpg", ".jpeg", ".tga", ".tif", ".tiff", ".exr", ".bmp", ".hdr", ".dds")
+
+
+def _images_under(folder: str, limit: int = 500) -> list[str]:
+    """Image files under ``folder`` (relative, with /), for the texture picker."""
+    out = []
+    for root, dirs, files in os.walk(folder):
+        dirs[:] = sorted(d for d in dirs if not d.startswith("."))
+        for f in sorted(files):
+            if f.lower().endswith(_IMAGES):
+                out.append(os.path.relpath(os.path.join(root, f), folder).replace(os.sep, "/"))
+                if len(out) >= limit:
+                    return out
+    return out
 
 
 def _f32(x) -> float:

@@ -24,7 +24,7 @@ class AppState:
     doc: object = None
     selected: int = 0
     search: str = ""
-    undo: list = field(default_factory=list)  # document bytes before each edit
+    undo: list = field(default_factory=list)  # (document bytes, lights, ambient) before each edit
     redo: list = field(default_factory=list)
     saved: bytes = b""  # the bytes on disk as of the last load / save
     mtime: float = 0.0
@@ -106,25 +106,32 @@ class AppState:
         return [i for i, m in enumerate(self.doc.materials) if q in m.display_name.lower()]
 
     # -- edits -----------------------------------------------------------------------------
+    def _state(self):
+        return self.doc.write(), tuple(self.lights), tuple(self.ambient)
+
     def snapshot(self):
-        """Remember the document before an edit (once per drag: call it when a widget activates)."""
-        data = self.doc.write()
-        if not self.undo or self.undo[-1] != data:
-            self.undo.append(data)
+        """Remember the document and the lights before an edit (once per drag: call it when a
+        widget activates)."""
+        now = self._state()
+        if not self.undo or self.undo[-1] != now:
+            self.undo.append(now)
             self.redo.clear()
 
-    def _restore(self, data: bytes):
-        self.doc = parse(data)
+    def _restore(self, saved):
+        data, lights, ambient = saved
+        if data != self.doc.write():
+            self.doc = parse(data)
+        self.lights, self.ambient = list(lights), tuple(ambient)
         self.selected = min(self.selected, max(0, len(self.doc.materials) - 1))
 
     def do_undo(self):
         if self.undo:
-            self.redo.append(self.doc.write())
+            self.redo.append(self._state())
             self._restore(self.undo.pop())
 
     def do_redo(self):
         if self.redo:
-            self.undo.append(self.doc.write())
+            self.undo.append(self._state())
             self._restore(self.redo.pop())
 
     def _edit(self, apply, snapshot: bool) -> bool:
@@ -215,4 +222,14 @@ class AppState:
                     "point": Light("point", (2.0, 2.0, 2.0), attenuation=(1.0, 0.0, 0.05)),
                     "spot": Light("spot", (0.0, 3.0, 3.0), spot_dir=(0.0, -1.0, -1.0))}
         if sum(1 for lt in self.lights if lt.type == kind) < 8:
+            self.snapshot()
             self.lights.append(defaults[kind])
+
+    def remove_light(self, index: int):
+        self.snapshot()
+        self.lights.pop(index)
+
+    def set_light(self, index: int, light, *, snapshot: bool = False):
+        if snapshot:
+            self.snapshot()
+        self.lights[index] = light
