@@ -490,7 +490,7 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
                 usdz: bool = False) -> Report:
     """An OBJ asset: a Mesh per object / group (points, normals and st, face-varying), GeomSubsets
     per material with MaterialBindingAPI, and the materials of its mtllibs.  Raises ``ObjError``."""
-    from pxr import Gf, Sdf, Usd, UsdGeom, UsdShade, Vt
+    from pxr import Gf, Sdf, Vt
 
     from .obj import parse_obj, read_mtllibs, smooth_normals
     from .resolver import FileResolver
@@ -505,61 +505,78 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
     resolver = FileResolver(folder, allow_outside=allow_outside)
     layer, root, scope, author = _begin(out_path, report, resolver, roughness, usdz)
     paths = _write_materials(materials, scope, author, report)
-    stage = Usd.Stage.Open(layer)
-    geom = UsdGeom.Scope.Define(stage, root.path.AppendChild("Geom"))
-    # one mesh per object / group, its faces in file order per material
+    T = Sdf.ValueTypeNames
+
+    def attr(prim, name, type_name, value, *, uniform=False, interpolation=None):
+        a = Sdf.AttributeSpec(prim, name, type_name, Sdf.VariabilityUniform if uniform else Sdf.VariabilityVarying)
+        a.default = value
+        if interpolation:
+            a.SetInfo("interpolation", interpolation)
+        return a
+
+    def bind(prim, material_path):
+        prim.SetInfo("apiSchemas", Sdf.TokenListOp.Create(prependedItems=["MaterialBindingAPI"]))
+        rel = Sdf.RelationshipSpec(prim, "material:binding", custom=False)
+        rel.targetPathList.explicitItems.append(material_path)
+
+    # one mesh per object / group, its faces in file order per material; authored through Sdf in one
+    # change block (the Usd API would notify the stage at every attribute)
     groups = sorted({int(g) for p in model.parts for g in np.unique(p.triangle_group)})
     used: set = set()
-    for g in groups:
-        name = _identifier(model.objects[g] if g >= 0 else "mesh", used)
-        pos, nrm, uv, mats, has_uv = [], [], [], [], False
-        for k, part in enumerate(model.parts):
-            sel = np.flatnonzero(part.triangle_group == g)
-            if not len(sel):
+    with Sdf.ChangeBlock():
+        geom = Sdf.PrimSpec(root, "Geom", Sdf.SpecifierDef, "Scope")
+        for g in groups:
+            name = _identifier(model.objects[g] if g >= 0 else "mesh", used)
+            pos, nrm, uv, mats, has_uv = [], [], [], [], False
+            for k, part in enumerate(model.parts):
+                sel = np.flatnonzero(part.triangle_group == g)
+                if not len(sel):
+                    continue
+                corners = (sel[:, None] * 3 + np.arange(3)).reshape(-1)
+                pos.append(part.positions[corners])
+                nrm.append(part.normals[corners])
+                uv.append(part.uvs[corners] if part.uvs is not None else np.zeros((len(corners), 2)))
+                has_uv |= part.uvs is not None
+                mats.append(np.full(len(sel), k))
+            P, N, UV, M = np.vstack(pos), np.vstack(nrm), np.vstack(uv), np.concatenate(mats)
+            mesh = Sdf.PrimSpec(geom, name, Sdf.SpecifierDef, "Mesh")
+            attr(mesh, "subdivisionScheme", T.Token, "none", uniform=True)
+            attr(mesh, "points", T.Point3fArray, Vt.Vec3fArray.FromNumpy(P.astype(np.float32)))
+            attr(mesh, "faceVertexCounts", T.IntArray, Vt.IntArray.FromNumpy(np.full(len(M), 3, np.int32)))
+            attr(mesh, "faceVertexIndices", T.IntArray, Vt.IntArray.FromNumpy(np.arange(len(P), dtype=np.int32)))
+            attr(mesh, "extent", T.Float3Array, Vt.Vec3fArray([Gf.Vec3f(*P.min(axis=0)), Gf.Vec3f(*P.max(axis=0))]))
+            attr(mesh, "normals", T.Normal3fArray, Vt.Vec3fArray.FromNumpy(N.astype(np.float32)),
+                 interpolation="faceVarying")
+            if has_uv:
+                attr(mesh, "primvars:st", T.TexCoord2fArray, Vt.Vec2fArray.FromNumpy(UV.astype(np.float32)),
+                     interpolation="faceVarying")
+            kinds = list(dict.fromkeys(M.tolist()))
+
+            def material_of(k):
+                mname = model.parts[k].material
+                if mname in paths:
+                    return paths[mname]
+                if mname is not None:
+                    report.warnings.append(f"usemtl '{display_text(mname)}' is not in any mtllib: faces left unbound")
+                return None
+
+            if len(kinds) == 1:
+                m = material_of(kinds[0])
+                if m is not None:
+                    bind(mesh, m)
                 continue
-            corners = (sel[:, None] * 3 + np.arange(3)).reshape(-1)
-            pos.append(part.positions[corners])
-            nrm.append(part.normals[corners])
-            uv.append(part.uvs[corners] if part.uvs is not None else np.zeros((len(corners), 2)))
-            has_uv |= part.uvs is not None
-            mats.append(np.full(len(sel), k))
-        P, N, T, M = np.vstack(pos), np.vstack(nrm), np.vstack(uv), np.concatenate(mats)
-        mesh = UsdGeom.Mesh.Define(stage, geom.GetPath().AppendChild(name))
-        mesh.CreateSubdivisionSchemeAttr("none")
-        mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(P.astype(np.float32)))
-        mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(M), 3, np.int32)))
-        mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(np.arange(len(P), dtype=np.int32)))
-        mesh.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(*P.min(axis=0)), Gf.Vec3f(*P.max(axis=0))]))
-        mesh.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(N.astype(np.float32)))
-        mesh.SetNormalsInterpolation(UsdGeom.Tokens.faceVarying)
-        if has_uv:
-            st_pv = UsdGeom.PrimvarsAPI(mesh).CreatePrimvar("st", Sdf.ValueTypeNames.TexCoord2fArray,
-                                                            UsdGeom.Tokens.faceVarying)
-            st_pv.Set(Vt.Vec2fArray.FromNumpy(T.astype(np.float32)))
-        bind_api = UsdShade.MaterialBindingAPI.Apply(mesh.GetPrim())
-        kinds = list(dict.fromkeys(M.tolist()))
-
-        def material_of(k):
-            mname = model.parts[k].material
-            if mname in paths:
-                return UsdShade.Material(stage.GetPrimAtPath(paths[mname]))
-            if mname is not None:
-                report.warnings.append(f"usemtl '{display_text(mname)}' is not in any mtllib: faces left unbound")
-            return None
-
-        if len(kinds) == 1:
-            m = material_of(kinds[0])
-            if m is not None:
-                bind_api.Bind(m)
-            continue
-        for k in kinds:
-            m = material_of(k)
-            sub = UsdGeom.Subset.CreateGeomSubset(mesh, _identifier(model.parts[k].material or "unbound", set()),
-                                                  UsdGeom.Tokens.face,
-                                                  Vt.IntArray.FromNumpy(np.flatnonzero(M == k).astype(np.int32)),
-                                                  "materialBind", UsdGeom.Tokens.nonOverlapping)
-            if m is not None:
-                UsdShade.MaterialBindingAPI.Apply(sub.GetPrim()).Bind(m)
+            attr(mesh, "subsetFamily:materialBind:familyType", T.Token, "nonOverlapping", uniform=True)
+            mesh.SetInfo("apiSchemas", Sdf.TokenListOp.Create(prependedItems=["MaterialBindingAPI"]))
+            sub_names: set = set()
+            for k in kinds:
+                sub = Sdf.PrimSpec(mesh, _identifier(model.parts[k].material or "unbound", sub_names),
+                                   Sdf.SpecifierDef, "GeomSubset")
+                attr(sub, "elementType", T.Token, "face", uniform=True)
+                attr(sub, "familyName", T.Token, "materialBind", uniform=True)
+                attr(sub, "indices", T.IntArray, Vt.IntArray.FromNumpy(np.flatnonzero(M == k).astype(np.int32)))
+                m = material_of(k)
+                if m is not None:
+                    bind(sub, m)
     _save(layer, out_path)
     return report
 
