@@ -230,10 +230,18 @@ def _main(argv: list[str]) -> int:
             if args.file and not os.path.isfile(args.file):
                 print(f"mtlstudio edit: error: {display_text(args.file)}: no such file", file=sys.stderr)
                 return 1
+            if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+                print("mtlstudio edit: error: no display to open a window on (DISPLAY is not set); on a server "
+                      "run it under Xvfb: xvfb-run -a mtlstudio edit ...", file=sys.stderr)
+                return 1
             try:
                 run(args.file, screenshot=args.screenshot, frames=args.frames)
             except (OSError, ValueError) as e:
                 print(f"mtlstudio edit: error: {display_text(str(e))}", file=sys.stderr)
+                return 1
+            except RuntimeError as e:  # the window or its OpenGL context could not be created
+                print(f"mtlstudio edit: error: cannot open the window: {str(e).strip().splitlines()[0]}",
+                      file=sys.stderr)
                 return 1
             return 0
         if args.command == "convert":

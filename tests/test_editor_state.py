@@ -136,3 +136,12 @@ def test_menu_actions_export_usd_and_thumbnails(lib):
     assert validate(str(lib.parent / "studio.usda")) == []
     ed.thumbnails()
     assert len(os.listdir(lib.parent / "thumbs" / "studio")) == 12
+
+
+def test_edit_without_a_display_says_so(monkeypatch, capsys):
+    from mtlstudio.cli import main
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert main(["edit", STUDIO]) == 1
+    assert "no display" in capsys.readouterr().err
