@@ -420,13 +420,6 @@ class Material:
                 seen.append(ln.key)
         return seen
 
-    def value_or_default(self, key: str):
-        row = _row(key)
-        v = self.get(key)
-        if v is None:
-            return row.default
-        return v
-
     def unknown_statements(self) -> list[Line]:
         return [ln for ln in self.lines if ln.key is None and ln.kind == STATEMENT]
 

@@ -12,7 +12,6 @@ are skipped.  Like the MTL parser it never opens a file itself.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 
 import numpy as np

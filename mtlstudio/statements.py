@@ -17,7 +17,7 @@ References
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 # Value forms.  The parser has one function per form (see ``values.py``).
 NAME = "name"  # newmtl: the rest of the line
@@ -84,7 +84,6 @@ class Statement:
     group: str = ""
     doc: str = ""
     usd: tuple[str, str] = ()  # (UsdPreviewSurface input or "customData", how), see usd_export.py
-    extra: dict = field(default_factory=dict, compare=False, hash=False)
 
     @property
     def syntax(self) -> str:

@@ -121,7 +121,6 @@ class _Author:
 
         # one pass over the material's lines (the last of a repeated statement wins, as for look-ups)
         get = {ln.key: ln.value for ln in mat.lines if ln.key is not None and ln.value is not None}.get
-        kd = _rgb(get("Kd"))
         ks = _rgb(get("Ks"))
         metallic = get("Pm") is not None or get("Pr") is not None
         colour_inputs = (("diffuseColor", "Kd", "map_Kd"), ("emissiveColor", "Ke", "map_Ke"))

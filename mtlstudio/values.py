@@ -170,7 +170,7 @@ def _arity(row: st.Statement, expected: str, n: int):
     return ("arity", f"{row.keyword} expects {expected}, got {n}", 0)
 
 
-def _numbers(toks, row, expected):
+def _numbers(toks, row):
     """Parse every token as a number; on the first failure return the problem."""
     out = []
     for off, tok in toks:
@@ -200,7 +200,7 @@ def parse_color(text: str, row: st.Statement):
             return None, [_arity(row, "'spectral file [factor]'", len(toks) - 1)]
         factor = 1.0
         if len(toks) == 3:
-            vals, probs = _numbers(toks[2:], row, "")
+            vals, probs = _numbers(toks[2:], row)
             if probs:
                 return None, probs
             factor = vals[0]
@@ -210,7 +210,7 @@ def parse_color(text: str, row: st.Statement):
         kind, toks = "xyz", toks[1:]
     if len(toks) not in (1, 3):
         return None, [_arity(row, "1 or 3 numbers", len(toks))]
-    vals, probs = _numbers(toks, row, "")
+    vals, probs = _numbers(toks, row)
     if probs:
         return None, probs
     if len(vals) == 1:
@@ -225,7 +225,7 @@ def parse_scalar(text: str, row: st.Statement):
     toks = _tokens(text)
     if len(toks) != 1:
         return None, [_arity(row, "1 number", len(toks))]
-    vals, probs = _numbers(toks, row, "")
+    vals, probs = _numbers(toks, row)
     if probs:
         return None, probs
     problems = []
@@ -240,7 +240,7 @@ def parse_opacity(text: str, row: st.Statement):
         toks = toks[1:]
     if len(toks) != 1:
         return None, [_arity(row, "1 number", len(toks))]
-    vals, probs = _numbers(toks, row, "")
+    vals, probs = _numbers(toks, row)
     if probs:
         return None, probs
     problems = []

@@ -57,48 +57,46 @@ uniform int u_lighting;  // 0: unlit (illum 0), 1: no specular (illum 1), 2: ful
 #define SPECULAR_ON true
 #endif
 
+// One light's share: att * Id * max(N.L, 0) into diffuse, att * Is * spec into specular.
+void add_light(vec3 N, vec3 L, vec3 V, float Ns, float att, vec3 Id, vec3 Is,
+               inout vec3 diffuse, inout vec3 specular) {
+    diffuse += att * Id * lambert(N, L);
+#if defined(HAS_SPECULAR)
+    if (SPECULAR_ON) specular += att * Is * specular_term(N, L, V, Ns);
+#endif
+}
+
+// 1 / (kc + kl d + kq d^2), or exactly 1 when no light in the scene attenuates.
+float light_attenuation(vec3 k, float d) {
+#if defined(HAS_ATTENUATION)
+    return attenuation(k, d);
+#else
+    return 1.0;
+#endif
+}
+
 // Sum of att * Id * max(N.L, 0) and att * Is * spec over all lights.
 void accumulate_lights(vec3 P, vec3 N, vec3 V, float Ns, out vec3 diffuse, out vec3 specular) {
     diffuse = vec3(0.0);
     specular = vec3(0.0);
 #ifdef USE_DIR
     for (int i = 0; i < DIR_COUNT; ++i) {
-        vec3 L = u_dir_L[i];
-        diffuse += u_dir_Id[i] * lambert(N, L);
-#if defined(HAS_SPECULAR)
-        if (SPECULAR_ON) specular += u_dir_Is[i] * specular_term(N, L, V, Ns);
-#endif
+        add_light(N, u_dir_L[i], V, Ns, 1.0, u_dir_Id[i], u_dir_Is[i], diffuse, specular);
     }
 #endif
 #ifdef USE_POINT
     for (int i = 0; i < POINT_COUNT; ++i) {
         vec3 to_light = u_point_P[i] - P;
-        vec3 L = safe_normalize(to_light);
-#if defined(HAS_ATTENUATION)
-        float att = attenuation(u_point_att[i], length(to_light));
-#else
-        float att = 1.0;
-#endif
-        diffuse += att * u_point_Id[i] * lambert(N, L);
-#if defined(HAS_SPECULAR)
-        if (SPECULAR_ON) specular += att * u_point_Is[i] * specular_term(N, L, V, Ns);
-#endif
+        float att = light_attenuation(u_point_att[i], length(to_light));
+        add_light(N, safe_normalize(to_light), V, Ns, att, u_point_Id[i], u_point_Is[i], diffuse, specular);
     }
 #endif
 #ifdef USE_SPOT
     for (int i = 0; i < SPOT_COUNT; ++i) {
         vec3 to_light = u_spot_P[i] - P;
         vec3 L = safe_normalize(to_light);
-#if defined(HAS_ATTENUATION)
-        float att = attenuation(u_spot_att[i], length(to_light));
-#else
-        float att = 1.0;
-#endif
-        att *= spot_factor(L, u_spot_D[i], u_spot_cos[i]);
-        diffuse += att * u_spot_Id[i] * lambert(N, L);
-#if defined(HAS_SPECULAR)
-        if (SPECULAR_ON) specular += att * u_spot_Is[i] * specular_term(N, L, V, Ns);
-#endif
+        float att = light_attenuation(u_spot_att[i], length(to_light)) * spot_factor(L, u_spot_D[i], u_spot_cos[i]);
+        add_light(N, L, V, Ns, att, u_spot_Id[i], u_spot_Is[i], diffuse, specular);
     }
 #endif
 }

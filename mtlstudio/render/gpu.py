@@ -46,8 +46,6 @@ def _light_arrays(lights):
     for t, ls in by_type.items():
         if len(ls) > MAX_LIGHTS_PER_TYPE:
             raise ValueError(f"at most {MAX_LIGHTS_PER_TYPE} {t} lights, got {len(ls)}")
-    z = np.zeros((MAX_LIGHTS_PER_TYPE, 3), np.float64)
-
     def arr(rows, width=3):
         a = np.zeros((MAX_LIGHTS_PER_TYPE, width))
         if rows:
@@ -60,9 +58,9 @@ def _light_arrays(lights):
         return v / n if n > 0 else v
 
     d = by_type[DIRECTIONAL]
-    out["u_dir_L"] = arr([unit(lt.vector) for lt in d]) if d else z
-    out["u_dir_Id"] = arr([lt.Id for lt in d]) if d else z
-    out["u_dir_Is"] = arr([lt.Is for lt in d]) if d else z
+    out["u_dir_L"] = arr([unit(lt.vector) for lt in d])
+    out["u_dir_Id"] = arr([lt.Id for lt in d])
+    out["u_dir_Is"] = arr([lt.Is for lt in d])
     p = by_type[POINT]
     out["u_point_P"] = arr([lt.vector for lt in p])
     out["u_point_Id"] = arr([lt.Id for lt in p])
