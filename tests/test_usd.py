@@ -195,7 +195,8 @@ def test_check_reports_invalid_usd(tmp_path, capsys):
     broken.write_text("#usda 1.0\ndef Material \"m\" {\n}\n")
     code = main(["check", str(broken)])
     out = capsys.readouterr().out
-    assert code in (0, 1) and "Traceback" not in out
+    assert code == 1 and "Traceback" not in out
+    assert f"{broken}:1:1: error: " in out and "defaultPrim" in out and "[usd-validation]" in out
     junk = tmp_path / "j.usda"
     junk.write_text("not usd at all")
     assert main(["check", str(junk)]) == 1
