@@ -26,45 +26,54 @@ sys.path.insert(0, ROOT)
 from mtlstudio import thumbs  # noqa: E402
 
 
+def _f3d_engine(size):
+    try:
+        import f3d
+    except ImportError:
+        print("f3d is not installed (pip install f3d==4.0.0): no baseline")
+        return None
+    f3d.Log.set_verbose_level(f3d.Log.VerboseLevel.QUIET)
+    f3d.Engine.autoload_plugins()
+    eng = f3d.Engine.create_egl()
+    eng.window.size = (size, size)
+    return eng
+
+
 def bench_models(objs, size, repeat):
+    """Median time per model thumbnail, ours and f3d's, measured in alternation (model by model,
+    round by round) so that a machine getting faster or slower during the run favours neither."""
     opts = thumbs.Options(size=size)
     thumbs._worker_init(opts)
-    ours, theirs = {}, {}
+    eng = _f3d_engine(size)
+    ours = {p: [] for p in objs}
+    theirs = {p: [] for p in objs}
     with tempfile.TemporaryDirectory() as tmp:
-        for path in objs:  # warm-up: contexts, programs
-            thumbs.run_job(thumbs.Job("model", path, os.path.join(tmp, "warm.png")))
-        for path in objs:
-            ts = []
-            for _ in range(repeat):
-                thumbs.reset_caches()  # each model as if first met in the batch: textures read again
-                t = time.perf_counter()
-                res = thumbs.run_job(thumbs.Job("model", path, os.path.join(tmp, "ours.png")))
-                ts.append(time.perf_counter() - t)
-                assert res.ok, res.error
-            ours[path] = statistics.median(ts)
-        try:
-            import f3d
-        except ImportError:
-            print("f3d is not installed (pip install f3d==4.0.0): no baseline")
-            return ours, None
-        f3d.Log.set_verbose_level(f3d.Log.VerboseLevel.QUIET)
-        f3d.Engine.autoload_plugins()
-        eng = f3d.Engine.create_egl()
-        eng.window.size = (size, size)
-        for path in objs:
+        def run_ours(path):
+            thumbs.reset_caches()  # each model as if first met in the batch: textures read again
+            t = time.perf_counter()
+            res = thumbs.run_job(thumbs.Job("model", path, os.path.join(tmp, "ours.png")))
+            dt = time.perf_counter() - t
+            assert res.ok, res.error
+            return dt
+
+        def run_theirs(path):
+            t = time.perf_counter()
             eng.scene.clear()
             eng.scene.add(path)
-            eng.window.render_to_image()
-        for path in objs:
-            ts = []
-            for _ in range(repeat):
-                t = time.perf_counter()
-                eng.scene.clear()
-                eng.scene.add(path)
-                eng.window.render_to_image().save(os.path.join(tmp, "f3d.png"))
-                ts.append(time.perf_counter() - t)
-            theirs[path] = statistics.median(ts)
-    return ours, theirs
+            eng.window.render_to_image().save(os.path.join(tmp, "f3d.png"))
+            return time.perf_counter() - t
+
+        for path in objs:  # warm-up: contexts, programs, plugins
+            run_ours(path)
+            if eng:
+                run_theirs(path)
+        for _ in range(repeat):
+            for path in objs:
+                ours[path].append(run_ours(path))
+                if eng:
+                    theirs[path].append(run_theirs(path))
+    med = {p: statistics.median(ts) for p, ts in ours.items()}
+    return med, ({p: statistics.median(ts) for p, ts in theirs.items()} if eng else None)
 
 
 def bench_materials(n, size, jobs):
@@ -98,12 +107,12 @@ def main():
     ap.add_argument("--corpus", default=os.path.join(os.path.dirname(ROOT), "shared", "corpus"))
     ap.add_argument("--materials", type=int, default=400)
     ap.add_argument("--size", type=int, default=256)
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=7)
     args = ap.parse_args()
     objs = sorted(glob.glob(os.path.join(args.corpus, "**", "*.obj"), recursive=True))
     if objs:
         ours, theirs = bench_models(objs, args.size, args.repeat)
-        print(f"model thumbnails at {args.size}x{args.size}, median of {args.repeat}, in-process batch:")
+        print(f"model thumbnails at {args.size}x{args.size}, median of {args.repeat} (alternating), in-process batch:")
         print(f"{'model':30s} {'mtlstudio ms':>12s} {'f3d ms':>9s} {'speed-up':>9s}")
         for p in objs:
             o = ours[p] * 1e3

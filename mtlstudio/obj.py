@@ -143,16 +143,29 @@ def _line_table(buf: bytes):
     return arr, starts, ends
 
 
-def _select(arr, starts, ends, mask, skip):
-    """The bytes of the selected lines, without their first ``skip`` bytes, each ended by a space."""
-    s, e = starts[mask] + skip, ends[mask]
-    if len(s) == 0:
+def _select(data: bytes, arr, starts, ends, mask, skip, gather: bool = False) -> bytes:
+    """The bodies of the selected lines (their first ``skip`` bytes dropped), each ended by a line
+    feed.  Selected lines come in runs (all the ``v`` lines, then the ``vt``...): a run is one slice
+    of the file with the keyword after each line feed removed by ``bytes.replace``.  Lines whose
+    starts were moved (indented lines, ``gather``) are copied byte by byte instead."""
+    rows = np.flatnonzero(mask)
+    if len(rows) == 0:
         return b""
-    lengths = e - s + 1  # + the line end, turned into a space
-    offsets = np.repeat(s - np.r_[0, np.cumsum(lengths)[:-1]], lengths) + np.arange(int(lengths.sum()))
-    out = np.take(arr, np.minimum(offsets, len(arr) - 1))
-    out[np.cumsum(lengths) - 1] = 32
-    return out.tobytes()
+    if gather:
+        s, e = starts[rows] + skip, ends[rows]
+        lengths = e - s + 1  # + the line end
+        offsets = np.repeat(s - np.r_[0, np.cumsum(lengths)[:-1]], lengths) + np.arange(int(lengths.sum()))
+        out = np.take(arr, np.minimum(offsets, len(arr) - 1))
+        out[np.cumsum(lengths) - 1] = 10
+        return out.tobytes()
+    cut = np.flatnonzero(np.diff(rows) != 1) + 1
+    firsts, lasts = rows[np.r_[0, cut]], rows[np.r_[cut - 1, len(rows) - 1]]
+    prefix = data[starts[rows[0]]:starts[rows[0]] + skip]  # "v ", "vt ", "f "...: the same in every row
+    chunks = [data[a + skip:b] for a, b in zip(starts[firsts].tolist(), ends[lasts].tolist())]
+    text = b"\n".join(chunks).replace(b"\n" + prefix, b"\n") + b"\n"
+    if text.count(b"\n") != len(rows):  # a keyword written another way inside a run
+        return _select(data, arr, starts, ends, mask, skip, gather=True)
+    return text
 
 
 def _parse_numbers(text: bytes, dtype, count: int) -> np.ndarray:
@@ -169,18 +182,53 @@ def _parse_numbers(text: bytes, dtype, count: int) -> np.ndarray:
     return vals
 
 
-def _rows(arr, starts, ends, mask, skip: int, minimum: int, width: int) -> np.ndarray:
+_NOT_BLANK = bytes(c for c in range(256) if c not in (10, 32))
+_DIGITS = b"0123456789-"
+
+
+def _single_spaced(b: np.ndarray) -> bool:
+    """Line-feed-ended lines whose words are split by exactly one space (what exporters write):
+    no two blanks (space or line feed) in a row, none first."""
+    ws = (b == 32) | (b == 10)
+    return len(b) > 0 and not ws[0] and not (ws[1:] & ws[:-1]).any()
+
+
+def _tokens_per_line(b: np.ndarray, text: bytes | None = None) -> np.ndarray:
+    """Words per line of line-feed-ended text (words split by spaces)."""
+    if text is not None and _single_spaced(b):  # one more word than spaces: count on the blanks only
+        blanks = np.frombuffer(text.translate(None, _NOT_BLANK), np.uint8)
+        return np.diff(np.r_[-1, np.flatnonzero(blanks == 10)])
+    nl = b == 10
+    sep = nl | (b == 32)
+    tok_start = ~sep & np.r_[True, sep[:-1]]
+    line_starts = np.r_[0, np.flatnonzero(nl)[:-1] + 1]
+    return np.add.reduceat(tok_start.astype(np.int64), line_starts)
+
+
+def _uniform_corner_numbers(faces_text: bytes, corners: int) -> int:
+    """1, 2 or 3 when every face corner holds that many numbers (``v``, ``v/vt``, ``v/vt/vn`` or
+    ``v//vn``), else 0.  With the digits gone a corner's slashes stand together, so the total
+    slash count (and no run of three) settles it without looking at each corner."""
+    seps = faces_text.translate(None, _DIGITS)
+    slashes = seps.count(b"/")
+    if slashes == 0:
+        return 1
+    if slashes == corners and b"//" not in seps:
+        return 2
+    if slashes == 2 * corners and b"///" not in seps:
+        return 3
+    return 0
+
+
+def _rows(data, arr, starts, ends, mask, skip: int, minimum: int, width: int, gather: bool) -> np.ndarray:
     """(lines, width) floats of the selected lines: the first ``width`` numbers of each, missing
     ones (``vt u`` without v) as 0; a line with fewer than ``minimum`` numbers is irregular."""
-    text = _select(arr, starts, ends, mask, skip)
+    text = _select(data, arr, starts, ends, mask, skip, gather)
     n_lines = int(mask.sum())
     if n_lines == 0:
         return np.zeros((0, width))
     b = np.frombuffer(text, np.uint8)
-    sp = b == 32
-    tok_start = ~sp & np.r_[True, sp[:-1]]
-    lengths = ends[mask] - starts[mask] - skip + 1
-    per_line = np.add.reduceat(tok_start.astype(np.int64), np.r_[0, np.cumsum(lengths)[:-1]])
+    per_line = _tokens_per_line(b, text)
     vals = _parse_numbers(text, np.float64, int(per_line.sum()))
     if not np.isfinite(vals).all() or per_line.min() < minimum:
         raise _Irregular
@@ -216,9 +264,10 @@ def _parse_fast(data: bytes) -> ObjModel:
     is_f = (b0 == 102) & (b1 == 32)
     # every token count must be regular: 3 per v / vn, 2 per vt (checked by the totals)
     nv, nt, nn = int(is_v.sum()), int(is_vt.sum()), int(is_vn.sum())
-    v = _rows(arr, starts, ends, is_v, 2, 3, 3)
-    vt = _rows(arr, starts, ends, is_vt, 3, 1, 2)
-    vn = _rows(arr, starts, ends, is_vn, 3, 3, 3)
+    gather = len(indented) > 0
+    v = _rows(data, arr, starts, ends, is_v, 2, 3, 3, gather)
+    vt = _rows(data, arr, starts, ends, is_vt, 3, 1, 2, gather)
+    vn = _rows(data, arr, starts, ends, is_vn, 3, 3, 3, gather)
     # state lines, read one by one (few)
     state_rows = np.flatnonzero(~(is_v | is_vt | is_vn | is_f | empty | (b0 == 35)))
     mats: list = []
@@ -248,37 +297,50 @@ def _parse_fast(data: bytes) -> ObjModel:
             grp_rows.append(r)
             grp_ids.append(len(groups) - 1 if rest else -1)
     face_rows = np.flatnonzero(is_f)
-    faces_text = _select(arr, starts, ends, is_f, 2)
-    # corners per face: spaces between tokens (single spaces only on this path)
+    faces_text = _select(data, arr, starts, ends, is_f, 2, gather)
     fa = np.frombuffer(faces_text, np.uint8)
     if len(face_rows):
-        line_len = ends[is_f] - starts[is_f] - 2 + 1
-        is_space = fa == 32
-        # a corner starts at a non-space byte after a space (each line body ends with one space)
-        starts_tok = ~is_space & np.r_[True, is_space[:-1]]
-        counts = np.add.reduceat(starts_tok.astype(np.int64), np.r_[0, np.cumsum(line_len)[:-1]])
+        counts = _tokens_per_line(fa, faces_text)
         total = int(counts.sum())
-        token = np.cumsum(starts_tok) - 1  # corner index of every byte
         # numbers per corner: v (1), v/vt (2), v/vt/vn or v//vn (3, the missing vt read as 0)
-        slashes = np.bincount(token[fa == 47], minlength=total)
-        if slashes.max(initial=0) > 2:
-            raise _Irregular
-        nums = slashes + 1
-        vals = _parse_numbers(faces_text.replace(b"//", b" 0 ").replace(b"/", b" "), np.int64, int(nums.sum()))
-        off = np.cumsum(nums) - nums
+        k = _uniform_corner_numbers(faces_text, total)
+        if k:  # every corner alike (the usual file): no per-corner bookkeeping
+            nums = None
+            vals = _parse_numbers(faces_text.replace(b"//", b" 0 ").replace(b"/", b" "), np.int64, k * total)
+        else:
+            is_space = (fa == 32) | (fa == 10)
+            # a corner starts at a non-space byte after a space or a line feed
+            starts_tok = ~is_space & np.r_[True, is_space[:-1]]
+            token = np.cumsum(starts_tok) - 1  # corner index of every byte
+            slashes = np.bincount(token[fa == 47], minlength=total)
+            if slashes.max(initial=0) > 2:
+                raise _Irregular
+            nums = slashes + 1
+            vals = _parse_numbers(faces_text.replace(b"//", b" 0 ").replace(b"/", b" "), np.int64, int(nums.sum()))
+            off = np.cumsum(nums) - nums
         corners = np.full((total, 3), -1, np.int64)
         corner_row = np.repeat(face_rows, counts)  # the file line of each corner
         for col, kind in enumerate((is_v, is_vt, is_vn)):
-            has = nums > col
+            if nums is None:
+                if col >= k:
+                    continue
+                has = np.ones(total, bool)
+                x = vals[col::k]
+            else:
+                has = nums > col
+                x = vals[off[has] + col]
             size = (nv, nt, nn)[col]
-            x = vals[off[has] + col]
             if col == 0 and (x == 0).any():
                 raise _Irregular
             present = x != 0
-            # a negative index counts back from the vertices read so far, not from the file's total
-            before = np.searchsorted(np.flatnonzero(kind), corner_row[has]) if (x < 0).any() else size
+            # an index counts among the vertices read so far (a negative one back from the last of
+            # them), not among the file's total: all of them when they all come before the faces
+            rows_of_kind = np.flatnonzero(kind)
+            before = size
+            if (x < 0).any() or (size and rows_of_kind[-1] > face_rows[0]):
+                before = np.searchsorted(rows_of_kind, corner_row[has])
             x2 = np.where(x > 0, x - 1, before + x)
-            if ((present & ((x2 < 0) | (x2 >= size)))).any():
+            if ((present & ((x2 < 0) | (x2 >= before)))).any():
                 raise _Irregular
             corners[np.flatnonzero(has)[present], col] = x2[present]
         if counts.min() < 3:
@@ -310,7 +372,7 @@ def _parse_fast(data: bytes) -> ObjModel:
             uv[c[:, 1] < 0] = 0.0
         nrm = vn[c[:, 2]] if len(vn) and (c[:, 2] >= 0).all() else None
         gids = sorted(set(fgrp[sel_t].tolist()) - {-1})
-        parts.append(ObjPart(mats[m] if m >= 0 else None, v[c[:, 0]], uv, nrm, c[:, 0], [groups[g] for g in gids],
+        parts.append(ObjPart(mats[m] if m >= 0 else None, v[c[:, 0]], uv, nrm, c[:, 0], list(dict.fromkeys(groups[g] for g in gids)),
                              fgrp[sel_t]))
     warnings = [] if parts else [(0, "the OBJ has no faces")]
     return ObjModel(mtllibs, parts, v, warnings, objects)
@@ -435,6 +497,25 @@ def smooth_normals(model: ObjModel) -> None:
     for part in model.parts:
         if part.normals is None:
             part.normals = unit[part.position_index]
+
+
+def scan_statements(data: bytes, keyword: bytes) -> list[str]:
+    """The arguments of every ``keyword`` line (``mtllib``, ``usemtl``) without parsing the file:
+    a quick look ahead, e.g. to start reading textures while the geometry is parsed.  Read like
+    the parser reads them (UTF-8 with surrogate escapes, stripped); lines carried on with ``\\``
+    are not joined, so use the parser's lists for anything that must be exact."""
+    out = []
+    at = data.find(keyword)
+    while at >= 0:
+        head = data.rfind(b"\n", 0, at) + 1
+        end = at + len(keyword)
+        if data[head:at].strip(b" \t") == b"" and data[end:end + 1] in (b" ", b"\t"):
+            stop = data.find(b"\n", end)
+            rest = data[end:stop if stop >= 0 else len(data)].decode("utf-8", "surrogateescape").strip()
+            if rest:
+                out.append(rest)
+        at = data.find(keyword, end)
+    return out
 
 
 def read_mtllibs(obj_path: str, names: list[str]):

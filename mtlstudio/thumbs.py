@@ -147,7 +147,7 @@ def _loader(folder: str):
         if len(_STATE["loaders"]) >= 8:  # a new folder: forget the textures of the old ones
             reset_caches()
         ld = _STATE["loaders"][folder] = TextureLoader(FileResolver(folder, allow_outside=opts.allow_outside),
-                                                       max_size=max(256, 4 * opts.size))
+                                                       max_size=max(256, 2 * opts.size))
     return ld
 
 
@@ -204,17 +204,25 @@ def _material_job(job: Job) -> Result:
     return _finish(job, img, list(pm.notes) + r.warnings, r)
 
 
-def _model_job(job: Job) -> Result:
+def _pool():
+    """The worker's texture-reading threads (started on first use)."""
+    pool = _STATE.get("pool")
+    if pool is None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        pool = _STATE["pool"] = ThreadPoolExecutor(max_workers=2, thread_name_prefix="mtlstudio-textures")
+    return pool
+
+
+def _model_materials(obj_path: str, libs: list[str]):
+    """``({name: (PreviewMaterial, material, library folder)}, warnings)`` of an OBJ's libraries;
+    the first library that defines a name wins."""
     from .check import check_document
     from .obj import read_mtllibs
-    from .render import PreviewMaterial, Settings, preview_material, shared_gpu_renderer
-    from .render.model import load_model
+    from .render import preview_material
 
-    opts = _STATE["opts"]
-    model = load_model(job.source)
-    folder = os.path.dirname(os.path.abspath(job.source))
-    docs, warnings = read_mtllibs(job.source, model.mtllibs)
-    warnings = list(model.warnings) + [f"{w}; default material used" for w in warnings]
+    docs, warnings = read_mtllibs(obj_path, libs)
+    warnings = [f"{w}; default material used" for w in warnings]
     materials = {}
     for doc, path in docs:
         errors = [d for d in check_document(doc) if d.is_error]
@@ -222,26 +230,48 @@ def _model_job(job: Job) -> Result:
             warnings.append(f"mtllib '{display_text(os.path.basename(path))}' has {len(errors)} error(s); its "
                             "readable materials are used")
         for m in doc.materials:
-            materials.setdefault(m.name, (m, os.path.dirname(path)))
+            if m.name not in materials:
+                materials[m.name] = (preview_material(m), m, os.path.dirname(path))
+    return materials, warnings
+
+
+def _model_job(job: Job) -> Result:
+    from .obj import scan_statements
+    from .render import PreviewMaterial, Settings, shared_gpu_renderer
+    from .render.features import used_maps
+    from .render.model import load_model
+
+    opts = _STATE["opts"]
+    r = shared_gpu_renderer()
+    scene, settings = _scene(MODEL_CAMERA), Settings(size=opts.size, msaa=opts.msaa)
+    folder = os.path.dirname(os.path.abspath(job.source))
+    with open(job.source, "rb") as f:
+        data = f.read()
+    # a quick look at the mtllib / usemtl lines, to read the textures while the geometry is parsed
+    libs = scan_statements(data, b"mtllib")
+    materials, lib_warnings = _model_materials(job.source, libs)
+    used = set(scan_statements(data, b"usemtl"))
+    loader = _loader(next((mf for name, (_, _, mf) in materials.items() if name in used), folder))
+    loader.prefetch([pm.maps[key] for name, (pm, _, _) in materials.items() if name in used
+                     for key in used_maps(r.features_for(pm, scene, settings)) if key in pm.maps], _pool())
+    model = load_model(job.source, data=data)
+    if model.mtllibs != libs:  # the look ahead missed something (a continued line): read them again
+        materials, lib_warnings = _model_materials(job.source, model.mtllibs)
+    warnings = list(model.warnings) + lib_warnings
     parts = []
-    loaders = {}
     for name, mesh in model.parts:
         if name in materials:
-            m, mfolder = materials[name]
-            pm = preview_material(m)
+            pm, m, _ = materials[name]
             warnings += [f"material '{m.display_name}': {n}" for n in pm.notes]
-            loaders[id(pm)] = mfolder
         else:
             if name is not None:
                 warnings.append(f"usemtl '{display_text(name)}' is not in any mtllib; default material used")
             pm = PreviewMaterial()
         parts.append((pm, mesh))
-    r = shared_gpu_renderer()
-    # one loader per part folder: all libraries usually share the OBJ's folder
-    loader = _loader(next(iter(loaders.values()), folder))
+    # one loader for the model: all libraries usually share the OBJ's folder
+    loader = _loader(next((materials[n][2] for n, _ in model.parts if n in materials), folder))
     try:
-        img = r.render_parts(parts, _scene(MODEL_CAMERA), Settings(size=opts.size, msaa=opts.msaa), loader,
-                             read=opts.fmt == "exr")
+        img = r.render_parts(parts, scene, settings, loader, read=opts.fmt == "exr")
         return _finish(job, img, warnings + r.warnings, r)
     finally:
         for _, mesh in parts:

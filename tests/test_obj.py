@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from helpers import corpus_params
 from mtlstudio.obj import ObjError, _Irregular, _parse_careful, _parse_fast, parse_obj
@@ -36,6 +38,9 @@ CASES = {
     "crlf": b"v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 3\r\n",
     "continuation": b"v 0 0 \\\n0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n3\n",
     "latin1 name": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl caf\xe9\nf 1 2 3\n",
+    "interleaved runs": b"v 0 0 0\nvt 0 0\nv 1 0 0\nvt 1 0\n\nv 0 1 0\n# c\nvt 0 1\nf 1/1 2/2 3/3\ng a\nf 3/3 2/2 1/1",
+    "space indent only": b"v 0 0 0\n  v 1 0 0\nv 0 1 0\n f 1 2 3\nf  3  2  1 \n",
+    "four numbers": b"v 0 0 0 1\nv 1 0 0\nv 0 1 0 1\nf 1 2 3\n",
 }
 
 
@@ -49,6 +54,31 @@ def test_fast_and_careful_agree(name):
         fast = careful  # the fast path declined: parse_obj uses the careful one
     same(fast, careful)
     same(parse_obj(data), careful)
+
+
+_LINES = st.sampled_from([
+    b"v 0 0 0", b"v 1 0 0", b"v 0.5 1 -2", b"  v 1 1 1", b"v  2  0   1 ", b"v 1 2 3 1", b"vt 0 0", b"vt 1",
+    b"vt 0.25 0.75 0", b"vn 0 0 1", b"vn 1 0 0", b"", b"# note", b"g part", b"o obj", b"usemtl a", b"usemtl b c",
+    b"mtllib x.mtl", b"s 1", b"f 1 2 3", b"f -1 -2 -3", b"f 1/1 2/1 3/1", b"f 1//1 2//1 3//1", b"f 1/1/1 2/1/1 3/1/1",
+    b"f 1 2 3 1", b" f 3 2 1", b"f 1 2", b"v 1 x 0", b"f 9 9 9"])
+
+
+@given(st.lists(_LINES, max_size=30), st.sampled_from([b"\n", b"\r\n"]), st.booleans())
+@settings(max_examples=300, deadline=None)
+def test_fast_and_careful_agree_on_random_files(lines, eol, final_eol):
+    """Whatever the fast path accepts, it reads as the careful parser does."""
+    data = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n" + eol.join(lines) + (eol if final_eol else b"")
+    try:
+        careful = _parse_careful(data)
+    except ObjError:
+        with pytest.raises((ObjError, _Irregular)):
+            _parse_fast(data)
+        return
+    try:
+        fast = _parse_fast(data)
+    except _Irregular:
+        return
+    same(fast, careful)
 
 
 @pytest.mark.parametrize("path", corpus_params("**/*.obj"))

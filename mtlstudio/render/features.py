@@ -85,6 +85,16 @@ def scene_features(mat, lights, ambient, settings) -> frozenset[str]:
     return frozenset(f)
 
 
+#: the map each feature samples
+FEATURE_MAPS = {"HAS_MAP_KA": "map_Ka", "HAS_MAP_KD": "map_Kd", "HAS_MAP_KS": "map_Ks", "HAS_MAP_KE": "map_Ke",
+                "HAS_MAP_NS": "map_Ns", "HAS_MAP_D": "map_d", "HAS_NORM": "norm", "HAS_BUMP": "bump"}
+
+
+def used_maps(features: frozenset[str]) -> list[str]:
+    """The maps a program with these features reads (the textures worth loading)."""
+    return [key for feat, key in FEATURE_MAPS.items() if feat in features]
+
+
 def all_features(settings) -> frozenset[str]:
     """The all-features program for these settings (light counts and illum become uniforms)."""
     f = settings_features(settings) | {"ALL_FEATURES"} | set(MATERIAL_FEATURES)

@@ -89,16 +89,17 @@ class GLRenderer:
         self._meshes: dict = {}
         self._fbos: dict = {}
         self._neutral: dict = {}
+        self._member_cache: dict = {}
         self.warnings: list[str] = []
         self.target = None  # the framebuffer of the last render
 
     # -- resources --------------------------------------------------------
-    def _mesh_buffers(self, mesh):
-        key = id(mesh)
+    def _mesh_buffers(self, mesh, tangents: bool):
+        key = (id(mesh), tangents)
         hit = self._meshes.get(key)
         if hit is None or hit[0] is not mesh:
-            vbo = self.ctx.buffer(mesh.interleaved().tobytes())
-            ibo = self.ctx.buffer(np.ascontiguousarray(mesh.indices, np.uint32).tobytes())
+            vbo = self.ctx.buffer(mesh.interleaved(tangents))
+            ibo = self.ctx.buffer(np.ascontiguousarray(mesh.indices, np.uint32))
             hit = self._meshes[key] = (mesh, vbo, ibo)
         return hit[1], hit[2]
 
@@ -106,7 +107,8 @@ class GLRenderer:
         key = (id(prog), id(mesh))
         vao = self._vaos.get(key)
         if vao is None:
-            vbo, ibo = self._mesh_buffers(mesh)
+            # only programs with normal or bump maps read the tangents: others skip computing them
+            vbo, ibo = self._mesh_buffers(mesh, "in_tangent" in self._members(prog))
             vao = self.ctx.vertex_array(prog, [(vbo, "3f 3f 2f 4f", "in_position", "in_normal", "in_uv",
                                                 "in_tangent")], ibo, skip_errors=True)
             self._vaos[key] = vao
@@ -192,8 +194,9 @@ class GLRenderer:
             ctx.enable(ctx.DEPTH_TEST)
             drawn = [(self.features_for(mat, scene, settings), mat, mesh) for mat, mesh in parts]
             drawn.sort(key=lambda d: "HAS_ALPHA" in d[0])  # stable: opaque parts keep their order
+            frame = self._frame_uniforms(scene, settings)
             for scene_feats, mat, mesh in drawn:
-                self._draw(mat, mesh, scene, settings, textures, scene_feats, all_features)
+                self._draw(mat, mesh, frame, settings, textures, scene_feats, all_features)
             if target is not fbo:
                 ctx.copy_framebuffer(target, fbo)
             self.target = target
@@ -203,26 +206,35 @@ class GLRenderer:
         img = np.frombuffer(data, np.float32).reshape(settings.size, settings.size, 4)
         return np.ascontiguousarray(img[::-1])
 
-    def _draw(self, mat, mesh, scene, settings, textures, scene_feats, all_features):
+    @staticmethod
+    def _frame_uniforms(scene, settings) -> dict:
+        """The uniforms every part of one frame shares: transforms, camera, ambient, lights."""
+        cam = scene.camera
+        model = scale_matrix(*settings.scale)
+        u = {"u_model": model, "u_normal_matrix": normal_matrix(model),
+             "u_view_proj": perspective(cam.fov_deg) @ look_at(cam.position, cam.target),
+             "u_camera": cam.position, "u_ambient": scene.ambient}
+        u.update(_light_arrays(scene.lights))
+        return u
+
+    def _draw(self, mat, mesh, frame, settings, textures, scene_feats, all_features):
         import moderngl
 
         ctx = self.ctx
         feats = ft.all_features(settings) if all_features else scene_feats
         prog = self.programs.get("preview", feats)
         vao = self._vao(prog, self._flat_cache(mesh) if settings.shading == "flat" else mesh)
-        cam = scene.camera
-        model = scale_matrix(*settings.scale)
         u = {
-            "u_model": model, "u_normal_matrix": normal_matrix(model),
-            "u_view_proj": perspective(cam.fov_deg) @ look_at(cam.position, cam.target),
-            "u_camera": cam.position, "u_ambient": scene.ambient, "u_Ka": mat.Ka, "u_Kd": mat.Kd, "u_Ks": mat.Ks,
+            "u_Ka": mat.Ka, "u_Kd": mat.Kd, "u_Ks": mat.Ks,
             "u_Ke": mat.Ke, "u_Ns": mat.Ns, "u_opacity": mat.opacity, "u_lighting": mat.lighting,
             "u_use_norm": int("HAS_NORM" in scene_feats), "u_use_bump": int("HAS_BUMP" in scene_feats),
         }
-        u.update(_light_arrays(scene.lights))
+        members = self._members(prog)
+        for name, value in frame.items():
+            self._set(members, name, value)
         for name, value in u.items():
-            self._set(prog, name, value)
-        self._bind_maps(prog, mat, textures, settings.filtering)
+            self._set(members, name, value)
+        self._bind_maps(members, mat, textures, settings.filtering)
         if "HAS_ALPHA" in feats:
             ctx.enable(ctx.BLEND)
             ctx.blend_func = (moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
@@ -290,13 +302,14 @@ class GLRenderer:
         with self.ctx:
             for key in [k for k in self._vaos if k[1] == id(mesh)]:
                 self._vaos.pop(key).release()
-            for key in (id(mesh), ("flat", id(mesh))):
+            for key in ((id(mesh), False), (id(mesh), True)):
                 hit = self._meshes.pop(key, None)
-                if hit is not None and key == id(mesh):
+                if hit is not None:
                     hit[1].release()
                     hit[2].release()
-                elif hit is not None:
-                    self.forget(hit[1])
+            hit = self._meshes.pop(("flat", id(mesh)), None)
+            if hit is not None:
+                self.forget(hit[1])
 
     def _flat_cache(self, mesh):
         key = ("flat", id(mesh))
@@ -305,11 +318,11 @@ class GLRenderer:
             hit = self._meshes[key] = (mesh, mesh.flat())
         return hit[1]
 
-    def _bind_maps(self, prog, mat, textures, filtering):
+    def _bind_maps(self, members, mat, textures, filtering):
         for key, unit in MAP_UNITS.items():
             sfx = _UNIFORM_SUFFIX[key]
             sampler = f"u_map_{sfx}"
-            if sampler not in prog:
+            if sampler not in members:
                 continue
             slot = mat.maps.get(key)
             channels = 4
@@ -335,20 +348,28 @@ class GLRenderer:
                 weights = slot.channel_weights(channels)
                 bm = slot.bm
             tex.use(unit)
-            prog[sampler].value = unit
-            self._set(prog, f"u_xf_{sfx}", xf)
-            self._set(prog, f"u_ch_{sfx}", weights)
-            self._set(prog, f"u_bm_{sfx}", bm)
+            members[sampler].value = unit
+            self._set(members, f"u_xf_{sfx}", xf)
+            self._set(members, f"u_ch_{sfx}", weights)
+            self._set(members, f"u_bm_{sfx}", bm)
 
     def _warn(self, msg):
         if msg not in self.warnings:
             self.warnings.append(msg)
 
+    def _members(self, prog) -> dict:
+        """A program's active uniforms and attributes by name (moderngl's ``name in prog`` walks
+        them all: a dict built once is far quicker for the dozens of lookups of each draw)."""
+        hit = self._member_cache.get(id(prog))
+        if hit is None or hit[0] is not prog:
+            hit = self._member_cache[id(prog)] = (prog, {name: prog[name] for name in prog})
+        return hit[1]
+
     @staticmethod
-    def _set(prog, name, value):
-        if name not in prog:
+    def _set(members, name, value):
+        u = members.get(name)
+        if u is None:
             return
-        u = prog[name]
         if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
             u.value = int(value)
             return

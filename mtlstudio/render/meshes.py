@@ -21,9 +21,16 @@ class Mesh:
     positions: np.ndarray  # (n, 3) float64
     normals: np.ndarray  # (n, 3)
     uvs: np.ndarray  # (n, 2)
-    tangents: np.ndarray  # (n, 4): xyz along +u, w = handedness of +v
+    tangents: np.ndarray | None  # (n, 4): xyz along +u, w = handedness of +v; None: computed on first use
     indices: np.ndarray  # (m, 3) int
     name: str = "mesh"
+
+    def tangent_frames(self) -> np.ndarray:
+        """The (n, 4) tangents; a mesh made without them gets them from its UVs here, once (only
+        normal and bump maps need them, so models are read without)."""
+        if self.tangents is None:
+            self.tangents = compute_tangents(self.positions, self.normals, self.uvs, self.indices)
+        return self.tangents
 
     def flat(self) -> "Mesh":
         """The same triangles with unshared vertices and facet normals (flat shading)."""
@@ -32,12 +39,19 @@ class Mesh:
         fn = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
         ln = np.linalg.norm(fn, axis=1, keepdims=True)
         fn = np.divide(fn, ln, out=np.zeros_like(fn), where=ln > 0)
-        return Mesh(self.positions[idx], np.repeat(fn, 3, axis=0), self.uvs[idx], self.tangents[idx],
-                    np.arange(len(idx)).reshape(-1, 3), self.name + ":flat")
+        return Mesh(self.positions[idx], np.repeat(fn, 3, axis=0), self.uvs[idx],
+                    None if self.tangents is None else self.tangents[idx], np.arange(len(idx)).reshape(-1, 3),
+                    self.name + ":flat")
 
-    def interleaved(self) -> np.ndarray:
-        """float32 vertex data: position, normal, uv, tangent (12 floats per vertex)."""
-        return np.hstack([self.positions, self.normals, self.uvs, self.tangents]).astype(np.float32)
+    def interleaved(self, tangents: bool = True) -> np.ndarray:
+        """float32 vertex data: position, normal, uv, tangent (12 floats per vertex); with
+        ``tangents=False`` (a program without normal or bump maps) the tangent is a constant +X."""
+        out = np.empty((len(self.positions), 12), np.float32)
+        out[:, 0:3] = self.positions
+        out[:, 3:6] = self.normals
+        out[:, 6:8] = self.uvs
+        out[:, 8:12] = self.tangent_frames() if tangents else (1.0, 0.0, 0.0, 1.0)
+        return out
 
 
 def _orient(positions, normals, indices):
@@ -146,8 +160,8 @@ def load_obj(path: str, *, fit: bool = True) -> Mesh:
     if not parts:
         raise ValueError(f"{path}: the OBJ has no faces")
     pos = np.vstack([m.positions for m in parts])
-    return Mesh(pos, np.vstack([m.normals for m in parts]), np.vstack([m.uvs for m in parts]),
-                np.vstack([m.tangents for m in parts]), np.arange(len(pos)).reshape(-1, 3), path)
+    return Mesh(pos, np.vstack([m.normals for m in parts]), np.vstack([m.uvs for m in parts]), None,
+                np.arange(len(pos)).reshape(-1, 3), path)
 
 
 def builtin(name: str) -> Mesh:

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..obj import parse_obj, smooth_normals
-from .meshes import Mesh, compute_tangents
+from .meshes import Mesh
 
 
 @dataclass
@@ -18,16 +18,22 @@ class Model:
     warnings: list[str]
 
 
-def load_model(path: str, *, fit: bool = True) -> Model:
-    """Read an OBJ file into one mesh per material; with ``fit``, centre the whole model and
-    scale it into the unit sphere (so the default camera frames it).  Raises ``ObjError``."""
-    with open(path, "rb") as f:
-        model = parse_obj(f.read())
+def load_model(path: str, *, fit: bool = True, data: bytes | None = None) -> Model:
+    """Read an OBJ file (or its ``data``, already read) into one mesh per material; with ``fit``,
+    centre the whole model and scale it into the unit sphere (so the default camera frames it).
+    Raises ``ObjError``."""
+    if data is None:
+        with open(path, "rb") as f:
+            data = f.read()
+    model = parse_obj(data)
     smooth_normals(model)
     warnings = [f"line {ln}: {msg}" if ln else msg for ln, msg in model.warnings]
     parts = []
     if model.parts:
-        allpos = np.vstack([p.positions for p in model.parts])
+        used = np.zeros(len(model.vertices), bool)  # the vertices the faces use, each once
+        for p in model.parts:
+            used[p.position_index] = True
+        allpos = model.vertices[used]
         lo, hi = allpos.min(axis=0), allpos.max(axis=0)
         centre = (lo + hi) / 2 if fit else np.zeros(3)
         radius = float(np.linalg.norm(allpos - centre, axis=1).max()) if fit else 1.0
@@ -36,6 +42,6 @@ def load_model(path: str, *, fit: bool = True) -> Model:
             pos = (p.positions - centre) / radius
             uvs = p.uvs if p.uvs is not None else np.zeros((len(pos), 2))
             idx = np.arange(len(pos)).reshape(-1, 3)
-            parts.append((p.material, Mesh(pos, p.normals, uvs, compute_tangents(pos, p.normals, uvs, idx), idx,
+            parts.append((p.material, Mesh(pos, p.normals, uvs, None, idx,
                                            f"{os.path.basename(path)}:{p.material}")))
     return Model(parts, model.mtllibs, warnings)

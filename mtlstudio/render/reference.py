@@ -154,7 +154,8 @@ class ReferenceRenderer:
         vp = perspective(cam.fov_deg) @ look_at(cam.position, cam.target)
         P = mesh.positions @ model[:3, :3].T + model[:3, 3]
         Nv = mesh.normals @ nmat.T
-        Tv = mesh.tangents[:, :3] @ model[:3, :3].T
+        tangents = mesh.tangent_frames()
+        Tv = tangents[:, :3] @ model[:3, :3].T
         clip = np.hstack([P, np.ones((len(P), 1))]) @ vp.T
         w = clip[:, 3]
         front_ok = w > 1e-9
@@ -178,7 +179,7 @@ class ReferenceRenderer:
                                            model=settings.model, energy=settings.energy_normalized)
 
         ctx = dict(mat=mat, scene=scene, feats=feats, textures=textures, settings=settings, P=P, Nv=Nv, Tv=Tv,
-                   uv=mesh.uvs, tan_w=mesh.tangents[:, 3], invw=1.0 / np.where(front_ok, w, 1.0), tris=tris,
+                   uv=mesh.uvs, tan_w=tangents[:, 3], invw=1.0 / np.where(front_ok, w, 1.0), tris=tris,
                    gouraud=gouraud, vp=vp, size=size, win=win)
         out = np.zeros((size * size, 4))
         if "HAS_ALPHA" in feats:

@@ -10,6 +10,7 @@ value for scalar maps (flat normal, zero height, opaque, x1).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,11 +56,45 @@ def _halve(px: np.ndarray) -> np.ndarray:
     return a * np.float32(0.25)
 
 
+def _read_jpeg_reduced(path: str, max_size: int) -> TextureImage | None:
+    """A JPEG decoded straight at 1/2, 1/4 or 1/8 scale (libjpeg's reduced inverse DCT through
+    Pillow's ``draft``), the largest that still halves down to ``max_size``: 2-3x less decoding
+    than the full image and no halving afterwards.  None when the file is no plain grey / RGB
+    JPEG (CMYK, broken...): OpenImageIO reads it then."""
+    try:
+        from PIL import Image
+    except ImportError:
+        return None
+    try:
+        with Image.open(path, formats=("JPEG",)) as im:
+            w, h = im.size
+            k = 0
+            while k < 3 and max(w, h) > max_size * (1 << k):
+                k += 1
+            if k == 0 or im.mode not in ("RGB", "L"):
+                return None
+            im.draft(im.mode, (-(-w // (1 << k)), -(-h // (1 << k))))
+            px = np.asarray(im)
+    except Exception:  # not a JPEG Pillow reads: leave it to OpenImageIO and its message
+        return None
+    px = px.reshape(px.shape[0], px.shape[1], -1)
+    while max(px.shape[:2]) > max_size and min(px.shape[:2]) >= 2:
+        px = _halve(px)
+    return TextureImage(_expand(px), False, px.shape[2])
+
+
 def read_image(path: str, max_size: int | None = None) -> TextureImage:
-    """Read an image file (8-bit data stays 8-bit); with ``max_size``, halve it until it fits.
-    Raises ``OSError`` with OpenImageIO's message when it cannot."""
+    """Read an image file (8-bit data stays 8-bit); with ``max_size``, halve it until it fits
+    (large JPEGs are decoded at reduced size instead).  Raises ``OSError`` with OpenImageIO's
+    message when it cannot."""
     import OpenImageIO as oiio
 
+    if max_size:
+        with open(path, "rb") as f:
+            jpeg = f.read(3) == b"\xff\xd8\xff"
+        small = _read_jpeg_reduced(path, max_size) if jpeg else None
+        if small is not None:
+            return small
     inp = oiio.ImageInput.open(path)
     if inp is None:
         raise OSError(oiio.geterror() or f"cannot open {path}")
@@ -79,11 +114,13 @@ def read_image(path: str, max_size: int | None = None) -> TextureImage:
             px = np.clip(px, 0.0, 1.0)
     while max_size and max(px.shape[:2]) > max_size and min(px.shape[:2]) >= 2:
         px = _halve(px)
-    px = _expand(px)
-    return TextureImage(np.ascontiguousarray(px), bool(is_float), int(spec.nchannels))
+    return TextureImage(_expand(px), bool(is_float), int(spec.nchannels))
 
 
+@functools.lru_cache(maxsize=None)
 def fallback(key: str, srgb: bool) -> TextureImage:
+    """The stand-in for a texture that cannot be read (one shared image per kind, so the GPU
+    copy is made once per batch)."""
     n = FALLBACK_SIZE
     if srgb:
         y, x = np.mgrid[0:n, 0:n]
@@ -92,7 +129,9 @@ def fallback(key: str, srgb: bool) -> TextureImage:
     else:
         value = {"norm": (0.5, 0.5, 1.0, 1.0), "bump": (0.0, 0.0, 0.0, 1.0)}.get(key, (1.0, 1.0, 1.0, 1.0))
         px = np.tile(np.array(value, np.float32), (n, n, 1))
-    return TextureImage(px.astype(np.float32), True, 4, fallback=True)
+    px = px.astype(np.float32)
+    px.setflags(write=False)  # shared by every use
+    return TextureImage(px, True, 4, fallback=True)
 
 
 class TextureLoader:
@@ -102,12 +141,21 @@ class TextureLoader:
         self.resolver = resolver
         self.max_size = max_size  # thumbnails need no 4K textures
         self._cache: dict[str, TextureImage | str] = {}
+        self._pending: dict = {}  # path -> Future of a read started by prefetch
+
+    def prefetch(self, slots, executor) -> None:
+        """Start reading these textures on ``executor``'s threads (the decoders release the GIL),
+        so that they are ready when ``load`` asks: a model's geometry is parsed meanwhile."""
+        for slot in slots:
+            if slot.path not in self._cache and slot.path not in self._pending:
+                self._pending[slot.path] = executor.submit(self._load, slot.path)
 
     def load(self, slot) -> tuple[TextureImage, str | None]:
         """``(image, warning or None)``; never raises."""
         hit = self._cache.get(slot.path)
         if hit is None:
-            hit = self._cache[slot.path] = self._load(slot.path)
+            fut = self._pending.pop(slot.path, None)
+            hit = self._cache[slot.path] = fut.result() if fut is not None else self._load(slot.path)
         if isinstance(hit, str):
             return fallback(slot.key, slot.srgb), f"{slot.key} '{slot.path}': {hit}; using a fallback"
         return hit, None
