@@ -210,7 +210,7 @@ def _pool():
     if pool is None:
         from concurrent.futures import ThreadPoolExecutor
 
-        pool = _STATE["pool"] = ThreadPoolExecutor(max_workers=2, thread_name_prefix="mtlstudio-textures")
+        pool = _STATE["pool"] = ThreadPoolExecutor(max_workers=1, thread_name_prefix="mtlstudio-textures")
     return pool
 
 
