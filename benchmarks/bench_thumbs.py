@@ -15,6 +15,7 @@ import argparse
 import glob
 import io
 import os
+import shutil
 import statistics
 import sys
 import tempfile
@@ -76,6 +77,37 @@ def bench_models(objs, size, repeat):
     return med, ({p: statistics.median(ts) for p, ts in theirs.items()} if eng else None)
 
 
+def bench_batch(objs, size, copies, jobs):
+    """A batch of ``copies`` copies of every corpus model (each copy in its own folder, so nothing is
+    shared between them): the wall time of ``thumbs.run_batch`` with ``jobs`` workers (worker start
+    included), and of f3d rendering the same files one after the other; seconds per thumbnail."""
+    eng = _f3d_engine(size)
+    with tempfile.TemporaryDirectory() as tmp:
+        paths = []
+        for k in range(copies):
+            for i, obj in enumerate(objs):
+                folder = os.path.join(tmp, "in", f"{k:02d}_{i:02d}")
+                shutil.copytree(os.path.dirname(obj), folder)
+                paths.append(os.path.join(folder, os.path.basename(obj)))
+        t = time.perf_counter()
+        code = thumbs.run_batch(paths, os.path.join(tmp, "out"), thumbs.Options(size=size), jobs,
+                                out=open(os.devnull, "w"), err=open(os.devnull, "w"))
+        ours = (time.perf_counter() - t) / len(paths)
+        assert code == 0 or all(os.path.exists(os.path.join(tmp, "out", os.path.splitext(os.path.basename(p))[0]
+                                                            + ".png")) for p in paths[:1]), code
+        theirs = None
+        if eng:
+            eng.scene.add(objs[0])  # warm
+            eng.window.render_to_image()
+            t = time.perf_counter()
+            for p in paths:
+                eng.scene.clear()
+                eng.scene.add(p)
+                eng.window.render_to_image().save(os.path.join(tmp, "f3d.png"))
+            theirs = (time.perf_counter() - t) / len(paths)
+    return ours, theirs, len(paths)
+
+
 def bench_materials(n, size, jobs):
     lib = io.StringIO()
     with open(os.path.join(ROOT, "samples", "studio.mtl"), encoding="utf-8") as f:
@@ -108,6 +140,7 @@ def main():
     ap.add_argument("--materials", type=int, default=400)
     ap.add_argument("--size", type=int, default=256)
     ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--copies", type=int, default=6, help="copies of each model in the batch measurement")
     args = ap.parse_args()
     objs = sorted(glob.glob(os.path.join(args.corpus, "**", "*.obj"), recursive=True))
     if objs:
@@ -126,6 +159,14 @@ def main():
             worst = min(theirs[p] / ours[p] for p in objs)
             print(f"total: mtlstudio {tot_o * 1e3:.0f} ms, f3d {tot_f * 1e3:.0f} ms: {tot_f / tot_o:.1f}x faster "
                   f"(worst model {worst:.1f}x; goal >= 3x: {'met' if worst >= 3 else 'NOT met'})")
+        jobs = os.cpu_count() or 1
+        ours_b, theirs_b, n = bench_batch(objs, args.size, args.copies, jobs)
+        line = (f"batch of {n} models ({args.copies} copies of each, own folders), --jobs {jobs}, workers' start "
+                f"included: mtlstudio {ours_b * 1e3:.1f} ms per thumbnail")
+        if theirs_b:
+            line += (f", f3d {theirs_b * 1e3:.1f} ms: {theirs_b / ours_b:.1f}x faster "
+                     f"(goal >= 3x: {'met' if theirs_b / ours_b >= 3 else 'NOT met'})")
+        print(line)
     else:
         print(f"no corpus at {args.corpus}: model thumbnails skipped")
     for jobs in (1, os.cpu_count() or 1):
