@@ -48,7 +48,8 @@ def main():
     ap.add_argument("--corpus", default=os.path.join(os.path.dirname(ROOT), "shared", "corpus"))
     ap.add_argument("--materials", type=int, default=10_000)
     ap.add_argument("--blender-python", default=None, help="a python with bpy (default: skip Blender)")
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=3, help="runs per asset, both tools: the best is kept")
+    ap.add_argument("--format", choices=("usdc", "usda"), default="usdc", help="the output of both tools")
     args = ap.parse_args()
     objs = sorted(glob.glob(os.path.join(args.corpus, "**", "*.obj"), recursive=True))
     with tempfile.TemporaryDirectory() as tmp:
@@ -58,25 +59,26 @@ def main():
             ts = []
             for _ in range(args.repeat):
                 t = time.perf_counter()
-                convert_obj(path, os.path.join(tmp, "ours.usdc"))
+                convert_obj(path, os.path.join(tmp, f"ours.{args.format}"))
                 ts.append(time.perf_counter() - t)
             ours[path] = min(ts)
         t = time.perf_counter()
-        convert_document(parse(open(mtl, "rb").read()), mtl, os.path.join(tmp, "lib.usdc"))
+        convert_document(parse(open(mtl, "rb").read()), mtl, os.path.join(tmp, f"lib.{args.format}"))
         ours["library"] = time.perf_counter() - t
         t = time.perf_counter()
-        convert_obj(lib_obj, os.path.join(tmp, "libobj.usdc"))
+        convert_obj(lib_obj, os.path.join(tmp, f"libobj.{args.format}"))
         ours["library as OBJ"] = time.perf_counter() - t
         theirs = None
         if args.blender_python:
             out = subprocess.run([args.blender_python, os.path.join(ROOT, "benchmarks", "blender_convert.py"), tmp,
-                                  *objs, lib_obj], capture_output=True, text=True)
+                                  args.format, str(args.repeat), *objs, lib_obj], capture_output=True, text=True)
             line = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
             if out.returncode != 0 or not line:
                 print("Blender run failed:", out.stderr[-2000:])
             else:
                 theirs = json.loads(line[-1])
                 theirs["library as OBJ"] = theirs.pop(lib_obj)
+    print(f"to {args.format}, best of {args.repeat}, in-process:")
     print(f"{'asset':32s} {'mtlstudio ms':>12s} {'Blender ms':>11s} {'speed-up':>9s}")
     worst = None
     for key in objs + ["library as OBJ", "library"]:

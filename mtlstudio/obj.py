@@ -59,13 +59,20 @@ class _Irregular(Exception):
     """The fast path met something it does not handle; the careful parser takes over."""
 
 
+#: below this size (bytes) the line-by-line parser is the quicker one (measured: 0.05 against 0.55 ms
+#: for 127 bytes, 0.66 against 0.86 ms for 2.3 KB, 12.7 against 4.3 ms for 77 KB)
+SMALL_FILE = 4096
+
+
 def parse_obj(data: bytes) -> ObjModel:
     """Parse OBJ bytes.  Raises ``ObjError`` (with line and column) on malformed geometry.
 
-    Well-formed files take a vectorised path (numbers parsed in bulk by numpy); anything unusual
+    Well-formed files of some size take a vectorised path (numbers parsed in bulk by numpy); anything unusual
     (a malformed number or face, mixed face formats) goes through the line-by-line parser, which
     reports the exact line.
     """
+    if len(data) < SMALL_FILE:  # numpy's fixed costs outweigh the line loop on a few lines
+        return _parse_careful(data)
     try:
         return _parse_fast(data)
     except _Irregular:

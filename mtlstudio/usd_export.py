@@ -520,24 +520,30 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
 
     # one mesh per object / group, its faces in file order per material; authored through Sdf in one
     # change block (the Usd API would notify the stage at every attribute)
-    groups = sorted({int(g) for p in model.parts for g in np.unique(p.triangle_group)})
+    # every triangle of every part, in part order, then sorted (stably) by object / group: a mesh's
+    # triangles are its parts' in part order, each part's in file order
+    parts = model.parts
+    tri_group = np.concatenate([p.triangle_group for p in parts]) if parts else np.zeros(0, np.int64)
+    tri_part = np.concatenate([np.full(len(p.triangle_group), k) for k, p in enumerate(parts)]) if parts else \
+        np.zeros(0, np.int64)
+    all_pos = np.vstack([p.positions for p in parts]) if parts else np.zeros((0, 3))
+    all_nrm = np.vstack([p.normals for p in parts]) if parts else np.zeros((0, 3))
+    uv_parts = [p.uvs is not None for p in parts]
+    all_uv = np.vstack([p.uvs if p.uvs is not None else np.zeros((len(p.positions), 2)) for p in parts]) \
+        if parts else np.zeros((0, 2))
+    order = np.argsort(tri_group, kind="stable")
+    groups, starts = np.unique(tri_group[order], return_index=True)
+    stops = np.r_[starts[1:], len(order)]
     used: set = set()
     with Sdf.ChangeBlock():
         geom = Sdf.PrimSpec(root, "Geom", Sdf.SpecifierDef, "Scope")
-        for g in groups:
+        for g, a, b in zip(groups.tolist(), starts.tolist(), stops.tolist()):
             name = _identifier(model.objects[g] if g >= 0 else "mesh", used)
-            pos, nrm, uv, mats, has_uv = [], [], [], [], False
-            for k, part in enumerate(model.parts):
-                sel = np.flatnonzero(part.triangle_group == g)
-                if not len(sel):
-                    continue
-                corners = (sel[:, None] * 3 + np.arange(3)).reshape(-1)
-                pos.append(part.positions[corners])
-                nrm.append(part.normals[corners])
-                uv.append(part.uvs[corners] if part.uvs is not None else np.zeros((len(corners), 2)))
-                has_uv |= part.uvs is not None
-                mats.append(np.full(len(sel), k))
-            P, N, UV, M = np.vstack(pos), np.vstack(nrm), np.vstack(uv), np.concatenate(mats)
+            tris = order[a:b]
+            corners = (tris[:, None] * 3 + np.arange(3)).reshape(-1)
+            M = tri_part[tris]
+            has_uv = any(uv_parts[k] for k in np.unique(M).tolist())
+            P, N, UV = all_pos[corners], all_nrm[corners], all_uv[corners]
             mesh = Sdf.PrimSpec(geom, name, Sdf.SpecifierDef, "Mesh")
             attr(mesh, "subdivisionScheme", T.Token, "none", uniform=True)
             attr(mesh, "points", T.Point3fArray, Vt.Vec3fArray.FromNumpy(P.astype(np.float32)))
