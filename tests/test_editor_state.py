@@ -108,6 +108,33 @@ def test_open_an_obj_edits_its_library_and_shows_the_model():
     assert st.path == STUDIO and st.mesh == st.model and st.model.endswith("studio_scene.obj")
 
 
+def test_the_model_is_drawn_with_each_part_s_own_material(tmp_path):
+    from helpers import SAMPLES
+    from mtlstudio.render import PreviewMaterial
+    from mtlstudio.render.model import load_model
+
+    for name in ("studio_scene.obj", "studio.mtl"):
+        shutil.copyfile(os.path.join(SAMPLES, name), tmp_path / name)
+    st = AppState.open(str(tmp_path / "studio_scene.obj"))
+    parts = load_model(st.model).parts
+    names = [n for n, _ in parts]
+    assert names == ["glossy_plastic", "checker_wood", "neon_sign"]
+    drawn = st.model_parts(parts)
+    assert [pm.name for pm, _ in drawn] == names and [m for _, m in drawn] == [m for _, m in parts]
+    kd = {pm.name: pm.Kd for pm, _ in drawn}
+    st.selected = [m.name for m in st.materials].index("neon_sign")
+    assert st.set_value("Kd", (0.0, 1.0, 0.0))  # an edit shows on its own part only
+    after = {pm.name: pm.Kd for pm, _ in st.model_parts(parts)}
+    assert after["neon_sign"] == pytest.approx((0.0, 1.0, 0.0))
+    assert after["glossy_plastic"] == kd["glossy_plastic"] and after["checker_wood"] == kd["checker_wood"]
+    st.own_materials = False  # or every part with the selected material
+    assert {pm.name for pm, _ in st.model_parts(parts)} == {"neon_sign"}
+    st.own_materials = True
+    st.rename("renamed")  # a part whose usemtl the library no longer has: the default material
+    default = PreviewMaterial()
+    assert st.model_parts(parts)[2][0] == default
+
+
 def test_open_an_obj_without_library(tmp_path):
     p = tmp_path / "x.obj"
     p.write_bytes(b"mtllib nothere.mtl\nv 0 0 0\n")

@@ -132,8 +132,13 @@ class Editor:
         settings = replace_settings(st.settings, size=size)
         models = (("blinn-phong", "phong") if st.split else (st.settings.model,))
         # draw again only when something the picture depends on changed (the same frame it changes)
-        key = (tuple(ln.raw for ln in st.material.lines), st.material.head.raw, tuple(st.lights), st.ambient,
-               settings, scene.camera, st.mesh, models)
+        on_model = st.model is not None and st.mesh == st.model
+        model_parts = st.model_parts(self._model(st.model)) if on_model else None
+        shown_lines = tuple(ln.raw for ln in st.material.lines) + (st.material.head.raw,)
+        if model_parts is not None and st.own_materials:  # every part's material can change (undo, reload)
+            shown_lines = tuple(ln.raw for m in st.materials for ln in m.lines)
+        key = (shown_lines, tuple(st.lights), st.ambient, settings, scene.camera, st.mesh, st.own_materials,
+               models)
         changed = key != getattr(self, "_last_key", None)
         self._last_key = key
         # While something changes frame after frame (a slider or the camera being dragged) the
@@ -144,14 +149,18 @@ class Editor:
         self._low_res = dragging
         if dragging:
             settings = replace_settings(settings, size=max(64, size // 2))
-        mesh = self._mesh(st.mesh, settings.size)
+        mesh = None if model_parts is not None else self._mesh(st.mesh, settings.size)
         shown_by_panel = self.__dict__.setdefault("_shown", {})
         for k, model in enumerate(models):
             if k:
                 imgui.same_line()
             if redraw:
-                self.renderer.render(pm, scene, mesh, replace_settings(settings, model=model), self._loader,
-                                     read=False)
+                if model_parts is not None:
+                    self.renderer.render_parts(model_parts, scene, replace_settings(settings, model=model),
+                                               self._loader, read=False)
+                else:
+                    self.renderer.render(pm, scene, mesh, replace_settings(settings, model=model), self._loader,
+                                         read=False)
                 # two panels need a copy each (the renderer reuses its target); one shows it as is
                 tex = self.renderer.display_texture()
                 shown_by_panel[k] = self._panel_texture(k, tex) if len(models) > 1 else tex
@@ -187,6 +196,15 @@ class Editor:
         if name not in self.meshes:
             self.meshes[name] = get_mesh(name)
         return self.meshes[name]
+
+    def _model(self, path: str):
+        """The OBJ's parts ``[(usemtl name, Mesh)]``, fitted to the unit sphere (read once)."""
+        from ..render.model import load_model
+
+        key = ("model", path)
+        if key not in self.meshes:
+            self.meshes[key] = load_model(path).parts
+        return self.meshes[key]
 
     def _panel_texture(self, k, tex):
         """Copy the encoded preview into this panel's own texture (so two panels can differ)."""
@@ -424,6 +442,8 @@ class Editor:
         c, i = imgui.combo("mesh", meshes.index(st.mesh) if st.mesh in meshes else 0, labels)
         if c:
             st.mesh = meshes[i]
+        if st.model and st.mesh == st.model:
+            _, st.own_materials = imgui.checkbox("each part with its own material", st.own_materials)
 
     def draw_text(self):
         from imgui_bundle import imgui

@@ -41,6 +41,7 @@ class AppState:
 
     # -- files ------------------------------------------------------------------------
     model: str | None = None  # the OBJ opened with its library, shown in the viewport
+    own_materials: bool = True  # the OBJ drawn with each part's own material (else all with the selected one)
 
     @classmethod
     def open(cls, path: str | None) -> "AppState":
@@ -62,6 +63,31 @@ class AppState:
             st.model = st.mesh = model
         st.load()
         return st
+
+    def model_parts(self, parts) -> list:
+        """The viewport's ``(PreviewMaterial, Mesh)`` list for an OBJ read as ``[(usemtl name, Mesh)]``:
+        each part with its own material from the library as edited (the first of a repeated name;
+        the default material where the library has none), or, with ``own_materials`` off, every
+        part with the selected material."""
+        from ..render import PreviewMaterial, preview_material
+
+        if not self.own_materials and self.material is not None:
+            pm = preview_material(self.material)
+            return [(pm, mesh) for _, mesh in parts]
+        by_name: dict = {}
+        for m in self.materials:
+            by_name.setdefault(m.name, m)
+        previews: dict = {}
+        out = []
+        for name, mesh in parts:
+            m = by_name.get(name)
+            if m is None:
+                out.append((PreviewMaterial(), mesh))
+                continue
+            if name not in previews:
+                previews[name] = preview_material(m)
+            out.append((previews[name], mesh))
+        return out
 
     def load(self):
         with open(self.path, "rb") as f:
