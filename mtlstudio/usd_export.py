@@ -120,7 +120,11 @@ class _Author:
         kept: dict = {"mtl_name": display_text(mat.name)}
 
         # one pass over the material's lines (the last of a repeated statement wins, as for look-ups)
-        get = {ln.key: ln.value for ln in mat.lines if ln.key is not None and ln.value is not None}.get
+        values = {ln.key: ln.value for ln in mat.lines if ln.key is not None and ln.value is not None}
+        get = values.get
+        if any(abs(x) > FLT_MAX for v in values.values() for x in _numbers(v)):
+            self.report.warnings.append(f"material '{display_text(mat.name)}': values beyond float32 are written as "
+                                        f"+-{FLT_MAX:.7g}")
         ks = _rgb(get("Ks"))
         metallic = get("Pm") is not None or get("Pr") is not None
         colour_inputs = (("diffuseColor", "Kd", "map_Kd"), ("emissiveColor", "Ke", "map_Ke"))
@@ -135,22 +139,24 @@ class _Author:
                     self.connect(a, tex)
                 else:
                     a.default = Gf.Vec3f(*value)
+        authored = set()
         if metallic:
             self.attr(shader, "inputs:useSpecularWorkflow", T.Int, 0)
             for inp, key, mkey in (("metallic", "Pm", "map_Pm"), ("roughness", "Pr", "map_Pr")):
                 v = get(key)
                 tex = self.texture(mkey, get(mkey), "raw", "r", kept=kept)
                 if tex is not None or v is not None:
+                    authored.add(inp)
                     a = self.attr(shader, f"inputs:{inp}", T.Float)
                     if tex is not None:
                         self.connect(a, tex)
                     else:
-                        a.default = float(v)
+                        a.default = _f32(v)
             if get("Ks") is not None:
                 kept["Ks"] = list(ks)
         elif get("Ks") is not None or get("map_Ks") is not None:
             self.attr(shader, "inputs:useSpecularWorkflow", T.Int, 1)
-        if not metallic or get("Pr") is None:
+        if "roughness" not in authored:  # no Pr nor a readable map_Pr: from Ns
             ns = get("Ns")
             rough_tex = self.baked_roughness(get("map_Ns"), ns, ks, kept)
             if rough_tex is not None or ns is not None:
@@ -171,13 +177,13 @@ class _Author:
             if tex is not None:
                 self.connect(a, tex)
             else:
-                a.default = float(opacity)
+                a.default = _f32(opacity)
         for inp, key in (("ior", "Ni"), ("clearcoat", "Pc"), ("clearcoatRoughness", "Pcr")):
             if get(key) is not None:
-                self.attr(shader, f"inputs:{inp}", T.Float, float(get(key)))
+                self.attr(shader, f"inputs:{inp}", T.Float, _f32(get(key)))
         disp = get("disp")
         if disp is not None:
-            base, gain = disp.option("mm")
+            base, gain = (_f32(x) for x in disp.option("mm"))
             tex = self.texture("disp", disp, "raw", "r", scale=(gain,) * 3, bias=(base,) * 3, kept=kept)
             if tex is not None:
                 self.connect(self.attr(shader, "inputs:displacement", T.Float), tex)
@@ -250,7 +256,7 @@ class _Author:
         if bias is not None and tuple(bias) != (0.0, 0.0, 0.0):
             self.attr(tex, "inputs:bias", T.Float4, Gf.Vec4f(*bias, 0.0))
         st_in = self.attr(tex, "inputs:st", T.Float2)
-        s, o = tmap.option("s"), tmap.option("o")
+        s, o = [_f32(x) for x in tmap.option("s")], [_f32(x) for x in tmap.option("o")]
         if (s[0], s[1]) != (1.0, 1.0) or (o[0], o[1]) != (0.0, 0.0):
             xf = self.prim(self.m, name + "Transform", "Shader")
             self.attr(xf, "info:id", T.Token, "UsdTransform2d", uniform=True)
@@ -293,7 +299,7 @@ class _Author:
         tmap, key = (norm, "norm") if norm is not None else (bump, "bump")
         if tmap is None:
             return None
-        bm = float(tmap.option("bm"))
+        bm = max(-FLT_MAX / 2, min(FLT_MAX / 2, float(tmap.option("bm"))))  # 2 * bm stays finite too
         r = self.resolver.resolve(tmap.path)
         path = None
         if r.found and key == "bump" and _channels(r.path) == 1:
@@ -393,8 +399,29 @@ def _ident_file(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", display_text(name)) or "material"
 
 
+#: the largest float32: USD's colours and floats are 32-bit, so an MTL value beyond it (Kd 1e300)
+#: is written as this rather than as inf
+FLT_MAX = 3.4028234663852886e38
+
+
+def _f32(x: float) -> float:
+    return max(-FLT_MAX, min(FLT_MAX, float(x)))
+
+
+def _numbers(v):
+    """The numbers of a statement's value (a colour, a number, a texture's options)."""
+    if hasattr(v, "rgb"):
+        return tuple(v.rgb)
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return (v,)
+    if hasattr(v, "options"):
+        return tuple(x for o in v.options.values() if isinstance(o, tuple)
+                     for x in o if isinstance(x, (int, float)) and not isinstance(x, bool))
+    return ()
+
+
 def _rgb(v):
-    return None if v is None else tuple(float(c) for c in v.rgb)
+    return None if v is None else tuple(_f32(c) for c in v.rgb)
 
 
 def _usd_values(d: dict) -> dict:
@@ -406,7 +433,7 @@ def _usd_values(d: dict) -> dict:
         if isinstance(v, list) and v and all(isinstance(x, str) for x in v):
             out[k] = Vt.StringArray(v)
         elif isinstance(v, list) and len(v) == 3:
-            out[k] = Gf.Vec3f(*v)
+            out[k] = Gf.Vec3f(*(_f32(x) if isinstance(x, (int, float)) else x for x in v))
         else:
             out[k] = v
     return out
@@ -544,6 +571,9 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
             M = tri_part[tris]
             has_uv = any(uv_parts[k] for k in np.unique(M).tolist())
             P, N, UV = all_pos[corners], all_nrm[corners], all_uv[corners]
+            if max(np.abs(P).max(initial=0), np.abs(UV).max(initial=0), np.abs(N).max(initial=0)) > FLT_MAX:
+                report.warnings.append(f"{name}: coordinates beyond float32 are written as +-{FLT_MAX:.7g}")
+                P, N, UV = (np.clip(a, -FLT_MAX, FLT_MAX) for a in (P, N, UV))
             mesh = Sdf.PrimSpec(geom, name, Sdf.SpecifierDef, "Mesh")
             attr(mesh, "subdivisionScheme", T.Token, "none", uniform=True)
             attr(mesh, "points", T.Point3fArray, Vt.Vec3fArray.FromNumpy(P.astype(np.float32)))

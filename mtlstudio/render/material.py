@@ -8,7 +8,7 @@ renderer cannot use (negative colours, non-finite numbers) with a warning.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace, field
 
 from .. import statements as st
 from ..semantics import effective_opacity
@@ -60,6 +60,14 @@ class PreviewMaterial:
         return min(self.illum, 2)
 
 
+#: the largest colour component, Ns and texture-option magnitude the preview uses: beyond them a
+#: value only overflows the GPU's float32 (Ks 3.4e38 under a light is inf, then NaN); they are far
+#: past anything a material means (HDR emission of a few hundred, Ns of a few thousand)
+COLOUR_LIMIT = 1e4
+NS_LIMIT = 1e5
+OPTION_LIMIT = 1e4
+
+
 def _colour(v, default, what, notes):
     rgb = tuple(v.rgb) if v is not None else tuple(default)
     out = []
@@ -70,8 +78,22 @@ def _colour(v, default, what, notes):
         elif c < 0:
             notes.append(f"{what}: negative component {c:g} clamped to 0")
             c = 0.0
+        elif c > COLOUR_LIMIT:
+            notes.append(f"{what}: component {c:g} clamped to {COLOUR_LIMIT:g}")
+            c = COLOUR_LIMIT
         out.append(float(c))
     return tuple(out)
+
+
+def _limited(x: float, what: str, notes: list) -> float:
+    """A texture option's number within +-OPTION_LIMIT (non-finite: 0)."""
+    if not math.isfinite(x):
+        notes.append(f"{what}: non-finite value replaced by 0")
+        return 0.0
+    if abs(x) > OPTION_LIMIT:
+        notes.append(f"{what} {x:g} clamped to {math.copysign(OPTION_LIMIT, x):g}")
+        return math.copysign(OPTION_LIMIT, x)
+    return float(x)
 
 
 def preview_material(mat) -> PreviewMaterial:
@@ -83,11 +105,11 @@ def preview_material(mat) -> PreviewMaterial:
         tm = get(key)
         if tm is None:
             continue
-        s = tm.option("s")
-        o = tm.option("o")
+        s = [_limited(x, f"{key} -s", notes) for x in tm.option("s")[:2]]
+        o = [_limited(x, f"{key} -o", notes) for x in tm.option("o")[:2]]
         chan = tm.options.get("imfchan")
         maps[key] = MapSlot(key, tm.path, st.BY_KEYWORD[key].colorspace == "srgb", (s[0], s[1]), (o[0], o[1]),
-                            bool(tm.option("clamp")), float(tm.option("bm")), chan)
+                            bool(tm.option("clamp")), _limited(float(tm.option("bm")), f"{key} -bm", notes), chan)
     colours = {}
     for key in ("Ka", "Kd", "Ks", "Ke"):
         v = get(key)
@@ -104,6 +126,9 @@ def preview_material(mat) -> PreviewMaterial:
     if not math.isfinite(ns) or ns < 0:
         notes.append(f"Ns {ns:g} clamped to 0")
         ns = 0.0
+    elif ns > NS_LIMIT:
+        notes.append(f"Ns {ns:g} clamped to {NS_LIMIT:g}")
+        ns = NS_LIMIT
     illum = get("illum")
     illum = st.BY_KEYWORD["illum"].default if illum is None else illum
     if illum < 0:
@@ -117,25 +142,35 @@ def preview_material(mat) -> PreviewMaterial:
 
 
 def sanitize_material(pm: PreviewMaterial) -> tuple[PreviewMaterial, list[str]]:
-    """Clamp what a renderer cannot use in a ``PreviewMaterial`` built by hand (the API):
-    negative or non-finite colours, Ns and opacity.  ``preview_material`` output is already clean."""
+    """Clamp what a renderer cannot use in a ``PreviewMaterial`` built by hand (the API): negative,
+    non-finite or huge colours and Ns, opacity, texture options.  ``preview_material`` output is
+    already clean."""
     notes: list[str] = []
     changes = {}
     for key in ("Ka", "Kd", "Ks", "Ke"):
         c = getattr(pm, key)
-        fixed = tuple(float(x) if math.isfinite(x) and x >= 0 else 0.0 for x in c)
+        fixed = tuple(min(float(x), COLOUR_LIMIT) if math.isfinite(x) and x >= 0 else 0.0 for x in c)
         if fixed != tuple(c):
-            notes.append(f"{key} {tuple(c)}: negative or non-finite components set to 0")
+            notes.append(f"{key} {tuple(c)}: negative or non-finite components set to 0, large ones to "
+                         f"{COLOUR_LIMIT:g}")
             changes[key] = fixed
-    if not math.isfinite(pm.Ns) or pm.Ns < 0:
-        notes.append(f"Ns {pm.Ns}: set to 0")
-        changes["Ns"] = 0.0
+    if not math.isfinite(pm.Ns) or not 0 <= pm.Ns <= NS_LIMIT:
+        ns = NS_LIMIT if math.isfinite(pm.Ns) and pm.Ns > 0 else 0.0
+        notes.append(f"Ns {pm.Ns}: set to {ns:g}")
+        changes["Ns"] = ns
     if not math.isfinite(pm.opacity) or not 0.0 <= pm.opacity <= 1.0:
         o = 1.0 if not math.isfinite(pm.opacity) else min(max(pm.opacity, 0.0), 1.0)
         notes.append(f"opacity {pm.opacity}: set to {o:g}")
         changes["opacity"] = o
+    maps = {}
+    for key, slot in pm.maps.items():
+        fixed_s = tuple(_limited(x, f"{key} -s", notes) for x in slot.scale)
+        fixed_o = tuple(_limited(x, f"{key} -o", notes) for x in slot.offset)
+        fixed_bm = _limited(slot.bm, f"{key} -bm", notes)
+        if (fixed_s, fixed_o, fixed_bm) != (tuple(slot.scale), tuple(slot.offset), slot.bm):
+            maps[key] = replace(slot, scale=fixed_s, offset=fixed_o, bm=fixed_bm)
+    if maps:
+        changes["maps"] = {**pm.maps, **maps}
     if not changes:
         return pm, notes
-    from dataclasses import replace
-
     return replace(pm, **changes), notes

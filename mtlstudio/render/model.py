@@ -18,6 +18,23 @@ class Model:
     warnings: list[str]
 
 
+def _tame(model) -> None:
+    """Keep every number the renderer meets finite in float32: a model with coordinates of 1e300
+    is scaled by a power of two (exact) to about 1 first, and normals from the file are made unit
+    length (1e300-long ones would overflow when cast)."""
+    big = max((float(np.abs(p.positions).max(initial=0.0)) for p in model.parts), default=0.0)
+    if big > 1e15:
+        k = 2.0 ** -np.frexp(big)[1]
+        model.vertices = model.vertices * k
+        for p in model.parts:
+            p.positions = p.positions * k
+    for p in model.parts:
+        if p.normals is not None:
+            n = p.normals / np.maximum(np.abs(p.normals).max(axis=1, keepdims=True), 1e-300)
+            ln = np.linalg.norm(n, axis=1, keepdims=True)
+            p.normals = np.divide(n, ln, out=np.zeros_like(n), where=ln > 0)
+
+
 def load_model(path: str, *, fit: bool = True, data: bytes | None = None) -> Model:
     """Read an OBJ file (or its ``data``, already read) into one mesh per material; with ``fit``,
     centre the whole model and scale it into the unit sphere (so the default camera frames it).
@@ -26,6 +43,7 @@ def load_model(path: str, *, fit: bool = True, data: bytes | None = None) -> Mod
         with open(path, "rb") as f:
             data = f.read()
     model = parse_obj(data)
+    _tame(model)
     smooth_normals(model)
     warnings = [f"line {ln}: {msg}" if ln else msg for ln, msg in model.warnings]
     parts = []

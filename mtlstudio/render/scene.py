@@ -157,19 +157,32 @@ def parse_light(spec: str) -> Light:
     return Light(kind, vec, **kw)
 
 
+#: the largest light colour component and intensity (with the material's limits, nothing a light
+#: adds up to can overflow the GPU's float32)
+LIGHT_LIMIT = 1e4
+
+
 def sanitize_light(light: Light) -> tuple[Light, list[str]]:
     """Clamp what a renderer cannot use, with a warning for each change:
-    negative colours and intensities, negative attenuation, a zero direction,
+    negative, non-finite or huge colours and intensities, negative attenuation, a zero direction,
     inner cone wider than outer."""
     notes = []
     changes = {}
-    if min(light.color) < 0:
-        changes["color"] = tuple(max(c, 0.0) for c in light.color)
-        notes.append("negative light colour clamped to 0")
+    color = tuple(min(max(c, 0.0), LIGHT_LIMIT) if math.isfinite(c) else 0.0 for c in light.color)
+    if color != tuple(light.color):
+        changes["color"] = color
+        if min(light.color) < 0:
+            notes.append("negative light colour clamped to 0")
+        if not all(math.isfinite(c) for c in light.color):
+            notes.append("non-finite light colour set to 0")
+        if any(math.isfinite(c) and c > LIGHT_LIMIT for c in light.color):
+            notes.append(f"light colour above {LIGHT_LIMIT:g} clamped")
     for k in ("diffuse", "specular"):
-        if getattr(light, k) < 0:
-            changes[k] = 0.0
-            notes.append(f"negative {k} intensity clamped to 0")
+        v = getattr(light, k)
+        if not (math.isfinite(v) and 0 <= v <= LIGHT_LIMIT):
+            changes[k] = min(v, LIGHT_LIMIT) if math.isfinite(v) and v > 0 else 0.0
+            notes.append(f"negative {k} intensity clamped to 0" if v < 0 else f"{k} intensity {v:g} set to "
+                         f"{changes[k]:g}")
     if light.type != DIRECTIONAL:
         att = tuple(max(a, 0.0) for a in light.attenuation)
         if att != tuple(light.attenuation):

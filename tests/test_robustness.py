@@ -1,0 +1,151 @@
+"""Odd and extreme material files through every consumer: no exception, no NaN / Inf, valid USD.
+
+Materials are drawn from every statement of the table with values and texture options that real
+files get wrong (huge, tiny, negative, non-finite, wrong arity, missing and present textures), and
+go through check, dump, the USD export (validated), USD -> MTL, and a render on the GPU and the
+float64 reference.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as hs
+
+from gl_helpers import gpu
+from helpers import SAMPLES
+from mtlstudio import parse
+from mtlstudio.check import check_document
+from mtlstudio.dump import document_to_json
+from mtlstudio.render import Camera, DEFAULT_AMBIENT, DEFAULT_LIGHTS, Scene, Settings, preview_material
+from mtlstudio.render.meshes import sphere
+from mtlstudio.render.reference import ReferenceRenderer
+from mtlstudio.render.textures import TextureLoader
+from mtlstudio.resolver import FileResolver
+from mtlstudio.statements import STATEMENTS
+from mtlstudio.usd_export import convert_document, validate
+from mtlstudio.usd_import import usd_to_mtl
+
+TEXTURES = sorted(os.listdir(os.path.join(SAMPLES, "textures")))
+VALUES = ["0", "1", "0.5", "-1", "2", "10", "3", "11", "1e30", "-1e30", "1e-30", "3.4e38", "1.7e308", "-3.4e38",
+          "nan", "inf", "", "abc", "0 0 0", "1 1 1", "-0.5 2 3", "1e38 1e38 1e38", "1 2", "1 2 3 4",
+          "spectral a.rfl 1", "xyz 1 1 1"]
+OPTIONS = ["-s 2 2", "-s 0 0", "-s -1 1 1", "-s 1e30 1e30", "-s 1e-30 1e-30", "-o 0.5 0.5", "-o 1e30 0",
+           "-bm 5", "-bm -1", "-bm 1e30", "-bm nan", "-clamp on", "-clamp off", "-mm 0 1", "-mm 1 -5",
+           "-mm 1e30 1e30", "-imfchan r", "-imfchan m", "-imfchan z", "-blendu off", "-texres 64", "-cc on",
+           "-boost 2", "-type sphere", "-s", "-bm"]
+MAP_KEYS = {s.keyword for s in STATEMENTS if s.form == "map"}
+
+
+@hs.composite
+def statement(draw):
+    key = draw(hs.sampled_from([s.keyword for s in STATEMENTS]))
+    if key in MAP_KEYS:
+        opts = draw(hs.lists(hs.sampled_from(OPTIONS), max_size=3))
+        name = draw(hs.sampled_from(["textures/" + t for t in TEXTURES] + ["missing.png", "../outside.png", ""]))
+        return " ".join([key, *opts, name]).rstrip()
+    return f"{key} {draw(hs.sampled_from(VALUES))}".rstrip()
+
+
+@hs.composite
+def library(draw):
+    lines = []
+    for k in range(draw(hs.integers(1, 3))):
+        lines.append("newmtl " + draw(hs.sampled_from(["a", "b c", "caf\u00e9", "1e30", f"m{k}", "a"])))
+        lines += draw(hs.lists(statement(), max_size=10))
+    return ("\n".join(lines) + "\n").encode("utf-8")
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory):
+    d = tmp_path_factory.mktemp("robust")
+    shutil.copytree(os.path.join(SAMPLES, "textures"), d / "textures")
+    return d
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(library())
+def test_usd_export_of_any_library_is_valid_and_reads_back(folder, data):
+    path = folder / "lib.mtl"
+    path.write_bytes(data)
+    doc = parse(data)
+    document_to_json(doc, check_document(doc))
+    out = str(folder / "out" / "lib.usda")
+    os.makedirs(os.path.dirname(out), exist_ok=True)
+    convert_document(doc, str(path), out)
+    assert validate(out) == []
+    back = str(folder / "out" / "back.mtl")
+    usd_to_mtl(out, back)
+    with open(back, "rb") as f:
+        assert len(parse(f.read()).materials) == len(doc.materials)
+
+
+def _scene():
+    return Scene(DEFAULT_LIGHTS, DEFAULT_AMBIENT, Camera((0.0, 0.0, 3.0)))
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(library())
+def test_reference_render_of_any_material_is_finite(folder, data):
+    loader = TextureLoader(FileResolver(str(folder)))
+    for m in parse(data).materials:
+        img = ReferenceRenderer().render(preview_material(m), _scene(), sphere(16, 8), Settings(size=12), loader)
+        assert np.isfinite(img).all()
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(library())
+def test_gpu_render_of_any_material_is_finite(folder, data):
+    r = gpu()
+    loader = TextureLoader(FileResolver(str(folder)))
+    for m in parse(data).materials:
+        img = r.render(preview_material(m), _scene(), sphere(24, 12), Settings(size=24), loader)
+        assert np.isfinite(img).all(), m.display_name
+
+
+def test_huge_values_are_clamped_with_notes():
+    pm = preview_material(parse(b"newmtl m\nKs 3.4e38 1 1\nNs 1e30\nmap_Kd -bm 1e30 -s 1e30 1 x.png\n").material("m"))
+    assert pm.Ks == (1e4, 1.0, 1.0) and pm.Ns == 1e5 and pm.maps["map_Kd"].scale == (1e4, 1.0)
+    assert any("Ks" in n for n in pm.notes) and any("Ns" in n for n in pm.notes)
+
+
+def test_metallic_with_a_roughness_map_and_ns_authors_roughness_once(folder):
+    """Pm with map_Pr (no Pr) and Ns: the map gives the roughness; Ns is not authored over it."""
+    path = folder / "pr.mtl"
+    path.write_bytes(b"newmtl a\nPm 1\nNs 10\nmap_Pr textures/" + TEXTURES[0].encode() + b"\n")
+    out = str(folder / "out" / "pr.usda")
+    convert_document(parse(path.read_bytes()), str(path), out)
+    assert validate(out) == []
+    text = open(out, encoding="utf-8").read()
+    assert text.count("inputs:roughness") == 1 and "roughnessTexture.outputs:r" in text
+
+
+HUGE_OBJ = b"v 1e308 0 0\nv 1.5e308 1e308 0\nv 0 1 1e308\nvn 1e300 0 0\nf 1//1 2//1 3//1\n"
+
+
+def test_a_model_with_huge_coordinates_renders_and_exports(tmp_path):
+    from pxr import Usd, UsdGeom
+
+    from mtlstudio.render import Settings as S
+    from mtlstudio.render.model import load_model
+    from mtlstudio.usd_export import convert_obj
+
+    path = tmp_path / "huge.obj"
+    path.write_bytes(HUGE_OBJ)
+    parts = load_model(str(path)).parts
+    for _, mesh in parts:
+        assert np.isfinite(mesh.positions).all() and np.abs(mesh.positions).max() <= 1.0 + 1e-9
+        assert np.isfinite(mesh.interleaved()).all()
+    img = gpu().render_parts([(preview_material(parse(b"newmtl m\n").material("m")), parts[0][1])],
+                             Scene(DEFAULT_LIGHTS, DEFAULT_AMBIENT, Camera((1.6, 1.1, 2.2))), S(size=32), None)
+    assert np.isfinite(img).all() and (img[..., 3] > 0).any()  # drawn, not lost to overflow
+    out = str(tmp_path / "huge.usda")
+    report = convert_obj(str(path), out)
+    assert any("beyond float32" in w for w in report.warnings) and validate(out) == []
+    stage = Usd.Stage.Open(out)
+    points = UsdGeom.Mesh(stage.GetPrimAtPath("/huge/Geom/mesh")).GetPointsAttr().Get()
+    assert np.isfinite(np.array(points)).all()
