@@ -251,9 +251,10 @@ def _model_job(job: Job) -> Result:
     libs = scan_statements(data, b"mtllib")
     materials, lib_warnings = _model_materials(job.source, libs)
     used = set(scan_statements(data, b"usemtl"))
-    loader = _loader(next((mf for name, (_, _, mf) in materials.items() if name in used), folder))
-    loader.prefetch([pm.maps[key] for name, (pm, _, _) in materials.items() if name in used
-                     for key in used_maps(r.features_for(pm, scene, settings)) if key in pm.maps], _pool())
+    for name, (pm, _, mfolder) in materials.items():  # texture names are relative to their library's folder
+        if name in used:
+            _loader(mfolder).prefetch([pm.maps[key] for key in used_maps(r.features_for(pm, scene, settings))
+                                       if key in pm.maps], _pool())
     model = load_model(job.source, data=data)
     if model.mtllibs != libs:  # the look ahead missed something (a continued line): read them again
         materials, lib_warnings = _model_materials(job.source, model.mtllibs)
@@ -261,20 +262,18 @@ def _model_job(job: Job) -> Result:
     parts = []
     for name, mesh in model.parts:
         if name in materials:
-            pm, m, _ = materials[name]
+            pm, m, mfolder = materials[name]
             warnings += [f"material '{m.display_name}': {n}" for n in pm.notes]
+            parts.append((pm, mesh, _loader(mfolder)))
         else:
             if name is not None:
                 warnings.append(f"usemtl '{display_text(name)}' is not in any mtllib; default material used")
-            pm = PreviewMaterial()
-        parts.append((pm, mesh))
-    # one loader for the model: all libraries usually share the OBJ's folder
-    loader = _loader(next((materials[n][2] for n, _ in model.parts if n in materials), folder))
+            parts.append((PreviewMaterial(), mesh, _loader(folder)))
     try:
-        img = r.render_parts(parts, scene, settings, loader, read=opts.fmt == "exr")
+        img = r.render_parts(parts, scene, settings, read=opts.fmt == "exr")
         return _finish(job, img, warnings + r.warnings, r)
     finally:
-        for _, mesh in parts:
+        for _, mesh, _ in parts:
             r.forget(mesh)
 
 

@@ -465,15 +465,18 @@ def _begin(out_path: str, report: Report, resolver, roughness: str, usdz: bool =
     return layer, root, scope, author
 
 
-def _write_materials(materials, scope, author, report) -> dict:
-    """Author every material; returns MTL name (first definition wins) -> material prim path."""
+def _write_materials(materials, scope, author, report, resolvers=None) -> dict:
+    """Author every material; returns MTL name (first definition wins) -> material prim path.
+    ``resolvers``: one per material (its library's folder), else the author's own for all."""
     from pxr import Sdf
 
     used: set = set()
     paths: dict = {}
     first: dict = {}
     with Sdf.ChangeBlock():
-        for mat in materials:
+        for k, mat in enumerate(materials):
+            if resolvers is not None:
+                author.resolver = resolvers[k]
             if mat.name in first:
                 report.warnings.append(f"material '{mat.display_name}' (line {mat.line}) repeats the name of line "
                                        f"{first[mat.name]}; written as a separate material")
@@ -528,9 +531,13 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
     folder = os.path.dirname(os.path.abspath(obj_path))
     docs, report.warnings = read_mtllibs(obj_path, model.mtllibs)
     materials = [m for doc, _ in docs for m in doc.materials]
-    resolver = FileResolver(folder, allow_outside=allow_outside)
-    layer, root, scope, author = _begin(out_path, report, resolver, roughness, usdz)
-    paths = _write_materials(materials, scope, author, report)
+    # texture names are relative to their library's folder (usually the OBJ's)
+    by_folder = {os.path.dirname(lib): FileResolver(os.path.dirname(lib), allow_outside=allow_outside)
+                 for _, lib in docs}
+    resolvers = [by_folder[os.path.dirname(lib)] for doc, lib in docs for _ in doc.materials]
+    layer, root, scope, author = _begin(out_path, report, FileResolver(folder, allow_outside=allow_outside),
+                                        roughness, usdz)
+    paths = _write_materials(materials, scope, author, report, resolvers)
     T = Sdf.ValueTypeNames
 
     def attr(prim, name, type_name, value, *, uniform=False, interpolation=None):

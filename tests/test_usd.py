@@ -336,3 +336,17 @@ def test_outside_textures_are_not_packed(tmp_path):
     assert main(["convert", str(tmp_path / "lib" / "t.mtl"), "-o", str(tmp_path / "o2"), "--format", "usdz",
                  "--jobs", "1", "--allow-outside"]) == 0
     assert any(n.endswith("outside.png") for n in zipfile.ZipFile(tmp_path / "o2" / "t.usdz").namelist())
+
+
+def test_obj_textures_resolve_against_their_library_folder(tmp_path):
+    from mtlstudio.usd_export import convert_obj
+    from test_thumbs import _model_with_library_elsewhere
+
+    obj = _model_with_library_elsewhere(tmp_path)
+    out = tmp_path / "out" / "m.usda"
+    out.parent.mkdir()
+    report = convert_obj(str(obj), str(out))
+    assert not [w for w in report.warnings if ".png" in w], report.warnings
+    assert validate(str(out)) == []
+    text = out.read_text(encoding="utf-8")
+    assert "@../mats/tex/c.png@" in text and "@../mats2/tex/d.png@" in text

@@ -180,7 +180,8 @@ class GLRenderer:
     def render_parts(self, parts, scene, settings, textures: TextureLoader | None = None, *,
                      all_features=False, read=True) -> np.ndarray | None:
         """Render several ``(PreviewMaterial, Mesh)`` parts into one image (a model with its
-        materials): opaque parts first, then translucent ones over them."""
+        materials): opaque parts first, then translucent ones over them.  A part given as
+        ``(PreviewMaterial, Mesh, TextureLoader)`` reads its textures through its own loader."""
         self.warnings = []
         with self.ctx:  # make this renderer's context current (there may be others)
             ctx = self.ctx
@@ -192,11 +193,13 @@ class GLRenderer:
             ctx.viewport = (0, 0, settings.size, settings.size)
             fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
             ctx.enable(ctx.DEPTH_TEST)
-            drawn = [(self.features_for(mat, scene, settings), mat, mesh) for mat, mesh in parts]
+            # a part may bring its own texture loader (materials of libraries in other folders)
+            drawn = [(self.features_for(p[0], scene, settings), p[0], p[1], p[2] if len(p) > 2 else textures)
+                     for p in parts]
             drawn.sort(key=lambda d: "HAS_ALPHA" in d[0])  # stable: opaque parts keep their order
             frame = self._frame_uniforms(scene, settings)
-            for scene_feats, mat, mesh in drawn:
-                self._draw(mat, mesh, frame, settings, textures, scene_feats, all_features)
+            for scene_feats, mat, mesh, loader in drawn:
+                self._draw(mat, mesh, frame, settings, loader, scene_feats, all_features)
             if target is not fbo:
                 ctx.copy_framebuffer(target, fbo)
             self.target = target
