@@ -205,7 +205,8 @@ def _material_job(job: Job) -> Result:
 
 
 def _pool():
-    """The worker's texture-reading threads (started on first use)."""
+    """The worker's texture-reading thread (started on first use; one: a second competes with the
+    OBJ parse on two cores)."""
     pool = _STATE.get("pool")
     if pool is None:
         from concurrent.futures import ThreadPoolExecutor
