@@ -20,8 +20,8 @@ class Model:
 
 def _tame(model) -> None:
     """Keep every number the renderer meets finite in float32: a model with coordinates of 1e300
-    is scaled by a power of two (exact) to about 1 first, and normals from the file are made unit
-    length (1e300-long ones would overflow when cast)."""
+    is scaled by a power of two (exact) to about 1 first, and huge normals from the file are made
+    unit length (1e300-long ones would overflow when cast; the shaders normalise the others)."""
     big = max((float(np.abs(p.positions).max(initial=0.0)) for p in model.parts), default=0.0)
     if big > 1e15:
         k = 2.0 ** -np.frexp(big)[1]
@@ -29,7 +29,7 @@ def _tame(model) -> None:
         for p in model.parts:
             p.positions = p.positions * k
     for p in model.parts:
-        if p.normals is not None:
+        if p.normals is not None and float(np.abs(p.normals).max(initial=0.0)) > 1e15:
             n = p.normals / np.maximum(np.abs(p.normals).max(axis=1, keepdims=True), 1e-300)
             ln = np.linalg.norm(n, axis=1, keepdims=True)
             p.normals = np.divide(n, ln, out=np.zeros_like(n), where=ln > 0)
