@@ -203,8 +203,12 @@ def _single_spaced(b: np.ndarray) -> bool:
 def _tokens_per_line(b: np.ndarray, text: bytes | None = None) -> np.ndarray:
     """Words per line of line-feed-ended text (words split by spaces)."""
     if text is not None and _single_spaced(b):  # one more word than spaces: count on the blanks only
-        blanks = np.frombuffer(text.translate(None, _NOT_BLANK), np.uint8)
-        return np.diff(np.r_[-1, np.flatnonzero(blanks == 10)])
+        raw = text.translate(None, _NOT_BLANK)
+        lines = raw.count(b"\n")
+        for words in (3, 4, 2):  # the usual files: every line alike, told by one comparison
+            if len(raw) == words * lines and raw == (b" " * (words - 1) + b"\n") * lines:
+                return np.full(lines, words, np.int64)
+        return np.diff(np.r_[-1, np.flatnonzero(np.frombuffer(raw, np.uint8) == 10)])
     nl = b == 10
     sep = nl | (b == 32)
     tok_start = ~sep & np.r_[True, sep[:-1]]
@@ -326,7 +330,6 @@ def _parse_fast(data: bytes) -> ObjModel:
             vals = _parse_numbers(faces_text.replace(b"//", b" 0 ").replace(b"/", b" "), np.int64, int(nums.sum()))
             off = np.cumsum(nums) - nums
         corners = np.full((total, 3), -1, np.int64)
-        corner_row = np.repeat(face_rows, counts)  # the file line of each corner
         for col, kind in enumerate((is_v, is_vt, is_vn)):
             if nums is None:
                 if col >= k:
@@ -345,7 +348,8 @@ def _parse_fast(data: bytes) -> ObjModel:
             rows_of_kind = np.flatnonzero(kind)
             before = size
             if (x < 0).any() or (size and rows_of_kind[-1] > face_rows[0]):
-                before = np.searchsorted(rows_of_kind, corner_row[has])
+                # per face line, then to its corners (faces are fewer than corners)
+                before = np.repeat(np.searchsorted(rows_of_kind, face_rows), counts)[has]
             x2 = np.where(x > 0, x - 1, before + x)
             if ((present & ((x2 < 0) | (x2 >= before)))).any():
                 raise _Irregular
