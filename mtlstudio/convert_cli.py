@@ -14,7 +14,7 @@ def add_parser(sub):
     c.add_argument("--format", choices=("usda", "usdc", "usdz"), default="usda")
     c.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes (default: cores)")
     c.add_argument("--force", action="store_true", help="overwrite existing outputs")
-    from .usd_export import ROUGHNESS_MODES
+    from .statements import ROUGHNESS_MODES
 
     c.add_argument("--roughness", choices=ROUGHNESS_MODES, default="beckmann",
                    help="how Ns becomes roughness (default beckmann)")

@@ -30,7 +30,7 @@ OPTION_MAPPING = {
     "clamp": "wrapS / wrapT clamp when on, else repeat", "bm": "normal scale x, y",
     "mm": "displacement bias and scale", "imfchan": "which output of the texture is connected",
 }
-ROUGHNESS_MODES = ("beckmann", "blender", "adobe")
+ROUGHNESS_MODES = st.ROUGHNESS_MODES
 #: image formats a usdz package may hold (the usdz specification: PNG, JPEG, OpenEXR)
 USDZ_IMAGE_FORMATS = (".png", ".jpg", ".jpeg", ".exr")
 

@@ -201,3 +201,13 @@ def test_no_input_gives_a_traceback(tmp_path_factory, data):
     for argv in (["check", str(p)], ["dump", str(p)], ["set", str(p), "a", "Kd", "1"]):
         code = main(argv)
         assert code in (0, 1)
+
+
+def test_check_and_dump_start_without_numpy():
+    """The everyday commands stay quick to start: they import neither numpy nor USD."""
+    code = ("import sys; from mtlstudio.cli import main\n"
+            f"for argv in (['check', {STUDIO!r}], ['dump', {STUDIO!r}]):\n"
+            "    try:\n        main(argv)\n    except SystemExit:\n        pass\n"
+            "assert 'numpy' not in sys.modules and 'pxr' not in sys.modules, sorted(sys.modules)\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-2000:]
