@@ -120,7 +120,8 @@ class _Author:
         kept: dict = {"mtl_name": display_text(mat.name)}
 
         # one pass over the material's lines (the last of a repeated statement wins, as for look-ups)
-        values = {ln.key: ln.value for ln in mat.lines if ln.key is not None and ln.value is not None}
+        lines = {ln.key: ln for ln in mat.lines if ln.key is not None and ln.value is not None}
+        values = {key: ln.value for key, ln in lines.items()}
         get = values.get
         if any(abs(x) > FLT_MAX for v in values.values() for x in _numbers(v)):
             self.report.warnings.append(f"material '{display_text(mat.name)}': values beyond float32 are written as "
@@ -196,13 +197,17 @@ class _Author:
                 kept[key] = _plain(v)
         for key in ("map_Ka", "decal", "refl", "map_Ps"):
             v = get(key)
-            if v is not None:
-                kept[key] = v.path
+            if v is not None:  # the statement as written (options too), and the file relative to the output
+                kept[key] = display_text(lines[key].text)
+                r = self.resolver.resolve(v.path)
+                if r.found:
+                    kept[key + "_file"] = os.path.relpath(r.path, self.out_dir).replace(os.sep, "/")
         unknown = [display_text(ln.text and f"{ln.keyword} {ln.text}" or ln.keyword) for ln in mat.unknown_statements()]
         if unknown:
             kept["unknown"] = unknown
         m.customData = {"mtlstudio": _usd_values(kept)}
-        self.report.kept[display_text(mat.name)] = sorted(k for k in kept if k != "mtl_name")
+        self.report.kept[display_text(mat.name)] = sorted(k for k in kept if k != "mtl_name"
+                                                          and not k.endswith("_file"))
         return m
 
     def _asset(self, path: str) -> str:

@@ -52,6 +52,20 @@ def _map_text(tex, out_dir, usd_dir, *, extra=()):
     return " ".join(opts + [rel.replace(os.sep, "/")])
 
 
+def _rebased(key: str, text: str, file: str | None, usd_dir: str, out_dir: str) -> str:
+    """A map statement kept as written, its file name made relative to the new MTL's folder when the
+    export recorded where the file is (relative to the USD file)."""
+    from .document import parse
+
+    if not file:
+        return text
+    tmap = parse(f"newmtl m\n{key} {text}\n".encode("utf-8", "surrogateescape")).materials[0].get(key)
+    if tmap is None or not text.endswith(tmap.path):
+        return text
+    new = os.path.relpath(os.path.join(usd_dir, file), out_dir).replace(os.sep, "/")
+    return text[: len(text) - len(tmap.path)] + new
+
+
 def _round(v):
     """USD stores float32: write the 7 significant digits it holds, not its binary noise."""
     if isinstance(v, tuple):
@@ -144,7 +158,7 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> 
                 values[key] = tuple(v) if hasattr(v, "__len__") and not isinstance(v, str) else v
         for key in ("map_Ka", "decal", "refl", "map_Ps"):
             if key in kept:
-                maps[key] = kept[key]
+                maps[key] = _rebased(key, kept[key], kept.get(key + "_file"), usd_dir, out_dir)
         for key, v in kept.items():
             if key.endswith("_missing"):
                 maps.setdefault(key[: -len("_missing")], v)

@@ -350,3 +350,29 @@ def test_obj_textures_resolve_against_their_library_folder(tmp_path):
     assert validate(str(out)) == []
     text = out.read_text(encoding="utf-8")
     assert "@../mats/tex/c.png@" in text and "@../mats2/tex/d.png@" in text
+
+
+def test_kept_maps_keep_their_options_and_a_path_that_still_resolves(tmp_path):
+    """map_Ka / refl / decal / map_Ps live in customData: written as they were, and on the way back
+    their file names are made relative to the new MTL's folder, as the connected maps' are."""
+    from mtlstudio.resolver import FileResolver
+    from mtlstudio.usd_import import usd_to_mtl
+
+    (tmp_path / "lib" / "tex").mkdir(parents=True)
+    shutil.copyfile(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), tmp_path / "lib" / "tex" / "c.png")
+    src = tmp_path / "lib" / "a.mtl"
+    src.write_bytes(b"newmtl a\nKd 1 1 1\nmap_Ka -s 2 2 tex/c.png\nrefl -type sphere tex/c.png\n"
+                    b"decal nowhere.png\n")
+    out = tmp_path / "usd" / "a.usda"
+    out.parent.mkdir()
+    convert_document(parse(src.read_bytes()), str(src), str(out))
+    assert validate(str(out)) == []
+    back = tmp_path / "back" / "deeper" / "a.mtl"
+    back.parent.mkdir(parents=True)
+    usd_to_mtl(str(out), str(back))
+    m = parse(back.read_bytes()).materials[0]
+    assert m.get("map_Ka").option("s")[:2] == (2.0, 2.0) and m.get("refl").options.get("type") == "sphere"
+    res = FileResolver(str(back.parent), allow_outside=True)
+    for key in ("map_Ka", "refl"):
+        assert res.resolve(m.get(key).path).found, m.get(key).path
+    assert m.get("decal").path == "nowhere.png"  # a missing file: as written
