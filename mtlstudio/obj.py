@@ -529,19 +529,34 @@ def scan_statements(data: bytes, keyword: bytes) -> list[str]:
     return out
 
 
+def mtllib_paths(obj_path: str, names: list[str]) -> list[tuple[str, str]]:
+    """``(name, path)`` of the libraries an OBJ's ``mtllib`` lines name, relative to its folder
+    (``\\`` read as ``/``).  ``mtllib a.mtl b.mtl`` names two files (the OBJ spec) unless
+    ``a.mtl b.mtl`` is itself a file (a name with a space, as Blender writes it)."""
+    import os
+
+    folder = os.path.dirname(os.path.abspath(obj_path))
+
+    def where(lib):
+        return os.path.normpath(os.path.join(folder, lib.replace("\\", "/")))
+
+    out = []
+    for lib in names:
+        words = lib.split()
+        for name in [lib] if len(words) < 2 or os.path.isfile(where(lib)) else words:
+            out.append((name, where(name)))
+    return out
+
+
 def read_mtllibs(obj_path: str, names: list[str]):
-    """Parse the material libraries an OBJ names (relative to its folder, ``\\`` read as ``/``).
+    """Parse the material libraries an OBJ names (see ``mtllib_paths``).
 
     Returns ``([(document, mtl path), ...], warnings)``; a library that cannot be read is a warning.
     """
-    import os
-
     from .document import display_text, parse
 
-    folder = os.path.dirname(os.path.abspath(obj_path))
     docs, warnings = [], []
-    for lib in names:
-        path = os.path.normpath(os.path.join(folder, lib.replace("\\", "/")))
+    for lib, path in mtllib_paths(obj_path, names):
         try:
             with open(path, "rb") as f:
                 docs.append((parse(f.read()), path))

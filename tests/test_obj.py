@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -109,3 +111,14 @@ def test_errors_name_the_line(data, line, col, message):
     with pytest.raises(ObjError) as e:
         parse_obj(data)
     assert (e.value.line, e.value.col) == (line, col) and message in e.value.message
+
+
+def test_mtllib_names_several_files_or_one_with_a_space(tmp_path):
+    from mtlstudio.obj import read_mtllibs
+
+    for name in ("a.mtl", "b.mtl", "my lib.mtl"):
+        (tmp_path / name).write_bytes(f"newmtl {name[0]}\n".encode())
+    obj = str(tmp_path / "m.obj")
+    docs, warnings = read_mtllibs(obj, ["a.mtl b.mtl", "my lib.mtl", "c.mtl a.mtl"])
+    assert [os.path.basename(p) for _, p in docs] == ["a.mtl", "b.mtl", "my lib.mtl", "a.mtl"]
+    assert warnings == ["mtllib 'c.mtl': cannot read (No such file or directory)"]

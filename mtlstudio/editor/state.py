@@ -48,13 +48,11 @@ class AppState:
         """Open an MTL library, or an OBJ: then its first mtllib, with the model in the viewport."""
         model = None
         if path and path.lower().endswith(".obj"):
-            from ..obj import parse_obj
+            from ..obj import mtllib_paths, parse_obj
 
             with open(path, "rb") as f:
                 libs = parse_obj(f.read()).mtllibs
-            folder = os.path.dirname(os.path.abspath(path))
-            found = [os.path.normpath(os.path.join(folder, lib.replace("\\", "/"))) for lib in libs]
-            found = [p for p in found if os.path.isfile(p)]
+            found = [p for _, p in mtllib_paths(path, libs) if os.path.isfile(p)]
             if not found:
                 raise FileNotFoundError(f"{path}: it names no material library that exists")
             model, path = os.path.abspath(path), found[0]
