@@ -413,6 +413,8 @@ def _parse_careful(data: bytes) -> ObjModel:
             continue
         kw = line.split(None, 1)[0]
         rest = line[len(kw):].strip()
+        if kw in ("v", "vt", "vn", "f") and "#" in rest:  # a comment after the numbers
+            rest = rest.split("#", 1)[0].strip()
         if kw == "v":
             t = rest.split()
             if len(t) < 3:

@@ -43,6 +43,7 @@ CASES = {
     "interleaved runs": b"v 0 0 0\nvt 0 0\nv 1 0 0\nvt 1 0\n\nv 0 1 0\n# c\nvt 0 1\nf 1/1 2/2 3/3\ng a\nf 3/3 2/2 1/1",
     "space indent only": b"v 0 0 0\n  v 1 0 0\nv 0 1 0\n f 1 2 3\nf  3  2  1 \n",
     "four numbers": b"v 0 0 0 1\nv 1 0 0\nv 0 1 0 1\nf 1 2 3\n",
+    "comments after numbers": b"v 0 0 0 # origin\nv 1 0 0\nv 0 1 0\nvt 0 0 # uv\nf 1/1 2/1 3/1 # tri\nusemtl m#1\nf 1 2 3\n",
 }
 
 
