@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import os
 import re
+import shutil
 import tempfile
 from dataclasses import dataclass, field
 
@@ -200,7 +201,7 @@ class _Author:
             if v is not None:  # the statement as written (options too), and the file relative to the output
                 kept[key] = display_text(lines[key].text)
                 r = self.resolver.resolve(v.path)
-                if r.found:
+                if r.found and not self.usdz:  # (a package does not hold these files)
                     kept[key + "_file"] = os.path.relpath(r.path, self.out_dir).replace(os.sep, "/")
         unknown = [display_text(ln.text and f"{ln.keyword} {ln.text}" or ln.keyword) for ln in mat.unknown_statements()]
         if unknown:
@@ -212,17 +213,30 @@ class _Author:
 
     def _asset(self, path: str) -> str:
         """The asset path to write for a texture file: relative to the output's folder.  For a usdz
-        package, formats the usdz spec does not allow (TGA, BMP, TIFF, DDS...) are converted to PNG
-        next to the output first."""
+        package the file is staged as ``textures/<name>`` beside the layer (so the package holds it
+        under that name and USD has nothing to relocate), and formats the usdz spec does not allow
+        (TGA, BMP, TIFF, DDS...) are converted to PNG on the way."""
         hit = self.assets.get(path)
         if hit is None:
-            if self.usdz and os.path.splitext(path)[1].lower() not in USDZ_IMAGE_FORMATS:
-                png = os.path.join(self.out_dir, f"{len(self.assets):03d}_{_stem(path)}.png")
-                _convert_to_png(path, png)
-                self.report.warnings.append(f"texture '{os.path.basename(path)}' converted to PNG for the usdz "
-                                            "package")
-                path = png
-            hit = self.assets[path] = os.path.relpath(path, self.out_dir).replace(os.sep, "/")
+            staged = path
+            if self.usdz and not _inside(path, self.out_dir):
+                folder = os.path.join(self.out_dir, "textures")
+                os.makedirs(folder, exist_ok=True)
+                ext = os.path.splitext(path)[1]
+                convert = ext.lower() not in USDZ_IMAGE_FORMATS
+                name = _ident_file(_stem(path)) + (".png" if convert else ext.lower())
+                taken = set(os.listdir(folder))
+                if name in taken:
+                    base, e = os.path.splitext(name)
+                    name = next(f"{base}_{k}{e}" for k in range(2, len(taken) + 3) if f"{base}_{k}{e}" not in taken)
+                staged = os.path.join(folder, name)
+                if convert:
+                    _convert_to_png(path, staged)
+                    self.report.warnings.append(f"texture '{os.path.basename(path)}' converted to PNG for the usdz "
+                                                "package")
+                else:
+                    shutil.copyfile(path, staged)
+            hit = self.assets[path] = os.path.relpath(staged, self.out_dir).replace(os.sep, "/")
         return hit
 
     def texture(self, key, tmap, colorspace, channel, *, scale=None, bias=None, factor_key=None, kept=None,
@@ -365,6 +379,11 @@ def _write_png(path, px):
     out.write_image(np.ascontiguousarray(px))
     out.close()
     os.replace(tmp, path)
+
+
+def _inside(path: str, folder: str) -> bool:
+    folder = os.path.abspath(folder)
+    return os.path.abspath(path).startswith(folder.rstrip(os.sep) + os.sep)
 
 
 def _convert_to_png(src: str, dst: str) -> None:
@@ -642,14 +661,31 @@ def validate(path: str) -> list[str]:
 
 
 def package_usdz(usd_path: str, usdz_path: str) -> None:
-    """A usdz package of ``usd_path`` and the textures it references (written atomically)."""
-    from pxr import UsdUtils
+    """A usdz package of ``usd_path`` and the textures it references (written atomically).
 
+    The exporter stages every texture beside the layer (``textures/``), so the package is the layer
+    first and each file under the name the layer already uses (``Sdf.ZipFileWriter`` aligns them as
+    the usdz spec asks); ``UsdUtils.CreateNewUsdzPackage`` would move them into numbered folders
+    and warn about references it cannot resolve after doing so.  A layer that references files
+    elsewhere goes through ``CreateNewUsdzPackage``."""
+    from pxr import Sdf, UsdUtils
+
+    folder = os.path.dirname(os.path.abspath(usd_path))
+    _, assets, unresolved = UsdUtils.ComputeAllDependencies(usd_path)
+    rel = [os.path.relpath(a, folder) for a in assets]
     fd, tmp = tempfile.mkstemp(suffix=".usdz", dir=os.path.dirname(os.path.abspath(usdz_path)))
     os.close(fd)
     try:
-        if not UsdUtils.CreateNewUsdzPackage(usd_path, tmp):
-            raise OSError(f"{usdz_path}: the usdz package could not be written")
+        if unresolved or any(r.startswith("..") or os.path.isabs(r) for r in rel):
+            if not UsdUtils.CreateNewUsdzPackage(usd_path, tmp):
+                raise OSError(f"{usdz_path}: the usdz package could not be written")
+        else:
+            writer = Sdf.ZipFileWriter.CreateNew(tmp)
+            writer.AddFile(usd_path, os.path.basename(usd_path))
+            for a, r in zip(assets, rel):
+                writer.AddFile(a, r.replace(os.sep, "/"))
+            if not writer.Save():
+                raise OSError(f"{usdz_path}: the usdz package could not be written")
         os.replace(tmp, usdz_path)
     finally:
         if os.path.exists(tmp):

@@ -48,8 +48,34 @@ def _map_text(tex, out_dir, usd_dir, *, extra=()):
         opts.append("-clamp on")
     asset = _get(tex, "file")
     path = asset.resolvedPath or os.path.join(usd_dir, asset.path) if asset is not None else ""
+    path = _unpacked(path, out_dir)
     rel = os.path.relpath(path, out_dir) if os.path.isabs(path) else asset.path
     return " ".join(opts + [rel.replace(os.sep, "/")])
+
+
+def _unpacked(path: str, out_dir: str) -> str:
+    """A texture inside a usdz package (``/x/scene.usdz[textures/a.png]``) copied out to
+    ``out_dir/scene_textures/textures/a.png`` (an MTL cannot point into a package); other paths as
+    they are."""
+    if not (path.endswith("]") and ".usdz[" in path):
+        return path
+    from pxr import Sdf
+
+    from .fileio import write_atomic
+
+    package, inner = path[:-1].split("[", 1)
+    target = os.path.join(out_dir, os.path.splitext(os.path.basename(package))[0] + "_textures",
+                          *inner.split("/"))
+    if ".." in inner.split("/"):
+        return path
+    if not os.path.exists(target):
+        zf = Sdf.ZipFile.Open(package)
+        data = zf.GetFile(inner) if zf else None
+        if data is None:
+            return path
+        os.makedirs(os.path.dirname(target), exist_ok=True)
+        write_atomic(target, bytes(data))
+    return target
 
 
 def _rebased(key: str, text: str, file: str | None, usd_dir: str, out_dir: str) -> str:

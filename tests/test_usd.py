@@ -376,3 +376,30 @@ def test_kept_maps_keep_their_options_and_a_path_that_still_resolves(tmp_path):
     for key in ("map_Ka", "refl"):
         assert res.resolve(m.get(key).path).found, m.get(key).path
     assert m.get("decal").path == "nowhere.png"  # a missing file: as written
+
+
+def test_usdz_holds_its_textures_under_their_names_and_comes_back_with_them(tmp_path):
+    """The package: the layer first, then textures/<name> as the layer names them, with no USD
+    warning on the way; back to MTL, its textures are copied out beside the new library."""
+    import subprocess
+    import sys
+    import zipfile
+
+    from mtlstudio.resolver import FileResolver
+
+    out = tmp_path / "o"
+    r = subprocess.run([sys.executable, "-m", "mtlstudio", "convert", STUDIO, "-o", str(out), "--format", "usdz",
+                        "--jobs", "1"], capture_output=True, text=True)
+    assert r.returncode == 0 and "Warning" not in r.stderr, r.stderr
+    names = zipfile.ZipFile(out / "studio.usdz").namelist()
+    assert names[0] == "studio.usdc" and "textures/checker_diffuse.png" in names
+    assert not any(n.split("/")[0].isdigit() for n in names)
+    assert main(["check", str(out / "studio.usdz")]) == 0
+    back = tmp_path / "back"
+    assert main(["convert", str(out / "studio.usdz"), "-o", str(back), "--jobs", "1"]) == 0
+    doc = parse((back / "studio.mtl").read_bytes())
+    res = FileResolver(str(back))
+    paths = [m.get(k).path for m in doc.materials for k in ("map_Kd", "map_Ks", "map_Ke", "map_d", "norm")
+             if m.get(k) is not None]
+    assert paths and all(res.resolve(p).found for p in paths), paths
+    assert all(p.startswith("studio_textures/") for p in paths)
