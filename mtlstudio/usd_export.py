@@ -194,8 +194,10 @@ class _Author:
             self.connect(self.attr(shader, "inputs:normal", T.Normal3f), normal)
         for key in ("illum", "Ka", "Tf", "sharpness", "Ps", "aniso", "anisor", "map_aat"):
             v = get(key)
-            if v is not None:
-                kept[key] = _plain(v)
+            if v is not None:  # a colour given as spectral or xyz: as written
+                text = lines[key].text
+                spelled = key in ("Ka", "Tf") and text.split(None, 1)[0].lower() in ("spectral", "xyz")
+                kept[key] = display_text(text) if spelled else _plain(v)
         for key in ("map_Ka", "decal", "refl", "map_Ps"):
             v = get(key)
             if v is not None:  # the statement as written (options too), and the file relative to the output

@@ -178,10 +178,14 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> 
                 base = float(bias[0]) if bias is not None else 0.0
                 mm = [f"-mm {_n(base)} {_n(gain)}"] if (base, gain) != (0.0, 1.0) else []
                 maps["disp"] = _map_text(tex, out_dir, usd_dir, extra=mm)
+        spelled = {}  # colours kept as written (spectral / xyz)
         for key in ("Ka", "Tf", "sharpness", "illum", "Ps", "aniso", "anisor", "map_aat"):
             if key in kept:
                 v = kept[key]
-                values[key] = tuple(v) if hasattr(v, "__len__") and not isinstance(v, str) else v
+                if isinstance(v, str) and key in ("Ka", "Tf"):
+                    spelled[key] = v
+                else:
+                    values[key] = tuple(v) if hasattr(v, "__len__") and not isinstance(v, str) else v
         for key in ("map_Ka", "decal", "refl", "map_Ps"):
             if key in kept:
                 maps[key] = _rebased(key, kept[key], kept.get(key + "_file"), usd_dir, out_dir)
@@ -191,6 +195,8 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> 
         for key in ORDER:
             if key in values:
                 m.set(key, _round(values[key]))
+            elif key in spelled:
+                m.set_text(key, spelled[key])
         for key, text in maps.items():
             m.set_text(key, text)
         for line in kept.get("unknown", ()):

@@ -403,3 +403,18 @@ def test_usdz_holds_its_textures_under_their_names_and_comes_back_with_them(tmp_
              if m.get(k) is not None]
     assert paths and all(res.resolve(p).found for p in paths), paths
     assert all(p.startswith("studio_textures/") for p in paths)
+
+
+def test_spectral_and_xyz_colours_kept_in_custom_data_come_back_as_written(tmp_path):
+    from mtlstudio.usd_import import usd_to_mtl
+
+    src = tmp_path / "s.mtl"
+    src.write_bytes(b"newmtl a\nKa spectral ka.rfl 0.5\nTf xyz 0.9 1 0.8\nKd 0.5 0.5 0.5\n")
+    out = tmp_path / "s.usda"
+    convert_document(parse(src.read_bytes()), str(src), str(out))
+    assert validate(str(out)) == []
+    back = tmp_path / "back.mtl"
+    usd_to_mtl(str(out), str(back))
+    m = parse(back.read_bytes()).materials[0]
+    texts = {ln.key: ln.text for ln in m.lines if ln.key}
+    assert texts["Ka"] == "spectral ka.rfl 0.5" and texts["Tf"] == "xyz 0.9 1 0.8"
