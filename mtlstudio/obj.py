@@ -34,6 +34,9 @@ class ObjPart:
     position_index: np.ndarray  # (3t,) index into the file's vertex list (for smooth normals)
     groups: list[str] = field(default_factory=list)  # o / g names that contributed
     triangle_group: np.ndarray | None = None  # (t,) index into ObjModel.objects of each triangle, -1: none
+    # (t,) True where a triangle is the first of its face's fan: a face of n corners is n - 2 triangles
+    # in a row, (0 1 2) (0 2 3) ..., so the faces can be put together again (USD keeps polygons)
+    face_start: np.ndarray | None = None
 
 
 @dataclass
@@ -383,8 +386,8 @@ def _parse_fast(data: bytes) -> ObjModel:
             uv[c[:, 1] < 0] = 0.0
         nrm = vn[c[:, 2]] if len(vn) and (c[:, 2] >= 0).all() else None
         gids = sorted(set(fgrp[sel_t].tolist()) - {-1})
-        parts.append(ObjPart(mats[m] if m >= 0 else None, v[c[:, 0]], uv, nrm, c[:, 0], list(dict.fromkeys(groups[g] for g in gids)),
-                             fgrp[sel_t]))
+        parts.append(ObjPart(mats[m] if m >= 0 else None, v[c[:, 0]], uv, nrm, c[:, 0],
+                             list(dict.fromkeys(groups[g] for g in gids)), fgrp[sel_t], (kk == 1)[sel_t]))
     warnings = [] if parts else [(0, "the OBJ has no faces")]
     return ObjModel(mtllibs, parts, v, warnings, objects)
 
@@ -404,6 +407,7 @@ def _parse_careful(data: bytes) -> ObjModel:
     corners: dict = {}
     groups: dict = {}
     tri_groups: dict = {}
+    starts: dict = {}  # material -> face_start of each triangle
     current = None
     group = None
     order: list = []
@@ -460,11 +464,13 @@ def _parse_careful(data: bytes) -> ObjModel:
                 corners[current] = []
                 groups[current] = []
                 tri_groups[current] = []
+                starts[current] = []
                 order.append(current)
             lst = corners[current]
             for k in range(1, len(face) - 1):
                 lst.extend((face[0], face[k], face[k + 1]))
             tri_groups[current].extend([len(objects) - 1 if group is not None else -1] * (len(face) - 2))
+            starts[current].extend([True] + [False] * (len(face) - 3))
             if group is not None and group not in groups[current]:
                 groups[current].append(group)
         elif kw == "usemtl":
@@ -489,7 +495,8 @@ def _parse_careful(data: bytes) -> ObjModel:
         nrm = nrm_all[np.maximum(c[:, 2], 0)] if (c[:, 2] >= 0).any() else None
         if nrm is not None and (c[:, 2] < 0).any():
             nrm = None  # mixed: recompute all of them
-        parts.append(ObjPart(mat, pos, uv, nrm, c[:, 0], groups[mat], np.asarray(tri_groups[mat], np.int64)))
+        parts.append(ObjPart(mat, pos, uv, nrm, c[:, 0], groups[mat], np.asarray(tri_groups[mat], np.int64),
+                             np.asarray(starts[mat], bool)))
     if not parts:
         warnings.append((0, "the OBJ has no faces"))
     return ObjModel(mtllibs, parts, vertices, warnings, objects)

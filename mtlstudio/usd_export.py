@@ -543,8 +543,9 @@ def convert_document(doc, src_path: str, out_path: str, *, roughness: str = "bec
 
 def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", allow_outside: bool = False,
                 usdz: bool = False) -> Report:
-    """An OBJ asset: a Mesh per object / group (points, normals and st, face-varying), GeomSubsets
-    per material with MaterialBindingAPI, and the materials of its mtllibs.  Raises ``ObjError``."""
+    """An OBJ asset: a Mesh per object / group (its polygons and shared points as in the file, normals
+    and st face-varying), GeomSubsets per material with MaterialBindingAPI, and the materials of
+    its mtllibs.  Raises ``ObjError``."""
     from pxr import Gf, Sdf, Vt
 
     from .obj import parse_obj, read_mtllibs, smooth_normals
@@ -586,7 +587,8 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
     tri_group = np.concatenate([p.triangle_group for p in parts]) if parts else np.zeros(0, np.int64)
     tri_part = np.concatenate([np.full(len(p.triangle_group), k) for k, p in enumerate(parts)]) if parts else \
         np.zeros(0, np.int64)
-    all_pos = np.vstack([p.positions for p in parts]) if parts else np.zeros((0, 3))
+    all_pidx = np.concatenate([p.position_index for p in parts]) if parts else np.zeros(0, np.int64)
+    all_start = np.concatenate([p.face_start for p in parts]) if parts else np.zeros(0, bool)
     all_nrm = np.vstack([p.normals for p in parts]) if parts else np.zeros((0, 3))
     uv_parts = [p.uvs is not None for p in parts]
     all_uv = np.vstack([p.uvs if p.uvs is not None else np.zeros((len(p.positions), 2)) for p in parts]) \
@@ -600,18 +602,29 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
         for g, a, b in zip(groups.tolist(), starts.tolist(), stops.tolist()):
             name = _identifier(model.objects[g] if g >= 0 else "mesh", used)
             tris = order[a:b]
-            corners = (tris[:, None] * 3 + np.arange(3)).reshape(-1)
-            M = tri_part[tris]
+            # the OBJ's polygons again: a face's fan (0 1 2) (0 2 3) ... gives its first triangle's three
+            # corners, then the last corner of each further triangle
+            start = all_start[tris]
+            keep = np.ones((len(tris), 3), bool)
+            keep[~start, :2] = False
+            corners = (tris[:, None] * 3 + np.arange(3))[keep]
+            counts = np.bincount(np.cumsum(start) - 1) + 2  # corners per face
+            M = tri_part[tris][start]  # the part (material) of each face
             has_uv = any(uv_parts[k] for k in np.unique(M).tolist())
-            P, N, UV = all_pos[corners], all_nrm[corners], all_uv[corners]
+            # shared points, as in the file: the vertices these faces use, each once
+            pidx = all_pidx[corners]
+            used_v = np.zeros(len(model.vertices), bool)
+            used_v[pidx] = True
+            P, N, UV = model.vertices[used_v], all_nrm[corners], all_uv[corners]
+            fvi = (np.cumsum(used_v) - 1)[pidx]
             if max(np.abs(P).max(initial=0), np.abs(UV).max(initial=0), np.abs(N).max(initial=0)) > FLT_MAX:
                 report.warnings.append(f"{name}: coordinates beyond float32 are written as +-{FLT_MAX:.7g}")
                 P, N, UV = (np.clip(a, -FLT_MAX, FLT_MAX) for a in (P, N, UV))
             mesh = Sdf.PrimSpec(geom, name, Sdf.SpecifierDef, "Mesh")
             attr(mesh, "subdivisionScheme", T.Token, "none", uniform=True)
             attr(mesh, "points", T.Point3fArray, Vt.Vec3fArray.FromNumpy(P.astype(np.float32)))
-            attr(mesh, "faceVertexCounts", T.IntArray, Vt.IntArray.FromNumpy(np.full(len(M), 3, np.int32)))
-            attr(mesh, "faceVertexIndices", T.IntArray, Vt.IntArray.FromNumpy(np.arange(len(P), dtype=np.int32)))
+            attr(mesh, "faceVertexCounts", T.IntArray, Vt.IntArray.FromNumpy(counts.astype(np.int32)))
+            attr(mesh, "faceVertexIndices", T.IntArray, Vt.IntArray.FromNumpy(fvi.astype(np.int32)))
             attr(mesh, "extent", T.Float3Array, Vt.Vec3fArray([Gf.Vec3f(*P.min(axis=0)), Gf.Vec3f(*P.max(axis=0))]))
             attr(mesh, "normals", T.Normal3fArray, Vt.Vec3fArray.FromNumpy(N.astype(np.float32)),
                  interpolation="faceVarying")

@@ -24,6 +24,7 @@ def same(a, b):
             assert np.array_equal(pa.normals, pb.normals)
         assert pa.groups == pb.groups
         assert np.array_equal(pa.triangle_group, pb.triangle_group)
+        assert np.array_equal(pa.face_start, pb.face_start) and pa.face_start.dtype == bool
 
 
 CASES = {

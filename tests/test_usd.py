@@ -214,7 +214,8 @@ def test_obj_geometry(tmp_path):
     meshes = [p for p in stage.Traverse() if p.GetTypeName() == "Mesh"]
     assert [m.GetName() for m in meshes] == ["plinth", "crate", "pyramid"]
     crate = UsdGeom.Mesh(meshes[1])
-    assert len(crate.GetFaceVertexCountsAttr().Get()) == 12  # 6 quads as triangles
+    assert list(crate.GetFaceVertexCountsAttr().Get()) == [4] * 6  # the file's quads, kept
+    assert len(crate.GetPointsAttr().Get()) == 8  # its corners shared, as in the file
     st = UsdGeom.PrimvarsAPI(crate).GetPrimvar("st")
     assert st and st.GetInterpolation() == "faceVarying"
     assert crate.GetNormalsInterpolation() == "faceVarying"
@@ -235,6 +236,7 @@ def test_obj_geometry_with_subsets(tmp_path):
     report = convert_obj(str(tmp_path / "two.obj"), str(out))
     assert validate(str(out)) == []
     stage = Usd.Stage.Open(str(out))
+    _same_triangles(str(out), str(tmp_path / "two.obj"))
     mesh = UsdGeom.Mesh(stage.GetPrimAtPath("/two/Geom/mesh"))
     subsets = UsdGeom.Subset.GetGeomSubsets(mesh, "face", "materialBind")
     assert sorted(s.GetPrim().GetName() for s in subsets) == ["blue", "nothere", "red"]
@@ -261,6 +263,36 @@ def test_corpus_objs_convert_and_validate(tmp_path, path):
     out = tmp_path / "x.usdc"
     convert_obj(path, str(out))
     assert validate(str(out)) == []
+    _same_triangles(str(out), path)
+
+
+def _same_triangles(usd_path, obj_path):
+    """The USD meshes' polygons, fanned into triangles, are the OBJ's triangles (positions, in order
+    within each part): nothing lost or moved by keeping polygons and shared points."""
+    import numpy as np
+    from pxr import UsdGeom
+
+    from mtlstudio.obj import parse_obj
+
+    with open(obj_path, "rb") as f:
+        model = parse_obj(f.read())
+    want = sorted(map(tuple, np.vstack([p.positions.reshape(-1, 9) for p in model.parts]).astype(np.float32)
+                      .tolist()))
+    got = []
+    stage = Usd.Stage.Open(usd_path)
+    for prim in stage.Traverse():
+        if prim.GetTypeName() != "Mesh":
+            continue
+        mesh = UsdGeom.Mesh(prim)
+        pts = np.array(mesh.GetPointsAttr().Get(), np.float32)
+        idx = np.array(mesh.GetFaceVertexIndicesAttr().Get())
+        at = 0
+        for n in mesh.GetFaceVertexCountsAttr().Get():
+            face = idx[at:at + n]
+            at += n
+            for k in range(1, n - 1):
+                got.append(tuple(pts[[face[0], face[k], face[k + 1]]].reshape(-1).tolist()))
+    assert sorted(got) == want
 
 
 def test_mtl_usd_mtl_round_trip(tmp_path):
