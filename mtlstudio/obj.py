@@ -419,22 +419,18 @@ def _parse_careful(data: bytes) -> ObjModel:
         rest = line[len(kw):].strip()
         if kw in ("v", "vt", "vn", "f") and "#" in rest:  # a comment after the numbers
             rest = rest.split("#", 1)[0].strip()
-        if kw == "v":
+        if kw in ("v", "vn"):
             t = rest.split()
+            col = len(kw) + 2  # the first number's column
             if len(t) < 3:
-                raise ObjError(lineno, 3, f"v expects 3 numbers, got {len(t)}")
-            v.append([_num(x, lineno, 3) for x in t[:3]])
+                raise ObjError(lineno, col, f"{kw} expects 3 numbers, got {len(t)}")
+            (v if kw == "v" else vn).append([_num(x, lineno, col) for x in t[:3]])
         elif kw == "vt":
             t = rest.split()
             if not t:
                 raise ObjError(lineno, 4, "vt expects 1 to 3 numbers, got 0")
             u = _num(t[0], lineno, 4)
             vt.append([u, _num(t[1], lineno, 4) if len(t) > 1 else 0.0])
-        elif kw == "vn":
-            t = rest.split()
-            if len(t) < 3:
-                raise ObjError(lineno, 4, f"vn expects 3 numbers, got {len(t)}")
-            vn.append([_num(x, lineno, 4) for x in t[:3]])
         elif kw == "f":
             toks = rest.split()
             if len(toks) < 3:

@@ -272,6 +272,7 @@ def lookup(keyword: str) -> Statement | None:
     """Return the row for a keyword in any spelling or case, or None."""
     return BY_SPELLING.get(keyword.lower())
 
+
 #: how Ns becomes a UsdPreviewSurface roughness (usd_export.roughness_from_ns); here so that the
 #: command line can offer them without importing the exporter (and numpy)
 ROUGHNESS_MODES = ("beckmann", "blender", "adobe")

@@ -87,6 +87,7 @@ class _Author:
         self.layer, self.out_dir, self.resolver, self.report = layer, out_dir, resolver, report
         self.roughness = roughness
         self.assets = assets  # texture file on disk -> asset path written
+        self.staged_stems: set = set()  # names (lower case, no extension) taken in a usdz's textures/
 
     # -- Sdf helpers ------------------------------------------------------------------------
     def prim(self, parent, name, type_name):
@@ -224,14 +225,14 @@ class _Author:
             if self.usdz and not _inside(path, self.out_dir):
                 folder = os.path.join(self.out_dir, "textures")
                 os.makedirs(folder, exist_ok=True)
-                ext = os.path.splitext(path)[1]
-                convert = ext.lower() not in USDZ_IMAGE_FORMATS
-                name = _ident_file(_stem(path)) + (".png" if convert else ext.lower())
-                taken = set(os.listdir(folder))
-                if name in taken:
-                    base, e = os.path.splitext(name)
-                    name = next(f"{base}_{k}{e}" for k in range(2, len(taken) + 3) if f"{base}_{k}{e}" not in taken)
-                staged = os.path.join(folder, name)
+                from .thumbs import next_free
+
+                ext = os.path.splitext(path)[1].lower()
+                convert = ext not in USDZ_IMAGE_FORMATS
+                ext = ".png" if convert else ext
+                name = next_free(_ident_file(_stem(path)), self.staged_stems)
+                self.staged_stems.add(name.lower())
+                staged = os.path.join(folder, name + ext)
                 if convert:
                     _convert_to_png(path, staged)
                     self.report.warnings.append(f"texture '{os.path.basename(path)}' converted to PNG for the usdz "

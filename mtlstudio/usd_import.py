@@ -4,6 +4,7 @@ mapping in ``usd_export.py`` (roughness -> Ns by the same --roughness formula, t
 
 from __future__ import annotations
 
+import functools
 import os
 
 from .usd_export import ns_from_roughness
@@ -53,23 +54,31 @@ def _map_text(tex, out_dir, usd_dir, *, extra=()):
     return " ".join(opts + [rel.replace(os.sep, "/")])
 
 
+@functools.lru_cache(maxsize=4)
+def _open_package(package: str, stamp: tuple):
+    """A usdz package opened once for all the textures taken out of it (``stamp``: its size and
+    modification time, so a package written again is opened again)."""
+    from pxr import Sdf
+
+    return Sdf.ZipFile.Open(package)
+
+
 def _unpacked(path: str, out_dir: str) -> str:
     """A texture inside a usdz package (``/x/scene.usdz[textures/a.png]``) copied out to
     ``out_dir/scene_textures/textures/a.png`` (an MTL cannot point into a package); other paths as
     they are."""
     if not (path.endswith("]") and ".usdz[" in path):
         return path
-    from pxr import Sdf
-
     from .fileio import write_atomic
 
     package, inner = path[:-1].split("[", 1)
-    target = os.path.join(out_dir, os.path.splitext(os.path.basename(package))[0] + "_textures",
-                          *inner.split("/"))
     if ".." in inner.split("/"):
         return path
+    target = os.path.join(out_dir, os.path.splitext(os.path.basename(package))[0] + "_textures",
+                          *inner.split("/"))
     if not os.path.exists(target):
-        zf = Sdf.ZipFile.Open(package)
+        st = os.stat(package)
+        zf = _open_package(package, (st.st_size, st.st_mtime_ns))
         data = zf.GetFile(inner) if zf else None
         if data is None:
             return path

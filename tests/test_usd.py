@@ -450,3 +450,17 @@ def test_spectral_and_xyz_colours_kept_in_custom_data_come_back_as_written(tmp_p
     m = parse(back.read_bytes()).materials[0]
     texts = {ln.key: ln.text for ln in m.lines if ln.key}
     assert texts["Ka"] == "spectral ka.rfl 0.5" and texts["Tf"] == "xyz 0.9 1 0.8"
+
+
+def test_usdz_textures_of_the_same_name_in_two_folders_both_go_in(tmp_path):
+    import zipfile
+
+    for folder, tex in (("a", "checker_diffuse.png"), ("b", "stripes_specular.png")):
+        (tmp_path / folder).mkdir()
+        shutil.copyfile(os.path.join(SAMPLES, "textures", tex), tmp_path / folder / "wood.png")
+    (tmp_path / "c.mtl").write_bytes(b"newmtl m\nKs 1 1 1\nmap_Kd a/wood.png\nmap_Ks b/wood.png\n")
+    assert main(["convert", str(tmp_path / "c.mtl"), "-o", str(tmp_path / "o"), "--format", "usdz",
+                 "--jobs", "1"]) == 0
+    z = zipfile.ZipFile(tmp_path / "o" / "c.usdz")
+    assert sorted(z.namelist()[1:]) == ["textures/wood-2.png", "textures/wood.png"]
+    assert z.read("textures/wood.png") != z.read("textures/wood-2.png")

@@ -8,7 +8,7 @@ renderer cannot use (negative colours, non-finite numbers) with a warning.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace, field
+from dataclasses import dataclass, field, replace
 
 from .. import statements as st
 from ..semantics import effective_opacity
