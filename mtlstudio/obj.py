@@ -12,9 +12,18 @@ are skipped.  Like the MTL parser it never opens a file itself.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
+
+try:  # the native number scanner (setup.py builds it where a C compiler is found)
+    from . import _objscan
+except ImportError:  # pragma: no cover - depends on the build
+    _objscan = None
+
+#: whether OBJ numbers are read by the native scanner (else by numpy: the same results, slower)
+NATIVE = _objscan is not None
 
 
 class ObjError(ValueError):
@@ -74,7 +83,7 @@ def parse_obj(data: bytes) -> ObjModel:
     (a malformed number or face, mixed face formats) goes through the line-by-line parser, which
     reports the exact line.
     """
-    if len(data) < SMALL_FILE:  # numpy's fixed costs outweigh the line loop on a few lines
+    if len(data) < SMALL_FILE and not NATIVE:  # numpy's fixed costs outweigh the line loop on a few lines
         return _parse_careful(data)
     try:
         return _parse_fast(data)
@@ -256,8 +265,36 @@ def _rows(data, arr, starts, ends, mask, skip: int, minimum: int, width: int, ga
     return out
 
 
-def _parse_fast(data: bytes) -> ObjModel:
-    if b"\0" in data or b"\\" in data or b"\t" in data:
+def _parse_fast(data: bytes, native: bool | None = None) -> ObjModel:
+    """The vectorised reading: the numbers through the native scanner (``NATIVE``) or numpy, the
+    rest with numpy.  Raises ``_Irregular`` for anything the careful parser must read."""
+    if native is None:
+        native = NATIVE
+    return _assemble(*(_scan_native(data) if native else _scan_numpy(data)))
+
+
+def _scan_native(data: bytes):
+    """``(v, vt, vn, corners, counts, face_rows, state_lines)``: the v / vt / vn rows (float64), the
+    face corners as zero-based (v, vt, vn) indices (-1: absent), the corners per face and the line
+    index of each face, and ``(line index, bytes)`` of the usemtl / mtllib / o / g lines."""
+    scanned = _objscan.scan(data)
+    if scanned is None:
+        raise _Irregular
+    v, vt, vn, corners, counts, rows, state = scanned
+    return (np.frombuffer(v, np.float64).reshape(-1, 3), np.frombuffer(vt, np.float64).reshape(-1, 2),
+            np.frombuffer(vn, np.float64).reshape(-1, 3), np.frombuffer(corners, np.int64).reshape(-1, 3),
+            np.frombuffer(counts, np.int64), np.frombuffer(rows, np.int64), state)
+
+
+#: bytes that Python's str.splitlines / str.split read as line breaks or blanks and a byte scanner
+#: does not (\v \f \x1c-\x1f, U+0085, U+2028, U+2029), NUL, and backslash continuations
+_UNSAFE = re.compile(rb"[\x00\\\x0b\x0c\x1c-\x1f]|\xc2\x85|\xe2\x80[\xa8\xa9]")
+
+
+def _scan_numpy(data: bytes):
+    """The numbers of the v / vt / vn / f lines read in bulk by numpy (see ``_scan_native`` for what
+    comes back)."""
+    if b"\t" in data or _UNSAFE.search(data):
         raise _Irregular
     if b"\r" in data:
         data = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
@@ -282,34 +319,7 @@ def _parse_fast(data: bytes) -> ObjModel:
     v = _rows(data, arr, starts, ends, is_v, 2, 3, 3, gather)
     vt = _rows(data, arr, starts, ends, is_vt, 3, 1, 2, gather)
     vn = _rows(data, arr, starts, ends, is_vn, 3, 3, 3, gather)
-    # state lines, read one by one (few)
     state_rows = np.flatnonzero(~(is_v | is_vt | is_vn | is_f | empty | (b0 == 35)))
-    mats: list = []
-    mat_index: dict = {}
-    groups: list = []
-    mtllibs: list[str] = []
-    objects: list[str] = []
-    mat_rows, mat_ids, grp_rows, grp_ids = [], [], [], []
-    for r in state_rows.tolist():
-        line = data[starts[r]:ends[r]].decode("utf-8", "surrogateescape").strip()
-        kw = line.split(None, 1)[0] if line else ""
-        rest = line[len(kw):].strip()
-        if kw == "usemtl":
-            name = rest or None
-            if name not in mat_index:
-                mat_index[name] = len(mats)
-                mats.append(name)
-            mat_rows.append(r)
-            mat_ids.append(mat_index[name])
-        elif kw == "mtllib":
-            if rest:
-                mtllibs.append(rest)
-        elif kw in ("o", "g"):
-            if rest:
-                objects.append(rest)
-                groups.append(rest)
-            grp_rows.append(r)
-            grp_ids.append(len(groups) - 1 if rest else -1)
     face_rows = np.flatnonzero(is_f)
     faces_text = _select(data, arr, starts, ends, is_f, 2, gather)
     fa = np.frombuffer(faces_text, np.uint8)
@@ -362,6 +372,39 @@ def _parse_fast(data: bytes) -> ObjModel:
     else:
         counts = np.zeros(0, np.int64)
         corners = np.zeros((0, 3), np.int64)
+    return v, vt, vn, corners, counts, face_rows, [(r, data[starts[r]:ends[r]]) for r in state_rows.tolist()]
+
+
+def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
+    """The model from the scanned numbers: triangle fans, and a part per material."""
+    mats: list = []
+    mat_index: dict = {}
+    groups: list = []
+    mtllibs: list[str] = []
+    objects: list[str] = []
+    mat_rows, mat_ids, grp_rows, grp_ids = [], [], [], []
+    for r, text in state_lines:
+        line = text.decode("utf-8", "surrogateescape").strip()
+        kw = line.split(None, 1)[0] if line else ""
+        rest = line[len(kw):].strip()
+        if kw == "usemtl":
+            name = rest or None
+            if name not in mat_index:
+                mat_index[name] = len(mats)
+                mats.append(name)
+            mat_rows.append(r)
+            mat_ids.append(mat_index[name])
+        elif kw == "mtllib":
+            if rest:
+                mtllibs.append(rest)
+        elif kw in ("o", "g"):
+            if rest:
+                objects.append(rest)
+                groups.append(rest)
+            grp_rows.append(r)
+            grp_ids.append(len(groups) - 1 if rest else -1)
+        elif kw in ("v", "vt", "vn", "f"):  # told apart by Unicode blanks the scanner does not know
+            raise _Irregular
     ntri = counts - 2
     first = np.cumsum(counts) - counts
     face_of_tri = np.repeat(np.arange(len(counts)), ntri)

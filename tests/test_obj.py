@@ -10,7 +10,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from helpers import corpus_params
+from mtlstudio import obj
 from mtlstudio.obj import ObjError, _Irregular, _parse_careful, _parse_fast, parse_obj
+
+#: both vectorised readings: numpy's, and the native scanner's where it was built
+SCANNERS = [pytest.param(False, id="numpy"),
+            pytest.param(True, id="native", marks=pytest.mark.skipif(
+                not obj.NATIVE, reason="the native OBJ scanner was not built (no C compiler at install)"))]
 
 
 def same(a, b):
@@ -45,19 +51,68 @@ CASES = {
     "space indent only": b"v 0 0 0\n  v 1 0 0\nv 0 1 0\n f 1 2 3\nf  3  2  1 \n",
     "four numbers": b"v 0 0 0 1\nv 1 0 0\nv 0 1 0 1\nf 1 2 3\n",
     "comments after numbers": b"v 0 0 0 # origin\nv 1 0 0\nv 0 1 0\nvt 0 0 # uv\nf 1/1 2/1 3/1 # tri\nusemtl m#1\nf 1 2 3\n",
+    "number forms": b"v 1. .5 -0\nv +1e5 1E-5 -.25e+2\nv 0.1000000000000000055511151231257827 1e-320 123456789012345678901\n"
+                    b"v 9007199254740993 4.9406564584124654e-324 1.7976931348623157e308\nf 1 2 3\n",
+    "index forms": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf +1 02 -1\nf 1/ 2/1/ 3//\nf 1/1/1/1 2 3\n",
+    "tabs and lone cr": b"v\t0 0 0\rv 1\t0 0\r\tv 0 1 0\rusemtl\tm\rf 1 2\t3\r",
+    "extra words": b"v 0 0 0 a b\nv 1 0 0\nv 0 1 0\nvt 0 0 zz\nf 1 2 3\n",
+    "keywords alike": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvp 1 2\nv# 1\nusemtlx a\nf 1 2 3\nfo 1\nusemtl#a\n",
+    "unicode blanks": "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\u00a0\n\u3000v 5 5 5\nf 1 2 3\nusemtl b\u2028v 9 9 9\n"
+                      "f 1 2 3\n# note\x0cv 7 7 7\nf 1 2 3\nusemtl\u00a0c\nf 1 2 3\n".encode(),
+    "utf8 names": "mtllib m\u00e4t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl \u6750\u8cea\nf 1 2 3\n".encode(),
 }
 
 
+def _fast_or_careful(data, native):
+    try:
+        return _parse_fast(data, native=native)
+    except _Irregular:
+        return _parse_careful(data)  # the fast path declined: parse_obj uses the careful one
+
+
+@pytest.mark.parametrize("native", SCANNERS)
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_fast_and_careful_agree(name):
+def test_fast_and_careful_agree(name, native):
     data = CASES[name]
     careful = _parse_careful(data)
-    try:
-        fast = _parse_fast(data)
-    except _Irregular:
-        fast = careful  # the fast path declined: parse_obj uses the careful one
-    same(fast, careful)
+    same(_fast_or_careful(data, native), careful)
     same(parse_obj(data), careful)
+
+
+def test_native_scanner_reads_the_common_cases():
+    """The native scanner must not decline ordinary files (it would be correct but slow)."""
+    if not obj.NATIVE:
+        pytest.skip("the native OBJ scanner was not built (no C compiler at install)")
+    for name in ("triangles", "negative", "mixed formats", "vt widths", "materials", "groups", "indent and blanks",
+                 "crlf", "latin1 name", "interleaved runs", "four numbers", "comments after numbers", "number forms",
+                 "tabs and lone cr", "extra words", "keywords alike", "utf8 names"):
+        _parse_fast(CASES[name], native=True)
+
+
+_NUMBER = st.one_of(
+    st.floats(allow_nan=False, allow_infinity=False).map(repr),
+    st.floats(-1e6, 1e6).map(lambda x: f"{x:.6f}"),
+    st.floats(allow_nan=False, allow_infinity=False).map(lambda x: f"{x:.17e}"),
+    st.from_regex(r"\A[+-]?[0-9]{0,25}(\.[0-9]{0,25})?([eE][+-]?[0-9]{1,4})?\Z"),
+)
+
+
+@pytest.mark.skipif(not obj.NATIVE, reason="the native OBJ scanner was not built (no C compiler at install)")
+@given(st.lists(_NUMBER, min_size=3, max_size=3))
+@settings(max_examples=400, deadline=None)
+def test_native_numbers_are_pythons_floats(words):
+    """Every number the native scanner reads is exactly what float() makes of it."""
+    data = ("v " + " ".join(words) + "\nf 1 1 1\n").encode()
+    try:
+        want = [float(w) for w in words]
+    except ValueError:
+        want = None
+    if want is None or not all(np.isfinite(want)):
+        with pytest.raises(_Irregular):
+            _parse_fast(data, native=True)
+        return
+    got = _parse_fast(data, native=True).vertices[0].tolist()
+    assert [np.float64(x).tobytes() for x in got] == [np.float64(x).tobytes() for x in want]  # -0.0 too
 
 
 _LINES = st.sampled_from([
@@ -67,28 +122,31 @@ _LINES = st.sampled_from([
     b"f 1 2 3 1", b" f 3 2 1", b"f 1 2", b"v 1 x 0", b"f 9 9 9"])
 
 
-@given(st.lists(_LINES, max_size=30), st.sampled_from([b"\n", b"\r\n"]), st.booleans())
+@given(st.lists(_LINES, max_size=30), st.sampled_from([b"\n", b"\r\n", b"\r"]), st.booleans(), st.booleans())
 @settings(max_examples=300, deadline=None)
-def test_fast_and_careful_agree_on_random_files(lines, eol, final_eol):
+def test_fast_and_careful_agree_on_random_files(lines, eol, final_eol, native):
     """Whatever the fast path accepts, it reads as the careful parser does."""
+    if native and not obj.NATIVE:
+        native = False
     data = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n" + eol.join(lines) + (eol if final_eol else b"")
     try:
         careful = _parse_careful(data)
     except ObjError:
         with pytest.raises((ObjError, _Irregular)):
-            _parse_fast(data)
+            _parse_fast(data, native=native)
         return
     try:
-        fast = _parse_fast(data)
+        fast = _parse_fast(data, native=native)
     except _Irregular:
         return
     same(fast, careful)
 
 
+@pytest.mark.parametrize("native", SCANNERS)
 @pytest.mark.parametrize("path", corpus_params("**/*.obj"))
-def test_corpus_fast_path(path):
+def test_corpus_fast_path(path, native):
     data = open(path, "rb").read()
-    same(_parse_fast(data), _parse_careful(data))
+    same(_parse_fast(data, native=native), _parse_careful(data))
 
 
 def test_values():

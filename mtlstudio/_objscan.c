@@ -1,0 +1,379 @@
+/*
+ * _objscan: one pass over an OBJ file's bytes that reads the numbers of its v / vt / vn / f lines
+ * (the part of OBJ reading that numpy cannot do quickly) and hands everything else back to Python.
+ *
+ * scan(data) -> (v, vt, vn, corners, counts, face_rows, state) or None
+ *
+ *   v, vt, vn   bytearrays of float64: 3, 2 and 3 per line (the first numbers of the line; a vt
+ *               with one number gets v = 0)
+ *   corners     bytearray of int64, 3 per face corner: zero-based (v, vt, vn) indices, -1 absent
+ *   counts      bytearray of int64: corners per face line
+ *   face_rows   bytearray of int64: the line index of each face line
+ *   state       list of (line index, bytes) for the usemtl / mtllib / o / g lines, as written
+ *               (from the keyword to the end of the line)
+ *
+ * None means "irregular": something this scanner does not read exactly as the careful Python
+ * parser (mtlstudio/obj.py, _parse_careful) does, which then reads the file and reports any error
+ * with its line and column.  So the rule here is: accept only what is certainly read the same,
+ * decline everything else.  In particular:
+ *
+ *   - numbers: [+-]digits[.digits][(e|E)[+-]digits] (or .digits); what Python's float() reads too,
+ *     converted exactly (correctly rounded): Clinger's fast path when the digits fit in 53 bits
+ *     and the power of ten is exact, otherwise CPython's own PyOS_string_to_double;
+ *   - non-finite results, face indices of 0, indices out of range (a face may only use vertices
+ *     written above it, as the careful parser counts), faces of fewer than 3 corners, corners
+ *     with more than two slashes or no vertex index: declined;
+ *   - bytes whose meaning differs between a byte scanner and Python's str.splitlines / str.split
+ *     (NUL, backslash continuations, \v \f \x1c-\x1f, U+0085 / U+2028 / U+2029 line breaks, a
+ *     non-ASCII byte before or inside a keyword): declined;
+ *   - separators are spaces and tabs; lines end at \n, \r\n or \r; '#' ends the numbers of a
+ *     v / vt / vn / f line (a comment after them).
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+typedef struct {
+    char *p;
+    size_t len, cap;  /* bytes */
+} Buf;
+
+static int buf_grow(Buf *b, size_t extra) {
+    if (b->len + extra <= b->cap)
+        return 0;
+    size_t cap = b->cap ? b->cap : 1 << 14;
+    while (cap < b->len + extra)
+        cap *= 2;
+    char *p = PyMem_Realloc(b->p, cap);
+    if (!p) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    b->p = p;
+    b->cap = cap;
+    return 0;
+}
+
+static int put(Buf *b, const void *x, size_t bytes) {
+    if (buf_grow(b, bytes) < 0)
+        return -1;
+    memcpy(b->p + b->len, x, bytes);
+    b->len += bytes;
+    return 0;
+}
+
+static const double POW10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+#define IS_DIGIT(c) ((unsigned char)((c) - '0') < 10)
+#define IS_SEP(c) ((c) == ' ' || (c) == '\t')
+
+/* The number at *pp (a token that ends at a separator, '#' or the line's end `end`).
+ * Returns 1 and advances *pp, 0 when the token is no number of the accepted form (or not
+ * finite), -1 with a Python error set. */
+static int read_double(const char **pp, const char *end, double *out) {
+    const char *s = *pp, *p = s;
+    int neg = 0, any = 0, sig = 0, dropped = 0;
+    long exp10 = 0;
+    uint64_t m = 0;
+    if (p < end && (*p == '+' || *p == '-')) {
+        neg = *p == '-';
+        p++;
+    }
+    for (; p < end && IS_DIGIT(*p); p++) {
+        any = 1;
+        if (m == 0 && *p == '0')
+            continue;
+        if (sig < 19) {
+            m = m * 10 + (uint64_t)(*p - '0');
+            sig++;
+        } else {
+            exp10++;
+            dropped |= *p != '0';
+        }
+    }
+    if (p < end && *p == '.') {
+        for (p++; p < end && IS_DIGIT(*p); p++) {
+            any = 1;
+            if (m == 0 && *p == '0') {
+                exp10--;
+                continue;
+            }
+            if (sig < 19) {
+                m = m * 10 + (uint64_t)(*p - '0');
+                sig++;
+                exp10--;
+            } else {
+                dropped |= *p != '0';
+            }
+        }
+    }
+    if (!any)
+        return 0;
+    if (p < end && (*p == 'e' || *p == 'E')) {
+        int eneg = 0;
+        long e = 0;
+        p++;
+        if (p < end && (*p == '+' || *p == '-')) {
+            eneg = *p == '-';
+            p++;
+        }
+        if (!(p < end && IS_DIGIT(*p)))
+            return 0;
+        for (; p < end && IS_DIGIT(*p); p++)
+            if (e < 100000)
+                e = e * 10 + (*p - '0');
+        exp10 += eneg ? -e : e;
+    }
+    if (p < end && !IS_SEP(*p) && *p != '#')
+        return 0;
+    *pp = p;
+    if (m == 0) {
+        *out = neg ? -0.0 : 0.0;
+        return 1;
+    }
+    if (!dropped && m <= ((uint64_t)1 << 53) && exp10 >= -22 && exp10 <= 22) {
+        double v = (double)m;
+        v = exp10 < 0 ? v / POW10[-exp10] : v * POW10[exp10];
+        *out = neg ? -v : v;
+        return 1;
+    }
+    /* exact conversion of the whole token by CPython (the same code as float()) */
+    char small[64];
+    size_t n = (size_t)(p - s);
+    char *tmp = n < sizeof small ? small : PyMem_Malloc(n + 1);
+    if (!tmp) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    memcpy(tmp, s, n);
+    tmp[n] = 0;
+    char *stop;
+    double v = PyOS_string_to_double(tmp, &stop, NULL);
+    int ok = !(v == -1.0 && PyErr_Occurred()) && stop == tmp + n;
+    if (tmp != small)
+        PyMem_Free(tmp);
+    if (PyErr_Occurred())
+        PyErr_Clear();
+    if (!ok || !isfinite(v))
+        return 0;
+    *out = v;
+    return 1;
+}
+
+/* A face index at *pp: 1 and the value, 0 when the field is empty (a '/', a separator or the
+ * end follows), -1 when it is no plain integer. */
+static int read_index(const char **pp, const char *end, int64_t *out) {
+    const char *p = *pp;
+    int neg = 0, digits = 0;
+    int64_t x = 0;
+    if (p < end && (*p == '+' || *p == '-')) {
+        neg = *p == '-';
+        p++;
+    } else if (p == end || *p == '/' || IS_SEP(*p) || *p == '#') {
+        return 0;
+    }
+    for (; p < end && IS_DIGIT(*p); p++) {
+        if (++digits > 18)
+            return -1;
+        x = x * 10 + (*p - '0');
+    }
+    if (!digits)
+        return -1;
+    *pp = p;
+    *out = neg ? -x : x;
+    return 1;
+}
+
+/* Resolve an OBJ index against the `n` elements read so far: zero-based, or -1 when invalid. */
+static int64_t resolve(int64_t i, int64_t n) {
+    int64_t r = i > 0 ? i - 1 : n + i;
+    return (i != 0 && r >= 0 && r < n) ? r : -1;
+}
+
+/* Bytes that Python's splitlines / split treat as line breaks or blanks and this scanner does
+ * not, or that the careful parser treats specially (NUL, backslash). */
+static int unsafe_bytes(const char *s, Py_ssize_t n) {
+    static unsigned char bad[256];
+    static int ready = 0;
+    if (!ready) {
+        const unsigned char list[] = {0, '\\', 0x0b, 0x0c, 0x1c, 0x1d, 0x1e, 0x1f};
+        for (size_t i = 0; i < sizeof list; i++)
+            bad[list[i]] = 1;
+        bad[0xc2] = 2; /* U+0085 is C2 85 */
+        bad[0xe2] = 3; /* U+2028, U+2029 are E2 80 A8, E2 80 A9 */
+        ready = 1;
+    }
+    const unsigned char *u = (const unsigned char *)s;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        unsigned char k = bad[u[i]];
+        if (!k)
+            continue;
+        if (k == 1)
+            return 1;
+        if (k == 2 && i + 1 < n && u[i + 1] == 0x85)
+            return 1;
+        if (k == 3 && i + 2 < n && u[i + 1] == 0x80 && (u[i + 2] == 0xa8 || u[i + 2] == 0xa9))
+            return 1;
+    }
+    return 0;
+}
+
+static PyObject *as_bytearray(Buf *b) {
+    return PyByteArray_FromStringAndSize(b->p ? b->p : "", (Py_ssize_t)b->len);
+}
+
+static PyObject *scan(PyObject *Py_UNUSED(self), PyObject *arg) {
+    Py_buffer view;
+    if (PyObject_GetBuffer(arg, &view, PyBUF_SIMPLE) < 0)
+        return NULL;
+    const char *data = view.buf, *stop = data + view.len;
+    Buf v = {0}, vt = {0}, vn = {0}, corners = {0}, counts = {0}, rows = {0};
+    PyObject *state = PyList_New(0), *result = NULL;
+    int irregular = 0;
+    int64_t nv = 0, nt = 0, nn = 0, row = 0;
+    if (!state)
+        goto done;
+    if (unsafe_bytes(data, view.len)) {
+        irregular = 1;
+        goto done;
+    }
+    for (const char *line = data; line < stop; row++) {
+        const char *end = line;
+        while (end < stop && *end != '\n' && *end != '\r')
+            end++;
+        const char *next = end < stop ? end + 1 + (*end == '\r' && end + 1 < stop && end[1] == '\n') : stop;
+        const char *p = line;
+        while (p < end && IS_SEP(*p))
+            p++;
+        line = next;
+        if (p == end || *p == '#')
+            continue;
+        const char *kw = p;
+        while (p < end && !IS_SEP(*p)) {
+            if ((unsigned char)*p >= 0x80) { /* Unicode blanks would split the keyword in Python */
+                irregular = 1;
+                goto done;
+            }
+            p++;
+        }
+        size_t kwlen = (size_t)(p - kw);
+        if (kw[0] == 'v' && (kwlen == 1 || (kwlen == 2 && (kw[1] == 't' || kw[1] == 'n')))) {
+            int kind = kwlen == 1 ? 0 : kw[1] == 't' ? 1 : 2;
+            int want = kind == 1 ? 2 : 3, need = kind == 1 ? 1 : 3, got = 0;
+            double x[3] = {0.0, 0.0, 0.0};
+            for (;;) {
+                while (p < end && IS_SEP(*p))
+                    p++;
+                if (p == end || *p == '#' || got == want) /* later words are not read (as in Python) */
+                    break;
+                int r = read_double(&p, end, &x[got]);
+                if (r < 0)
+                    goto done;
+                if (r == 0) {
+                    irregular = 1;
+                    goto done;
+                }
+                got++;
+            }
+            if (got < need) {
+                irregular = 1;
+                goto done;
+            }
+            if (put(kind == 0 ? &v : kind == 1 ? &vt : &vn, x, want * sizeof(double)) < 0)
+                goto done;
+            if (kind == 0)
+                nv++;
+            else if (kind == 1)
+                nt++;
+            else
+                nn++;
+        } else if (kwlen == 1 && kw[0] == 'f') {
+            int64_t n = 0;
+            for (;;) {
+                while (p < end && IS_SEP(*p))
+                    p++;
+                if (p == end || *p == '#')
+                    break;
+                int64_t c[3] = {-1, -1, -1}, sizes[3] = {nv, nt, nn};
+                for (int k = 0; k < 3; k++) {
+                    int64_t raw;
+                    int r = read_index(&p, end, &raw);
+                    if (r < 0 || (r == 0 && k == 0)) {
+                        irregular = 1;
+                        goto done;
+                    }
+                    if (r == 1 && (c[k] = resolve(raw, sizes[k])) < 0) {
+                        irregular = 1;
+                        goto done;
+                    }
+                    if (p < end && *p == '/') {
+                        p++;
+                        if (k == 2) { /* a third slash */
+                            irregular = 1;
+                            goto done;
+                        }
+                    } else {
+                        break;
+                    }
+                }
+                if (p < end && !IS_SEP(*p) && *p != '#') {
+                    irregular = 1;
+                    goto done;
+                }
+                if (put(&corners, c, sizeof c) < 0)
+                    goto done;
+                n++;
+            }
+            if (n < 3) {
+                irregular = 1;
+                goto done;
+            }
+            if (put(&counts, &n, sizeof n) < 0 || put(&rows, &row, sizeof row) < 0)
+                goto done;
+        } else if ((kwlen == 6 && (!memcmp(kw, "usemtl", 6) || !memcmp(kw, "mtllib", 6))) ||
+                   (kwlen == 1 && (kw[0] == 'o' || kw[0] == 'g'))) {
+            PyObject *item = Py_BuildValue("(Ly#)", (long long)row, kw, (Py_ssize_t)(end - kw));
+            if (!item || PyList_Append(state, item) < 0) {
+                Py_XDECREF(item);
+                goto done;
+            }
+            Py_DECREF(item);
+        }
+    }
+    {
+        Buf *bufs[6] = {&v, &vt, &vn, &corners, &counts, &rows};
+        PyObject *arrays[6] = {NULL};
+        int i;
+        for (i = 0; i < 6 && (arrays[i] = as_bytearray(bufs[i])) != NULL; i++)
+            ;
+        if (i == 6)
+            result = PyTuple_Pack(7, arrays[0], arrays[1], arrays[2], arrays[3], arrays[4], arrays[5], state);
+        for (i = 0; i < 6; i++)
+            Py_XDECREF(arrays[i]);
+    }
+done:
+    PyBuffer_Release(&view);
+    PyMem_Free(v.p);
+    PyMem_Free(vt.p);
+    PyMem_Free(vn.p);
+    PyMem_Free(corners.p);
+    PyMem_Free(counts.p);
+    PyMem_Free(rows.p);
+    Py_XDECREF(state);
+    if (irregular && !PyErr_Occurred())
+        Py_RETURN_NONE;
+    return result;
+}
+
+static PyMethodDef methods[] = {
+    {"scan", scan, METH_O, "scan(data) -> (v, vt, vn, corners, counts, face_rows, state) or None (irregular)"},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_objscan", "The OBJ number scanner (see obj.py).", -1,
+                                    methods, NULL, NULL, NULL, NULL};
+
+PyMODINIT_FUNC PyInit__objscan(void) { return PyModule_Create(&module); }
