@@ -1,10 +1,11 @@
-"""Build of the optional native OBJ scanner; everything else is in pyproject.toml.
+"""Build of the optional native parts; everything else is in pyproject.toml.
 
-The extension is optional: without a C compiler the package installs and works, and OBJ files
-are read by the numpy path instead (slower; ``mtlstudio.obj.NATIVE`` says which is in use).
+Both extensions are optional: without a C compiler the package installs and works, OBJ numbers
+are then read by numpy (``mtlstudio.obj.NATIVE``) and mipmaps made by the GL driver
+(``mtlstudio.render.mipmaps.NATIVE``): the same results, slower.
 """
 
 from setuptools import Extension, setup
 
-setup(ext_modules=[Extension("mtlstudio._objscan", ["mtlstudio/_objscan.c"], optional=True,
-                             extra_compile_args=["-O2"])])
+setup(ext_modules=[Extension(f"mtlstudio.{name}", [f"mtlstudio/{name}.c"], optional=True, extra_compile_args=["-O2"])
+                   for name in ("_objscan", "_mipmaps")])

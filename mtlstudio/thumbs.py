@@ -115,12 +115,18 @@ class Result:
 
 # -- the worker side ------------------------------------------------------------------
 _STATE: dict = {}
+#: the GIL switch interval of a thumbnail worker (seconds; Python's default is 0.005)
+SWITCH_INTERVAL = 0.0005
 
 
 def _worker_init(opts: Options):
     if opts.workers > 1:
         # one rasteriser thread per worker: the workers already use every core
         os.environ.setdefault("LP_NUM_THREADS", "1")
+    # texture threads hand the GIL back and forth many times per JPEG (Pillow's reading, numpy's
+    # copies); at the default 5 ms switch interval each hand-over can wait that long behind the
+    # OBJ parse on the main thread (a 4.6 ms decode took 12 ms in a model's batch step)
+    sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL))
     _STATE.clear()
     _STATE["opts"] = opts
     _STATE["docs"] = {}
@@ -205,13 +211,15 @@ def _material_job(job: Job) -> Result:
 
 
 def _pool():
-    """The worker's texture-reading thread (started on first use; one: a second competes with the
-    OBJ parse on two cores)."""
+    """The worker's texture-reading threads (started on first use): two in a single process, so
+    that a large JPEG decodes beside the small ones while the OBJ is parsed; one per worker when
+    several workers already share the cores."""
     pool = _STATE.get("pool")
     if pool is None:
         from concurrent.futures import ThreadPoolExecutor
 
-        pool = _STATE["pool"] = ThreadPoolExecutor(max_workers=1, thread_name_prefix="mtlstudio-textures")
+        pool = _STATE["pool"] = ThreadPoolExecutor(max_workers=1 if _STATE["opts"].workers > 1 else 2,
+                                                   thread_name_prefix="mtlstudio-textures")
     return pool
 
 
@@ -252,10 +260,13 @@ def _model_job(job: Job) -> Result:
     libs = scan_statements(data, b"mtllib")
     materials, lib_warnings = _model_materials(job.source, libs)
     used = set(scan_statements(data, b"usemtl"))
-    for name, (pm, _, mfolder) in materials.items():  # texture names are relative to their library's folder
+    wanted: dict = {}  # library folder -> its texture slots (names are relative to the library's folder)
+    for name, (pm, _, mfolder) in materials.items():
         if name in used:
-            _loader(mfolder).prefetch([pm.maps[key] for key in used_maps(r.features_for(pm, scene, settings))
-                                       if key in pm.maps], _pool())
+            wanted.setdefault(mfolder, []).extend(pm.maps[key] for key in used_maps(r.features_for(pm, scene, settings))
+                                                  if key in pm.maps)
+    for mfolder, slots in wanted.items():
+        _loader(mfolder).prefetch(slots, _pool())
     model = load_model(job.source, data=data)
     if model.mtllibs != libs:  # the look ahead missed something (a continued line): read them again
         materials, lib_warnings = _model_materials(job.source, model.mtllibs)
@@ -432,6 +443,77 @@ def plan(files: list[str], outdir: str, opts: Options):
     return jobs, problems, notes, sheets
 
 
+def _claim(counter, n: int, chunk: int):
+    """Job indices taken from the shared counter, ``chunk`` at a time, until none are left."""
+    while True:
+        with counter.get_lock():
+            first = counter.value
+            counter.value = first + chunk
+        if first >= n:
+            return
+        yield from range(first, min(n, first + chunk))
+
+
+def _worker_loop(opts: Options, jobs: list, counter, chunk: int, queue) -> None:
+    """A worker process: render jobs until the counter runs out, each result sent back by index."""
+    _worker_init(opts)
+    for i in _claim(counter, len(jobs), chunk):
+        queue.put((i, run_job(jobs[i])))
+    queue.put((None, os.getpid()))
+
+
+def _run_jobs(jobs: list, opts: Options, progress, *, worker=_worker_loop) -> list:
+    """Run the jobs here and in ``opts.workers - 1`` worker processes that share one job counter:
+    this process starts at once (a spawned worker needs about 0.35 s to import and make its GL
+    context, as long as 20 model thumbnails), the workers join in when ready.  A worker that dies
+    (a driver crash) fails the jobs it had taken; the others go on."""
+    import queue as queue_mod
+
+    results: list = [None] * len(jobs)
+
+    def done(i, res):
+        results[i] = res
+        progress.step(os.path.basename(res.job.out))
+
+    workers = []
+    if opts.workers > 1:
+        import multiprocessing as mp
+
+        ctx = mp.get_context("spawn")  # a fresh GL context per worker; never fork one
+        counter, queue = ctx.Value("q", 0), ctx.Queue()
+        chunk = max(1, min(8, len(jobs) // (opts.workers * 8)))
+        workers = [ctx.Process(target=worker, args=(opts, jobs, counter, chunk, queue), daemon=True)
+                   for _ in range(opts.workers - 1)]
+        for w in workers:
+            w.start()
+    for i in _claim(counter, len(jobs), chunk) if workers else range(len(jobs)):
+        done(i, run_job(jobs[i]))
+        while workers:  # results that came in meanwhile: keep the progress bar true
+            try:
+                j, res = queue.get_nowait()
+            except queue_mod.Empty:
+                break
+            if j is None:
+                workers = [w for w in workers if w.pid != res]
+            else:
+                done(j, res)
+    while workers:
+        try:
+            j, res = queue.get(timeout=0.5)
+        except queue_mod.Empty:
+            if not any(w.is_alive() for w in workers):
+                break  # the rest died without a word (their results are all read: the queue is empty)
+            continue
+        if j is None:
+            workers = [w for w in workers if w.pid != res]
+        else:
+            done(j, res)
+    for i, res in enumerate(results):
+        if res is None:
+            results[i] = Result(jobs[i], False, error="its worker process stopped unexpectedly")
+    return results
+
+
 def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *, out=None, err=None) -> int:
     out = out or sys.stdout
     err = err or sys.stderr
@@ -450,22 +532,13 @@ def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *,
         print(f"warning: {n}", file=err)
     os.makedirs(outdir, exist_ok=True)
     progress = Progress(len(jobs), err)
-    results: list[Result] = []
     opts.workers = jobs_n if len(jobs) >= 2 else 1
-    if opts.workers <= 1:
-        _worker_init(opts)
-        for job in jobs:
-            results.append(run_job(job))
-            progress.step(os.path.basename(job.out))
-    else:
-        import multiprocessing as mp
-
-        ctx = mp.get_context("spawn")  # a fresh GL context per worker; never fork one
-        chunk = max(1, min(16, len(jobs) // (jobs_n * 4) or 1))
-        with ctx.Pool(jobs_n, initializer=_worker_init, initargs=(opts,)) as pool:
-            for res in pool.imap(run_job, jobs, chunksize=chunk):
-                results.append(res)
-                progress.step(os.path.basename(res.job.out))
+    interval = sys.getswitchinterval()
+    _worker_init(opts)  # this process renders too (and sets what the workers inherit)
+    try:
+        results = _run_jobs(jobs, opts, progress)
+    finally:
+        sys.setswitchinterval(interval)  # this process may be the editor's
     progress.close()
     bad_sources = set()
     for res in results:

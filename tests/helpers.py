@@ -31,3 +31,10 @@ def corpus_file(relpath: str) -> str:
     if not os.path.exists(path):
         pytest.skip(f"shared corpus file {relpath} not found at {CORPUS}")
     return path
+
+
+def dying_worker(opts, jobs, counter, chunk, queue):
+    """A thumbnail worker process that takes one job and dies without a word (a driver crash)."""
+    with counter.get_lock():
+        counter.value += 1
+    os._exit(3)

@@ -183,3 +183,35 @@ def test_textures_are_found_next_to_a_library_in_another_folder(tmp_path, capsys
     assert "c.png" not in err and "d.png" not in err and "fallback" not in err  # read, not the checker
     img = read8(str(tmp_path / "out" / "m.png"))
     assert (img[..., 3] > 0).mean() > 0.05
+
+
+def test_a_worker_that_dies_fails_only_its_jobs(tmp_path, monkeypatch):
+    import time
+
+    from helpers import dying_worker
+
+    opts = thumbs.Options(size=16)
+    jobs, problems, _, _ = thumbs.plan([STUDIO] * 1, str(tmp_path), opts)
+    jobs = jobs * 3  # 36 jobs
+    assert not problems
+    real = thumbs.run_job
+
+    def slow(job):  # this process slow enough that the worker surely starts and takes one
+        time.sleep(0.05)
+        return real(job)
+
+    monkeypatch.setattr(thumbs, "run_job", slow)
+    opts.workers = 2
+    thumbs._worker_init(opts)
+    results = thumbs._run_jobs(jobs, opts, thumbs.Progress(len(jobs), io.StringIO()), worker=dying_worker)
+    failed = [r for r in results if not r.ok]
+    assert len(failed) == 1 and failed[0].error == "its worker process stopped unexpectedly"
+    assert sum(r.ok for r in results) == len(jobs) - 1
+
+
+def test_batch_leaves_the_switch_interval_as_it_was(tmp_path):
+    import sys
+
+    before = sys.getswitchinterval()
+    assert run(STUDIO, "-o", str(tmp_path), "--size", "16") == 0
+    assert sys.getswitchinterval() == before

@@ -81,8 +81,12 @@ def _light_arrays(lights):
 class GLRenderer:
     """One GL context, its program cache, textures and meshes; reuse it for many renders."""
 
-    def __init__(self, ctx=None):
+    def __init__(self, ctx=None, *, cpu_mipmaps: bool = True):
+        from .mipmaps import LevelUploader
+
         self.ctx = ctx or create_context()
+        # 8-bit textures get mipmap chains made on the CPU where the extension was built (see mipmaps.py)
+        self._levels = LevelUploader() if cpu_mipmaps else None
         self.programs = ProgramCache(self.ctx)
         self._textures: dict = {}
         self._vaos: dict = {}
@@ -123,19 +127,23 @@ class GLRenderer:
 
         h, w = image.pixels.shape[:2]
         px = image.pixels
+        data = None
         if image.is_float or (px.dtype != np.uint8 and not srgb):
             tex = self.ctx.texture((w, h), 4, np.ascontiguousarray(px, np.float32).tobytes(), dtype="f4",
                                    internal_format=GL_RGBA32F)
         else:
-            data = px if px.dtype == np.uint8 else np.clip(np.rint(px * 255.0), 0, 255).astype(np.uint8)
-            tex = self.ctx.texture((w, h), 4, data.tobytes(), internal_format=GL_SRGB8_ALPHA8 if srgb else GL_RGBA8)
+            data = np.ascontiguousarray(px if px.dtype == np.uint8 else
+                                        np.clip(np.rint(px * 255.0), 0, 255).astype(np.uint8))
+            fmt = GL_SRGB8_ALPHA8 if srgb else GL_RGBA8
+            tex = self.ctx.texture((w, h), 4, data, internal_format=fmt)
         tex.repeat_x = tex.repeat_y = not clamp
         if filtering == "nearest":
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
         elif filtering == "bilinear":
             tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
         else:
-            tex.build_mipmaps()
+            if data is None or self._levels is None or not self._levels.upload(tex, fmt, data, w, h, srgb):
+                tex.build_mipmaps()
             tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
         self._textures[key] = (image, tex)
         return tex

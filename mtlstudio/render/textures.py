@@ -11,6 +11,7 @@ value for scalar maps (flat normal, zero height, opaque, x1).
 from __future__ import annotations
 
 import functools
+import io
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,31 +57,37 @@ def _halve(px: np.ndarray) -> np.ndarray:
     return a * np.float32(0.25)
 
 
-def _read_jpeg_reduced(path: str, max_size: int) -> TextureImage | None:
-    """A JPEG decoded straight at 1/2, 1/4 or 1/8 scale (libjpeg's reduced inverse DCT through
-    Pillow's ``draft``), the largest that still halves down to ``max_size``: 2-3x less decoding
-    than the full image and no halving afterwards.  None when the file is no plain grey / RGB
-    JPEG (CMYK, broken...): OpenImageIO reads it then."""
+def _read_jpeg(path: str, max_size: int) -> TextureImage | None:
+    """A plain grey / RGB JPEG through Pillow: decoded straight at 1/2, 1/4 or 1/8 scale when it is
+    large (libjpeg's reduced inverse DCT, ``draft``; the largest scale that still halves down to
+    ``max_size``), in one decoder call, and made RGBA and bottom-up by Pillow.  Few steps that
+    need the GIL: on a reading thread beside the OBJ parse each one can wait for it.  None when the
+    file is no such JPEG (CMYK, broken...): OpenImageIO reads it then."""
     try:
         from PIL import Image
     except ImportError:
         return None
     try:
-        with Image.open(path, formats=("JPEG",)) as im:
+        with open(path, "rb") as f:
+            data = f.read()
+        with Image.open(io.BytesIO(data), formats=("JPEG",)) as im:
+            if im.mode not in ("RGB", "L"):
+                return None
+            channels = len(im.mode)
             w, h = im.size
             k = 0
             while k < 3 and max(w, h) > max_size * (1 << k):
                 k += 1
-            if k == 0 or im.mode not in ("RGB", "L"):
-                return None
-            im.draft(im.mode, (-(-w // (1 << k)), -(-h // (1 << k))))
-            px = np.asarray(im)
+            if k:
+                im.draft(im.mode, (-(-w // (1 << k)), -(-h // (1 << k))))
+            im.decodermaxblock = max(len(data), 65536)  # the whole file in one decode call
+            im.load()
+            px = np.asarray(im.convert("RGBA").transpose(Image.Transpose.FLIP_TOP_BOTTOM))
     except Exception:  # not a JPEG Pillow reads: leave it to OpenImageIO and its message
         return None
-    px = px.reshape(px.shape[0], px.shape[1], -1)
     while max(px.shape[:2]) > max_size and min(px.shape[:2]) >= 2:
         px = _halve(px)
-    return TextureImage(_expand(px), False, px.shape[2])
+    return TextureImage(px, False, channels)
 
 
 def read_image(path: str, max_size: int | None = None) -> TextureImage:
@@ -92,7 +99,7 @@ def read_image(path: str, max_size: int | None = None) -> TextureImage:
     if max_size:
         with open(path, "rb") as f:
             jpeg = f.read(3) == b"\xff\xd8\xff"
-        small = _read_jpeg_reduced(path, max_size) if jpeg else None
+        small = _read_jpeg(path, max_size) if jpeg else None
         if small is not None:
             return small
     inp = oiio.ImageInput.open(path)
@@ -146,9 +153,19 @@ class TextureLoader:
     def prefetch(self, slots, executor) -> None:
         """Start reading these textures on ``executor``'s threads (the decoders release the GIL),
         so that they are ready when ``load`` asks: a model's geometry is parsed meanwhile."""
-        for slot in slots:
-            if slot.path not in self._cache and slot.path not in self._pending:
-                self._pending[slot.path] = executor.submit(self._load, slot.path)
+        todo = [s.path for s in slots if s.path not in self._cache and s.path not in self._pending]
+        # the largest files first: with two reading threads the longest decode overlaps the others
+        for path in sorted(dict.fromkeys(todo), key=self._file_size, reverse=True):
+            self._pending[path] = executor.submit(self._load, path)
+
+    def _file_size(self, name: str) -> int:
+        import os
+
+        r = self.resolver.resolve(name) if self.resolver is not None else None
+        try:
+            return os.stat(r.path).st_size if r is not None and r.found else 0
+        except OSError:
+            return 0
 
     def load(self, slot) -> tuple[TextureImage, str | None]:
         """``(image, warning or None)``; never raises."""
