@@ -12,6 +12,8 @@
  *   state       list of (line index, bytes) for the usemtl / mtllib / o / g lines, as written
  *               (from the keyword to the end of the line)
  *
+ * The pass runs without the GIL (texture threads decode meanwhile).
+ *
  * None means "irregular": something this scanner does not read exactly as the careful Python
  * parser (mtlstudio/obj.py, _parse_careful) does, which then reads the file and reports any error
  * with its line and column.  So the rule here is: accept only what is certainly read the same,
@@ -46,11 +48,9 @@ static int buf_grow(Buf *b, size_t extra) {
     size_t cap = b->cap ? b->cap : 1 << 14;
     while (cap < b->len + extra)
         cap *= 2;
-    char *p = PyMem_Realloc(b->p, cap);
-    if (!p) {
-        PyErr_NoMemory();
+    char *p = PyMem_RawRealloc(b->p, cap); /* no GIL needed */
+    if (!p)
         return -1;
-    }
     b->p = p;
     b->cap = cap;
     return 0;
@@ -72,8 +72,8 @@ static const double POW10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7, 
 
 /* The number at *pp (a token that ends at a separator, '#' or the line's end `end`).
  * Returns 1 and advances *pp, 0 when the token is no number of the accepted form (or not
- * finite), -1 with a Python error set. */
-static int read_double(const char **pp, const char *end, double *out) {
+ * finite), -1 when out of memory.  Runs without the GIL; the rare slow path takes it back. */
+static int read_double(const char **pp, const char *end, double *out, PyThreadState **ts) {
     const char *s = *pp, *p = s;
     int neg = 0, any = 0, sig = 0, dropped = 0;
     long exp10 = 0;
@@ -140,23 +140,23 @@ static int read_double(const char **pp, const char *end, double *out) {
         *out = neg ? -v : v;
         return 1;
     }
-    /* exact conversion of the whole token by CPython (the same code as float()) */
+    /* exact conversion of the whole token by CPython (the same code as float()), with the GIL */
     char small[64];
     size_t n = (size_t)(p - s);
-    char *tmp = n < sizeof small ? small : PyMem_Malloc(n + 1);
-    if (!tmp) {
-        PyErr_NoMemory();
+    char *tmp = n < sizeof small ? small : PyMem_RawMalloc(n + 1);
+    if (!tmp)
         return -1;
-    }
     memcpy(tmp, s, n);
     tmp[n] = 0;
     char *stop;
+    PyEval_RestoreThread(*ts);
     double v = PyOS_string_to_double(tmp, &stop, NULL);
     int ok = !(v == -1.0 && PyErr_Occurred()) && stop == tmp + n;
-    if (tmp != small)
-        PyMem_Free(tmp);
     if (PyErr_Occurred())
         PyErr_Clear();
+    *ts = PyEval_SaveThread();
+    if (tmp != small)
+        PyMem_RawFree(tmp);
     if (!ok || !isfinite(v))
         return 0;
     *out = v;
@@ -195,20 +195,20 @@ static int64_t resolve(int64_t i, int64_t n) {
 
 /* Bytes that Python's splitlines / split treat as line breaks or blanks and this scanner does
  * not, or that the careful parser treats specially (NUL, backslash). */
+static unsigned char UNSAFE[256]; /* 1: never read here; 2, 3: the lead byte of U+0085 / U+2028, U+2029 */
+
+static void make_tables(void) {
+    const unsigned char list[] = {0, '\\', 0x0b, 0x0c, 0x1c, 0x1d, 0x1e, 0x1f};
+    for (size_t i = 0; i < sizeof list; i++)
+        UNSAFE[list[i]] = 1;
+    UNSAFE[0xc2] = 2; /* U+0085 is C2 85 */
+    UNSAFE[0xe2] = 3; /* U+2028, U+2029 are E2 80 A8, E2 80 A9 */
+}
+
 static int unsafe_bytes(const char *s, Py_ssize_t n) {
-    static unsigned char bad[256];
-    static int ready = 0;
-    if (!ready) {
-        const unsigned char list[] = {0, '\\', 0x0b, 0x0c, 0x1c, 0x1d, 0x1e, 0x1f};
-        for (size_t i = 0; i < sizeof list; i++)
-            bad[list[i]] = 1;
-        bad[0xc2] = 2; /* U+0085 is C2 85 */
-        bad[0xe2] = 3; /* U+2028, U+2029 are E2 80 A8, E2 80 A9 */
-        ready = 1;
-    }
     const unsigned char *u = (const unsigned char *)s;
     for (Py_ssize_t i = 0; i < n; i++) {
-        unsigned char k = bad[u[i]];
+        unsigned char k = UNSAFE[u[i]];
         if (!k)
             continue;
         if (k == 1)
@@ -221,25 +221,19 @@ static int unsafe_bytes(const char *s, Py_ssize_t n) {
     return 0;
 }
 
-static PyObject *as_bytearray(Buf *b) {
-    return PyByteArray_FromStringAndSize(b->p ? b->p : "", (Py_ssize_t)b->len);
-}
+typedef struct {
+    Buf v, vt, vn, corners, counts, rows;
+    Buf state; /* int64 triples: line index, offset of the keyword, length to the line's end */
+} Scan;
 
-static PyObject *scan(PyObject *Py_UNUSED(self), PyObject *arg) {
-    Py_buffer view;
-    if (PyObject_GetBuffer(arg, &view, PyBUF_SIMPLE) < 0)
-        return NULL;
-    const char *data = view.buf, *stop = data + view.len;
-    Buf v = {0}, vt = {0}, vn = {0}, corners = {0}, counts = {0}, rows = {0};
-    PyObject *state = PyList_New(0), *result = NULL;
-    int irregular = 0;
+enum { SCAN_OK = 0, SCAN_IRREGULAR = 1, SCAN_NO_MEMORY = -1 };
+
+/* The pass itself, without the GIL (a texture thread can run meanwhile). */
+static int scan_lines(const char *data, Py_ssize_t len, Scan *s, PyThreadState **ts) {
+    const char *stop = data + len;
     int64_t nv = 0, nt = 0, nn = 0, row = 0;
-    if (!state)
-        goto done;
-    if (unsafe_bytes(data, view.len)) {
-        irregular = 1;
-        goto done;
-    }
+    if (unsafe_bytes(data, len))
+        return SCAN_IRREGULAR;
     for (const char *line = data; line < stop; row++) {
         const char *end = line;
         while (end < stop && *end != '\n' && *end != '\r')
@@ -253,10 +247,8 @@ static PyObject *scan(PyObject *Py_UNUSED(self), PyObject *arg) {
             continue;
         const char *kw = p;
         while (p < end && !IS_SEP(*p)) {
-            if ((unsigned char)*p >= 0x80) { /* Unicode blanks would split the keyword in Python */
-                irregular = 1;
-                goto done;
-            }
+            if ((unsigned char)*p >= 0x80) /* Unicode blanks would split the keyword in Python */
+                return SCAN_IRREGULAR;
             p++;
         }
         size_t kwlen = (size_t)(p - kw);
@@ -269,21 +261,17 @@ static PyObject *scan(PyObject *Py_UNUSED(self), PyObject *arg) {
                     p++;
                 if (p == end || *p == '#' || got == want) /* later words are not read (as in Python) */
                     break;
-                int r = read_double(&p, end, &x[got]);
+                int r = read_double(&p, end, &x[got], ts);
                 if (r < 0)
-                    goto done;
-                if (r == 0) {
-                    irregular = 1;
-                    goto done;
-                }
+                    return SCAN_NO_MEMORY;
+                if (r == 0)
+                    return SCAN_IRREGULAR;
                 got++;
             }
-            if (got < need) {
-                irregular = 1;
-                goto done;
-            }
-            if (put(kind == 0 ? &v : kind == 1 ? &vt : &vn, x, want * sizeof(double)) < 0)
-                goto done;
+            if (got < need)
+                return SCAN_IRREGULAR;
+            if (put(kind == 0 ? &s->v : kind == 1 ? &s->vt : &s->vn, x, want * sizeof(double)) < 0)
+                return SCAN_NO_MEMORY;
             if (kind == 0)
                 nv++;
             else if (kind == 1)
@@ -301,70 +289,84 @@ static PyObject *scan(PyObject *Py_UNUSED(self), PyObject *arg) {
                 for (int k = 0; k < 3; k++) {
                     int64_t raw;
                     int r = read_index(&p, end, &raw);
-                    if (r < 0 || (r == 0 && k == 0)) {
-                        irregular = 1;
-                        goto done;
-                    }
-                    if (r == 1 && (c[k] = resolve(raw, sizes[k])) < 0) {
-                        irregular = 1;
-                        goto done;
-                    }
+                    if (r < 0 || (r == 0 && k == 0))
+                        return SCAN_IRREGULAR;
+                    if (r == 1 && (c[k] = resolve(raw, sizes[k])) < 0)
+                        return SCAN_IRREGULAR;
                     if (p < end && *p == '/') {
                         p++;
-                        if (k == 2) { /* a third slash */
-                            irregular = 1;
-                            goto done;
-                        }
+                        if (k == 2) /* a third slash */
+                            return SCAN_IRREGULAR;
                     } else {
                         break;
                     }
                 }
-                if (p < end && !IS_SEP(*p) && *p != '#') {
-                    irregular = 1;
-                    goto done;
-                }
-                if (put(&corners, c, sizeof c) < 0)
-                    goto done;
+                if (p < end && !IS_SEP(*p) && *p != '#')
+                    return SCAN_IRREGULAR;
+                if (put(&s->corners, c, sizeof c) < 0)
+                    return SCAN_NO_MEMORY;
                 n++;
             }
-            if (n < 3) {
-                irregular = 1;
-                goto done;
-            }
-            if (put(&counts, &n, sizeof n) < 0 || put(&rows, &row, sizeof row) < 0)
-                goto done;
+            if (n < 3)
+                return SCAN_IRREGULAR;
+            if (put(&s->counts, &n, sizeof n) < 0 || put(&s->rows, &row, sizeof row) < 0)
+                return SCAN_NO_MEMORY;
         } else if ((kwlen == 6 && (!memcmp(kw, "usemtl", 6) || !memcmp(kw, "mtllib", 6))) ||
                    (kwlen == 1 && (kw[0] == 'o' || kw[0] == 'g'))) {
-            PyObject *item = Py_BuildValue("(Ly#)", (long long)row, kw, (Py_ssize_t)(end - kw));
-            if (!item || PyList_Append(state, item) < 0) {
-                Py_XDECREF(item);
-                goto done;
-            }
-            Py_DECREF(item);
+            int64_t at[3] = {row, kw - data, end - kw};
+            if (put(&s->state, at, sizeof at) < 0)
+                return SCAN_NO_MEMORY;
         }
     }
-    {
-        Buf *bufs[6] = {&v, &vt, &vn, &corners, &counts, &rows};
+    return SCAN_OK;
+}
+
+static PyObject *as_bytearray(Buf *b) {
+    return PyByteArray_FromStringAndSize(b->p ? b->p : "", (Py_ssize_t)b->len);
+}
+
+static PyObject *scan(PyObject *Py_UNUSED(self), PyObject *arg) {
+    Py_buffer view;
+    if (PyObject_GetBuffer(arg, &view, PyBUF_SIMPLE) < 0)
+        return NULL;
+    Scan s;
+    memset(&s, 0, sizeof s);
+    PyThreadState *ts = PyEval_SaveThread();
+    int status = scan_lines(view.buf, view.len, &s, &ts);
+    PyEval_RestoreThread(ts);
+    PyObject *result = NULL;
+    if (status == SCAN_NO_MEMORY) {
+        PyErr_NoMemory();
+    } else if (status == SCAN_IRREGULAR) {
+        result = Py_NewRef(Py_None);
+    } else {
+        Py_ssize_t n = (Py_ssize_t)(s.state.len / (3 * sizeof(int64_t)));
+        PyObject *state = PyList_New(n);
+        const int64_t *at = (const int64_t *)s.state.p;
+        for (Py_ssize_t i = 0; state && i < n; i++, at += 3) {
+            PyObject *item = Py_BuildValue("(Ly#)", (long long)at[0], (const char *)view.buf + at[1],
+                                           (Py_ssize_t)at[2]);
+            if (!item) {
+                Py_CLEAR(state);
+                break;
+            }
+            PyList_SET_ITEM(state, i, item);
+        }
+        Buf *bufs[6] = {&s.v, &s.vt, &s.vn, &s.corners, &s.counts, &s.rows};
         PyObject *arrays[6] = {NULL};
-        int i;
-        for (i = 0; i < 6 && (arrays[i] = as_bytearray(bufs[i])) != NULL; i++)
-            ;
+        int i = 0;
+        while (state && i < 6 && (arrays[i] = as_bytearray(bufs[i])) != NULL)
+            i++;
         if (i == 6)
             result = PyTuple_Pack(7, arrays[0], arrays[1], arrays[2], arrays[3], arrays[4], arrays[5], state);
         for (i = 0; i < 6; i++)
             Py_XDECREF(arrays[i]);
+        Py_XDECREF(state);
     }
-done:
     PyBuffer_Release(&view);
-    PyMem_Free(v.p);
-    PyMem_Free(vt.p);
-    PyMem_Free(vn.p);
-    PyMem_Free(corners.p);
-    PyMem_Free(counts.p);
-    PyMem_Free(rows.p);
-    Py_XDECREF(state);
-    if (irregular && !PyErr_Occurred())
-        Py_RETURN_NONE;
+    Buf *all[7] = {&s.v, &s.vt, &s.vn, &s.corners, &s.counts, &s.rows, &s.state};
+    for (int i = 0; i < 7; i++)
+        PyMem_RawFree(all[i]->p);
     return result;
 }
 
@@ -376,4 +378,7 @@ static PyMethodDef methods[] = {
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_objscan", "The OBJ number scanner (see obj.py).", -1,
                                     methods, NULL, NULL, NULL, NULL};
 
-PyMODINIT_FUNC PyInit__objscan(void) { return PyModule_Create(&module); }
+PyMODINIT_FUNC PyInit__objscan(void) {
+    make_tables();
+    return PyModule_Create(&module);
+}
