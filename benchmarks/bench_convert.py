@@ -6,7 +6,9 @@
   ``bpy`` (``pip install bpy``; it pins its own numpy, so give it a venv of its own and pass
   ``--blender-python PATH/bin/python``).  The library goes to Blender as an OBJ with one triangle
   per material (Blender imports materials only with geometry).
-Goal (issue 4): at least 3x faster than Blender per asset.
+Goal (issue 4): at least 3x faster than Blender per asset.  The "USD write" column is how long
+usd-core alone takes to write our finished layer (already in memory) to disk: a floor under any
+converter that writes through usd-core; where it exceeds a third of Blender's time, 3x cannot be had.
 
 Run: ``python benchmarks/bench_convert.py --blender-python /tmp/bpyvenv/bin/python [--materials 10000]``
 """
@@ -43,6 +45,20 @@ def library(n: int, folder: str) -> tuple[str, str]:
     return mtl, obj
 
 
+def usd_write_time(done: str, tmp: str, fmt: str, repeat: int) -> float:
+    """How long USD alone takes to write the finished layer (already in memory) to a file of this
+    format: a floor under any converter that writes through usd-core, whatever it does before."""
+    from pxr import Sdf
+
+    layer = Sdf.Layer.FindOrOpen(done)
+    ts = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        layer.Export(os.path.join(tmp, f"floor.{fmt}"))
+        ts.append(time.perf_counter() - t)
+    return min(ts)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--corpus", default=os.path.join(os.path.dirname(ROOT), "shared", "corpus"))
@@ -54,7 +70,7 @@ def main():
     objs = sorted(glob.glob(os.path.join(args.corpus, "**", "*.obj"), recursive=True))
     with tempfile.TemporaryDirectory() as tmp:
         mtl, lib_obj = library(args.materials, tmp)
-        ours = {}
+        ours, floor = {}, {}
         for path in objs:
             ts = []
             for _ in range(args.repeat):
@@ -62,6 +78,7 @@ def main():
                 convert_obj(path, os.path.join(tmp, f"ours.{args.format}"))
                 ts.append(time.perf_counter() - t)
             ours[path] = min(ts)
+            floor[path] = usd_write_time(os.path.join(tmp, f"ours.{args.format}"), tmp, args.format, args.repeat)
         t = time.perf_counter()
         convert_document(parse(open(mtl, "rb").read()), mtl, os.path.join(tmp, f"lib.{args.format}"))
         ours["library"] = time.perf_counter() - t
@@ -79,19 +96,26 @@ def main():
                 theirs = json.loads(line[-1])
                 theirs["library as OBJ"] = theirs.pop(lib_obj)
     print(f"to {args.format}, best of {args.repeat}, in-process:")
-    print(f"{'asset':32s} {'mtlstudio ms':>12s} {'Blender ms':>11s} {'speed-up':>9s}")
-    worst = None
+    print(f"{'asset':32s} {'mtlstudio ms':>12s} {'Blender ms':>11s} {'speed-up':>9s} {'USD write ms':>13s} "
+          f"{'Blender / 3':>11s}")
+    worst, impossible = None, []
     for key in objs + ["library as OBJ", "library"]:
         o = ours[key] * 1e3
         name = os.path.basename(key) if key in objs else f"{key} ({args.materials} materials)"
+        w = f"{floor[key] * 1e3:13.2f}" if key in floor else ""
         if theirs and key in theirs:
             b = theirs[key] * 1e3
             worst = min(worst or 1e9, b / o)
-            print(f"{name:32s} {o:12.1f} {b:11.1f} {b / o:8.1f}x")
+            if key in floor and floor[key] * 1e3 > b / 3:
+                impossible.append(name)
+            print(f"{name:32s} {o:12.1f} {b:11.1f} {b / o:8.1f}x {w} {b / 3:11.2f}")
         else:
-            print(f"{name:32s} {o:12.1f}")
+            print(f"{name:32s} {o:12.1f} {'':11s} {'':9s} {w}")
     if worst is not None:
         print(f"worst speed-up {worst:.1f}x (goal >= 3x: {'met' if worst >= 3 else 'NOT met'})")
+    if impossible:
+        print("USD's own write of the finished layer takes longer than a third of Blender's whole conversion "
+              f"for: {', '.join(impossible)} (3x is out of reach there for any converter writing through usd-core)")
 
 
 if __name__ == "__main__":

@@ -543,6 +543,8 @@ def _parse_careful(data: bytes) -> ObjModel:
 
 def smooth_normals(model: ObjModel) -> None:
     """Fill missing normals with area-weighted vertex normals shared across parts."""
+    if all(part.normals is not None for part in model.parts):
+        return
     acc = np.zeros_like(model.vertices)
     n = len(model.vertices)
     for part in model.parts:

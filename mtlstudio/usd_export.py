@@ -547,7 +547,7 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
     """An OBJ asset: a Mesh per object / group (its polygons and shared points as in the file, normals
     and st face-varying), GeomSubsets per material with MaterialBindingAPI, and the materials of
     its mtllibs.  Raises ``ObjError``."""
-    from pxr import Gf, Sdf, Vt
+    from pxr import Sdf, Vt
 
     from .obj import parse_obj, read_mtllibs, smooth_normals
     from .resolver import FileResolver
@@ -597,40 +597,54 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
     order = np.argsort(tri_group, kind="stable")
     groups, starts = np.unique(tri_group[order], return_index=True)
     stops = np.r_[starts[1:], len(order)]
+    # the OBJ's polygons again, for every mesh at once: a face's fan (0 1 2) (0 2 3) ... gives its
+    # first triangle's three corners, then the last corner of each further triangle (a face's
+    # triangles are together in file order, and stay so in the stable sort)
+    start = all_start[order]
+    keep = np.ones((len(order), 3), bool)
+    keep[~start, :2] = False
+    corners = (order[:, None] * 3 + np.arange(3))[keep]
+    corner_at = np.r_[0, np.cumsum(np.where(start, 3, 1))]  # first corner of each sorted triangle
+    face_at = np.r_[0, np.cumsum(start)]  # first face of each sorted triangle
+    counts_all = (np.bincount(np.cumsum(start) - 1, minlength=int(start.sum())) + 2).astype(np.int32)
+    face_part = tri_part[order][start]  # the part (material) of each face
+    # shared points per mesh, as in the file: the vertices its faces use, each once, in file order
+    nv = max(len(model.vertices), 1)
+    mesh_of_corner = np.repeat(np.arange(len(groups)), np.diff(corner_at[np.r_[starts, len(order)]]))
+    keys, fvi_all = np.unique(mesh_of_corner * nv + all_pidx[corners], return_inverse=True)
+    point_at = np.searchsorted(keys, np.arange(len(groups) + 1) * nv)  # first point of each mesh
+    fvi_all = (fvi_all - point_at[mesh_of_corner]).astype(np.int32)
+    P_all = model.vertices[keys % nv]
+    N_all, UV_all = all_nrm[corners], all_uv[corners]
+    if max(np.abs(P_all).max(initial=0), np.abs(UV_all).max(initial=0), np.abs(N_all).max(initial=0)) > FLT_MAX:
+        big = np.abs(P_all).max(axis=1) > FLT_MAX
+        for g in range(len(groups)):  # which meshes, for the report
+            if big[point_at[g]:point_at[g + 1]].any() or max(
+                    np.abs(a[corner_at[starts[g]]:corner_at[stops[g]]]).max(initial=0) for a in (UV_all, N_all)) > FLT_MAX:
+                name = model.objects[groups[g]] if groups[g] >= 0 else "mesh"
+                report.warnings.append(f"{display_text(name)}: coordinates beyond float32 are written as +-{FLT_MAX:.7g}")
+        P_all, N_all, UV_all = (np.clip(a, -FLT_MAX, FLT_MAX) for a in (P_all, N_all, UV_all))
+    P32, N32, UV32 = (np.ascontiguousarray(a, np.float32) for a in (P_all, N_all, UV_all))
     used: set = set()
     with Sdf.ChangeBlock():
         geom = Sdf.PrimSpec(root, "Geom", Sdf.SpecifierDef, "Scope")
-        for g, a, b in zip(groups.tolist(), starts.tolist(), stops.tolist()):
+        for k, (g, a, b) in enumerate(zip(groups.tolist(), starts.tolist(), stops.tolist())):
             name = _identifier(model.objects[g] if g >= 0 else "mesh", used)
-            tris = order[a:b]
-            # the OBJ's polygons again: a face's fan (0 1 2) (0 2 3) ... gives its first triangle's three
-            # corners, then the last corner of each further triangle
-            start = all_start[tris]
-            keep = np.ones((len(tris), 3), bool)
-            keep[~start, :2] = False
-            corners = (tris[:, None] * 3 + np.arange(3))[keep]
-            counts = np.bincount(np.cumsum(start) - 1) + 2  # corners per face
-            M = tri_part[tris][start]  # the part (material) of each face
-            has_uv = any(uv_parts[k] for k in np.unique(M).tolist())
-            # shared points, as in the file: the vertices these faces use, each once
-            pidx = all_pidx[corners]
-            used_v = np.zeros(len(model.vertices), bool)
-            used_v[pidx] = True
-            P, N, UV = model.vertices[used_v], all_nrm[corners], all_uv[corners]
-            fvi = (np.cumsum(used_v) - 1)[pidx]
-            if max(np.abs(P).max(initial=0), np.abs(UV).max(initial=0), np.abs(N).max(initial=0)) > FLT_MAX:
-                report.warnings.append(f"{name}: coordinates beyond float32 are written as +-{FLT_MAX:.7g}")
-                P, N, UV = (np.clip(a, -FLT_MAX, FLT_MAX) for a in (P, N, UV))
+            c0, c1 = int(corner_at[a]), int(corner_at[b])
+            f0, f1 = int(face_at[a]), int(face_at[b])
+            p0, p1 = int(point_at[k]), int(point_at[k + 1])
+            counts, fvi, M = counts_all[f0:f1], fvi_all[c0:c1], face_part[f0:f1]
+            has_uv = any(uv_parts[j] for j in np.unique(M).tolist())
+            P = P32[p0:p1]
             mesh = Sdf.PrimSpec(geom, name, Sdf.SpecifierDef, "Mesh")
             attr(mesh, "subdivisionScheme", T.Token, "none", uniform=True)
-            attr(mesh, "points", T.Point3fArray, Vt.Vec3fArray.FromNumpy(P.astype(np.float32)))
-            attr(mesh, "faceVertexCounts", T.IntArray, Vt.IntArray.FromNumpy(counts.astype(np.int32)))
-            attr(mesh, "faceVertexIndices", T.IntArray, Vt.IntArray.FromNumpy(fvi.astype(np.int32)))
-            attr(mesh, "extent", T.Float3Array, Vt.Vec3fArray([Gf.Vec3f(*P.min(axis=0)), Gf.Vec3f(*P.max(axis=0))]))
-            attr(mesh, "normals", T.Normal3fArray, Vt.Vec3fArray.FromNumpy(N.astype(np.float32)),
-                 interpolation="faceVarying")
+            attr(mesh, "points", T.Point3fArray, Vt.Vec3fArray.FromNumpy(P))
+            attr(mesh, "faceVertexCounts", T.IntArray, Vt.IntArray.FromNumpy(counts))
+            attr(mesh, "faceVertexIndices", T.IntArray, Vt.IntArray.FromNumpy(fvi))
+            attr(mesh, "extent", T.Float3Array, Vt.Vec3fArray.FromNumpy(np.stack([P.min(axis=0), P.max(axis=0)])))
+            attr(mesh, "normals", T.Normal3fArray, Vt.Vec3fArray.FromNumpy(N32[c0:c1]), interpolation="faceVarying")
             if has_uv:
-                attr(mesh, "primvars:st", T.TexCoord2fArray, Vt.Vec2fArray.FromNumpy(UV.astype(np.float32)),
+                attr(mesh, "primvars:st", T.TexCoord2fArray, Vt.Vec2fArray.FromNumpy(UV32[c0:c1]),
                      interpolation="faceVarying")
             kinds = list(dict.fromkeys(M.tolist()))
 
