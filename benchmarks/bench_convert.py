@@ -102,7 +102,7 @@ def main():
     for key in objs + ["library as OBJ", "library"]:
         o = ours[key] * 1e3
         name = os.path.basename(key) if key in objs else f"{key} ({args.materials} materials)"
-        w = f"{floor[key] * 1e3:13.2f}" if key in floor else ""
+        w = f"{floor[key] * 1e3:13.2f}" if key in floor else " " * 13
         if theirs and key in theirs:
             b = theirs[key] * 1e3
             worst = min(worst or 1e9, b / o)
