@@ -486,6 +486,7 @@ def _run_jobs(jobs: list, opts: Options, progress, *, worker=_worker_loop) -> li
                    for _ in range(opts.workers - 1)]
         for w in workers:
             w.start()
+    procs = list(workers)
     for i in _claim(counter, len(jobs), chunk) if workers else range(len(jobs)):
         done(i, run_job(jobs[i]))
         while workers:  # results that came in meanwhile: keep the progress bar true
@@ -508,6 +509,8 @@ def _run_jobs(jobs: list, opts: Options, progress, *, worker=_worker_loop) -> li
             workers = [w for w in workers if w.pid != res]
         else:
             done(j, res)
+    for w in procs:  # reap them (they have finished, or died)
+        w.join(timeout=5)
     for i, res in enumerate(results):
         if res is None:
             results[i] = Result(jobs[i], False, error="its worker process stopped unexpectedly")

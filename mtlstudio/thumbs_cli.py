@@ -14,7 +14,7 @@ def add_parser(sub):
     t.add_argument("-o", "--output", required=True, metavar="OUTDIR")
     t.add_argument("--size", type=int, default=256, help="thumbnail size in pixels (default 256)")
     t.add_argument("--mesh", default="sphere", help="sphere, cube, plane or PATH.obj for materials (default sphere)")
-    t.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes (default: cores)")
+    t.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="processes rendering at once: this one and N-1 workers (default: cores)")
     t.add_argument("--sheet", action="store_true", help="also write OUTDIR/<stem>.<ext>, a labelled contact sheet")
     t.add_argument("--format", choices=("png", "jpg", "exr", "tif"), default="png")
     t.add_argument("--light", action="append", default=[], metavar="SPEC", help="as in `render` (default: studio rig)")
