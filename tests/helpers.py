@@ -34,7 +34,9 @@ def corpus_file(relpath: str) -> str:
 
 
 def dying_worker(opts, jobs, counter, chunk, queue):
-    """A thumbnail worker process that takes one job and dies without a word (a driver crash)."""
+    """A thumbnail worker process that takes one job and dies without a word (a driver crash),
+    leaving the file named by $MTLSTUDIO_TEST_DIED behind to say it has taken its job."""
     with counter.get_lock():
         counter.value += 1
+    open(os.environ["MTLSTUDIO_TEST_DIED"], "w").close()
     os._exit(3)

@@ -191,16 +191,19 @@ def test_a_worker_that_dies_fails_only_its_jobs(tmp_path, monkeypatch):
     from helpers import dying_worker
 
     opts = thumbs.Options(size=16)
-    jobs, problems, _, _ = thumbs.plan([STUDIO] * 1, str(tmp_path), opts)
-    jobs = jobs * 3  # 36 jobs
+    jobs, problems, _, _ = thumbs.plan([STUDIO], str(tmp_path), opts)
     assert not problems
+    died = tmp_path / "died"
+    monkeypatch.setenv("MTLSTUDIO_TEST_DIED", str(died))
     real = thumbs.run_job
 
-    def slow(job):  # this process slow enough that the worker surely starts and takes one
-        time.sleep(0.05)
+    def waiting(job):  # this process starts only once the worker has taken its job and died
+        deadline = time.monotonic() + 60
+        while not died.exists() and time.monotonic() < deadline:
+            time.sleep(0.01)
         return real(job)
 
-    monkeypatch.setattr(thumbs, "run_job", slow)
+    monkeypatch.setattr(thumbs, "run_job", waiting)
     opts.workers = 2
     thumbs._worker_init(opts)
     results = thumbs._run_jobs(jobs, opts, thumbs.Progress(len(jobs), io.StringIO()), worker=dying_worker)
