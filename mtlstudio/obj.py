@@ -71,8 +71,9 @@ class _Irregular(Exception):
     """The fast path met something it does not handle; the careful parser takes over."""
 
 
-#: below this size (bytes) the line-by-line parser is the quicker one (measured: 0.05 against 0.55 ms
-#: for 127 bytes, 0.66 against 0.86 ms for 2.3 KB, 12.7 against 4.3 ms for 77 KB)
+#: without the native scanner, below this size (bytes) the line-by-line parser is quicker than numpy
+#: (measured: 0.05 against 0.55 ms for 127 bytes, 0.66 against 0.86 ms for 2.3 KB, 12.7 against 4.3 ms
+#: for 77 KB); the native scanner is the quickest at every size (0.05 ms for 127 bytes)
 SMALL_FILE = 4096
 
 

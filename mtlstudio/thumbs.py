@@ -475,6 +475,14 @@ def _run_jobs(jobs: list, opts: Options, progress, *, worker=_worker_loop) -> li
         results[i] = res
         progress.step(os.path.basename(res.job.out))
 
+    def take(message):  # from a worker: (job index, result), or (None, its pid) when it is done
+        nonlocal workers
+        j, res = message
+        if j is None:
+            workers = [w for w in workers if w.pid != res]
+        else:
+            done(j, res)
+
     workers = []
     if opts.workers > 1:
         import multiprocessing as mp
@@ -491,24 +499,15 @@ def _run_jobs(jobs: list, opts: Options, progress, *, worker=_worker_loop) -> li
         done(i, run_job(jobs[i]))
         while workers:  # results that came in meanwhile: keep the progress bar true
             try:
-                j, res = queue.get_nowait()
+                take(queue.get_nowait())
             except queue_mod.Empty:
                 break
-            if j is None:
-                workers = [w for w in workers if w.pid != res]
-            else:
-                done(j, res)
     while workers:
         try:
-            j, res = queue.get(timeout=0.5)
+            take(queue.get(timeout=0.5))
         except queue_mod.Empty:
             if not any(w.is_alive() for w in workers):
                 break  # the rest died without a word (their results are all read: the queue is empty)
-            continue
-        if j is None:
-            workers = [w for w in workers if w.pid != res]
-        else:
-            done(j, res)
     for w in procs:  # reap them (they have finished, or died)
         w.join(timeout=5)
     for i, res in enumerate(results):

@@ -57,8 +57,8 @@ def _halve(px: np.ndarray) -> np.ndarray:
     return a * np.float32(0.25)
 
 
-def _read_jpeg(path: str, max_size: int) -> TextureImage | None:
-    """A plain grey / RGB JPEG through Pillow: decoded straight at 1/2, 1/4 or 1/8 scale when it is
+def _read_jpeg(data: bytes, max_size: int) -> TextureImage | None:
+    """A plain grey / RGB JPEG (the file's bytes) through Pillow: decoded straight at 1/2, 1/4 or 1/8 scale when it is
     large (libjpeg's reduced inverse DCT, ``draft``; the largest scale that still halves down to
     ``max_size``), in one decoder call, and made RGBA and bottom-up by Pillow.  Few steps that
     need the GIL: on a reading thread beside the OBJ parse each one can wait for it.  None when the
@@ -68,8 +68,6 @@ def _read_jpeg(path: str, max_size: int) -> TextureImage | None:
     except ImportError:
         return None
     try:
-        with open(path, "rb") as f:
-            data = f.read()
         with Image.open(io.BytesIO(data), formats=("JPEG",)) as im:
             if im.mode not in ("RGB", "L"):
                 return None
@@ -98,8 +96,9 @@ def read_image(path: str, max_size: int | None = None) -> TextureImage:
 
     if max_size:
         with open(path, "rb") as f:
-            jpeg = f.read(3) == b"\xff\xd8\xff"
-        small = _read_jpeg(path, max_size) if jpeg else None
+            head = f.read(3)
+            data = head + f.read() if head == b"\xff\xd8\xff" else None  # a JPEG: read once, here
+        small = _read_jpeg(data, max_size) if data is not None else None
         if small is not None:
             return small
     inp = oiio.ImageInput.open(path)
