@@ -1,11 +1,12 @@
 """Build of the optional native parts; everything else is in pyproject.toml.
 
 Both extensions are optional: without a C compiler the package installs and works, OBJ numbers
-are then read by numpy (``mtlstudio.obj.NATIVE``) and mipmaps made by the GL driver
+are then read by numpy (``mtlstudio.geometry.obj.NATIVE``) and mipmaps made by the GL driver
 (``mtlstudio.render.mipmaps.NATIVE``): the same results, slower.
 """
 
 from setuptools import Extension, setup
 
-setup(ext_modules=[Extension(f"mtlstudio.{name}", [f"mtlstudio/{name}.c"], optional=True, extra_compile_args=["-O2"])
-                   for name in ("_objscan", "_mipmaps")])
+setup(ext_modules=[Extension(f"mtlstudio.{pkg}.{name}", [f"mtlstudio/{pkg}/{name}.c"], optional=True,
+                             extra_compile_args=["-O2"])
+                   for pkg, name in (("geometry", "_objscan"), ("render", "_mipmaps"))])

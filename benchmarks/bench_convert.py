@@ -28,7 +28,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
 from mtlstudio import parse  # noqa: E402
-from mtlstudio.usd_export import convert_document, convert_obj  # noqa: E402
+from mtlstudio.usd.export import convert_document, convert_obj  # noqa: E402
 
 
 def library(n: int, folder: str) -> tuple[str, str]:

@@ -16,7 +16,8 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from mtlstudio.editor import app, state  # noqa: E402
+from mtlstudio.app import main as app  # noqa: E402
+from mtlstudio.app import state  # noqa: E402
 
 
 def measure(frames: int, split: bool, selected: int, editing: bool) -> float:

@@ -21,7 +21,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from mtlstudio import parse  # noqa: E402
-from mtlstudio.check import check_document  # noqa: E402
+from mtlstudio.mtl.check import check_document  # noqa: E402
 
 
 def generate(n: int, seed: int = 1) -> bytes:

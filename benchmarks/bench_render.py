@@ -23,9 +23,9 @@ sys.path.insert(0, ROOT)
 from mtlstudio import parse  # noqa: E402
 from mtlstudio.render import DEFAULT_LIGHTS, Scene, Settings, parse_light, preview_material  # noqa: E402
 from mtlstudio.render.gpu import GLRenderer  # noqa: E402
-from mtlstudio.render.meshes import sphere  # noqa: E402
+from mtlstudio.geometry.meshes import sphere  # noqa: E402
 from mtlstudio.render.textures import TextureLoader  # noqa: E402
-from mtlstudio.resolver import FileResolver  # noqa: E402
+from mtlstudio.mtl.resolver import FileResolver  # noqa: E402
 
 EVERY_MAP = b"""newmtl every_map
 Ka 0.2 0.2 0.2

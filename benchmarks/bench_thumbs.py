@@ -24,7 +24,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-from mtlstudio import thumbs  # noqa: E402
+from mtlstudio.batch import thumbs  # noqa: E402
 
 
 def _f3d_engine(size):

@@ -1,7 +1,7 @@
 """mtlstudio: a material authoring tool for Wavefront MTL files."""
 
-from .document import Document, EditError, Line, Material, parse
-from .values import Color, Opacity, TextureMap
+from mtlstudio.mtl.document import Document, EditError, Line, Material, parse
+from mtlstudio.mtl.values import Color, Opacity, TextureMap
 
 __all__ = ["Color", "Document", "EditError", "Line", "Material", "Opacity", "TextureMap", "parse"]
 __version__ = "0.1.0"

@@ -12,8 +12,8 @@ import math
 import os
 import sys
 
-from . import diagnostics as dg
-from . import statements as st
+from mtlstudio.mtl import diagnostics as dg
+from mtlstudio.mtl import statements as st
 
 DOCS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "docs")
 
@@ -80,7 +80,7 @@ def diagnostics_md() -> str:
 
 
 def usd_mapping_md() -> str:
-    from .usd_export import OPTION_MAPPING, USD_MAPPING
+    from mtlstudio.usd.export import OPTION_MAPPING, USD_MAPPING
 
     out = ["# MTL to USD mapping", "",
            "Generated from `mtlstudio/usd_export.py` and `mtlstudio/statements.py` by "

@@ -11,7 +11,7 @@ import sys
 import numpy as np
 from imgui_bundle import hello_imgui, imgui
 
-from mtlstudio.editor import app
+from mtlstudio.app import main as app
 
 lib, result_path = sys.argv[1], sys.argv[2]
 result = {}

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from gl_helpers import gpu
-from mtlstudio import accuracy
+from mtlstudio.render import accuracy
 from mtlstudio.cli import main
 from mtlstudio.render.scene import Camera, Scene
 

@@ -6,10 +6,10 @@ import os
 
 import pytest
 
-from mtlstudio import diagnostics as dg
+from mtlstudio.mtl import diagnostics as dg
 from mtlstudio import parse
-from mtlstudio.check import check_document, check_textures
-from mtlstudio.resolver import FileResolver
+from mtlstudio.mtl.check import check_document, check_textures
+from mtlstudio.mtl.resolver import FileResolver
 
 # code -> (input, line, col); col is 1-based in the logical line
 TEXT_CASES = {

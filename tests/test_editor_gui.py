@@ -47,7 +47,7 @@ def test_save_writes_the_minimal_diff(driven):
     saved = driven["saved"].splitlines()
     changed = [d for d in difflib.unified_diff(original, saved, lineterm="", n=0) if d[:1] in "+-"
                and not d.startswith(("+++", "---"))]
-    from mtlstudio.values import format_number
+    from mtlstudio.mtl.values import format_number
 
     ns = format_number(float(str(__import__("numpy").float32(driven["ns_after"]))))
     assert sorted(changed) == sorted(["-Kd 0.1 0.3 0.8", "+Kd 0.9 0.3 0.8", "-Ns 96", f"+Ns {ns}"]), changed

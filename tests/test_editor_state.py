@@ -8,7 +8,7 @@ import shutil
 import pytest
 
 from helpers import STUDIO
-from mtlstudio.editor.state import AppState
+from mtlstudio.app.state import AppState
 
 
 @pytest.fixture
@@ -111,7 +111,7 @@ def test_open_an_obj_edits_its_library_and_shows_the_model():
 def test_the_model_is_drawn_with_each_part_s_own_material(tmp_path):
     from helpers import SAMPLES
     from mtlstudio.render import PreviewMaterial
-    from mtlstudio.render.model import load_model
+    from mtlstudio.geometry.model import load_model
 
     for name in ("studio_scene.obj", "studio.mtl"):
         shutil.copyfile(os.path.join(SAMPLES, name), tmp_path / name)
@@ -154,8 +154,8 @@ def test_light_edits_undo_too(lib):
 
 
 def test_menu_actions_export_usd_and_thumbnails(lib):
-    from mtlstudio.editor.app import Editor
-    from mtlstudio.usd_export import validate
+    from mtlstudio.app.main import Editor
+    from mtlstudio.usd.export import validate
 
     shutil.copytree(os.path.join(os.path.dirname(STUDIO), "textures"), lib.parent / "textures")
     ed = Editor(AppState.open(str(lib)))

@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from helpers import corpus_params
-from mtlstudio import obj
-from mtlstudio.obj import ObjError, _Irregular, _parse_careful, _parse_fast, parse_obj
+from mtlstudio.geometry import obj
+from mtlstudio.geometry.obj import ObjError, _Irregular, _parse_careful, _parse_fast, parse_obj
 
 #: both vectorised readings: numpy's, and the native scanner's where it was built
 SCANNERS = [pytest.param(False, id="numpy"),
@@ -174,7 +174,7 @@ def test_errors_name_the_line(data, line, col, message):
 
 
 def test_mtllib_names_several_files_or_one_with_a_space(tmp_path):
-    from mtlstudio.obj import read_mtllibs
+    from mtlstudio.geometry.obj import read_mtllibs
 
     for name in ("a.mtl", "b.mtl", "my lib.mtl"):
         (tmp_path / name).write_bytes(f"newmtl {name[0]}\n".encode())

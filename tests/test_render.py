@@ -12,14 +12,13 @@ from hypothesis import strategies as hs
 from gl_helpers import gpu
 from helpers import SAMPLES, STUDIO
 from mtlstudio import parse
-from mtlstudio.render import (DEFAULT_LIGHTS, Camera, PreviewMaterial, Scene, Settings, parse_light,
-                              preview_material, render_material)
+from mtlstudio.render import (DEFAULT_LIGHTS, Camera, PreviewMaterial, Scene, Settings, parse_light, preview_material, render_material)
 from mtlstudio.render import lighting64 as lg
 from mtlstudio.render.features import scene_features
-from mtlstudio.render.meshes import Mesh, cube, plane, sphere
+from mtlstudio.geometry.meshes import Mesh, cube, plane, sphere
 from mtlstudio.render.reference import ReferenceRenderer
 from mtlstudio.render.textures import TextureLoader
-from mtlstudio.resolver import FileResolver
+from mtlstudio.mtl.resolver import FileResolver
 
 SPHERE = sphere()
 DOC = parse(open(STUDIO, "rb").read())

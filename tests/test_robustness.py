@@ -19,16 +19,16 @@ from hypothesis import strategies as hs
 from gl_helpers import gpu
 from helpers import SAMPLES
 from mtlstudio import parse
-from mtlstudio.check import check_document
-from mtlstudio.dump import document_to_json
+from mtlstudio.mtl.check import check_document
+from mtlstudio.mtl.dump import document_to_json
 from mtlstudio.render import Camera, DEFAULT_AMBIENT, DEFAULT_LIGHTS, Scene, Settings, preview_material
-from mtlstudio.render.meshes import sphere
+from mtlstudio.geometry.meshes import sphere
 from mtlstudio.render.reference import ReferenceRenderer
 from mtlstudio.render.textures import TextureLoader
-from mtlstudio.resolver import FileResolver
-from mtlstudio.statements import STATEMENTS
-from mtlstudio.usd_export import convert_document, validate
-from mtlstudio.usd_import import usd_to_mtl
+from mtlstudio.mtl.resolver import FileResolver
+from mtlstudio.mtl.statements import STATEMENTS
+from mtlstudio.usd.export import convert_document, validate
+from mtlstudio.usd.importer import usd_to_mtl
 
 TEXTURES = sorted(os.listdir(os.path.join(SAMPLES, "textures")))
 VALUES = ["0", "1", "0.5", "-1", "2", "10", "3", "11", "1e30", "-1e30", "1e-30", "3.4e38", "1.7e308", "-3.4e38",
@@ -131,8 +131,8 @@ def test_a_model_with_huge_coordinates_renders_and_exports(tmp_path):
     from pxr import Usd, UsdGeom
 
     from mtlstudio.render import Settings as S
-    from mtlstudio.render.model import load_model
-    from mtlstudio.usd_export import convert_obj
+    from mtlstudio.geometry.model import load_model
+    from mtlstudio.usd.export import convert_obj
 
     path = tmp_path / "huge.obj"
     path.write_bytes(HUGE_OBJ)

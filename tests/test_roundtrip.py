@@ -8,8 +8,8 @@ from hypothesis import strategies as hs
 
 from helpers import corpus_params
 from mtlstudio import parse
-from mtlstudio.check import check_document, check_file
-from mtlstudio.statements import STATEMENTS
+from mtlstudio.mtl.check import check_document, check_file
+from mtlstudio.mtl.statements import STATEMENTS
 
 KEYWORDS = [s.keyword for s in STATEMENTS] + ["map_Bump", "map_kd", "NS", "Kt", "foo", "#", "\\"]
 PIECES = hs.sampled_from(

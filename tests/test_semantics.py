@@ -6,8 +6,8 @@ import pytest
 
 from helpers import corpus_file
 from mtlstudio import parse
-from mtlstudio.check import check_document, check_file
-from mtlstudio.dump import material_to_json
+from mtlstudio.mtl.check import check_document, check_file
+from mtlstudio.mtl.dump import material_to_json
 
 
 def mat(text: str):

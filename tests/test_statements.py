@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from mtlstudio import Color, Opacity, TextureMap, parse
-from mtlstudio import statements as st
-from mtlstudio.check import check_document
-from mtlstudio.values import format_number, parse_value
+from mtlstudio.mtl import statements as st
+from mtlstudio.mtl.check import check_document
+from mtlstudio.mtl.values import format_number, parse_value
 
 # an example value text per form, and what it reads as
 EXAMPLES = {

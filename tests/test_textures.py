@@ -10,7 +10,7 @@ import pytest
 
 from mtlstudio.render.material import MapSlot
 from mtlstudio.render.textures import TextureLoader, _halve, fallback, read_image
-from mtlstudio.resolver import FileResolver
+from mtlstudio.mtl.resolver import FileResolver
 
 
 def _write(path, pixels, **attrs):

@@ -11,7 +11,7 @@ import pytest
 from gl_helpers import gpu
 from golden_helpers import compare, read8
 from helpers import SAMPLES, STUDIO, corpus_params
-from mtlstudio import thumbs
+from mtlstudio.batch import thumbs
 from mtlstudio.cli import main
 
 SCENE = os.path.join(SAMPLES, "studio_scene.obj")

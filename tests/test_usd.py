@@ -11,7 +11,7 @@ from pxr import Sdf, Usd, UsdShade
 from helpers import SAMPLES, STUDIO, corpus_params
 from mtlstudio import parse
 from mtlstudio.cli import main
-from mtlstudio.usd_export import convert_document, ns_from_roughness, roughness_from_ns, validate
+from mtlstudio.usd.export import convert_document, ns_from_roughness, roughness_from_ns, validate
 
 # the inputs UsdPreviewSurface defines (UsdPreviewSurface spec 2.5)
 SPEC_INPUTS = {"diffuseColor", "emissiveColor", "useSpecularWorkflow", "specularColor", "metallic", "roughness",
@@ -205,7 +205,7 @@ def test_check_reports_invalid_usd(tmp_path, capsys):
 def test_obj_geometry(tmp_path):
     from pxr import UsdGeom
 
-    from mtlstudio.usd_export import convert_obj
+    from mtlstudio.usd.export import convert_obj
 
     out = tmp_path / "scene.usda"
     convert_obj(os.path.join(SAMPLES, "studio_scene.obj"), str(out))
@@ -227,7 +227,7 @@ def test_obj_geometry(tmp_path):
 def test_obj_geometry_with_subsets(tmp_path):
     from pxr import UsdGeom
 
-    from mtlstudio.usd_export import convert_obj
+    from mtlstudio.usd.export import convert_obj
 
     (tmp_path / "two.mtl").write_bytes(b"newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n")
     (tmp_path / "two.obj").write_bytes(b"mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nusemtl red\nf 1 2 3\n"
@@ -258,7 +258,7 @@ def test_convert_cli_obj(tmp_path, capsys):
 
 @pytest.mark.parametrize("path", corpus_params("**/*.obj"))
 def test_corpus_objs_convert_and_validate(tmp_path, path):
-    from mtlstudio.usd_export import convert_obj
+    from mtlstudio.usd.export import convert_obj
 
     out = tmp_path / "x.usdc"
     convert_obj(path, str(out))
@@ -272,7 +272,7 @@ def _same_triangles(usd_path, obj_path):
     import numpy as np
     from pxr import UsdGeom
 
-    from mtlstudio.obj import parse_obj
+    from mtlstudio.geometry.obj import parse_obj
 
     with open(obj_path, "rb") as f:
         model = parse_obj(f.read())
@@ -296,7 +296,7 @@ def _same_triangles(usd_path, obj_path):
 
 
 def test_mtl_usd_mtl_round_trip(tmp_path):
-    from mtlstudio.usd_import import usd_to_mtl
+    from mtlstudio.usd.importer import usd_to_mtl
 
     src = tmp_path / "lib.mtl"
     textures = ["checker_diffuse.png", "stripes_specular.png", "bumps_normal.png", "disc_alpha.png"]
@@ -371,7 +371,7 @@ def test_outside_textures_are_not_packed(tmp_path):
 
 
 def test_obj_textures_resolve_against_their_library_folder(tmp_path):
-    from mtlstudio.usd_export import convert_obj
+    from mtlstudio.usd.export import convert_obj
     from test_thumbs import _model_with_library_elsewhere
 
     obj = _model_with_library_elsewhere(tmp_path)
@@ -387,8 +387,8 @@ def test_obj_textures_resolve_against_their_library_folder(tmp_path):
 def test_kept_maps_keep_their_options_and_a_path_that_still_resolves(tmp_path):
     """map_Ka / refl / decal / map_Ps live in customData: written as they were, and on the way back
     their file names are made relative to the new MTL's folder, as the connected maps' are."""
-    from mtlstudio.resolver import FileResolver
-    from mtlstudio.usd_import import usd_to_mtl
+    from mtlstudio.mtl.resolver import FileResolver
+    from mtlstudio.usd.importer import usd_to_mtl
 
     (tmp_path / "lib" / "tex").mkdir(parents=True)
     shutil.copyfile(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), tmp_path / "lib" / "tex" / "c.png")
@@ -417,7 +417,7 @@ def test_usdz_holds_its_textures_under_their_names_and_comes_back_with_them(tmp_
     import sys
     import zipfile
 
-    from mtlstudio.resolver import FileResolver
+    from mtlstudio.mtl.resolver import FileResolver
 
     out = tmp_path / "o"
     r = subprocess.run([sys.executable, "-m", "mtlstudio", "convert", STUDIO, "-o", str(out), "--format", "usdz",
@@ -438,7 +438,7 @@ def test_usdz_holds_its_textures_under_their_names_and_comes_back_with_them(tmp_
 
 
 def test_spectral_and_xyz_colours_kept_in_custom_data_come_back_as_written(tmp_path):
-    from mtlstudio.usd_import import usd_to_mtl
+    from mtlstudio.usd.importer import usd_to_mtl
 
     src = tmp_path / "s.mtl"
     src.write_bytes(b"newmtl a\nKa spectral ka.rfl 0.5\nTf xyz 0.9 1 0.8\nKd 0.5 0.5 0.5\n")

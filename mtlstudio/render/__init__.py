@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import os
 
-from .material import PreviewMaterial, preview_material, sanitize_material
-from .scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Light, Scene, Settings, parse_light, sanitize_light
+from mtlstudio.render.material import PreviewMaterial, preview_material, sanitize_material
+from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Light, Scene, Settings, parse_light, sanitize_light
 
 __all__ = ["Camera", "DEFAULT_AMBIENT", "DEFAULT_LIGHTS", "Light", "PreviewMaterial", "Scene", "Settings",
            "parse_light", "preview_material", "render_material", "sanitize_light"]
@@ -25,7 +25,7 @@ def shared_gpu_renderer():
     """One GL renderer per process (one context, one program cache)."""
     global _GPU
     if _GPU is None:
-        from .gpu import GLRenderer
+        from mtlstudio.render.gpu import GLRenderer
 
         _GPU = GLRenderer()
     return _GPU
@@ -38,8 +38,8 @@ def render_material(material, folder: str, mesh, scene: Scene, settings: Setting
 
     Returns ``(image, warnings)``: a float (size, size, 4) premultiplied linear image, row 0 at the top.
     """
-    from ..resolver import FileResolver
-    from .textures import TextureLoader
+    from mtlstudio.mtl.resolver import FileResolver
+    from mtlstudio.render.textures import TextureLoader
 
     pm = material if isinstance(material, PreviewMaterial) else preview_material(material)
     pm, notes = sanitize_material(pm)
@@ -54,7 +54,7 @@ def render_material(material, folder: str, mesh, scene: Scene, settings: Setting
     scene = Scene(tuple(lights), tuple(max(0.0, a) for a in scene.ambient), scene.camera)
     if renderer is None:
         if reference:
-            from .reference import ReferenceRenderer
+            from mtlstudio.render.reference import ReferenceRenderer
 
             renderer = ReferenceRenderer()
         else:

@@ -29,7 +29,7 @@ compiled in, driven by uniforms; tests check that each variant matches it.
 
 from __future__ import annotations
 
-from .scene import DIRECTIONAL, POINT, SPOT
+from mtlstudio.render.scene import DIRECTIONAL, POINT, SPOT
 
 MATERIAL_FEATURES = ("HAS_AMBIENT", "HAS_EMISSIVE", "HAS_SPECULAR", "HAS_ATTENUATION", "HAS_MAP_KA", "HAS_MAP_KD",
                      "HAS_MAP_KS", "HAS_MAP_KE", "HAS_MAP_NS", "HAS_MAP_D", "HAS_NORM", "HAS_BUMP", "HAS_ALPHA")

@@ -11,11 +11,11 @@ import math
 
 import numpy as np
 
-from . import features as ft
-from .programs import ProgramCache
-from .scene import DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
-from .textures import TextureImage, TextureLoader
-from .transforms import look_at, normal_matrix, perspective, scale_matrix
+from mtlstudio.render import features as ft
+from mtlstudio.render.programs import ProgramCache
+from mtlstudio.render.scene import DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
+from mtlstudio.render.textures import TextureImage, TextureLoader
+from mtlstudio.render.transforms import look_at, normal_matrix, perspective, scale_matrix
 
 GL_SRGB8_ALPHA8 = 0x8C43
 GL_RGBA8 = 0x8058
@@ -82,7 +82,7 @@ class GLRenderer:
     """One GL context, its program cache, textures and meshes; reuse it for many renders."""
 
     def __init__(self, ctx=None, *, cpu_mipmaps: bool = True):
-        from .mipmaps import LevelUploader
+        from mtlstudio.render.mipmaps import LevelUploader
 
         self.ctx = ctx or create_context()
         # 8-bit textures get mipmap chains made on the CPU where the extension was built (see mipmaps.py)
@@ -350,7 +350,7 @@ class GLRenderer:
                 if warning:
                     self._warn(warning)
                 if image is None:
-                    from .textures import fallback
+                    from mtlstudio.render.textures import fallback
 
                     image = fallback(key, slot.srgb)
                 channels = image.channels

@@ -10,8 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-from .. import statements as st
-from ..semantics import effective_opacity
+from mtlstudio.mtl import statements as st
+from mtlstudio.mtl.semantics import effective_opacity
 
 #: maps the preview uses, and whether each is a colour (sRGB) map
 PREVIEW_MAPS = ("map_Ka", "map_Kd", "map_Ks", "map_Ke", "map_Ns", "map_d", "norm", "bump")

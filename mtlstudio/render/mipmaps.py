@@ -13,7 +13,7 @@ from __future__ import annotations
 import ctypes
 
 try:
-    from .. import _mipmaps
+    from mtlstudio.render import _mipmaps
 except ImportError:  # pragma: no cover - depends on the build
     _mipmaps = None
 

@@ -7,10 +7,10 @@ followed by ``#line`` so driver errors point at the real file and line.
 
 from __future__ import annotations
 
-import os
 import re
 
-SHADER_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "shaders")
+from mtlstudio.resources import shader_text
+
 GLSL_VERSION = "#version 330 core"
 
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$')
@@ -21,8 +21,7 @@ class ShaderError(RuntimeError):
 
 
 def _read(name: str) -> str:
-    with open(os.path.join(SHADER_DIR, name), encoding="utf-8") as f:
-        return f.read()
+    return shader_text(name)
 
 
 def expand(name: str, files: list[str] | None = None, _depth: int = 0) -> tuple[str, list[str]]:

@@ -16,9 +16,9 @@ import math
 
 import numpy as np
 
-from . import lighting64 as lg
-from .textures import TextureImage, fallback
-from .transforms import look_at, normal_matrix, perspective, scale_matrix
+from mtlstudio.render import lighting64 as lg
+from mtlstudio.render.textures import TextureImage, fallback
+from mtlstudio.render.transforms import look_at, normal_matrix, perspective, scale_matrix
 
 BUMP_SCALE = 0.05  # as in preview.frag
 
@@ -143,7 +143,7 @@ class ReferenceRenderer:
         return big
 
     def _render(self, mat, scene, mesh, settings, textures, size):
-        from .features import scene_features
+        from mtlstudio.render.features import scene_features
 
         feats = scene_features(mat, scene.lights, scene.ambient, settings)
         if settings.shading == "flat":

@@ -19,9 +19,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import statements as st
-from .document import display_text
-from .semantics import effective_opacity
+from mtlstudio.mtl import statements as st
+from mtlstudio.mtl.document import display_text
+from mtlstudio.mtl.semantics import effective_opacity
 
 #: statement -> (UsdPreviewSurface input or "customData", how): read from the statement table's rows
 USD_MAPPING: dict[str, tuple[str, str]] = {row.keyword: row.usd for row in st.STATEMENTS if row.usd}
@@ -225,7 +225,7 @@ class _Author:
             if self.usdz and not _inside(path, self.out_dir):
                 folder = os.path.join(self.out_dir, "textures")
                 os.makedirs(folder, exist_ok=True)
-                from .thumbs import next_free
+                from mtlstudio.batch.thumbs import next_free
 
                 ext = os.path.splitext(path)[1].lower()
                 convert = ext not in USDZ_IMAGE_FORMATS
@@ -303,7 +303,7 @@ class _Author:
         r = self.resolver.resolve(tmap.path)
         if not r.found:
             return self.texture("map_Ns", tmap, "raw", "r", kept=kept)  # reports the missing file
-        from .render.textures import read_image
+        from mtlstudio.render.textures import read_image
 
         img = read_image(r.path)
         px = img.pixels.astype(np.float64) / (1.0 if img.is_float or img.pixels.dtype != np.uint8 else 255.0)
@@ -340,7 +340,7 @@ class _Author:
 
     def bake_normal(self, height_path: str, bm: float) -> str:
         """A one-channel height map as a tangent-space normal map (PNG next to the output)."""
-        from .render.textures import read_image
+        from mtlstudio.render.textures import read_image
 
         img = read_image(height_path)
         h = img.pixels[..., 0].astype(np.float64) / (255.0 if img.pixels.dtype == np.uint8 else 1.0)
@@ -532,7 +532,7 @@ def convert_document(doc, src_path: str, out_path: str, *, roughness: str = "bec
                      usdz: bool = False) -> Report:
     """Write the MTL document's materials to a USD file (usda or usdc by extension), atomically.
     ``usdz``: the file will be packaged; textures in other formats than PNG / JPEG / EXR become PNG."""
-    from .resolver import FileResolver
+    from mtlstudio.mtl.resolver import FileResolver
 
     report = Report()
     resolver = resolver or FileResolver(os.path.dirname(os.path.abspath(src_path)))
@@ -549,8 +549,8 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
     its mtllibs.  Raises ``ObjError``."""
     from pxr import Sdf, Vt
 
-    from .obj import parse_obj, read_mtllibs, smooth_normals
-    from .resolver import FileResolver
+    from mtlstudio.geometry.obj import parse_obj, read_mtllibs, smooth_normals
+    from mtlstudio.mtl.resolver import FileResolver
 
     with open(obj_path, "rb") as f:
         model = parse_obj(f.read())

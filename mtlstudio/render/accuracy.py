@@ -19,11 +19,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .render import lighting64 as lg
-from .render.material import MapSlot, PreviewMaterial
-from .render.meshes import sphere
-from .render.scene import Camera, Scene, Settings, parse_light
-from .render.textures import TextureLoader, read_image
+from mtlstudio.resources import sample_path
+
+from mtlstudio.render import lighting64 as lg
+from mtlstudio.render.material import MapSlot, PreviewMaterial
+from mtlstudio.geometry.meshes import sphere
+from mtlstudio.render.scene import Camera, Scene, Settings, parse_light
+from mtlstudio.render.textures import TextureLoader, read_image
 
 LIGHTS = (parse_light("directional:1,1,2:1,0.98,0.95:id=0.9:is=1"),
           parse_light("point:-2,1.5,2.5:0.6,0.7,1:0.5,0.1,0.05"))
@@ -169,7 +171,7 @@ def _supersampled(gpu, mat, scene, mesh, settings, textures, samples):
 
 
 def _samples_dir() -> str:
-    return os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "samples")
+    return sample_path()
 
 
 def texture_truth(scene: Scene, size: int, ss: int, samples_dir: str) -> np.ndarray:
@@ -183,9 +185,9 @@ def run(size: int = 256, *, quick: bool = False, ss: int = 8, frames: int | None
         samples_dir: str | None = None, log=None) -> tuple[list[Row], dict]:
     """Measure every knob: the rows (coarsest setting first within each knob) and the ground truths
     (``"default"``, and ``"filtering"`` for the textured material)."""
-    from . import resolver
-    from .render import shared_gpu_renderer
-    from .render.reference import ReferenceRenderer
+    from mtlstudio.mtl import resolver
+    from mtlstudio.render import shared_gpu_renderer
+    from mtlstudio.render.reference import ReferenceRenderer
 
     frames = frames or (5 if quick else 15)
     gpu = shared_gpu_renderer()

@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..obj import parse_obj, smooth_normals
-from .meshes import Mesh
+from mtlstudio.geometry.obj import parse_obj, smooth_normals
+from mtlstudio.geometry.meshes import Mesh
 
 
 @dataclass

@@ -6,8 +6,8 @@ import math
 import os
 import sys
 
-from .check import check_file
-from .document import display_text
+from mtlstudio.mtl.check import check_file
+from mtlstudio.mtl.document import display_text
 
 
 def add_parser(sub):
@@ -37,11 +37,11 @@ def add_parser(sub):
     return r
 
 
-def cmd_render(args) -> int:
-    from .render import Camera, Scene, Settings, render_material
-    from .render.imageio import image_format, write_image
-    from .render.meshes import get_mesh
-    from .render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, SpecError, parse_light, parse_vec3
+def run(args) -> int:
+    from mtlstudio.render import Camera, Scene, Settings, render_material
+    from mtlstudio.images import image_format, write_image
+    from mtlstudio.geometry.meshes import get_mesh
+    from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, SpecError, parse_light, parse_vec3
 
     where = display_text(args.file)
 

@@ -20,8 +20,8 @@ def add_parser(sub):
     return b
 
 
-def cmd_bench(args) -> int:
-    from .accuracy import write_report
+def run(args) -> int:
+    from mtlstudio.render.accuracy import write_report
 
     size = args.size or (128 if args.quick else 256)
     if not 16 <= size <= 2048:

@@ -14,7 +14,7 @@ def add_parser(sub):
     c.add_argument("--format", choices=("usda", "usdc", "usdz"), default="usda")
     c.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes (default: cores)")
     c.add_argument("--force", action="store_true", help="overwrite existing outputs")
-    from .statements import ROUGHNESS_MODES
+    from mtlstudio.mtl.statements import ROUGHNESS_MODES
 
     c.add_argument("--roughness", choices=ROUGHNESS_MODES, default="beckmann",
                    help="how Ns becomes roughness (default beckmann)")
@@ -25,18 +25,18 @@ def add_parser(sub):
 def _one(task):
     """Convert one input (in a worker): (input, output, ok, messages)."""
     path, out, fmt, roughness, allow_outside = task
-    from .check import check_file
-    from .document import display_text
-    from .resolver import FileResolver
-    from .usd_export import convert_document, package_usdz, validate
+    from mtlstudio.mtl.check import check_file
+    from mtlstudio.mtl.document import display_text
+    from mtlstudio.mtl.resolver import FileResolver
+    from mtlstudio.usd.export import convert_document, package_usdz, validate
 
-    from .obj import ObjError
-    from .usd_export import convert_obj
+    from mtlstudio.geometry.obj import ObjError
+    from mtlstudio.usd.export import convert_obj
 
     where = display_text(path)
     msgs = []
     if path.lower().endswith((".usd", ".usda", ".usdc", ".usdz")):
-        from .usd_import import usd_to_mtl
+        from mtlstudio.usd.importer import usd_to_mtl
 
         try:
             warnings = usd_to_mtl(path, out, roughness=roughness)
@@ -87,8 +87,8 @@ def _one(task):
     return path, out, True, msgs
 
 
-def cmd_convert(args) -> int:
-    from .thumbs import Progress, expand_inputs, next_free, safe_name
+def run(args) -> int:
+    from mtlstudio.batch.thumbs import Progress, expand_inputs, next_free, safe_name
 
     files, missing = expand_inputs(args.inputs)
     failed = 0

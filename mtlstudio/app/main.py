@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import os
 
-from ..render import preview_material
-from ..render.scene import replace_settings
-from ..statements import BY_KEYWORD, ILLUM_MODELS
-from .state import AppState
+from mtlstudio.render import preview_material
+from mtlstudio.render.scene import replace_settings
+from mtlstudio.mtl.statements import BY_KEYWORD, ILLUM_MODELS
+from mtlstudio.app.state import AppState
 
 COLOURS = ("Ka", "Kd", "Ks", "Ke", "Tf")
 SCALARS = (("Ns", 0.0, 10000.0, True), ("d", 0.0, 1.0, False), ("Ni", 1.0, 3.0, False), ("Pr", 0.0, 1.0, False),
@@ -43,7 +43,7 @@ class Editor:
     def post_init(self):
         import moderngl
 
-        from ..render.gpu import GLRenderer
+        from mtlstudio.render.gpu import GLRenderer
 
         self.ctx = moderngl.create_context()  # the window's context
         self.renderer = GLRenderer(ctx=self.ctx)
@@ -116,9 +116,9 @@ class Editor:
         if self.renderer is None or st.material is None:
             imgui.text("no material")
             return
-        from ..render import Scene
-        from ..render.textures import TextureLoader
-        from ..resolver import FileResolver
+        from mtlstudio.render import Scene
+        from mtlstudio.render.textures import TextureLoader
+        from mtlstudio.mtl.resolver import FileResolver
 
         avail = imgui.get_content_region_avail()
         size = int(max(64, min(avail.x, avail.y - 30, 1024)))
@@ -184,10 +184,10 @@ class Editor:
     def _mesh(self, name: str, size: int):
         """The viewport's mesh; the sphere with only the segments this size needs (a quarter-pixel
         outline), so a half-resolution frame while dragging also draws fewer triangles."""
-        from ..render.meshes import get_mesh
+        from mtlstudio.geometry.meshes import get_mesh
 
         if name == "sphere":
-            from ..thumbs import sphere_segments, thumbnail_sphere
+            from mtlstudio.batch.thumbs import sphere_segments, thumbnail_sphere
 
             key = ("sphere", sphere_segments(size))
             if key not in self.meshes:
@@ -199,7 +199,7 @@ class Editor:
 
     def _model(self, path: str):
         """The OBJ's parts ``[(usemtl name, Mesh)]``, fitted to the unit sphere (read once)."""
-        from ..render.model import load_model
+        from mtlstudio.geometry.model import load_model
 
         key = ("model", path)
         if key not in self.meshes:
@@ -323,7 +323,7 @@ class Editor:
     def texture_thumbnail(self, key, tm):
         from imgui_bundle import imgui
 
-        from ..render.material import MapSlot
+        from mtlstudio.render.material import MapSlot
 
         slot = MapSlot(key, tm.path, BY_KEYWORD[key].colorspace == "srgb")
         image, warning = self._loader.load(slot)
@@ -492,7 +492,7 @@ class Editor:
             imgui.end_menu()
 
     def export_usd(self):
-        from ..usd_export import convert_document
+        from mtlstudio.usd.export import convert_document
 
         st = self.state
         out = os.path.splitext(st.path)[0] + ".usda"
@@ -500,7 +500,7 @@ class Editor:
         st.message = f"exported {os.path.basename(out)}"
 
     def thumbnails(self):
-        from ..thumbs import Options, run_batch
+        from mtlstudio.batch.thumbs import Options, run_batch
 
         st = self.state
         if st.dirty:
@@ -568,7 +568,7 @@ def _f32(x) -> float:
 
 
 def _map_text(key, mat) -> str:
-    from ..values import render_value
+    from mtlstudio.mtl.values import render_value
 
     return render_value(BY_KEYWORD[key], mat.get(key))
 
@@ -638,7 +638,7 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
 def _write_screenshot(path, img):
     import numpy as np
 
-    from ..render.imageio import write_image
+    from mtlstudio.images import write_image
 
     if img is None:
         raise RuntimeError("the window gave no screenshot")

@@ -7,7 +7,7 @@ from __future__ import annotations
 import functools
 import os
 
-from .usd_export import ns_from_roughness
+from mtlstudio.usd.export import ns_from_roughness
 
 ORDER = ("Ka", "Kd", "Ks", "Ke", "Tf", "Ns", "Ni", "d", "illum", "sharpness", "Pr", "Pm", "Ps", "Pc", "Pcr",
          "aniso", "anisor", "map_aat")
@@ -69,7 +69,7 @@ def _unpacked(path: str, out_dir: str) -> str:
     they are."""
     if not (path.endswith("]") and ".usdz[" in path):
         return path
-    from .fileio import write_atomic
+    from mtlstudio.fileio import write_atomic
 
     package, inner = path[:-1].split("[", 1)
     if ".." in inner.split("/"):
@@ -90,7 +90,7 @@ def _unpacked(path: str, out_dir: str) -> str:
 def _rebased(key: str, text: str, file: str | None, usd_dir: str, out_dir: str) -> str:
     """A map statement kept as written, its file name made relative to the new MTL's folder when the
     export recorded where the file is (relative to the USD file)."""
-    from .document import parse
+    from mtlstudio.mtl.document import parse
 
     if not file:
         return text
@@ -111,7 +111,7 @@ def _round(v):
 
 
 def _n(x):
-    from .values import format_number
+    from mtlstudio.mtl.values import format_number
 
     return format_number(round(float(x), 7))
 
@@ -120,8 +120,8 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> 
     """Write the USD file's UsdPreviewSurface materials as an MTL library; returns warnings."""
     from pxr import Usd, UsdShade
 
-    from .document import parse
-    from .fileio import write_atomic
+    from mtlstudio.mtl.document import parse
+    from mtlstudio.fileio import write_atomic
 
     stage = Usd.Stage.Open(usd_path)
     usd_dir = os.path.dirname(os.path.abspath(usd_path))
@@ -216,7 +216,7 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> 
 
 def _append_unknown(doc, mat, text: str):
     """Put a statement mtlstudio does not know back after the material's last line, verbatim."""
-    from .document import _make_line
+    from mtlstudio.mtl.document import _make_line
 
     anchor = mat.lines[-1] if mat.lines else mat.head
     doc._insert_lines(doc.lines.index(anchor) + 1, [_make_line(text + doc.eol, 0)])

@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import os
 
-from . import diagnostics as dg
-from . import resolver as rs
-from . import statements as st
-from .document import STATEMENT, Document, Material, display_text, no_gc, parse
-from .semantics import effective_opacity
+from mtlstudio.mtl import diagnostics as dg
+from mtlstudio.mtl import resolver as rs
+from mtlstudio.mtl import statements as st
+from mtlstudio.mtl.document import STATEMENT, Document, Material, display_text, no_gc, parse
+from mtlstudio.mtl.semantics import effective_opacity
 
 
 def _line_problems(doc: Document):

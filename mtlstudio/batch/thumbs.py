@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .document import display_text
+from mtlstudio.mtl.document import display_text
 
 FORMATS = ("png", "jpg", "exr", "tif")
 #: the camera of model thumbnails: a three-quarter view from above, distance 3 (frames the unit sphere)
@@ -136,7 +136,7 @@ def _worker_init(opts: Options):
 
 def reset_caches() -> None:
     """Forget loaded documents and textures (GPU copies too); the GL context and programs stay."""
-    from .render import shared_gpu_renderer
+    from mtlstudio.render import shared_gpu_renderer
 
     _STATE["docs"].clear()
     _STATE["loaders"].clear()
@@ -144,8 +144,8 @@ def reset_caches() -> None:
 
 
 def _loader(folder: str):
-    from .render.textures import TextureLoader
-    from .resolver import FileResolver
+    from mtlstudio.render.textures import TextureLoader
+    from mtlstudio.mtl.resolver import FileResolver
 
     opts = _STATE["opts"]
     ld = _STATE["loaders"].get(folder)
@@ -158,7 +158,7 @@ def _loader(folder: str):
 
 
 def _doc(path: str):
-    from .document import parse
+    from mtlstudio.mtl.document import parse
 
     doc = _STATE["docs"].get(path)
     if doc is None:
@@ -168,7 +168,7 @@ def _doc(path: str):
 
 
 def _scene(camera):
-    from .render import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene, sanitize_light
+    from mtlstudio.render import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene, sanitize_light
 
     opts = _STATE["opts"]
     lights = tuple(sanitize_light(lt)[0] for lt in (opts.lights or DEFAULT_LIGHTS))
@@ -186,15 +186,15 @@ def sphere_segments(size: int) -> int:
 def thumbnail_sphere(size: int):
     """The unit sphere tessellated for the thumbnail size (see ``sphere_segments``; at most the
     128 x 64 of ``render``).  Fewer triangles draw much faster on a software rasteriser."""
-    from .render.meshes import sphere
+    from mtlstudio.geometry.meshes import sphere
 
     seg = sphere_segments(size)
     return sphere(seg, seg // 2)
 
 
 def _material_job(job: Job) -> Result:
-    from .render import Settings, preview_material, shared_gpu_renderer
-    from .render.meshes import get_mesh
+    from mtlstudio.render import Settings, preview_material, shared_gpu_renderer
+    from mtlstudio.geometry.meshes import get_mesh
 
     opts = _STATE["opts"]
     doc = _doc(job.source)
@@ -226,9 +226,9 @@ def _pool():
 def _model_materials(obj_path: str, libs: list[str]):
     """``({name: (PreviewMaterial, material, library folder)}, warnings)`` of an OBJ's libraries;
     the first library that defines a name wins."""
-    from .check import check_document
-    from .obj import read_mtllibs
-    from .render import preview_material
+    from mtlstudio.mtl.check import check_document
+    from mtlstudio.geometry.obj import read_mtllibs
+    from mtlstudio.render import preview_material
 
     docs, warnings = read_mtllibs(obj_path, libs)
     warnings = [f"{w}; default material used" for w in warnings]
@@ -245,10 +245,10 @@ def _model_materials(obj_path: str, libs: list[str]):
 
 
 def _model_job(job: Job) -> Result:
-    from .obj import scan_statements
-    from .render import PreviewMaterial, Settings, shared_gpu_renderer
-    from .render.features import used_maps
-    from .render.model import load_model
+    from mtlstudio.geometry.obj import scan_statements
+    from mtlstudio.render import PreviewMaterial, Settings, shared_gpu_renderer
+    from mtlstudio.render.features import used_maps
+    from mtlstudio.geometry.model import load_model
 
     opts = _STATE["opts"]
     r = shared_gpu_renderer()
@@ -291,7 +291,7 @@ def _model_job(job: Job) -> Result:
 
 def _finish(job: Job, img, warnings, renderer) -> Result:
     """Write the image: EXR from the float read-back; PNG / TIFF / JPEG encoded on the GPU."""
-    from .render.imageio import write_image
+    from mtlstudio.images import write_image
 
     if img is None:
         img = renderer.read_display(alpha=_STATE["opts"].fmt != "jpg")
@@ -305,7 +305,7 @@ def _finish(job: Job, img, warnings, renderer) -> Result:
 
 
 def run_job(job: Job) -> Result:
-    from .obj import ObjError
+    from mtlstudio.geometry.obj import ObjError
 
     try:
         return _material_job(job) if job.kind == "material" else _model_job(job)
@@ -357,7 +357,7 @@ def contact_sheet(tiles: list, labels: list[str], size: int, *, linear: bool) ->
 
 def write_sheet(path: str, pixels: np.ndarray):
     """Write a contact sheet: uint8 display pixels as they are, float pixels as linear EXR."""
-    from .render.imageio import write_image
+    from mtlstudio.images import write_image
 
     if pixels.dtype == np.uint8:
         # write_image takes linear premultiplied data: undo the sRGB encoding exactly enough for 8 bits
@@ -393,7 +393,7 @@ class Progress:
 
 def plan(files: list[str], outdir: str, opts: Options):
     """Jobs for the inputs, and per-file problems found while planning (unreadable, errors)."""
-    from .check import check_file
+    from mtlstudio.mtl.check import check_file
 
     jobs, problems, notes, sheets = [], [], [], []
     ext = opts.fmt

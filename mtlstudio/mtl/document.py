@@ -20,9 +20,9 @@ import contextlib
 import gc
 import re
 
-from . import diagnostics as dg
-from . import statements as st
-from . import values as vl
+from mtlstudio.mtl import diagnostics as dg
+from mtlstudio.mtl import statements as st
+from mtlstudio.mtl import values as vl
 
 BLANK, COMMENT, STATEMENT = "blank", "comment", "statement"
 
@@ -247,7 +247,7 @@ class Document:
     @property
     def diagnostics(self) -> list[dg.Diagnostic]:
         """Everything the file says about itself (no file-system access)."""
-        from .check import check_document
+        from mtlstudio.mtl.check import check_document
 
         return check_document(self)
 
@@ -426,7 +426,7 @@ class Material:
     @property
     def opacity(self) -> float:
         """Effective opacity: ``d``, else ``1 - Tr`` (``Tr 1`` on illum 0-2 is opaque)."""
-        from .semantics import effective_opacity
+        from mtlstudio.mtl.semantics import effective_opacity
 
         return effective_opacity(self)[0]
 

@@ -8,10 +8,10 @@ with the missing v / w of ``-s -o -t`` filled by their defaults.
 
 from __future__ import annotations
 
-from . import statements as st
-from .document import Document, Material, display_text
-from .semantics import effective_opacity
-from .values import Color, Opacity, TextureMap
+from mtlstudio.mtl import statements as st
+from mtlstudio.mtl.document import Document, Material, display_text
+from mtlstudio.mtl.semantics import effective_opacity
+from mtlstudio.mtl.values import Color, Opacity, TextureMap
 
 
 def _json_value(v):

@@ -16,7 +16,7 @@ from decimal import Decimal
 from types import MappingProxyType
 from typing import NamedTuple
 
-from . import statements as st
+from mtlstudio.mtl import statements as st
 
 # ---------------------------------------------------------------------------
 # numbers

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 try:  # the native number scanner (setup.py builds it where a C compiler is found)
-    from . import _objscan
+    from mtlstudio.geometry import _objscan
 except ImportError:  # pragma: no cover - depends on the build
     _objscan = None
 
@@ -604,7 +604,7 @@ def read_mtllibs(obj_path: str, names: list[str]):
 
     Returns ``([(document, mtl path), ...], warnings)``; a library that cannot be read is a warning.
     """
-    from .document import display_text, parse
+    from mtlstudio.mtl.document import display_text, parse
 
     docs, warnings = [], []
     for lib, path in mtllib_paths(obj_path, names):

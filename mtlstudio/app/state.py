@@ -9,13 +9,13 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from ..check import check_document
-from ..document import EditError, parse
-from ..fileio import write_atomic
-from ..render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Light, Settings
+from mtlstudio.mtl.check import check_document
+from mtlstudio.mtl.document import EditError, parse
+from mtlstudio.fileio import write_atomic
+from mtlstudio.resources import sample_path
+from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Light, Settings
 
-SAMPLE = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "samples",
-                      "studio.mtl")
+SAMPLE = sample_path("studio.mtl")
 
 
 @dataclass
@@ -48,7 +48,7 @@ class AppState:
         """Open an MTL library, or an OBJ: then its first mtllib, with the model in the viewport."""
         model = None
         if path and path.lower().endswith(".obj"):
-            from ..obj import mtllib_paths, parse_obj
+            from mtlstudio.geometry.obj import mtllib_paths, parse_obj
 
             with open(path, "rb") as f:
                 libs = parse_obj(f.read()).mtllibs
@@ -67,7 +67,7 @@ class AppState:
         each part with its own material from the library as edited (the first of a repeated name;
         the default material where the library has none), or, with ``own_materials`` off, every
         part with the selected material."""
-        from ..render import PreviewMaterial, preview_material
+        from mtlstudio.render import PreviewMaterial, preview_material
 
         if not self.own_materials and self.material is not None:
             pm = preview_material(self.material)

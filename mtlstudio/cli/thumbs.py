@@ -25,10 +25,10 @@ def add_parser(sub):
     return t
 
 
-def cmd_thumbs(args) -> int:
-    from .render.meshes import get_mesh
-    from .render.scene import DEFAULT_AMBIENT, SpecError, parse_light, parse_vec3
-    from .thumbs import Options, run_batch
+def run(args) -> int:
+    from mtlstudio.geometry.meshes import get_mesh
+    from mtlstudio.render.scene import DEFAULT_AMBIENT, SpecError, parse_light, parse_vec3
+    from mtlstudio.batch.thumbs import Options, run_batch
 
     def fail(msg):
         print(f"mtlstudio thumbs: error: {msg}", file=sys.stderr)

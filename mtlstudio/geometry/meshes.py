@@ -154,7 +154,7 @@ def compute_tangents(positions, normals, uvs, indices) -> np.ndarray:
 def load_obj(path: str, *, fit: bool = True) -> Mesh:
     """Read an OBJ file (all its objects and materials as one mesh) with mtlstudio's OBJ reader;
     with ``fit``, centre it and scale it into the unit sphere.  Raises ``ObjError``."""
-    from .model import load_model
+    from mtlstudio.geometry.model import load_model
 
     parts = [m for _, m in load_model(path, fit=fit).parts]
     if not parts:

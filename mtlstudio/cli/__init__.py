@@ -1,0 +1,80 @@
+"""The ``mtlstudio`` command line: one module per command, each with ``add_parser(sub)`` and
+``run(args)``; this module only builds the parser and dispatches.
+
+Exit codes: 0 success, 1 the input has errors or an edit was refused, 2 a usage error, 130 when
+interrupted.  No input, however broken, produces a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+
+from mtlstudio import __version__
+from mtlstudio.cli.common import UsageError
+from mtlstudio.mtl.document import no_gc
+
+#: the commands in the order ``--help`` lists them; each is the module ``mtlstudio.cli.<name>``
+COMMANDS = ("check", "dump", "render", "thumbs", "edit", "convert", "bench", "set")
+
+
+def _command(name: str):
+    return importlib.import_module(f"mtlstudio.cli.{name}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="mtlstudio", description="Material authoring for Wavefront MTL files.")
+    p.add_argument("--version", action="version", version=f"mtlstudio {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMANDS:
+        _command(name).add_parser(sub)
+    return p
+
+
+def _setup_streams():
+    for s in (sys.stdout, sys.stderr):
+        try:
+            enc = (s.encoding or "").lower().replace("-", "")
+            s.reconfigure(errors="surrogateescape" if enc == "utf8" else "backslashreplace")
+        except (AttributeError, ValueError):
+            pass
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run one command line (``sys.argv[1:]`` by default); returns the exit status."""
+    _setup_streams()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    # a command over possibly huge files: the cyclic GC would only re-scan the
+    # document's objects (documents make no reference cycles)
+    with no_gc():
+        return _main(argv)
+
+
+def _main(argv: list[str]) -> int:
+    from mtlstudio.cli.set import SET_USAGE
+
+    try:
+        if argv and argv[0] == "set":  # read by hand: its values may start with a dash
+            return _command("set").run(argv[1:])
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return 2
+        return _command(args.command).run(args)
+    except UsageError as e:
+        print(f"mtlstudio: error: {e}\n{SET_USAGE}", file=sys.stderr)
+        return 2
+    except SystemExit as e:
+        return e.code if isinstance(e.code, int) else (0 if e.code is None else 2)
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:
+        return 0
+    except Exception as e:  # a bug: say so plainly, no traceback
+        print(f"mtlstudio: internal error: {type(e).__name__}: {e} (please report it)", file=sys.stderr)
+        if os.environ.get("MTLSTUDIO_DEBUG"):
+            raise
+        return 3

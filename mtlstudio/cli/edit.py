@@ -1,0 +1,38 @@
+"""``mtlstudio edit``: open the editor window (see docs/editor.md)."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from mtlstudio.mtl.document import display_text
+
+
+def add_parser(sub):
+    e = sub.add_parser("edit", help="the material editor (a window; Dear ImGui)",
+                       description="Open an MTL library (default: the bundled sample library) in the editor.")
+    e.add_argument("file", nargs="?", metavar="FILE.mtl|FILE.obj")
+    e.add_argument("--screenshot", metavar="OUT.png", help="run --frames frames, save the window, exit")
+    e.add_argument("--frames", type=int, default=None, help="frames to run before exiting (with --screenshot: 3)")
+    return e
+
+
+def run(args) -> int:
+    from mtlstudio.app.main import run as run_editor
+
+    if args.file and not os.path.isfile(args.file):
+        print(f"mtlstudio edit: error: {display_text(args.file)}: no such file", file=sys.stderr)
+        return 1
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        print("mtlstudio edit: error: no display to open a window on (DISPLAY is not set); on a server "
+              "run it under Xvfb: xvfb-run -a mtlstudio edit ...", file=sys.stderr)
+        return 1
+    try:
+        run_editor(args.file, screenshot=args.screenshot, frames=args.frames)
+    except (OSError, ValueError) as e:
+        print(f"mtlstudio edit: error: {display_text(str(e))}", file=sys.stderr)
+        return 1
+    except RuntimeError as e:  # the window or its OpenGL context could not be created
+        print(f"mtlstudio edit: error: cannot open the window: {str(e).strip().splitlines()[0]}", file=sys.stderr)
+        return 1
+    return 0
