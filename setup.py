@@ -9,4 +9,4 @@ from setuptools import Extension, setup
 
 setup(ext_modules=[Extension(f"mtlstudio.{pkg}.{name}", [f"mtlstudio/{pkg}/{name}.c"], optional=True,
                              extra_compile_args=["-O2"])
-                   for pkg, name in (("geometry", "_objscan"), ("render", "_mipmaps"))])
+                   for pkg, name in (("geometry", "native_scan"), ("render", "native_mipmaps"))])

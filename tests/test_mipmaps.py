@@ -105,7 +105,7 @@ def test_cpu_and_driver_mipmaps_render_alike():
     """A minified texture drawn with the CPU chain and with glGenerateMipmap: the same picture."""
     from mtlstudio.render import Settings, render_material
     from mtlstudio.render.gpu import GLRenderer
-    from mtlstudio.geometry.meshes import get_mesh
+    from mtlstudio.geometry.model import get_mesh
     from mtlstudio.mtl.document import parse
     from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene
     import os

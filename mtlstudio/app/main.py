@@ -184,7 +184,7 @@ class Editor:
     def _mesh(self, name: str, size: int):
         """The viewport's mesh; the sphere with only the segments this size needs (a quarter-pixel
         outline), so a half-resolution frame while dragging also draws fewer triangles."""
-        from mtlstudio.geometry.meshes import get_mesh
+        from mtlstudio.geometry.model import get_mesh
 
         if name == "sphere":
             from mtlstudio.batch.thumbs import sphere_segments, thumbnail_sphere
@@ -213,7 +213,7 @@ class Editor:
         if hit is None or hit[0].size != tex.size:
             t = self.ctx.texture(tex.size, 4)
             hit = cache[k] = (t, self.ctx.framebuffer(t))
-        src = self.renderer._fbos[("encode", tex.size)][0]
+        src = self.renderer.encoded_framebuffer(tex.size)
         self.ctx.copy_framebuffer(hit[1], src)
         self.ctx.screen.use()
         return hit[0]

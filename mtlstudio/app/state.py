@@ -230,7 +230,7 @@ class AppState:
         mat = self.material
         if mat is None:
             return ""
-        start, end = self.doc._block(mat)
+        start, end = self.doc.block_range(mat)
         return "".join(ln.raw for ln in self.doc.lines[start:end]).encode("utf-8", "surrogateescape").decode(
             "utf-8", "replace")
 

@@ -194,7 +194,7 @@ def thumbnail_sphere(size: int):
 
 def _material_job(job: Job) -> Result:
     from mtlstudio.render import Settings, preview_material, shared_gpu_renderer
-    from mtlstudio.geometry.meshes import get_mesh
+    from mtlstudio.geometry.model import get_mesh
 
     opts = _STATE["opts"]
     doc = _doc(job.source)

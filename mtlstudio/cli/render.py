@@ -40,7 +40,7 @@ def add_parser(sub):
 def run(args) -> int:
     from mtlstudio.render import Camera, Scene, Settings, render_material
     from mtlstudio.images import image_format, write_image
-    from mtlstudio.geometry.meshes import get_mesh
+    from mtlstudio.geometry.model import get_mesh
     from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, SpecError, parse_light, parse_vec3
 
     where = display_text(args.file)

@@ -26,7 +26,7 @@ def add_parser(sub):
 
 
 def run(args) -> int:
-    from mtlstudio.geometry.meshes import get_mesh
+    from mtlstudio.geometry.model import get_mesh
     from mtlstudio.render.scene import DEFAULT_AMBIENT, SpecError, parse_light, parse_vec3
     from mtlstudio.batch.thumbs import Options, run_batch
 

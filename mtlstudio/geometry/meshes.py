@@ -149,29 +149,3 @@ def compute_tangents(positions, normals, uvs, indices) -> np.ndarray:
     T = np.where(ln > 1e-12, T / np.where(ln > 0, ln, 1), fallback / np.linalg.norm(fallback, axis=1, keepdims=True))
     w = np.where(np.einsum("ij,ij->i", np.cross(normals, T), B) < 0, -1.0, 1.0)
     return np.hstack([T, w[:, None]])
-
-
-def load_obj(path: str, *, fit: bool = True) -> Mesh:
-    """Read an OBJ file (all its objects and materials as one mesh) with mtlstudio's OBJ reader;
-    with ``fit``, centre it and scale it into the unit sphere.  Raises ``ObjError``."""
-    from mtlstudio.geometry.model import load_model
-
-    parts = [m for _, m in load_model(path, fit=fit).parts]
-    if not parts:
-        raise ValueError(f"{path}: the OBJ has no faces")
-    pos = np.vstack([m.positions for m in parts])
-    return Mesh(pos, np.vstack([m.normals for m in parts]), np.vstack([m.uvs for m in parts]), None,
-                np.arange(len(pos)).reshape(-1, 3), path)
-
-
-def builtin(name: str) -> Mesh:
-    try:
-        return {"sphere": sphere, "cube": cube, "plane": plane}[name]()
-    except KeyError:
-        raise ValueError(f"unknown mesh '{name}': sphere, cube, plane or a path to an .obj") from None
-
-
-def get_mesh(spec: str) -> Mesh:
-    if spec in ("sphere", "cube", "plane"):
-        return builtin(spec)
-    return load_obj(spec)

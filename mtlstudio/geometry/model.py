@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mtlstudio.geometry.obj import parse_obj, smooth_normals
-from mtlstudio.geometry.meshes import Mesh
+from mtlstudio.geometry.meshes import Mesh, cube, plane, sphere
 
 
 @dataclass
@@ -63,3 +63,27 @@ def load_model(path: str, *, fit: bool = True, data: bytes | None = None) -> Mod
             parts.append((p.material, Mesh(pos, p.normals, uvs, None, idx,
                                            f"{os.path.basename(path)}:{p.material}")))
     return Model(parts, model.mtllibs, warnings)
+
+
+def load_obj(path: str, *, fit: bool = True) -> Mesh:
+    """Read an OBJ file (all its objects and materials as one mesh) with mtlstudio's OBJ reader;
+    with ``fit``, centre it and scale it into the unit sphere.  Raises ``ObjError``."""
+    parts = [m for _, m in load_model(path, fit=fit).parts]
+    if not parts:
+        raise ValueError(f"{path}: the OBJ has no faces")
+    pos = np.vstack([m.positions for m in parts])
+    return Mesh(pos, np.vstack([m.normals for m in parts]), np.vstack([m.uvs for m in parts]), None,
+                np.arange(len(pos)).reshape(-1, 3), path)
+
+
+def builtin(name: str) -> Mesh:
+    try:
+        return {"sphere": sphere, "cube": cube, "plane": plane}[name]()
+    except KeyError:
+        raise ValueError(f"unknown mesh '{name}': sphere, cube, plane or a path to an .obj") from None
+
+
+def get_mesh(spec: str) -> Mesh:
+    if spec in ("sphere", "cube", "plane"):
+        return builtin(spec)
+    return load_obj(spec)

@@ -18,12 +18,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 try:  # the native number scanner (setup.py builds it where a C compiler is found)
-    from mtlstudio.geometry import _objscan
+    from mtlstudio.geometry import native_scan
 except ImportError:  # pragma: no cover - depends on the build
-    _objscan = None
+    native_scan = None
 
 #: whether OBJ numbers are read by the native scanner (else by numpy: the same results, slower)
-NATIVE = _objscan is not None
+NATIVE = native_scan is not None
 
 
 class ObjError(ValueError):
@@ -278,7 +278,7 @@ def _scan_native(data: bytes):
     """``(v, vt, vn, corners, counts, face_rows, state_lines)``: the v / vt / vn rows (float64), the
     face corners as zero-based (v, vt, vn) indices (-1: absent), the corners per face and the line
     index of each face, and ``(line index, bytes)`` of the usemtl / mtllib / o / g lines."""
-    scanned = _objscan.scan(data)
+    scanned = native_scan.scan(data)
     if scanned is None:
         raise _Irregular
     v, vt, vn, corners, counts, rows, state = scanned

@@ -16,187 +16,29 @@ This module never opens files and never imports a renderer or exporter.
 
 from __future__ import annotations
 
-import contextlib
-import gc
-import re
-
 from mtlstudio.mtl import diagnostics as dg
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl import values as vl
+from mtlstudio.mtl.lines import (BLANK, COMMENT, COMMENT_INFO, EOLS, STATEMENT, WS, Line, display_text,
+                                 index_blocks, make_line, no_gc, parse_general, parse_lf, physical_lines)
 
-BLANK, COMMENT, STATEMENT = "blank", "comment", "statement"
-
-_PHYS = re.compile(r"[^\r\n]*(?:\r\n|[\r\n])|[^\r\n]+")
-_WS = " \t\v\f"
-_EOLS = ("\n", "\r")
-_BLANK_INFO = (BLANK, None, None, "", None, ())
-_COMMENT_INFO = (COMMENT, None, None, "", None, ())
+__all__ = ["BLANK", "COMMENT", "STATEMENT", "Document", "EditError", "Line", "Material", "display_text", "no_gc",
+           "parse"]
 
 
 class EditError(ValueError):
     """An edit that was refused (unknown key, bad value, wrong arity...)."""
 
 
-class Line:
-    """One logical line: its raw text (with line ending) and what it says.
-
-    ``key`` is the canonical keyword of a known statement, ``None`` for an
-    unknown statement, blank line or comment.  ``value`` is the typed value
-    (``None`` when it has errors or the line is not a known statement).
-    """
-
-    __slots__ = ("raw", "lineno", "info")
-
-    def __init__(self, raw: str, lineno: int, info: tuple = None):
-        self.raw = raw
-        self.lineno = lineno
-        # (kind, keyword as written, canonical key, value text or None, value, problems);
-        # one tuple, shared by identical lines
-        self.info = info or _BLANK_INFO
-
-    kind = property(lambda self: self.info[0], doc="blank, comment or statement")
-    keyword = property(lambda self: self.info[1], doc="the keyword as written")
-    key = property(lambda self: self.info[2], doc="the canonical keyword of a known statement, else None")
-    value = property(lambda self: self.info[4], doc="the typed value, None when it has errors")
-    problems = property(lambda self: self.info[5], doc="(code, message, offset) findings of the value parser")
-
-    @property
-    def text(self) -> str:
-        """The value text: everything after the keyword, less comment and trailing blanks."""
-        t = self.info[3]
-        return self.split_layout()[3] if t is None else t
-
-    def __repr__(self):
-        return f"Line({self.lineno}, {self.raw!r})"
-
-    # -- layout ---------------------------------------------------------
-    def split_layout(self):
-        """``(indent, keyword, sep, value, trail, comment, eol)`` of the logical line."""
-        content, eol = _content_eol(self.raw)
-        body, comment = _split_comment(content)
-        stripped = body.lstrip(_WS)
-        indent = body[: len(body) - len(stripped)]
-        kw = re.match(r"\S*", stripped).group()
-        rest = stripped[len(kw):]
-        value = rest.lstrip(_WS)
-        sep = rest[: len(rest) - len(value)]
-        v2 = value.rstrip(_WS)
-        trail = value[len(v2):]
-        return indent, kw, sep, v2, trail, comment, eol
-
-    @property
-    def eol(self) -> str:
-        return _content_eol(self.raw)[1]
-
-    @property
-    def value_col(self) -> int:
-        indent, kw, sep, *_ = self.split_layout()
-        return len(indent) + len(kw) + len(sep) + 1
-
-
-def _content_eol(raw: str):
-    """Logical content (continuations joined with a space) and the final line ending."""
-    if raw.endswith("\r\n"):
-        content, eol = raw[:-2], "\r\n"
-    elif raw.endswith(("\n", "\r")):
-        content, eol = raw[:-1], raw[-1]
-    else:
-        content, eol = raw, ""
-    if "\\" in content and ("\n" in content or "\r" in content):
-        content = re.sub(r"\\(?:\r\n|\r|\n)", " ", content)
-    return content, eol
-
-
-def _split_comment(content: str):
-    """Split off an inline comment: a ``#`` at the start or after a blank."""
-    h = content.find("#")
-    while h > 0 and content[h - 1] not in _WS:
-        h = content.find("#", h + 1)
-    if h < 0:
-        return content, ""
-    # keep the blanks before the '#' with the comment
-    body = content[:h].rstrip(_WS)
-    return body, content[len(body):]
-
-
-def _physical_lines(text: str) -> list[str]:
-    if "\r" not in text:
-        parts = text.split("\n")
-        last = parts.pop()
-        out = [p + "\n" for p in parts]
-        if last:
-            out.append(last)
-        return out
-    return _PHYS.findall(text)
-
-
-_ROW_BY_CASE: dict[str, st.Statement | None] = {}  # keyword as written -> row (memo of BY_SPELLING)
-
-
-def _analyze(content: str) -> tuple:
-    """``(kind, keyword, key, text, value, problems)`` of one logical line's content.
-
-    The common shapes (three or one plain number for a colour, one number for
-    a scalar, a small integer, a name) take a fast path that checks the same
-    rules as the full parsers in ``values.py`` and falls back to them on
-    anything unusual.
-    """
-    body = content
-    if "#" in content:
-        body = _split_comment(content)[0]
-    parts = body.split()
-    if not parts:
-        return _COMMENT_INFO if content.lstrip(_WS).startswith("#") else _BLANK_INFO
-    kw = parts[0]
-    try:
-        row = _ROW_BY_CASE[kw]
-    except KeyError:
-        row = _ROW_BY_CASE[kw] = st.BY_SPELLING.get(kw.lower())
-    n = len(parts)
-    if row is None:
-        return (STATEMENT, kw, None, body.split(None, 1)[1].rstrip(_WS) if n > 1 else "", None, ())
-    form = row.form
-    if body.isascii() and "_" not in body:
-        try:
-            if form is st.COLOR and (n == 4 or n == 2):
-                a = float(parts[1])
-                if n == 4:
-                    b, c = float(parts[2]), float(parts[3])
-                else:
-                    b = c = a
-                t = a + b + c
-                if t - t == 0.0 and a >= 0.0 and b >= 0.0 and c >= 0.0:
-                    return (STATEMENT, kw, row.keyword, None, vl.Color((a, b, c)), ())
-            elif n == 2 and (form is st.SCALAR or form is st.OPACITY):
-                a = float(parts[1])
-                lo, hi = row.valid
-                if a - a == 0.0 and lo <= a <= hi:
-                    return (STATEMENT, kw, row.keyword, None, a if form is st.SCALAR else vl.Opacity(a), ())
-            elif n == 2 and form is st.INT and parts[1].isdigit():
-                a = int(parts[1])
-                if a <= row.valid[1]:
-                    return (STATEMENT, kw, row.keyword, None, a, ())
-        except ValueError:
-            pass
-    if form is st.NAME:
-        text = body.lstrip(_WS)[len(kw):].strip(_WS)
-        if text:
-            return (STATEMENT, kw, "newmtl", text, text, ())
-    else:
-        text = body.split(None, 1)[1].rstrip() if n > 1 else ""
-    value, problems = vl.PARSERS[form](text, row)
-    return (STATEMENT, kw, row.keyword, text, value, tuple(problems))
-
-
 class Document:
     """A parsed MTL file.  ``write()`` gives back the exact bytes."""
 
-    def __init__(self, lines: list[Line], *, bom: str = "", eol: str = "\n", binary_at=None):
+    def __init__(self, lines: list[Line], *, bom: str = "", eol: str = "\n", binary_at=None, blocks=None):
         self.lines = lines
         self.bom = bom
         self.eol = eol
         self.binary_at = binary_at  # (line, col) of the first NUL byte, or None
-        self._blocks = None  # [(newmtl line, its statement lines)], in file order
+        self._blocks = blocks  # [(newmtl line, its statement lines)], in file order (None: not built yet)
         self._statements = None  # id(newmtl line) -> its statement lines
 
     # -- reading ----------------------------------------------------------
@@ -216,7 +58,7 @@ class Document:
     def blocks(self) -> list[tuple[Line, list[Line]]]:
         """``(newmtl line, its statement lines)`` pairs in file order, for fast whole-file passes."""
         if self._blocks is None:
-            self._blocks = _index(self.lines)
+            self._blocks = index_blocks(self.lines)
         return self._blocks
 
     def _statements_of(self, head: Line) -> list[Line]:
@@ -244,13 +86,6 @@ class Document:
     def names(self) -> list[str]:
         return [m.name for m in self.materials]
 
-    @property
-    def diagnostics(self) -> list[dg.Diagnostic]:
-        """Everything the file says about itself (no file-system access)."""
-        from mtlstudio.mtl.check import check_document
-
-        return check_document(self)
-
     # -- structural edits -----------------------------------------------
     def _changed(self):
         n = 1
@@ -261,15 +96,15 @@ class Document:
         self._statements = None
 
     def _ends_with_eol(self) -> bool:
-        return not self.lines or self.lines[-1].raw.endswith(_EOLS)
+        return not self.lines or self.lines[-1].raw.endswith(EOLS)
 
     def _fix_final_eol(self, had_final_eol: bool):
         """After an edit, keep the file's 'no newline at end of file' style."""
         if self.lines:
             last = self.lines[-1]
-            if had_final_eol and not last.raw.endswith(_EOLS):
+            if had_final_eol and not last.raw.endswith(EOLS):
                 last.raw += self.eol
-            elif not had_final_eol and last.raw.endswith(_EOLS):
+            elif not had_final_eol and last.raw.endswith(EOLS):
                 last.raw = last.raw[: len(last.raw) - len(last.eol)]
                 if not last.raw:
                     self.lines.pop()
@@ -278,7 +113,7 @@ class Document:
     def _insert_lines(self, index: int, new: list[Line]):
         """Insert ``new`` (each ending with an eol) before ``lines[index]``."""
         had = self._ends_with_eol()
-        if index > 0 and not self.lines[index - 1].raw.endswith(_EOLS):
+        if index > 0 and not self.lines[index - 1].raw.endswith(EOLS):
             self.lines[index - 1].raw += self.eol
         self.lines[index:index] = new
         self._fix_final_eol(had)
@@ -287,13 +122,13 @@ class Document:
     def add_material(self, name: str) -> "Material":
         """Append ``newmtl name`` at the end of the file, after a blank line."""
         _check_name(name)
-        new = [_make_line(f"newmtl {name}{self.eol}", 0)]
+        new = [make_line(f"newmtl {name}{self.eol}", 0)]
         if self.lines and self.lines[-1].kind != BLANK:
-            new.insert(0, _make_line(self.eol, 0))
+            new.insert(0, make_line(self.eol, 0))
         self._insert_lines(len(self.lines), new)
         return self.materials[-1]
 
-    def _block(self, mat: "Material") -> tuple[int, int]:
+    def block_range(self, mat: "Material") -> tuple[int, int]:
         """Index range of the material's own lines: from its newmtl to the next
         newmtl, less a run of comments glued to the next newmtl (they describe
         the next material)."""
@@ -313,7 +148,7 @@ class Document:
         """Delete the material's block, with the comments glued above its newmtl
         (not the file's header comments)."""
         had = self._ends_with_eol()
-        start, end = self._block(mat)
+        start, end = self.block_range(mat)
         k = start
         while k > 0 and self.lines[k - 1].kind == COMMENT:
             k -= 1
@@ -329,9 +164,9 @@ class Document:
     def duplicate_material(self, mat: "Material", new_name: str) -> "Material":
         """Copy the material's block right after it, under ``new_name``."""
         _check_name(new_name)
-        start, end = self._block(mat)
-        copies = [_make_line(ln.raw, 0) for ln in self.lines[start:end]]
-        if not copies[-1].raw.endswith(_EOLS):
+        start, end = self.block_range(mat)
+        copies = [make_line(ln.raw, 0) for ln in self.lines[start:end]]
+        if not copies[-1].raw.endswith(EOLS):
             copies[-1].raw += self.eol
         self._insert_lines(end, copies)
         new = next(m for m in self.materials if m.head is copies[0])
@@ -340,13 +175,9 @@ class Document:
 
 
 def _check_name(name: str):
-    if not name or name != name.strip(_WS) or "\n" in name or "\r" in name:
+    if not name or name != name.strip(WS) or "\n" in name or "\r" in name:
         raise EditError(f"invalid material name {name!r}: it must be non-empty, one line, without "
                         "leading or trailing blanks")
-
-
-def _make_line(raw: str, lineno: int) -> Line:
-    return Line(raw, lineno, _analyze(_content_eol(raw)[0]))
 
 
 class Material:
@@ -391,7 +222,8 @@ class Material:
         return self.head.lineno
 
     # -- reading --------------------------------------------------------
-    def _find(self, key: str) -> Line | None:
+    def find_line(self, key: str) -> Line | None:
+        """The line that sets ``key`` (the last one, as look-ups read it), or None."""
         row = _row(key)
         found = None
         for ln in self.lines:
@@ -400,17 +232,17 @@ class Material:
         return found
 
     def get(self, key: str, default=None):
-        ln = self._find(key)
+        ln = self.find_line(key)
         return default if ln is None or ln.value is None else ln.value
 
     def __getitem__(self, key: str):
-        ln = self._find(key)
+        ln = self.find_line(key)
         if ln is None or ln.value is None:
             raise KeyError(key)
         return ln.value
 
     def __contains__(self, key: str) -> bool:
-        return self._find(key) is not None
+        return self.find_line(key) is not None
 
     def keys(self) -> list[str]:
         """Canonical keys of the known statements present, in file order, once each."""
@@ -457,7 +289,7 @@ class Material:
             text = vl.render_value(row, value)
         elif value is not None and row.form != st.NAME:  # the form as given, numbers in shortest form
             text = vl.normalize_numbers(text)
-        ln = self._find(key)
+        ln = self.find_line(key)
         if ln is not None:
             self._rerender(ln, text)
             return ln
@@ -481,11 +313,22 @@ class Material:
         doc._changed()
         return True
 
+    def append_verbatim(self, text: str) -> Line:
+        """Put a statement mtlstudio does not know after the material's last line, exactly as
+        given (USD -> MTL brings back what the export kept); one line, or ``EditError``."""
+        if "\n" in text or "\r" in text:
+            raise EditError(f"{text!r}: a statement is one line")
+        doc = self.doc
+        anchor = self.lines[-1] if self.lines else self.head
+        new = make_line(text + doc.eol, 0)
+        doc._insert_lines(doc.lines.index(anchor) + 1, [new])
+        return new
+
     def _rerender(self, ln: Line, text: str):
         indent, kw, sep, _old, trail, comment, eol = ln.split_layout()
         if not sep:
             sep = " "
-        new = _make_line(indent + kw + sep + text + trail + comment + eol, 0)
+        new = make_line(indent + kw + sep + text + trail + comment + eol, 0)
         # keep the node's identity so views stay valid
         for slot in Line.__slots__:
             if slot != "lineno":
@@ -498,7 +341,7 @@ class Material:
         doc = self.doc
         anchor = self.lines[-1] if self.lines else self.head
         indent = self.lines[0].split_layout()[0] if self.lines else ""
-        new = _make_line(f"{indent}{row.keyword} {text}{doc.eol}", 0)
+        new = make_line(f"{indent}{row.keyword} {text}{doc.eol}", 0)
         doc._insert_lines(doc.lines.index(anchor) + 1, [new])
         return new
 
@@ -508,108 +351,6 @@ def _row(key: str) -> st.Statement:
     if row is None:
         raise EditError(f"unknown statement '{key}'")
     return row
-
-
-def display_text(s: str) -> str:
-    """Text for humans and JSON: bytes that are not UTF-8 are read as Latin-1."""
-    return "".join(chr(ord(c) - 0xDC00) if "\udc80" <= c <= "\udcff" else c for c in s) \
-        if any("\udc80" <= c <= "\udcff" for c in s) else s
-
-
-@contextlib.contextmanager
-def no_gc():
-    """Pause the cyclic GC: parsing and indexing make about one object per line
-    and no cycles, and GC passes over a large heap would cost more than the work."""
-    was = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was:
-            gc.enable()
-
-
-def _index(lines: list[Line]) -> list[tuple[Line, list[Line]]]:
-    blocks = []
-    cur = None
-    with no_gc():
-        for ln in lines:
-            info = ln.info
-            if info[0] is not STATEMENT:
-                continue
-            if info[2] == "newmtl":
-                cur = []
-                blocks.append((ln, cur))
-            elif cur is not None:
-                cur.append(ln)
-    return blocks
-
-
-def _parse_lf(text: str) -> list[Line]:
-    """Fast path: LF line endings only and no continuations."""
-    contents = text.split("\n")
-    last = contents.pop()
-    lines: list[Line] = []
-    append = lines.append
-    analyze = _analyze
-    # Real files repeat lines a lot (`illum 2`, `Ka 0 0 0`, `d 1`): parse each
-    # distinct content once; values are immutable, so lines can share them.
-    memo: dict[str, tuple] = {}
-    memo_get = memo.get
-    blocks: list[tuple[Line, list[Line]]] = []  # the material index, built on the way
-    cur = None
-    lineno = 0
-    for lineno, content in enumerate(contents, 1):
-        info = memo_get(content)
-        if info is None:
-            info = memo[content] = analyze(content)
-        line = Line(content + "\n", lineno, info)
-        append(line)
-        if info[0] is STATEMENT:
-            if info[2] == "newmtl":
-                cur = []
-                blocks.append((line, cur))
-            elif cur is not None:
-                cur.append(line)
-    if last:
-        append(Line(last, lineno + 1, analyze(last)))
-        blocks = None  # let the index be rebuilt with the last line
-    return lines, blocks
-
-
-def _parse_general(phys: list[str]) -> list[Line]:
-    """Any line endings, ``\\`` continuations (joined with a space)."""
-    lines: list[Line] = []
-    append = lines.append
-    n = len(phys)
-    i = 0
-    lineno = 1
-    memo: dict[str, tuple] = {}
-    while i < n:
-        raw = phys[i]
-        content = _content_eol(raw)[0]
-        first = lineno
-        i += 1
-        lineno += 1
-        if content.endswith("\\") and not content.lstrip(_WS).startswith("#"):
-            pieces = [content[:-1]]
-            while i < n:
-                nxt = phys[i]
-                raw += nxt
-                c2 = _content_eol(nxt)[0]
-                i += 1
-                lineno += 1
-                if c2.endswith("\\"):
-                    pieces.append(c2[:-1])
-                    continue
-                pieces.append(c2)
-                break
-            content = " ".join(pieces)
-        info = memo.get(content)
-        if info is None:
-            info = memo[content] = _analyze(content)
-        append(Line(raw, first, info))
-    return lines
 
 
 def parse(data: bytes | str) -> Document:
@@ -630,21 +371,19 @@ def parse(data: bytes | str) -> Document:
     nul = text.find("\0")
     if nul >= 0:
         # a binary file: keep the bytes, read nothing
-        phys = _physical_lines(text)
+        phys = physical_lines(text)
         lines = []
         offset = 0
         for n, raw in enumerate(phys, 1):
             if binary_at is None and offset + len(raw) > nul:
                 binary_at = (n, nul - offset + 1)
             offset += len(raw)
-            lines.append(Line(raw, n, _COMMENT_INFO))
+            lines.append(Line(raw, n, COMMENT_INFO))
         return Document(lines, bom=bom, eol=eol, binary_at=binary_at)
 
     with no_gc():
         if "\r" not in text and "\\\n" not in text and not text.endswith("\\"):
-            lines, blocks = _parse_lf(text)
+            lines, blocks = parse_lf(text)
         else:
-            lines, blocks = _parse_general(_physical_lines(text)), None
-    doc = Document(lines, bom=bom, eol=eol)
-    doc._blocks = blocks
-    return doc
+            lines, blocks = parse_general(physical_lines(text)), None
+    return Document(lines, bom=bom, eol=eol, blocks=blocks)

@@ -22,8 +22,8 @@ def _clamp01(x: float) -> float:
 def effective_opacity(mat) -> tuple[float, list[tuple[str, str, object]]]:
     """``(opacity, notes)`` for a ``Material``; a note is ``(code, message, line)``."""
     notes = []
-    d_line = mat._find("d")
-    tr_line = mat._find("Tr")
+    d_line = mat.find_line("d")
+    tr_line = mat.find_line("Tr")
     d = d_line.value if d_line is not None else None
     tr = tr_line.value if tr_line is not None else None
     if d is not None:

@@ -292,6 +292,10 @@ class GLRenderer:
             vao.render(moderngl.TRIANGLES, vertices=3)
         return fbo, size
 
+    def encoded_framebuffer(self, size: tuple[int, int]):
+        """The framebuffer that ``display_texture`` drew into, for a GUI to copy from."""
+        return self._fbos[("encode", tuple(size))][0]
+
     def read_display(self, *, alpha: bool = True) -> np.ndarray:
         """The last render (``render(..., read=False)``) as uint8 sRGB pixels, encoded on the GPU:
         straight alpha (PNG, TIFF) or, with ``alpha=False``, over black (JPEG).  Row 0 at the top."""

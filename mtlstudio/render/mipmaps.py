@@ -2,7 +2,7 @@
 
 Mesa's llvmpipe builds a chain by rendering each level with a blit shader (1.5 ms for a
 384 x 384 texture on two cores, the largest cost of a textured thumbnail after decoding);
-``_mipmaps.chain`` makes the same 2 x 2 box chain, sRGB colour averaged in linear light, in
+``native_mipmaps.chain`` makes the same 2 x 2 box chain, sRGB colour averaged in linear light, in
 0.2 ms.  moderngl cannot define levels 1..n of a texture, so they are uploaded with
 ``glTexImage2D`` from GLVND's ``libOpenGL`` (it dispatches to the current context, EGL or GLX).
 Where either is missing the driver's ``glGenerateMipmap`` is used, as before.
@@ -13,12 +13,12 @@ from __future__ import annotations
 import ctypes
 
 try:
-    from mtlstudio.render import _mipmaps
+    from mtlstudio.render import native_mipmaps
 except ImportError:  # pragma: no cover - depends on the build
-    _mipmaps = None
+    native_mipmaps = None
 
 #: whether mipmap chains can be made on the CPU (the extension was built)
-NATIVE = _mipmaps is not None
+NATIVE = native_mipmaps is not None
 
 GL_TEXTURE_2D = 0x0DE1
 GL_TEXTURE_WIDTH = 0x1000
@@ -28,7 +28,7 @@ GL_UNSIGNED_BYTE = 0x1401
 
 def chain(pixels, width: int, height: int, srgb: bool) -> list[bytes]:
     """Levels 1, 2, ... 1 x 1 of an (h, w, 4) uint8 image (C-contiguous)."""
-    return _mipmaps.chain(pixels, width, height, srgb)
+    return native_mipmaps.chain(pixels, width, height, srgb)
 
 
 class LevelUploader:

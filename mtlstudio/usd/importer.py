@@ -209,14 +209,7 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> 
         for key, text in maps.items():
             m.set_text(key, text)
         for line in kept.get("unknown", ()):
-            _append_unknown(doc, m, line)
+            m.append_verbatim(line)
     write_atomic(out_path, doc.write())
     return warnings
 
-
-def _append_unknown(doc, mat, text: str):
-    """Put a statement mtlstudio does not know back after the material's last line, verbatim."""
-    from mtlstudio.mtl.document import _make_line
-
-    anchor = mat.lines[-1] if mat.lines else mat.head
-    doc._insert_lines(doc.lines.index(anchor) + 1, [_make_line(text + doc.eol, 0)])

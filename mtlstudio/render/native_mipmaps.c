@@ -1,5 +1,5 @@
 /*
- * _mipmaps: the mipmap chain of an 8-bit RGBA texture, made on the CPU (with the GIL released).
+ * native_mipmaps: the mipmap chain of an 8-bit RGBA texture, made on the CPU (with the GIL released).
  *
  * chain(pixels, width, height, srgb) -> [level 1 bytes, level 2 bytes, ..., the 1 x 1 level]
  *
@@ -112,10 +112,10 @@ static PyMethodDef methods[] = {
     {NULL, NULL, 0, NULL},
 };
 
-static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_mipmaps", "Mipmap chains made on the CPU.", -1,
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "native_mipmaps", "Mipmap chains made on the CPU.", -1,
                                     methods, NULL, NULL, NULL, NULL};
 
-PyMODINIT_FUNC PyInit__mipmaps(void) {
+PyMODINIT_FUNC PyInit_native_mipmaps(void) {
     make_tables();
     return PyModule_Create(&module);
 }

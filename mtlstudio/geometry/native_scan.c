@@ -1,5 +1,5 @@
 /*
- * _objscan: one pass over an OBJ file's bytes that reads the numbers of its v / vt / vn / f lines
+ * native_scan: one pass over an OBJ file's bytes that reads the numbers of its v / vt / vn / f lines
  * (the part of OBJ reading that numpy cannot do quickly) and hands everything else back to Python.
  *
  * scan(data) -> (v, vt, vn, corners, counts, face_rows, state) or None
@@ -375,10 +375,10 @@ static PyMethodDef methods[] = {
     {NULL, NULL, 0, NULL},
 };
 
-static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_objscan", "The OBJ number scanner (see obj.py).", -1,
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "native_scan", "The OBJ number scanner (see obj.py).", -1,
                                     methods, NULL, NULL, NULL, NULL};
 
-PyMODINIT_FUNC PyInit__objscan(void) {
+PyMODINIT_FUNC PyInit_native_scan(void) {
     make_tables();
     return PyModule_Create(&module);
 }
