@@ -10,9 +10,10 @@ Every file is written to a temporary name and renamed into place.
 from __future__ import annotations
 
 import os
-import tempfile
 
 import numpy as np
+
+from mtlstudio.fileio import atomic_output
 
 FORMATS = {".png": "png", ".exr": "exr", ".jpg": "jpg", ".jpeg": "jpg", ".tif": "tif", ".tiff": "tif"}
 
@@ -79,10 +80,7 @@ def write_image(path: str, rgba: np.ndarray) -> None:
             spec.attribute("Compression", "jpeg:95")
     spec.attribute("Software", "mtlstudio")
     spec.attribute("DateTime", "")  # same input, same bytes
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".render.", suffix=os.path.splitext(path)[1], dir=folder)
-    os.close(fd)
-    try:
+    with atomic_output(path) as tmp:
         out = oiio.ImageOutput.create(tmp)
         if out is None or not out.open(tmp, spec):
             raise OSError(f"{path}: cannot write: {oiio.geterror()}")
@@ -90,8 +88,3 @@ def write_image(path: str, rgba: np.ndarray) -> None:
         out.close()
         if not ok:
             raise OSError(f"{path}: cannot write: {oiio.geterror()}")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise

@@ -30,6 +30,9 @@ def _modules() -> dict[str, str]:
 
 
 MODULES = _modules()
+#: the C extensions (built from ``*.c`` beside the Python modules): imported like modules
+NATIVE = {os.path.relpath(os.path.join(d, n), os.path.dirname(PACKAGE))[:-2].replace(os.sep, ".")
+          for d, _, names in os.walk(PACKAGE) for n in names if n.endswith(".c")}
 TREES = {name: ast.parse(open(path, encoding="utf-8").read()) for name, path in MODULES.items()}
 
 
@@ -45,7 +48,7 @@ def _imports(name: str, tree) -> set[str]:
             if node.level:
                 parts = pkg.split(".")
                 base = ".".join(parts[: len(parts) - node.level + 1] + ([base] if base else []))
-            subs = {f"{base}.{a.name}" for a in node.names} & MODULES.keys()
+            subs = {f"{base}.{a.name}" for a in node.names} & (MODULES.keys() | NATIVE)
             found |= subs if len(subs) == len(node.names) else subs | {base}
     return {m for m in found if m in MODULES and m != name}
 

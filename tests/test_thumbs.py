@@ -11,6 +11,7 @@ import pytest
 from gl_helpers import gpu
 from golden_helpers import compare, read8
 from helpers import SAMPLES, STUDIO, corpus_params
+from mtlstudio import fileio
 from mtlstudio.batch import thumbs
 from mtlstudio.cli import main
 
@@ -102,9 +103,9 @@ def test_names_are_safe_and_collisions_reported(tmp_path, capsys):
 
 
 def test_safe_name_function():
-    assert thumbs.safe_name("") == "material"
-    assert thumbs.safe_name("NUL.txt") == "_NUL.txt"
-    assert thumbs.safe_name("...") == "material"
+    assert fileio.safe_name("") == "material"
+    assert fileio.safe_name("NUL.txt") == "_NUL.txt"
+    assert fileio.safe_name("...") == "material"
 
 
 def test_progress_bar_only_on_a_terminal():
@@ -205,8 +206,8 @@ def test_a_worker_that_dies_fails_only_its_jobs(tmp_path, monkeypatch):
 
     monkeypatch.setattr(thumbs, "run_job", waiting)
     opts.workers = 2
-    thumbs._worker_init(opts)
-    results = thumbs._run_jobs(jobs, opts, thumbs.Progress(len(jobs), io.StringIO()), worker=dying_worker)
+    thumbs.worker_init(opts)
+    results = thumbs.run_jobs(jobs, opts, thumbs.Progress(len(jobs), io.StringIO()), worker=dying_worker)
     failed = [r for r in results if not r.ok]
     assert len(failed) == 1 and failed[0].error == "its worker process stopped unexpectedly"
     assert sum(r.ok for r in results) == len(jobs) - 1

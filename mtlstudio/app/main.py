@@ -187,7 +187,7 @@ class Editor:
         from mtlstudio.geometry.model import get_mesh
 
         if name == "sphere":
-            from mtlstudio.batch.thumbs import sphere_segments, thumbnail_sphere
+            from mtlstudio.geometry.meshes import sphere_segments, thumbnail_sphere
 
             key = ("sphere", sphere_segments(size))
             if key not in self.meshes:

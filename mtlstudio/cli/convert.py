@@ -88,7 +88,8 @@ def _one(task):
 
 
 def run(args) -> int:
-    from mtlstudio.batch.thumbs import Progress, expand_inputs, next_free, safe_name
+    from mtlstudio.batch.inputs import Progress, expand_inputs
+    from mtlstudio.fileio import next_free, safe_name
 
     files, missing = expand_inputs(args.inputs)
     failed = 0

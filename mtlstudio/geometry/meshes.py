@@ -11,6 +11,7 @@ Triangles wind counter-clockwise seen from outside.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -149,3 +150,18 @@ def compute_tangents(positions, normals, uvs, indices) -> np.ndarray:
     T = np.where(ln > 1e-12, T / np.where(ln > 0, ln, 1), fallback / np.linalg.norm(fallback, axis=1, keepdims=True))
     w = np.where(np.einsum("ij,ij->i", np.cross(normals, T), B) < 0, -1.0, 1.0)
     return np.hstack([T, w[:, None]])
+
+
+def sphere_segments(size: int) -> int:
+    """The fewest sphere segments whose silhouette stays within a quarter pixel of a circle at this
+    image size with the default camera (48 at 256 pixels), between 16 and 128."""
+    r_px = 0.43 * size  # the sphere's radius on screen
+    seg = math.pi / math.acos(max(-1.0, 1.0 - 0.25 / max(r_px, 1.0)))
+    return int(min(128, max(16, 8 * math.ceil(seg / 8))))
+
+
+def thumbnail_sphere(size: int):
+    """The unit sphere tessellated for the thumbnail size (see ``sphere_segments``; at most the
+    128 x 64 of ``render``).  Fewer triangles draw much faster on a software rasteriser."""
+    seg = sphere_segments(size)
+    return sphere(seg, seg // 2)

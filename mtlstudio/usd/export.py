@@ -225,7 +225,7 @@ class _Author:
             if self.usdz and not _inside(path, self.out_dir):
                 folder = os.path.join(self.out_dir, "textures")
                 os.makedirs(folder, exist_ok=True)
-                from mtlstudio.batch.thumbs import next_free
+                from mtlstudio.fileio import next_free
 
                 ext = os.path.splitext(path)[1].lower()
                 convert = ext not in USDZ_IMAGE_FORMATS

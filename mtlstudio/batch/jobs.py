@@ -1,0 +1,240 @@
+"""The worker side of a thumbnail batch: one job (a material or a model) to one image.
+
+Each worker process keeps one GL context, its program cache and its texture cache for the whole
+batch (``STATE``).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mtlstudio.geometry.meshes import thumbnail_sphere
+from mtlstudio.mtl.document import display_text
+
+
+#: the camera of model thumbnails: a three-quarter view from above, distance 3 (frames the unit sphere)
+MODEL_CAMERA = tuple(3.0 * c / np.linalg.norm((1.6, 1.1, 2.2)) for c in (1.6, 1.1, 2.2))
+
+
+@dataclass
+class Options:
+    size: int = 256
+    mesh: str = "sphere"
+    fmt: str = "png"
+    sheet: bool = False
+    lights: tuple = ()
+    ambient: tuple = (0.1, 0.1, 0.1)
+    msaa: int = 1
+    allow_outside: bool = False
+    workers: int = 1
+
+
+@dataclass
+class Job:
+    kind: str  # "material" | "model"
+    source: str  # the .mtl or .obj
+    out: str
+    index: int = 0  # material index in the .mtl
+    want_tile: bool = False  # return the display tile for a contact sheet
+
+
+@dataclass
+class Result:
+    job: Job
+    ok: bool
+    warnings: list = field(default_factory=list)
+    error: str | None = None
+    where: str = ""  # ":line:col" of an error in the input, when known
+    tile: np.ndarray | None = None
+
+
+# -- the worker side ------------------------------------------------------------------
+_STATE: dict = {}
+
+
+#: the GIL switch interval of a thumbnail worker (seconds; Python's default is 0.005)
+SWITCH_INTERVAL = 0.0005
+
+
+def worker_init(opts: Options):
+    if opts.workers > 1:
+        # one rasteriser thread per worker: the workers already use every core
+        os.environ.setdefault("LP_NUM_THREADS", "1")
+    # texture threads hand the GIL back and forth many times per JPEG (Pillow's reading, numpy's
+    # copies); at the default 5 ms switch interval each hand-over can wait that long behind the
+    # OBJ parse on the main thread (a 4.6 ms decode took 12 ms in a model's batch step)
+    sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL))
+    _STATE.clear()
+    _STATE["opts"] = opts
+    _STATE["docs"] = {}
+    _STATE["loaders"] = {}
+    _STATE["meshes"] = {}
+
+
+def reset_caches() -> None:
+    """Forget loaded documents and textures (GPU copies too); the GL context and programs stay."""
+    from mtlstudio.render import shared_gpu_renderer
+
+    _STATE["docs"].clear()
+    _STATE["loaders"].clear()
+    shared_gpu_renderer().release_textures()
+
+
+def _loader(folder: str):
+    from mtlstudio.render.textures import TextureLoader
+    from mtlstudio.mtl.resolver import FileResolver
+
+    opts = _STATE["opts"]
+    ld = _STATE["loaders"].get(folder)
+    if ld is None:
+        if len(_STATE["loaders"]) >= 8:  # a new folder: forget the textures of the old ones
+            reset_caches()
+        ld = _STATE["loaders"][folder] = TextureLoader(FileResolver(folder, allow_outside=opts.allow_outside),
+                                                       max_size=max(256, 2 * opts.size))
+    return ld
+
+
+def _doc(path: str):
+    from mtlstudio.mtl.document import parse
+
+    doc = _STATE["docs"].get(path)
+    if doc is None:
+        with open(path, "rb") as f:
+            doc = _STATE["docs"][path] = parse(f.read())
+    return doc
+
+
+def _scene(camera):
+    from mtlstudio.render import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene, sanitize_light
+
+    opts = _STATE["opts"]
+    lights = tuple(sanitize_light(lt)[0] for lt in (opts.lights or DEFAULT_LIGHTS))
+    return Scene(lights, tuple(max(0.0, a) for a in (opts.ambient or DEFAULT_AMBIENT)), Camera(camera))
+
+
+def _material_job(job: Job) -> Result:
+    from mtlstudio.render import Settings, preview_material, shared_gpu_renderer
+    from mtlstudio.geometry.model import get_mesh
+
+    opts = _STATE["opts"]
+    doc = _doc(job.source)
+    mat = doc.materials[job.index]
+    mesh = _STATE["meshes"].get(opts.mesh)
+    if mesh is None:
+        mesh = _STATE["meshes"][opts.mesh] = thumbnail_sphere(opts.size) if opts.mesh == "sphere" else \
+            get_mesh(opts.mesh)
+    pm = preview_material(mat)
+    r = shared_gpu_renderer()
+    img = r.render(pm, _scene((0.0, 0.0, 3.0)), mesh, Settings(size=opts.size, msaa=opts.msaa),
+                   _loader(os.path.dirname(os.path.abspath(job.source))), read=opts.fmt == "exr")
+    return _finish(job, img, list(pm.notes) + r.warnings, r)
+
+
+def _pool():
+    """The worker's texture-reading threads (started on first use): two in a single process, so
+    that a large JPEG decodes beside the small ones while the OBJ is parsed; one per worker when
+    several workers already share the cores."""
+    pool = _STATE.get("pool")
+    if pool is None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        pool = _STATE["pool"] = ThreadPoolExecutor(max_workers=1 if _STATE["opts"].workers > 1 else 2,
+                                                   thread_name_prefix="mtlstudio-textures")
+    return pool
+
+
+def _model_materials(obj_path: str, libs: list[str]):
+    """``({name: (PreviewMaterial, material, library folder)}, warnings)`` of an OBJ's libraries;
+    the first library that defines a name wins."""
+    from mtlstudio.mtl.check import check_document
+    from mtlstudio.geometry.obj import read_mtllibs
+    from mtlstudio.render import preview_material
+
+    docs, warnings = read_mtllibs(obj_path, libs)
+    warnings = [f"{w}; default material used" for w in warnings]
+    materials = {}
+    for doc, path in docs:
+        errors = [d for d in check_document(doc) if d.is_error]
+        if errors:
+            warnings.append(f"mtllib '{display_text(os.path.basename(path))}' has {len(errors)} error(s); its "
+                            "readable materials are used")
+        for m in doc.materials:
+            if m.name not in materials:
+                materials[m.name] = (preview_material(m), m, os.path.dirname(path))
+    return materials, warnings
+
+
+def _model_job(job: Job) -> Result:
+    from mtlstudio.geometry.obj import scan_statements
+    from mtlstudio.render import PreviewMaterial, Settings, shared_gpu_renderer
+    from mtlstudio.render.features import used_maps
+    from mtlstudio.geometry.model import load_model
+
+    opts = _STATE["opts"]
+    r = shared_gpu_renderer()
+    scene, settings = _scene(MODEL_CAMERA), Settings(size=opts.size, msaa=opts.msaa)
+    folder = os.path.dirname(os.path.abspath(job.source))
+    with open(job.source, "rb") as f:
+        data = f.read()
+    # a quick look at the mtllib / usemtl lines, to read the textures while the geometry is parsed
+    libs = scan_statements(data, b"mtllib")
+    materials, lib_warnings = _model_materials(job.source, libs)
+    used = set(scan_statements(data, b"usemtl"))
+    wanted: dict = {}  # library folder -> its texture slots (names are relative to the library's folder)
+    for name, (pm, _, mfolder) in materials.items():
+        if name in used:
+            wanted.setdefault(mfolder, []).extend(pm.maps[key] for key in used_maps(r.features_for(pm, scene, settings))
+                                                  if key in pm.maps)
+    for mfolder, slots in wanted.items():
+        _loader(mfolder).prefetch(slots, _pool())
+    model = load_model(job.source, data=data)
+    if model.mtllibs != libs:  # the look ahead missed something (a continued line): read them again
+        materials, lib_warnings = _model_materials(job.source, model.mtllibs)
+    warnings = list(model.warnings) + lib_warnings
+    parts = []
+    for name, mesh in model.parts:
+        if name in materials:
+            pm, m, mfolder = materials[name]
+            warnings += [f"material '{m.display_name}': {n}" for n in pm.notes]
+            parts.append((pm, mesh, _loader(mfolder)))
+        else:
+            if name is not None:
+                warnings.append(f"usemtl '{display_text(name)}' is not in any mtllib; default material used")
+            parts.append((PreviewMaterial(), mesh, _loader(folder)))
+    try:
+        img = r.render_parts(parts, scene, settings, read=opts.fmt == "exr")
+        return _finish(job, img, warnings + r.warnings, r)
+    finally:
+        for _, mesh, _ in parts:
+            r.forget(mesh)
+
+
+def _finish(job: Job, img, warnings, renderer) -> Result:
+    """Write the image: EXR from the float read-back; PNG / TIFF / JPEG encoded on the GPU."""
+    from mtlstudio.images import write_image
+
+    if img is None:
+        img = renderer.read_display(alpha=_STATE["opts"].fmt != "jpg")
+    os.makedirs(os.path.dirname(os.path.abspath(job.out)), exist_ok=True)
+    write_image(job.out, img)
+    tile = None
+    if job.want_tile:
+        tile = img if img.shape[-1] == 4 else np.concatenate([img, np.full(img.shape[:2] + (1,), 255, np.uint8)],
+                                                             axis=-1)
+    return Result(job, True, warnings, tile=tile)
+
+
+def run_job(job: Job) -> Result:
+    from mtlstudio.geometry.obj import ObjError
+
+    try:
+        return _material_job(job) if job.kind == "material" else _model_job(job)
+    except ObjError as e:
+        return Result(job, False, error=e.message, where=f":{e.line}:{e.col}")
+    except Exception as e:  # one bad input never stops the batch
+        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        return Result(job, False, error=msg)
