@@ -2,6 +2,7 @@
 
 from mtlstudio.mtl.document import Document, EditError, Line, Material, parse
 from mtlstudio.mtl.values import Color, Opacity, TextureMap
+from mtlstudio.version import VERSION
 
 __all__ = ["Color", "Document", "EditError", "Line", "Material", "Opacity", "TextureMap", "parse"]
-__version__ = "0.1.0"
+__version__ = VERSION

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 
-from mtlstudio.render import preview_material
 from mtlstudio.render.scene import replace_settings
 from mtlstudio.mtl.statements import BY_KEYWORD, ILLUM_MODELS
 from mtlstudio.app.state import AppState
@@ -116,7 +115,8 @@ class Editor:
         if self.renderer is None or st.material is None:
             imgui.text("no material")
             return
-        from mtlstudio.render import Scene
+        from mtlstudio.render.pipeline import prepare_material, prepare_scene
+        from mtlstudio.render.scene import Scene
         from mtlstudio.render.textures import TextureLoader
         from mtlstudio.mtl.resolver import FileResolver
 
@@ -125,8 +125,8 @@ class Editor:
         if getattr(self, "_loader_path", None) != st.path:  # textures relative to the library's folder
             self._loader = TextureLoader(FileResolver(os.path.dirname(os.path.abspath(st.path))))
             self._loader_path = st.path
-        pm = preview_material(st.material)
-        scene = Scene(tuple(st.lights), st.ambient, st.camera())
+        pm = prepare_material(st.material)[0]
+        scene = prepare_scene(Scene(tuple(st.lights), st.ambient, st.camera()))[0]
         if st.split:  # the same material under both specular models, side by side
             size = int(max(64, min(avail.x / 2 - 8, avail.y - 30, 1024)))
         settings = replace_settings(st.settings, size=size)

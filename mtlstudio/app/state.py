@@ -67,10 +67,11 @@ class AppState:
         each part with its own material from the library as edited (the first of a repeated name;
         the default material where the library has none), or, with ``own_materials`` off, every
         part with the selected material."""
-        from mtlstudio.render import PreviewMaterial, preview_material
+        from mtlstudio.render.material import PreviewMaterial
+        from mtlstudio.render.pipeline import prepare_material
 
         if not self.own_materials and self.material is not None:
-            pm = preview_material(self.material)
+            pm = prepare_material(self.material)[0]
             return [(pm, mesh) for _, mesh in parts]
         by_name: dict = {}
         for m in self.materials:
@@ -83,7 +84,7 @@ class AppState:
                 out.append((PreviewMaterial(), mesh))
                 continue
             if name not in previews:
-                previews[name] = preview_material(m)
+                previews[name] = prepare_material(m)[0]
             out.append((previews[name], mesh))
         return out
 

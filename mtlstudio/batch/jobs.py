@@ -77,7 +77,7 @@ def worker_init(opts: Options):
 
 def reset_caches() -> None:
     """Forget loaded documents and textures (GPU copies too); the GL context and programs stay."""
-    from mtlstudio.render import shared_gpu_renderer
+    from mtlstudio.render.pipeline import shared_gpu_renderer
 
     _STATE["docs"].clear()
     _STATE["loaders"].clear()
@@ -109,16 +109,17 @@ def _doc(path: str):
 
 
 def _scene(camera):
-    from mtlstudio.render import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene, sanitize_light
+    from mtlstudio.render.pipeline import prepare_scene
+    from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene
 
-    opts = _STATE["opts"]
-    lights = tuple(sanitize_light(lt)[0] for lt in (opts.lights or DEFAULT_LIGHTS))
-    return Scene(lights, tuple(max(0.0, a) for a in (opts.ambient or DEFAULT_AMBIENT)), Camera(camera))
+    opts = _STATE["opts"]  # (the command line has checked the light specs: nothing to warn about)
+    return prepare_scene(Scene(opts.lights or DEFAULT_LIGHTS, opts.ambient or DEFAULT_AMBIENT, Camera(camera)))[0]
 
 
 def _material_job(job: Job) -> Result:
-    from mtlstudio.render import Settings, preview_material, shared_gpu_renderer
     from mtlstudio.geometry.model import get_mesh
+    from mtlstudio.render.pipeline import prepare_material, shared_gpu_renderer
+    from mtlstudio.render.scene import Settings
 
     opts = _STATE["opts"]
     doc = _doc(job.source)
@@ -127,11 +128,11 @@ def _material_job(job: Job) -> Result:
     if mesh is None:
         mesh = _STATE["meshes"][opts.mesh] = thumbnail_sphere(opts.size) if opts.mesh == "sphere" else \
             get_mesh(opts.mesh)
-    pm = preview_material(mat)
+    pm, warnings = prepare_material(mat)
     r = shared_gpu_renderer()
     img = r.render(pm, _scene((0.0, 0.0, 3.0)), mesh, Settings(size=opts.size, msaa=opts.msaa),
                    _loader(os.path.dirname(os.path.abspath(job.source))), read=opts.fmt == "exr")
-    return _finish(job, img, list(pm.notes) + r.warnings, r)
+    return _finish(job, img, warnings + r.warnings, r)
 
 
 def _pool():
@@ -152,7 +153,7 @@ def _model_materials(obj_path: str, libs: list[str]):
     the first library that defines a name wins."""
     from mtlstudio.mtl.check import check_document
     from mtlstudio.geometry.obj import read_mtllibs
-    from mtlstudio.render import preview_material
+    from mtlstudio.render.pipeline import prepare_material
 
     docs, warnings = read_mtllibs(obj_path, libs)
     warnings = [f"{w}; default material used" for w in warnings]
@@ -164,13 +165,15 @@ def _model_materials(obj_path: str, libs: list[str]):
                             "readable materials are used")
         for m in doc.materials:
             if m.name not in materials:
-                materials[m.name] = (preview_material(m), m, os.path.dirname(path))
+                materials[m.name] = (prepare_material(m)[0], m, os.path.dirname(path))
     return materials, warnings
 
 
 def _model_job(job: Job) -> Result:
     from mtlstudio.geometry.obj import scan_statements
-    from mtlstudio.render import PreviewMaterial, Settings, shared_gpu_renderer
+    from mtlstudio.render.material import PreviewMaterial
+    from mtlstudio.render.pipeline import shared_gpu_renderer
+    from mtlstudio.render.scene import Settings
     from mtlstudio.render.features import used_maps
     from mtlstudio.geometry.model import load_model
 

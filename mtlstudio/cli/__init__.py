@@ -12,9 +12,9 @@ import importlib
 import os
 import sys
 
-from mtlstudio import __version__
 from mtlstudio.cli.common import UsageError
 from mtlstudio.mtl.document import no_gc
+from mtlstudio.version import VERSION
 
 #: the commands in the order ``--help`` lists them; each is the module ``mtlstudio.cli.<name>``
 COMMANDS = ("check", "dump", "render", "thumbs", "edit", "convert", "bench", "set")
@@ -26,7 +26,7 @@ def _command(name: str):
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="mtlstudio", description="Material authoring for Wavefront MTL files.")
-    p.add_argument("--version", action="version", version=f"mtlstudio {__version__}")
+    p.add_argument("--version", action="version", version=f"mtlstudio {VERSION}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         _command(name).add_parser(sub)

@@ -186,7 +186,7 @@ def run(size: int = 256, *, quick: bool = False, ss: int = 8, frames: int | None
     """Measure every knob: the rows (coarsest setting first within each knob) and the ground truths
     (``"default"``, and ``"filtering"`` for the textured material)."""
     from mtlstudio.mtl import resolver
-    from mtlstudio.render import shared_gpu_renderer
+    from mtlstudio.render.pipeline import shared_gpu_renderer
     from mtlstudio.render.reference import ReferenceRenderer
 
     frames = frames or (5 if quick else 15)

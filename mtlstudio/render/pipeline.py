@@ -1,0 +1,73 @@
+"""The one path from a material to an image: every caller (``render``, thumbnails, the editor, the
+accuracy report) prepares its material and scene here, so each gets the same clamping and warnings.
+
+* ``prepare_material``: a ``Material`` view (or a hand-built ``PreviewMaterial``) as the preview
+  reads it, with what a renderer cannot use clamped, and a warning for each change;
+* ``prepare_scene``: lights and ambient light sanitised the same way;
+* ``render_material``: both, then one render through the GPU (or the float64 reference).
+"""
+
+from __future__ import annotations
+
+import os
+
+from mtlstudio.render.material import PreviewMaterial, preview_material, sanitize_material
+from mtlstudio.render.scene import Scene, sanitize_light
+
+_GPU = None
+
+
+def shared_gpu_renderer():
+    """One GL renderer per process (one context, one program cache)."""
+    global _GPU
+    if _GPU is None:
+        from mtlstudio.render.gpu import GLRenderer
+
+        _GPU = GLRenderer()
+    return _GPU
+
+
+def prepare_material(material) -> tuple[PreviewMaterial, list[str]]:
+    """``(PreviewMaterial, warnings)`` for a ``Material`` view or a ``PreviewMaterial``."""
+    pm = material if isinstance(material, PreviewMaterial) else preview_material(material)
+    pm, notes = sanitize_material(pm)
+    return pm, list(pm.notes) + notes
+
+
+def prepare_scene(scene: Scene) -> tuple[Scene, list[str]]:
+    """``(Scene, warnings)``: every light sanitised, negative ambient light clamped to 0."""
+    warnings = []
+    lights = []
+    for lt in scene.lights:
+        lt2, notes = sanitize_light(lt)
+        lights.append(lt2)
+        warnings += notes
+    if min(scene.ambient) < 0:
+        warnings.append("negative ambient light clamped to 0")
+    return Scene(tuple(lights), tuple(max(0.0, a) for a in scene.ambient), scene.camera), warnings
+
+
+def render_material(material, folder: str, mesh, scene: Scene, settings, *, reference: bool = False,
+                    renderer=None):
+    """Render a ``Material`` view (or a ``PreviewMaterial``).  ``folder`` is where its textures are
+    looked up.  Negative or non-finite values are clamped here, with a warning for each.
+
+    Returns ``(image, warnings)``: a float (size, size, 4) premultiplied linear image, row 0 at the top.
+    """
+    from mtlstudio.mtl.resolver import FileResolver
+    from mtlstudio.render.textures import TextureLoader
+
+    pm, warnings = prepare_material(material)
+    scene, notes = prepare_scene(scene)
+    warnings += notes
+    if renderer is None:
+        if reference:
+            from mtlstudio.render.reference import ReferenceRenderer
+
+            renderer = ReferenceRenderer()
+        else:
+            renderer = shared_gpu_renderer()
+    loader = TextureLoader(FileResolver(os.path.abspath(folder)))
+    image = renderer.render(pm, scene, mesh, settings, loader)
+    warnings += renderer.warnings
+    return image, warnings
