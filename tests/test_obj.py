@@ -1,4 +1,7 @@
-"""The OBJ reader: the vectorised path against the careful line-by-line one, and its errors."""
+"""The OBJ reader: the native scanner's quick path against the careful line-by-line parser, and its errors.
+
+(The numpy scanner that stood between them is gone: where no C compiler built the native scanner,
+every file is read by the careful parser.)"""
 
 from __future__ import annotations
 
@@ -11,12 +14,13 @@ from hypothesis import strategies as st
 
 from helpers import corpus_params
 from mtlstudio.geometry import obj
-from mtlstudio.geometry.obj import ObjError, _Irregular, _parse_careful, _parse_fast, parse_obj
+from mtlstudio.geometry.obj import ObjError, parse_obj
+from mtlstudio.geometry.obj_careful import parse_careful
+from mtlstudio.geometry.obj_fast import parse_fast
+from mtlstudio.geometry.obj_model import Irregular
 
-#: both vectorised readings: numpy's, and the native scanner's where it was built
-SCANNERS = [pytest.param(False, id="numpy"),
-            pytest.param(True, id="native", marks=pytest.mark.skipif(
-                not obj.NATIVE, reason="the native OBJ scanner was not built (no C compiler at install)"))]
+NEEDS_NATIVE = pytest.mark.skipif(not obj.NATIVE, reason="the native OBJ scanner was not built (no C compiler at "
+                                                         "install)")
 
 
 def same(a, b):
@@ -63,19 +67,19 @@ CASES = {
 }
 
 
-def _fast_or_careful(data, native):
+def _fast_or_careful(data):
     try:
-        return _parse_fast(data, native=native)
-    except _Irregular:
-        return _parse_careful(data)  # the fast path declined: parse_obj uses the careful one
+        return parse_fast(data)
+    except Irregular:
+        return parse_careful(data)  # the fast path declined: parse_obj uses the careful one
 
 
-@pytest.mark.parametrize("native", SCANNERS)
+@NEEDS_NATIVE
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_fast_and_careful_agree(name, native):
+def test_fast_and_careful_agree(name):
     data = CASES[name]
-    careful = _parse_careful(data)
-    same(_fast_or_careful(data, native), careful)
+    careful = parse_careful(data)
+    same(_fast_or_careful(data), careful)
     same(parse_obj(data), careful)
 
 
@@ -86,7 +90,7 @@ def test_native_scanner_reads_the_common_cases():
     for name in ("triangles", "negative", "mixed formats", "vt widths", "materials", "groups", "indent and blanks",
                  "crlf", "latin1 name", "interleaved runs", "four numbers", "comments after numbers", "number forms",
                  "tabs and lone cr", "extra words", "keywords alike", "utf8 names"):
-        _parse_fast(CASES[name], native=True)
+        parse_fast(CASES[name])
 
 
 _NUMBER = st.one_of(
@@ -108,10 +112,10 @@ def test_native_numbers_are_pythons_floats(words):
     except ValueError:
         want = None
     if want is None or not all(np.isfinite(want)):
-        with pytest.raises(_Irregular):
-            _parse_fast(data, native=True)
+        with pytest.raises(Irregular):
+            parse_fast(data)
         return
-    got = _parse_fast(data, native=True).vertices[0].tolist()
+    got = parse_fast(data).vertices[0].tolist()
     assert [np.float64(x).tobytes() for x in got] == [np.float64(x).tobytes() for x in want]  # -0.0 too
 
 
@@ -122,31 +126,30 @@ _LINES = st.sampled_from([
     b"f 1 2 3 1", b" f 3 2 1", b"f 1 2", b"v 1 x 0", b"f 9 9 9"])
 
 
-@given(st.lists(_LINES, max_size=30), st.sampled_from([b"\n", b"\r\n", b"\r"]), st.booleans(), st.booleans())
+@NEEDS_NATIVE
+@given(st.lists(_LINES, max_size=30), st.sampled_from([b"\n", b"\r\n", b"\r"]), st.booleans())
 @settings(max_examples=300, deadline=None)
-def test_fast_and_careful_agree_on_random_files(lines, eol, final_eol, native):
+def test_fast_and_careful_agree_on_random_files(lines, eol, final_eol):
     """Whatever the fast path accepts, it reads as the careful parser does."""
-    if native and not obj.NATIVE:
-        native = False
     data = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n" + eol.join(lines) + (eol if final_eol else b"")
     try:
-        careful = _parse_careful(data)
+        careful = parse_careful(data)
     except ObjError:
-        with pytest.raises((ObjError, _Irregular)):
-            _parse_fast(data, native=native)
+        with pytest.raises((ObjError, Irregular)):
+            parse_fast(data)
         return
     try:
-        fast = _parse_fast(data, native=native)
-    except _Irregular:
+        fast = parse_fast(data)
+    except Irregular:
         return
     same(fast, careful)
 
 
-@pytest.mark.parametrize("native", SCANNERS)
+@NEEDS_NATIVE
 @pytest.mark.parametrize("path", corpus_params("**/*.obj"))
-def test_corpus_fast_path(path, native):
+def test_corpus_fast_path(path):
     data = open(path, "rb").read()
-    same(_parse_fast(data, native=native), _parse_careful(data))
+    same(parse_fast(data), parse_careful(data))
 
 
 def test_values():
@@ -174,7 +177,7 @@ def test_errors_name_the_line(data, line, col, message):
 
 
 def test_mtllib_names_several_files_or_one_with_a_space(tmp_path):
-    from mtlstudio.geometry.obj import read_mtllibs
+    from mtlstudio.mtl.library import read_mtllibs
 
     for name in ("a.mtl", "b.mtl", "my lib.mtl"):
         (tmp_path / name).write_bytes(f"newmtl {name[0]}\n".encode())
@@ -182,3 +185,25 @@ def test_mtllib_names_several_files_or_one_with_a_space(tmp_path):
     docs, warnings = read_mtllibs(obj, ["a.mtl b.mtl", "my lib.mtl", "c.mtl a.mtl"])
     assert [os.path.basename(p) for _, p in docs] == ["a.mtl", "b.mtl", "my lib.mtl", "a.mtl"]
     assert warnings == ["mtllib 'c.mtl': cannot read (No such file or directory)"]
+
+
+def test_mtllib_outside_the_objs_folder_is_not_read_unless_allowed(tmp_path):
+    from mtlstudio.mtl.library import read_mtllibs
+
+    (tmp_path / "outside").mkdir()
+    (tmp_path / "outside" / "x.mtl").write_bytes(b"newmtl secret\n")
+    (tmp_path / "asset").mkdir()
+    obj = str(tmp_path / "asset" / "m.obj")
+    docs, warnings = read_mtllibs(obj, ["../outside/x.mtl"])
+    assert docs == [] and warnings == ["mtllib '../outside/x.mtl': it leaves the OBJ's folder; it is not read "
+                                       "(use --allow-outside to read it)"]
+    docs, warnings = read_mtllibs(obj, ["../outside/x.mtl"], allow_outside=True)
+    assert [d.materials[0].name for d, _ in docs] == ["secret"] and warnings == []
+
+
+def test_mtllib_that_is_a_fifo_is_not_read(tmp_path):
+    from mtlstudio.mtl.library import read_mtllibs
+
+    os.mkfifo(tmp_path / "lib.mtl")
+    docs, warnings = read_mtllibs(str(tmp_path / "m.obj"), ["lib.mtl"])
+    assert docs == [] and warnings == ["mtllib 'lib.mtl': cannot read (not a regular file)"]

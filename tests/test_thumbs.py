@@ -162,7 +162,7 @@ def test_golden_metric_catches_a_change(tmp_path):
 
 def _model_with_library_elsewhere(tmp_path):
     """models/m.obj names ../mats/lib.mtl and ../mats2/lib.mtl, whose textures are relative to
-    each library's own folder."""
+    each library's own folder (outside the OBJ's folder: read with --allow-outside only)."""
     import shutil
 
     (tmp_path / "models").mkdir()
@@ -179,7 +179,7 @@ def _model_with_library_elsewhere(tmp_path):
 
 def test_textures_are_found_next_to_a_library_in_another_folder(tmp_path, capsys):
     obj = _model_with_library_elsewhere(tmp_path)
-    assert run(str(obj), "-o", str(tmp_path / "out"), "--size", "32") == 0
+    assert run(str(obj), "-o", str(tmp_path / "out"), "--size", "32", "--allow-outside") == 0
     err = capsys.readouterr().err
     assert "c.png" not in err and "d.png" not in err and "fallback" not in err  # read, not the checker
     img = read8(str(tmp_path / "out" / "m.png"))

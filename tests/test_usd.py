@@ -377,7 +377,7 @@ def test_obj_textures_resolve_against_their_library_folder(tmp_path):
     obj = _model_with_library_elsewhere(tmp_path)
     out = tmp_path / "out" / "m.usda"
     out.parent.mkdir()
-    report = convert_obj(str(obj), str(out))
+    report = convert_obj(str(obj), str(out), allow_outside=True)
     assert not [w for w in report.warnings if ".png" in w], report.warnings
     assert validate(str(out)) == []
     text = out.read_text(encoding="utf-8")

@@ -48,11 +48,12 @@ class AppState:
         """Open an MTL library, or an OBJ: then its first mtllib, with the model in the viewport."""
         model = None
         if path and path.lower().endswith(".obj"):
-            from mtlstudio.geometry.obj import mtllib_paths, parse_obj
+            from mtlstudio.geometry.obj import parse_obj
+            from mtlstudio.mtl.library import library_paths
 
             with open(path, "rb") as f:
                 libs = parse_obj(f.read()).mtllibs
-            found = [p for _, p in mtllib_paths(path, libs) if os.path.isfile(p)]
+            found = [p for _, p, _ in library_paths(path, libs) if p is not None]
             if not found:
                 raise FileNotFoundError(f"{path}: it names no material library that exists")
             model, path = os.path.abspath(path), found[0]

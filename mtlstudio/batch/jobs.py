@@ -152,10 +152,10 @@ def _model_materials(obj_path: str, libs: list[str]):
     """``({name: (PreviewMaterial, material, library folder)}, warnings)`` of an OBJ's libraries;
     the first library that defines a name wins."""
     from mtlstudio.mtl.check import check_document
-    from mtlstudio.geometry.obj import read_mtllibs
+    from mtlstudio.mtl.library import read_mtllibs
     from mtlstudio.render.pipeline import prepare_material
 
-    docs, warnings = read_mtllibs(obj_path, libs)
+    docs, warnings = read_mtllibs(obj_path, libs, allow_outside=_STATE["opts"].allow_outside)
     warnings = [f"{w}; default material used" for w in warnings]
     materials = {}
     for doc, path in docs:

@@ -22,6 +22,10 @@ from dataclasses import dataclass
 
 OK, MISSING, OUTSIDE, NOT_FILE, CASE = "ok", "missing", "outside", "not-file", "case"
 
+#: what a status means, in a few words (for messages)
+STATUS_TEXT = {MISSING: "file not found", OUTSIDE: "path leaves the MTL's folder (not read)",
+               NOT_FILE: "not a regular file"}
+
 _DRIVE = re.compile(r"[A-Za-z]:[/\\]")
 
 

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mtlstudio.mtl.resolver import STATUS_TEXT
+
 FALLBACK_SIZE = 8
 
 
@@ -181,8 +183,7 @@ class TextureLoader:
             return "no folder to look textures up in"
         r = self.resolver.resolve(name)
         if not r.found:
-            return {"missing": "file not found", "outside": "path leaves the MTL's folder (not read)",
-                    "not-file": "not a regular file"}.get(r.status, r.status)
+            return STATUS_TEXT.get(r.status, r.status)
         try:
             return read_image(r.path, self.max_size)
         except Exception as e:  # OIIO raises various things for broken files

@@ -549,7 +549,8 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
     its mtllibs.  Raises ``ObjError``."""
     from pxr import Sdf, Vt
 
-    from mtlstudio.geometry.obj import parse_obj, read_mtllibs, smooth_normals
+    from mtlstudio.geometry.obj import parse_obj, smooth_normals
+    from mtlstudio.mtl.library import read_mtllibs
     from mtlstudio.mtl.resolver import FileResolver
 
     with open(obj_path, "rb") as f:
@@ -557,7 +558,7 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
     smooth_normals(model)
     report = Report()
     folder = os.path.dirname(os.path.abspath(obj_path))
-    docs, report.warnings = read_mtllibs(obj_path, model.mtllibs)
+    docs, report.warnings = read_mtllibs(obj_path, model.mtllibs, allow_outside=allow_outside)
     materials = [m for doc, _ in docs for m in doc.materials]
     # texture names are relative to their library's folder (usually the OBJ's)
     by_folder = {os.path.dirname(lib): FileResolver(os.path.dirname(lib), allow_outside=allow_outside)

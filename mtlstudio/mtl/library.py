@@ -1,0 +1,61 @@
+"""The material libraries an OBJ names (``mtllib``), found and read through the ``FileResolver``, so
+the same containment holds for libraries as for textures: a library outside the OBJ's folder, a
+FIFO or a device is not read unless allowed.
+
+``mtllib a.mtl b.mtl`` names two files (the OBJ spec) unless ``a.mtl b.mtl`` is itself a file (a
+name with a space, as Blender writes it); ``\\`` is read as ``/``.
+"""
+
+from __future__ import annotations
+
+import os
+
+from mtlstudio.mtl.document import Document, display_text, parse
+from mtlstudio.mtl.resolver import MISSING, NOT_FILE, OK, OUTSIDE, FileResolver
+
+_UNREAD = {MISSING: "cannot read (No such file or directory)", NOT_FILE: "cannot read (not a regular file)",
+           OUTSIDE: "it leaves the OBJ's folder; it is not read (use --allow-outside to read it)"}
+
+
+def library_names(resolver: FileResolver, names: list[str]) -> list[str]:
+    """The library file names of an OBJ's ``mtllib`` lines (see the module's note on spaces)."""
+    out = []
+    for lib in names:
+        words = lib.split()
+        out += [lib] if len(words) < 2 or resolver.resolve(lib).found else words
+    return out
+
+
+def library_paths(obj_path: str, names: list[str], *, allow_outside: bool = False) -> list[tuple[str, str | None, str]]:
+    """``(name, path or None, status)`` of each library the ``mtllib`` lines name."""
+    folder = os.path.dirname(os.path.abspath(obj_path))
+    resolver = FileResolver(folder, allow_outside=allow_outside)
+    out = []
+    for name in library_names(resolver, names):
+        r = resolver.resolve(name)
+        path = None
+        if r.status == OK:  # the path as the OBJ names it (the resolver's is the real path, links resolved)
+            path = os.path.normpath(os.path.join(folder, name.replace("\\", "/")))
+        elif r.found:
+            path = r.path
+        out.append((name, path, r.status))
+    return out
+
+
+def read_mtllibs(obj_path: str, names: list[str], *, allow_outside: bool = False
+                 ) -> tuple[list[tuple[Document, str]], list[str]]:
+    """Parse the material libraries an OBJ names.
+
+    Returns ``([(document, mtl path), ...], warnings)``; a library that cannot be read is a warning.
+    """
+    docs, warnings = [], []
+    for name, path, status in library_paths(obj_path, names, allow_outside=allow_outside):
+        if path is None:
+            warnings.append(f"mtllib '{display_text(name)}': " + _UNREAD.get(status, f"cannot read ({status})"))
+            continue
+        try:
+            with open(path, "rb") as f:
+                docs.append((parse(f.read()), path))
+        except OSError as e:
+            warnings.append(f"mtllib '{display_text(name)}': cannot read ({e.strerror or e})")
+    return docs, warnings
