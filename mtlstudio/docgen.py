@@ -38,17 +38,36 @@ def _range(r) -> str:
     return "" if r is None else f"{_fmt(r[0])} .. {_fmt(r[1])}"
 
 
+def _preview(r) -> str:
+    p = r.preview
+    if p is None:
+        return "not shown"
+    if p.uniform:
+        return f"`{p.uniform}`"
+    needs = f" (with `{p.needs}`)" if p.needs else ""
+    return f"`{p.feature}`{needs}, unit {p.unit}"
+
+
+def _widget(r) -> str:
+    w = r.widget
+    if w is None:
+        return ""
+    text = w.kind + (f" {_range(w.range)}" if w.range and w.kind != "combo" else "")
+    return text + ("" if w.preview else " (USD only)")
+
+
 def statements_md() -> str:
     out = ["# MTL statements", "",
-           "Generated from `mtlstudio/statements.py` by `python -m mtlstudio.docgen`; do not edit by hand.", "",
+           "Generated from `mtlstudio/mtl/statements.py` by `python -m mtlstudio.docgen`; do not edit by hand.", "",
            "Keywords are matched case-insensitively (`map_kd`, `NS`); a rewrite keeps the file's spelling. "
            "*Default* is what the preview assumes when a material lacks the statement. "
            "A value outside *Usual range* is read, with an `out-of-range` warning.", "",
-           "| Keyword | Aliases | Syntax | Meaning | Default | Usual range | UI range | Map colour space |",
-           "|---|---|---|---|---|---|---|---|"]
+           "*Preview* says what the Blinn-Phong preview does with it; *Editor* how the inspector shows it.", "",
+           "| Keyword | Aliases | Syntax | Meaning | Default | Usual range | Map colour space | Preview | Editor |",
+           "|---|---|---|---|---|---|---|---|---|"]
     for r in st.STATEMENTS:
         out.append(f"| `{r.keyword}` | {' '.join(f'`{a}`' for a in r.aliases)} | `{_cell(r.syntax)}` | {r.doc} | "
-                   f"{_fmt(r.default)} | {_range(r.valid)} | {_range(r.ui_range)} | {r.colorspace or ''} |")
+                   f"{_fmt(r.default)} | {_range(r.valid)} | {r.colorspace or ''} | {_preview(r)} | {_widget(r)} |")
     out += ["", "## Texture options", "",
             "Options come before the file name; the file name is the rest of the line (spaces kept). "
             "`-o`, `-s` and `-t` take `u [v [w]]`: v and w are read only when the next word is a number, "
@@ -80,22 +99,22 @@ def diagnostics_md() -> str:
 
 
 def usd_mapping_md() -> str:
-    from mtlstudio.usd.export import OPTION_MAPPING, USD_MAPPING
+    from mtlstudio.usd.mapping import OPTION_MAPPING
 
     out = ["# MTL to USD mapping", "",
-           "Generated from `mtlstudio/usd_export.py` and `mtlstudio/statements.py` by "
+           "Generated from the statement table's USD column (`mtlstudio/mtl/statements.py`) and "
+           "`mtlstudio/usd/mapping.py` by "
            "`python -m mtlstudio.docgen`; do not edit by hand.", "",
            "How `mtlstudio convert` writes each MTL statement into a `UsdPreviewSurface` network. "
            "What UsdPreviewSurface has no input for is kept in the Material prim's `customData` "
            "(`mtlstudio` dictionary) and listed by the command, so nothing is lost.", "",
            "| MTL statement | UsdPreviewSurface input | How |", "|---|---|---|"]
     for row in st.STATEMENTS:
-        if row.keyword == "newmtl":
-            out.append("| `newmtl` | the Material prim `/<Asset>/Materials/<name>` | a valid identifier; the MTL name "
-                       "as `displayName` when they differ |")
-            continue
-        target, how = USD_MAPPING.get(row.keyword, ("customData", "kept"))
-        target = f"`inputs:{target}`" if target != "customData" else "customData"
+        u = row.usd
+        if row.form == st.NAME:
+            target, how = u.how.split(": ", 1)
+        else:
+            target, how = (f"`inputs:{u.input}`" if u.rule != "kept" else "customData"), u.how
         out.append(f"| `{row.keyword}` | {target} | {_cell(how)} |")
     out.append("| unknown statements | customData | kept verbatim (`unknown`) |")
     out += ["", "## Texture options", "", "| Option | USD |", "|---|---|"]

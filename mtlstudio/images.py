@@ -1,6 +1,10 @@
-"""Writing rendered images with OpenImageIO.
+"""Images in and out, shared by the renderer, the USD exporter and the batch.
 
-Renders are linear, premultiplied RGBA float.  EXR keeps exactly that (linear
+Reading (``read_image``): float32 or uint8 RGBA arrays with row 0 at the *bottom* (OBJ's v = 0),
+together with whether the file held floating-point data (EXR, HDR: linear, HDR values kept) or
+8/16-bit data (colour maps are then sRGB); large images can be read reduced.
+
+Writing (``write_image``): renders are linear, premultiplied RGBA float.  EXR keeps exactly that (linear
 float RGBA, alpha = coverage, HDR values kept).  PNG, TIFF and JPEG are
 display images: colour is un-premultiplied, clamped to [0, 1] and
 sRGB-encoded; JPEG has no alpha, so it gets the image over black.
@@ -9,7 +13,9 @@ Every file is written to a temporary name and renamed into place.
 
 from __future__ import annotations
 
+import io
 import os
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -18,7 +24,14 @@ from mtlstudio.fileio import atomic_output
 FORMATS = {".png": "png", ".exr": "exr", ".jpg": "jpg", ".jpeg": "jpg", ".tif": "tif", ".tiff": "tif"}
 
 
+def srgb_to_linear(c):
+    """The sRGB transfer function's inverse (IEC 61966-2-1), float64, for values in [0, 1]."""
+    c = np.asarray(c, np.float64)
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
 def linear_to_srgb(c):
+    """The sRGB transfer function (IEC 61966-2-1) of values clamped to [0, 1], float64."""
     c = np.clip(np.asarray(c, np.float64), 0.0, 1.0)
     return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1.0 / 2.4) - 0.055)
 
@@ -88,3 +101,107 @@ def write_image(path: str, rgba: np.ndarray) -> None:
         out.close()
         if not ok:
             raise OSError(f"{path}: cannot write: {oiio.geterror()}")
+
+
+@dataclass(frozen=True)
+class TextureImage:
+    pixels: np.ndarray  # (h, w, 4): uint8 as stored (sRGB-encoded for colour maps), or float32 (linear)
+    is_float: bool  # float data: linear, never sRGB-decoded
+    channels: int  # channels in the file (1..4)
+    fallback: bool = False
+
+
+def _expand(px: np.ndarray) -> np.ndarray:
+    """Any channel count to RGBA (grey to RGB, opaque when there is no alpha), rows flipped."""
+    h, w, c = px.shape
+    one = 255 if px.dtype == np.uint8 else 1.0
+    out = np.empty((h, w, 4), px.dtype)
+    src = px[::-1]
+    if c <= 2:
+        out[..., :3] = src[..., :1]
+    else:
+        out[..., :3] = src[..., :3]
+    if c in (2, 4):
+        out[..., 3] = src[..., c - 1]
+    else:
+        out[..., 3] = one
+    return out
+
+
+def halve(px: np.ndarray) -> np.ndarray:
+    """A 2 x 2 box reduction (odd edges dropped)."""
+    h, w = px.shape[0] // 2 * 2, px.shape[1] // 2 * 2
+    wide = np.uint16 if px.dtype == np.uint8 else np.float32
+    a = px[0:h:2, 0:w:2].astype(wide)
+    a += px[1:h:2, 0:w:2]
+    a += px[0:h:2, 1:w:2]
+    a += px[1:h:2, 1:w:2]
+    if px.dtype == np.uint8:
+        return ((a + 2) // 4).astype(np.uint8)
+    return a * np.float32(0.25)
+
+
+def _read_jpeg(data: bytes, max_size: int) -> TextureImage | None:
+    """A plain grey / RGB JPEG (the file's bytes) through Pillow: decoded straight at 1/2, 1/4 or 1/8 scale when it is
+    large (libjpeg's reduced inverse DCT, ``draft``; the largest scale that still halves down to
+    ``max_size``), in one decoder call, and made RGBA and bottom-up by Pillow.  Few steps that
+    need the GIL: on a reading thread beside the OBJ parse each one can wait for it.  None when the
+    file is no such JPEG (CMYK, broken...): OpenImageIO reads it then."""
+    try:
+        from PIL import Image
+    except ImportError:
+        return None
+    try:
+        with Image.open(io.BytesIO(data), formats=("JPEG",)) as im:
+            if im.mode not in ("RGB", "L"):
+                return None
+            channels = len(im.mode)
+            w, h = im.size
+            k = 0
+            while k < 3 and max(w, h) > max_size * (1 << k):
+                k += 1
+            if k:
+                im.draft(im.mode, (-(-w // (1 << k)), -(-h // (1 << k))))
+            im.decodermaxblock = max(len(data), 65536)  # the whole file in one decode call
+            im.load()
+            px = np.asarray(im.convert("RGBA").transpose(Image.Transpose.FLIP_TOP_BOTTOM))
+    except Exception:  # not a JPEG Pillow reads: leave it to OpenImageIO and its message
+        return None
+    while max(px.shape[:2]) > max_size and min(px.shape[:2]) >= 2:
+        px = halve(px)
+    return TextureImage(px, False, channels)
+
+
+def read_image(path: str, max_size: int | None = None) -> TextureImage:
+    """Read an image file (8-bit data stays 8-bit); with ``max_size``, halve it until it fits
+    (large JPEGs are decoded at reduced size instead).  Raises ``OSError`` with OpenImageIO's
+    message when it cannot."""
+    import OpenImageIO as oiio
+
+    if max_size:
+        with open(path, "rb") as f:
+            head = f.read(3)
+            data = head + f.read() if head == b"\xff\xd8\xff" else None  # a JPEG: read once, here
+        small = _read_jpeg(data, max_size) if data is not None else None
+        if small is not None:
+            return small
+    inp = oiio.ImageInput.open(path)
+    if inp is None:
+        raise OSError(oiio.geterror() or f"cannot open {path}")
+    try:
+        spec = inp.spec()
+        is_float = spec.format.basetype in (oiio.FLOAT, oiio.HALF, oiio.DOUBLE)
+        eight_bit = spec.format.basetype in (oiio.UINT8, oiio.INT8)
+        px = inp.read_image(0, 0, 0, spec.nchannels, oiio.UINT8 if eight_bit else oiio.FLOAT)
+        if px is None:
+            raise OSError(inp.geterror() or f"cannot read {path}")
+    finally:
+        inp.close()
+    px = np.asarray(px).reshape(spec.height, spec.width, spec.nchannels)
+    if not eight_bit:
+        px = np.nan_to_num(px.astype(np.float32), nan=0.0, posinf=65504.0, neginf=0.0)
+        if not is_float:  # 16-bit integer data: keep it as floats in [0, 1], sRGB-encoded like 8-bit
+            px = np.clip(px, 0.0, 1.0)
+    while max_size and max(px.shape[:2]) > max_size and min(px.shape[:2]) >= 2:
+        px = halve(px)
+    return TextureImage(_expand(px), bool(is_float), int(spec.nchannels))

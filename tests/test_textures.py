@@ -9,7 +9,8 @@ import OpenImageIO as oiio
 import pytest
 
 from mtlstudio.render.material import MapSlot
-from mtlstudio.render.textures import TextureLoader, _halve, fallback, read_image
+from mtlstudio.images import halve, read_image
+from mtlstudio.render.textures import TextureLoader, fallback
 from mtlstudio.mtl.resolver import FileResolver
 
 
@@ -44,7 +45,7 @@ def test_large_jpeg_is_decoded_small_and_matches_the_full_decode(tmp_path, shape
     full = read_image(str(path))  # OpenImageIO, full size, then halved like any other image
     px = full.pixels
     while px.shape[0] > expect[0] or px.shape[1] > expect[1]:
-        px = _halve(px)
+        px = halve(px)
     # the reduced inverse DCT is a low-pass filter like the box filter: the same picture
     diff = np.abs(small.pixels[: px.shape[0], : px.shape[1]].astype(int) - px.astype(int))
     assert diff.mean() < 2.0 and np.percentile(diff, 99) < 10

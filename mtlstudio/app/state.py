@@ -13,7 +13,7 @@ from mtlstudio.mtl.check import check_document
 from mtlstudio.mtl.document import EditError, parse
 from mtlstudio.fileio import write_atomic
 from mtlstudio.resources import sample_path
-from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Light, Settings
+from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, MAX_LIGHTS_PER_TYPE, Camera, Light, Settings
 
 SAMPLE = sample_path("studio.mtl")
 
@@ -247,7 +247,7 @@ class AppState:
         defaults = {"directional": Light("directional", (1.0, 1.0, 1.0)),
                     "point": Light("point", (2.0, 2.0, 2.0), attenuation=(1.0, 0.0, 0.05)),
                     "spot": Light("spot", (0.0, 3.0, 3.0), spot_dir=(0.0, -1.0, -1.0))}
-        if sum(1 for lt in self.lights if lt.type == kind) < 8:
+        if sum(1 for lt in self.lights if lt.type == kind) < MAX_LIGHTS_PER_TYPE:
             self.snapshot()
             self.lights.append(defaults[kind])
 

@@ -46,12 +46,12 @@ def contact_sheet(tiles: list, labels: list[str], size: int, *, linear: bool) ->
 
 def write_sheet(path: str, pixels: np.ndarray):
     """Write a contact sheet: uint8 display pixels as they are, float pixels as linear EXR."""
-    from mtlstudio.images import write_image
+    from mtlstudio.images import srgb_to_linear, write_image
 
     if pixels.dtype == np.uint8:
         # write_image takes linear premultiplied data: undo the sRGB encoding exactly enough for 8 bits
         lin = np.asarray(pixels, np.float64) / 255.0
-        rgb = np.where(lin[..., :3] <= 0.04045, lin[..., :3] / 12.92, ((lin[..., :3] + 0.055) / 1.055) ** 2.4)
+        rgb = srgb_to_linear(lin[..., :3])
         write_image(path, np.concatenate([rgb, lin[..., 3:4]], axis=-1))
     else:
         write_image(path, pixels)

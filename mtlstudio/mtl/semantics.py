@@ -14,6 +14,25 @@ The rules (also in ``docs/mtl-semantics.md``):
 
 from __future__ import annotations
 
+#: Rec. 709 luminance weights: the ``l`` channel of ``-imfchan``, the brightness of a colour
+LUMINANCE = (0.2126, 0.7152, 0.0722)
+
+
+def luminance(rgb) -> float:
+    return LUMINANCE[0] * rgb[0] + LUMINANCE[1] * rgb[1] + LUMINANCE[2] * rgb[2]
+
+
+def map_factor(rgb) -> tuple[tuple[float, float, float], bool]:
+    """What a colour map (``map_Kd``...) is multiplied by, given its statement's colour (``Kd``) or
+    None: the colour, or 1 1 1 when there is none or it is black (Maya writes ``Kd 0 0 0`` next to
+    ``map_Kd``: the map alone, at full strength).  Returns ``(rgb, replaced)``: ``replaced`` says a
+    black colour was given and is not used."""
+    if rgb is None:
+        return (1.0, 1.0, 1.0), False
+    if max(rgb) == 0.0:
+        return (1.0, 1.0, 1.0), True
+    return tuple(rgb), False
+
 
 def _clamp01(x: float) -> float:
     return 0.0 if x < 0.0 else 1.0 if x > 1.0 else x

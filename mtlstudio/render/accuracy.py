@@ -25,7 +25,8 @@ from mtlstudio.render import lighting64 as lg
 from mtlstudio.render.material import MapSlot, PreviewMaterial
 from mtlstudio.geometry.meshes import sphere
 from mtlstudio.render.scene import Camera, Scene, Settings, parse_light
-from mtlstudio.render.textures import TextureLoader, read_image
+from mtlstudio.images import linear_to_srgb, read_image, srgb_to_linear
+from mtlstudio.render.textures import TextureLoader
 
 LIGHTS = (parse_light("directional:1,1,2:1,0.98,0.95:id=0.9:is=1"),
           parse_light("point:-2,1.5,2.5:0.6,0.7,1:0.5,0.1,0.05"))
@@ -41,10 +42,6 @@ COLUMNS = ("knob", "setting", "ms_per_frame", "rmse", "max_err", "psnr_db", "rms
 
 
 # -- the ground truth -------------------------------------------------------------------------
-def _srgb_decode(c):
-    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
-
-
 def _bilinear(px, uv):
     h, w = px.shape[:2]
     x = uv[..., 0] * w - 0.5
@@ -108,8 +105,7 @@ def ground_truth(mat: PreviewMaterial, scene: Scene, size: int, ss: int = 8, *, 
 # -- metrics ----------------------------------------------------------------------------------
 def display(img: np.ndarray) -> np.ndarray:
     """What a person sees: the premultiplied image over black, clamped, sRGB-encoded, in [0, 1]."""
-    c = np.clip(np.asarray(img, np.float64)[..., :3], 0.0, 1.0)
-    return np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
+    return linear_to_srgb(np.asarray(img, np.float64)[..., :3])
 
 
 def errors(img, truth, mask=None) -> tuple[float, float, float]:
@@ -177,7 +173,7 @@ def _samples_dir() -> str:
 def texture_truth(scene: Scene, size: int, ss: int, samples_dir: str) -> np.ndarray:
     image = read_image(os.path.join(samples_dir, TEXTURE))
     tex = np.asarray(image.pixels, np.float64) / 255.0
-    tex = np.concatenate([_srgb_decode(tex[..., :3]), tex[..., 3:]], axis=-1)
+    tex = np.concatenate([srgb_to_linear(tex[..., :3]), tex[..., 3:]], axis=-1)
     return ground_truth(TEXTURED, scene, size, ss, texture=tex)
 
 

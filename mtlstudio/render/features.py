@@ -29,10 +29,15 @@ compiled in, driven by uniforms; tests check that each variant matches it.
 
 from __future__ import annotations
 
+from mtlstudio.mtl import statements as st
 from mtlstudio.render.scene import DIRECTIONAL, POINT, SPOT
 
-MATERIAL_FEATURES = ("HAS_AMBIENT", "HAS_EMISSIVE", "HAS_SPECULAR", "HAS_ATTENUATION", "HAS_MAP_KA", "HAS_MAP_KD",
-                     "HAS_MAP_KS", "HAS_MAP_KE", "HAS_MAP_NS", "HAS_MAP_D", "HAS_NORM", "HAS_BUMP", "HAS_ALPHA")
+#: the map rows of the statement table the preview samples, in table order
+PREVIEW_MAP_ROWS = tuple(r for r in st.STATEMENTS if r.preview is not None and r.preview.feature)
+#: the map each feature samples
+FEATURE_MAPS = {r.preview.feature: r.keyword for r in PREVIEW_MAP_ROWS}
+#: the terms a material may switch on, then every map feature, then alpha (the all-features program has them all)
+MATERIAL_FEATURES = ("HAS_AMBIENT", "HAS_EMISSIVE", "HAS_SPECULAR", "HAS_ATTENUATION", *FEATURE_MAPS, "HAS_ALPHA")
 
 
 def settings_features(settings) -> set[str]:
@@ -46,48 +51,43 @@ def settings_features(settings) -> set[str]:
     return f
 
 
-def scene_features(mat, lights, ambient, settings) -> frozenset[str]:
-    """The features that this material under these lights needs."""
-    f = settings_features(settings)
-    maps = mat.maps
-    if "map_Kd" in maps:
-        f.add("HAS_MAP_KD")
-    if mat.opacity < 1.0 or "map_d" in maps:
+def _terms(mat, lights, ambient) -> set[str]:
+    """The lighting terms this material under these lights has (before its maps)."""
+    f = set()
+    if mat.opacity < 1.0 or "map_d" in mat.maps:
         f.add("HAS_ALPHA")
-        if "map_d" in maps:
-            f.add("HAS_MAP_D")
     if mat.lighting == 0:
-        f.add("UNLIT")
-        return frozenset(f | {"NUM_DIR=0", "NUM_POINT=0", "NUM_SPOT=0"})
-    counts = {t: sum(1 for lt in lights if lt.type == t) for t in (DIRECTIONAL, POINT, SPOT)}
-    f |= {f"NUM_DIR={counts[DIRECTIONAL]}", f"NUM_POINT={counts[POINT]}", f"NUM_SPOT={counts[SPOT]}"}
+        return f
     if any(not lt.trivial_attenuation for lt in lights):
         f.add("HAS_ATTENUATION")
     if max(mat.Ka) > 0 and max(ambient) > 0:
         f.add("HAS_AMBIENT")
-        if "map_Ka" in maps:
-            f.add("HAS_MAP_KA")
     if max(mat.Ke) > 0:
         f.add("HAS_EMISSIVE")
-        if "map_Ke" in maps:
-            f.add("HAS_MAP_KE")
     if mat.lighting >= 2 and max(mat.Ks) > 0 and any(lt.specular > 0 and max(lt.color) > 0 for lt in lights):
         f.add("HAS_SPECULAR")
-        if "map_Ks" in maps:
-            f.add("HAS_MAP_KS")
-        if "map_Ns" in maps and settings.shading != "gouraud":
-            f.add("HAS_MAP_NS")
-    if settings.shading != "gouraud":
-        if "norm" in maps:
-            f.add("HAS_NORM")
-        elif "bump" in maps:
-            f.add("HAS_BUMP")
+    return f
+
+
+def scene_features(mat, lights, ambient, settings) -> frozenset[str]:
+    """The features that this material under these lights needs: its terms, and each map of the
+    statement table's preview column whose term is on (``Preview.needs``), unless it works per
+    pixel in Gouraud mode or unlit, or yields to another map the material has."""
+    f = settings_features(settings) | _terms(mat, lights, ambient)
+    unlit = mat.lighting == 0
+    if unlit:
+        f |= {"UNLIT", "NUM_DIR=0", "NUM_POINT=0", "NUM_SPOT=0"}
+    else:
+        counts = {t: sum(1 for lt in lights if lt.type == t) for t in (DIRECTIONAL, POINT, SPOT)}
+        f |= {f"NUM_DIR={counts[DIRECTIONAL]}", f"NUM_POINT={counts[POINT]}", f"NUM_SPOT={counts[SPOT]}"}
+    for row in PREVIEW_MAP_ROWS:
+        p = row.preview
+        if row.keyword not in mat.maps or (p.needs and p.needs not in f) or (p.yields_to in mat.maps):
+            continue
+        if p.per_pixel and (unlit or settings.shading == "gouraud"):
+            continue
+        f.add(p.feature)
     return frozenset(f)
-
-
-#: the map each feature samples
-FEATURE_MAPS = {"HAS_MAP_KA": "map_Ka", "HAS_MAP_KD": "map_Kd", "HAS_MAP_KS": "map_Ks", "HAS_MAP_KE": "map_Ke",
-                "HAS_MAP_NS": "map_Ns", "HAS_MAP_D": "map_d", "HAS_NORM": "norm", "HAS_BUMP": "bump"}
 
 
 def used_maps(features: frozenset[str]) -> list[str]:
@@ -99,5 +99,5 @@ def all_features(settings) -> frozenset[str]:
     """The all-features program for these settings (light counts and illum become uniforms)."""
     f = settings_features(settings) | {"ALL_FEATURES"} | set(MATERIAL_FEATURES)
     if settings.shading == "gouraud":
-        f -= {"HAS_NORM", "HAS_BUMP", "HAS_MAP_NS"}
+        f -= {r.preview.feature for r in PREVIEW_MAP_ROWS if r.preview.per_pixel}
     return frozenset(f)

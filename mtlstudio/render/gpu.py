@@ -11,20 +11,23 @@ import math
 
 import numpy as np
 
+from mtlstudio.mtl import statements as st
 from mtlstudio.render import features as ft
 from mtlstudio.render.programs import ProgramCache
 from mtlstudio.render.scene import DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
-from mtlstudio.render.textures import TextureImage, TextureLoader
-from mtlstudio.render.transforms import look_at, normal_matrix, perspective, scale_matrix
+from mtlstudio.render.textures import TextureImage, TextureLoader, fallback, neutral_texel
+from mtlstudio.render.transforms import look_at, normal_matrix, perspective, safe_unit, scale_matrix
 
 GL_SRGB8_ALPHA8 = 0x8C43
 GL_RGBA8 = 0x8058
 GL_RGBA32F = 0x8814
 
-MAP_UNITS = {"map_Ka": 0, "map_Kd": 1, "map_Ks": 2, "map_Ke": 3, "map_Ns": 4, "map_d": 5, "norm": 6, "bump": 7}
-_UNIFORM_SUFFIX = {"map_Ka": "Ka", "map_Kd": "Kd", "map_Ks": "Ks", "map_Ke": "Ke", "map_Ns": "Ns", "map_d": "d",
-                   "norm": "norm", "bump": "bump"}
-_NEUTRAL = {"norm": (0.5, 0.5, 1.0, 1.0), "bump": (0.0, 0.0, 0.0, 1.0)}
+#: map -> (texture unit, uniform suffix): the statement table's preview column
+MAP_UNITS = {r.keyword: (r.preview.unit, r.preview.sampler) for r in st.STATEMENTS
+             if r.preview is not None and r.preview.feature}
+#: uniform -> PreviewMaterial field, for every value the preview reads
+VALUE_UNIFORMS = {r.preview.uniform: r.preview.field for r in st.STATEMENTS
+                  if r.preview is not None and r.preview.uniform}
 
 
 def create_context(standalone: bool = True):
@@ -52,13 +55,8 @@ def _light_arrays(lights):
             a[: len(rows)] = rows
         return a
 
-    def unit(v):
-        v = np.asarray(v, np.float64)
-        n = np.linalg.norm(v)
-        return v / n if n > 0 else v
-
     d = by_type[DIRECTIONAL]
-    out["u_dir_L"] = arr([unit(lt.vector) for lt in d])
+    out["u_dir_L"] = arr([safe_unit(lt.vector) for lt in d])
     out["u_dir_Id"] = arr([lt.Id for lt in d])
     out["u_dir_Is"] = arr([lt.Is for lt in d])
     p = by_type[POINT]
@@ -68,7 +66,7 @@ def _light_arrays(lights):
     out["u_point_att"] = arr([lt.attenuation for lt in p])
     s = by_type[SPOT]
     out["u_spot_P"] = arr([lt.vector for lt in s])
-    out["u_spot_D"] = arr([unit(lt.spot_dir) for lt in s])
+    out["u_spot_D"] = arr([safe_unit(lt.spot_dir) for lt in s])
     out["u_spot_Id"] = arr([lt.Id for lt in s])
     out["u_spot_Is"] = arr([lt.Is for lt in s])
     out["u_spot_att"] = arr([lt.attenuation for lt in s])
@@ -151,7 +149,7 @@ class GLRenderer:
     def _neutral_texture(self, key):
         tex = self._neutral.get(key)
         if tex is None:
-            value = np.array(_NEUTRAL.get(key, (1.0, 1.0, 1.0, 1.0)), np.float32)
+            value = np.array(neutral_texel(key), np.float32)
             tex = self.ctx.texture((1, 1), 4, value.tobytes(), dtype="f4", internal_format=GL_RGBA32F)
             self._neutral[key] = tex
         return tex
@@ -222,8 +220,9 @@ class GLRenderer:
         """The uniforms every part of one frame shares: transforms, camera, ambient, lights."""
         cam = scene.camera
         model = scale_matrix(*settings.scale)
-        u = {"u_model": model, "u_normal_matrix": normal_matrix(model),
-             "u_view_proj": perspective(cam.fov_deg) @ look_at(cam.position, cam.target),
+        # matrices transposed: GL reads them column by column
+        u = {"u_model": model.T, "u_normal_matrix": normal_matrix(model).T,
+             "u_view_proj": (perspective(cam.fov_deg) @ look_at(cam.position, cam.target)).T,
              "u_camera": cam.position, "u_ambient": scene.ambient}
         u.update(_light_arrays(scene.lights))
         return u
@@ -235,11 +234,8 @@ class GLRenderer:
         feats = ft.all_features(settings) if all_features else scene_feats
         prog = self.programs.get("preview", feats)
         vao = self._vao(prog, self._flat_cache(mesh) if settings.shading == "flat" else mesh)
-        u = {
-            "u_Ka": mat.Ka, "u_Kd": mat.Kd, "u_Ks": mat.Ks,
-            "u_Ke": mat.Ke, "u_Ns": mat.Ns, "u_opacity": mat.opacity, "u_lighting": mat.lighting,
-            "u_use_norm": int("HAS_NORM" in scene_feats), "u_use_bump": int("HAS_BUMP" in scene_feats),
-        }
+        u = {uniform: getattr(mat, name) for uniform, name in VALUE_UNIFORMS.items()}
+        u["u_use_norm"], u["u_use_bump"] = int("HAS_NORM" in scene_feats), int("HAS_BUMP" in scene_feats)
         members = self._members(prog)
         for name, value in frame.items():
             self._set(members, name, value)
@@ -334,8 +330,7 @@ class GLRenderer:
         return hit[1]
 
     def _bind_maps(self, members, mat, textures, filtering):
-        for key, unit in MAP_UNITS.items():
-            sfx = _UNIFORM_SUFFIX[key]
+        for key, (unit, sfx) in MAP_UNITS.items():
             sampler = f"u_map_{sfx}"
             if sampler not in members:
                 continue
@@ -354,8 +349,6 @@ class GLRenderer:
                 if warning:
                     self._warn(warning)
                 if image is None:
-                    from mtlstudio.render.textures import fallback
-
                     image = fallback(key, slot.srgb)
                 channels = image.channels
                 tex = self.texture(image, slot.srgb and not image.is_float, slot.clamp, filtering)
@@ -388,11 +381,7 @@ class GLRenderer:
         if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
             u.value = int(value)
             return
-        arr = np.asarray(value, np.float64)
-        if arr.ndim == 2 and arr.shape[0] == arr.shape[1] and arr.shape[0] in (3, 4) and name.startswith("u_") \
-                and ("model" in name or "matrix" in name or "proj" in name):
-            arr = arr.T  # GL matrices are column-major
-        data = np.ascontiguousarray(arr, np.float32).reshape(-1)
+        data = np.ascontiguousarray(value, np.float32).reshape(-1)  # (matrices come column-major)
         n = u.array_length * (u.element_size // 4)  # the driver may keep fewer array elements than declared
         u.write(data[:n].tobytes())
 

@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+from mtlstudio.render.transforms import safe_unit
+
 ATT_MIN_DENOM = 1e-4
 
 
@@ -83,12 +85,6 @@ def specular_term(N, L, V, Ns, model="blinn-phong", energy=False):
     return s
 
 
-def _unit(v):
-    v = np.asarray(v, np.float64)
-    n = np.linalg.norm(v)
-    return v / n if n > 0 else v
-
-
 def accumulate_lights(P, N, V, Ns, lights, *, specular=True, model="blinn-phong", energy=False):
     """``(diffuse, specular)`` light sums, each (..., 3): the twin of ``accumulate_lights`` in lights.glsl."""
     shape = np.broadcast_shapes(np.shape(P), np.shape(N))
@@ -98,14 +94,14 @@ def accumulate_lights(P, N, V, Ns, lights, *, specular=True, model="blinn-phong"
         Id = np.asarray(lt.Id, np.float64)
         Is = np.asarray(lt.Is, np.float64)
         if lt.type == "directional":
-            L = np.broadcast_to(_unit(lt.vector), shape)
+            L = np.broadcast_to(safe_unit(lt.vector), shape)
             att = 1.0
         else:
             to_light = np.asarray(lt.vector, np.float64) - P
             L = safe_normalize(to_light)
             att = attenuation(lt.attenuation, np.linalg.norm(to_light, axis=-1))
             if lt.type == "spot":
-                att = att * spot_factor(L, _unit(lt.spot_dir), math.cos(math.radians(lt.inner_deg)),
+                att = att * spot_factor(L, safe_unit(lt.spot_dir), math.cos(math.radians(lt.inner_deg)),
                                         math.cos(math.radians(lt.outer_deg)))
             att = np.asarray(att)[..., None]
         with np.errstate(under="ignore"):  # tiny highlights (Ns = 1e5) flush to 0, as in float32

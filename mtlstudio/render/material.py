@@ -11,12 +11,15 @@ import math
 from dataclasses import dataclass, field, replace
 
 from mtlstudio.mtl import statements as st
-from mtlstudio.mtl.semantics import effective_opacity
+from mtlstudio.mtl.semantics import LUMINANCE as RGB_LUMINANCE
+from mtlstudio.mtl.semantics import effective_opacity, map_factor
 
-#: maps the preview uses, and whether each is a colour (sRGB) map
-PREVIEW_MAPS = ("map_Ka", "map_Kd", "map_Ks", "map_Ke", "map_Ns", "map_d", "norm", "bump")
+#: the maps the preview samples (the statement table's preview column), in table order
+PREVIEW_MAPS = tuple(r.keyword for r in st.STATEMENTS if r.preview is not None and r.preview.feature)
+#: the colours the preview reads, each with the map that multiplies it
+PREVIEW_COLOURS = tuple(r.keyword for r in st.STATEMENTS if r.preview is not None and r.form == st.COLOR)
 
-LUMINANCE = (0.2126, 0.7152, 0.0722, 0.0)
+LUMINANCE = (*RGB_LUMINANCE, 0.0)
 _CHANNEL_WEIGHTS = {"r": (1.0, 0.0, 0.0, 0.0), "g": (0.0, 1.0, 0.0, 0.0), "b": (0.0, 0.0, 1.0, 0.0),
                     "m": (0.0, 0.0, 0.0, 1.0), "l": LUMINANCE, "z": (1.0, 0.0, 0.0, 0.0)}
 
@@ -111,15 +114,14 @@ def preview_material(mat) -> PreviewMaterial:
         maps[key] = MapSlot(key, tm.path, st.BY_KEYWORD[key].colorspace == "srgb", (s[0], s[1]), (o[0], o[1]),
                             bool(tm.option("clamp")), _limited(float(tm.option("bm")), f"{key} -bm", notes), chan)
     colours = {}
-    for key in ("Ka", "Kd", "Ks", "Ke"):
+    for key in PREVIEW_COLOURS:
         v = get(key)
         c = _colour(v, st.BY_KEYWORD[key].default, key, notes)
         mkey = "map_" + key
-        if mkey in maps and (v is None or max(c) == 0.0):
-            # a map with no (or a black) factor: the map alone (Maya writes Kd 0 0 0 next to map_Kd)
-            if v is not None:
+        if mkey in maps:
+            c, replaced = map_factor(c if v is not None else None)
+            if replaced:
                 notes.append(f"{key} is 0 0 0 next to {mkey}: the map is used at full strength")
-            c = (1.0, 1.0, 1.0)
         colours[key] = c
     ns = get("Ns")
     ns = st.BY_KEYWORD["Ns"].default if ns is None else ns

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 
+from mtlstudio.render.scene import MAX_LIGHTS_PER_TYPE
 from mtlstudio.resources import shader_text
 
 GLSL_VERSION = "#version 330 core"
@@ -53,7 +54,8 @@ def define_lines(features) -> list[str]:
 
 def source(name: str, features) -> tuple[str, list[str]]:
     body, files = expand(name)
-    return "\n".join([GLSL_VERSION] + define_lines(features) + [body]) + "\n", files
+    limits = [f"#define MAX_LIGHTS {MAX_LIGHTS_PER_TYPE}"]  # the uniform arrays' length, for every program
+    return "\n".join([GLSL_VERSION] + limits + define_lines(features) + [body]) + "\n", files
 
 
 def _explain(err: Exception, program: str, features, files_by_stage) -> ShaderError:

@@ -16,16 +16,12 @@ import math
 
 import numpy as np
 
+from mtlstudio.images import srgb_to_linear
 from mtlstudio.render import lighting64 as lg
 from mtlstudio.render.textures import TextureImage, fallback
 from mtlstudio.render.transforms import look_at, normal_matrix, perspective, scale_matrix
 
 BUMP_SCALE = 0.05  # as in preview.frag
-
-
-def srgb_to_linear(c):
-    c = np.asarray(c, np.float64)
-    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
 class _Sampler:

@@ -12,6 +12,13 @@ import math
 import numpy as np
 
 
+def safe_unit(v) -> np.ndarray:
+    """``v`` scaled to length 1; a zero vector stays zero (no NaN)."""
+    v = np.asarray(v, np.float64)
+    n = np.linalg.norm(v)
+    return v / n if n > 0 else v
+
+
 def look_at(eye, target=(0.0, 0.0, 0.0), up=(0.0, 1.0, 0.0)) -> np.ndarray:
     """World -> camera matrix.  When ``up`` is parallel to the view direction
     (a camera straight above or below), +Z or -Z is used as up instead."""

@@ -1,7 +1,7 @@
 // Light uniforms and the sum over lights.  NUM_DIR, NUM_POINT and NUM_SPOT are compile-time
 // counts in a feature variant, and uniforms in the all-features program (ALL_FEATURES).
 
-#define MAX_LIGHTS 8
+// MAX_LIGHTS (lights of each type) is defined by programs.py from scene.MAX_LIGHTS_PER_TYPE
 
 #if defined(ALL_FEATURES)
 uniform int u_num_dir;
