@@ -1,7 +1,7 @@
 """MTL/OBJ -> USD speed, against Blender 5 as a Python module, in the same run.
 
 * Every corpus OBJ (geometry and its materials) and a generated 10,000-material library.
-* mtlstudio: ``usd_export.convert_obj`` / ``convert_document`` in-process.
+* mtlstudio: ``usd.export.convert_obj`` / ``convert_document`` in-process.
 * Blender: ``bpy.ops.wm.obj_import`` then ``bpy.ops.wm.usd_export``, in-process in a Python that has
   ``bpy`` (``pip install bpy``; it pins its own numpy, so give it a venv of its own and pass
   ``--blender-python PATH/bin/python``).  The library goes to Blender as an OBJ with one triangle

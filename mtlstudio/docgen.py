@@ -89,7 +89,7 @@ def statements_md() -> str:
 
 def diagnostics_md() -> str:
     out = ["# Diagnostics", "",
-           "Generated from `mtlstudio/diagnostics.py` by `python -m mtlstudio.docgen`; do not edit by hand.", "",
+           "Generated from `mtlstudio/mtl/diagnostics.py` by `python -m mtlstudio.docgen`; do not edit by hand.", "",
            "`mtlstudio check` prints each as `path:line:col: severity: message [code]`; lines and columns "
            "count from 1, and a statement continued with `\\` is reported on its first physical line. "
            "Any error makes the exit status 1; `--strict` counts warnings as errors.", "",

@@ -205,3 +205,43 @@ def read_image(path: str, max_size: int | None = None) -> TextureImage:
     while max_size and max(px.shape[:2]) > max_size and min(px.shape[:2]) >= 2:
         px = halve(px)
     return TextureImage(_expand(px), bool(is_float), int(spec.nchannels))
+
+
+def write_png8(path: str, px: np.ndarray) -> None:
+    """Write (h, w, c) uint8 pixels as a PNG, rows as given (atomically)."""
+    import OpenImageIO as oiio
+
+    h, w, c = px.shape
+    with atomic_output(path, suffix=".png") as tmp:
+        out = oiio.ImageOutput.create(tmp)
+        out.open(tmp, oiio.ImageSpec(w, h, c, oiio.UINT8))
+        out.write_image(np.ascontiguousarray(px))
+        out.close()
+
+
+def convert_to_png(src: str, dst: str) -> None:
+    """Any image OpenImageIO reads, as a PNG (8 or 16 bits; float data as 16 bits), atomically."""
+    import OpenImageIO as oiio
+
+    buf = oiio.ImageBuf(src)
+    if buf.has_error:
+        raise OSError(f"{src}: cannot read the texture: {buf.geterror()}")
+    spec = buf.spec()
+    if spec.format not in (oiio.UINT8, oiio.UINT16):
+        buf = oiio.ImageBufAlgo.copy(buf, oiio.UINT16)  # float data: 16-bit PNG keeps most of it
+    with atomic_output(dst, suffix=".png") as tmp:
+        if not buf.write(tmp):
+            raise OSError(f"{dst}: cannot write: {buf.geterror()}")
+
+
+def channel_count(path: str) -> int:
+    """How many channels an image file holds (3 when OpenImageIO cannot open it)."""
+    import OpenImageIO as oiio
+
+    inp = oiio.ImageInput.open(path)
+    if inp is None:
+        return 3
+    try:
+        return int(inp.spec().nchannels)
+    finally:
+        inp.close()

@@ -374,6 +374,6 @@ def lookup(keyword: str) -> Statement | None:
     return BY_SPELLING.get(keyword.lower())
 
 
-#: how Ns becomes a UsdPreviewSurface roughness (usd_export.roughness_from_ns); here so that the
+#: how Ns becomes a UsdPreviewSurface roughness (usd/mapping.py roughness_from_ns); here so that the
 #: command line can offer them without importing the exporter (and numpy)
 ROUGHNESS_MODES = ("beckmann", "blender", "adobe")

@@ -1,16 +1,17 @@
 """USD -> MTL: UsdPreviewSurface materials back to an MTL library, through the inverse of the
-mapping in ``usd_export.py`` (roughness -> Ns by the same --roughness formula, texture networks
--> maps with -s / -o / -clamp / -bm / -mm), and what the export kept in ``customData``."""
+statement table's USD column (``mapping.rows_for``: roughness -> Ns by the same --roughness formula,
+texture networks -> maps with -s / -o / -clamp / -bm / -mm), and what the export kept in
+``customData``."""
 
 from __future__ import annotations
 
 import functools
 import os
 
-from mtlstudio.usd.export import ns_from_roughness
+from mtlstudio.mtl import statements as st
+from mtlstudio.usd.mapping import IMPORT_INPUTS, ns_from_roughness, round7, rows_for
 
-ORDER = ("Ka", "Kd", "Ks", "Ke", "Tf", "Ns", "Ni", "d", "illum", "sharpness", "Pr", "Pm", "Ps", "Pc", "Pcr",
-         "aniso", "anisor", "map_aat")
+GENERIC = ("colour", "float", "texture")
 
 
 def _texture(shader_input):
@@ -101,27 +102,124 @@ def _rebased(key: str, text: str, file: str | None, usd_dir: str, out_dir: str) 
     return text[: len(text) - len(tmap.path)] + new
 
 
-def _round(v):
-    """USD stores float32: write the 7 significant digits it holds, not its binary noise."""
-    if isinstance(v, tuple):
-        return tuple(_round(x) for x in v)
-    if isinstance(v, float):
-        return float(f"{v:.7g}")
-    return v
-
-
 def _n(x):
     from mtlstudio.mtl.values import format_number
 
     return format_number(round(float(x), 7))
 
 
+class _Reader:
+    """Reads one UsdPreviewSurface back into MTL values and map texts."""
+
+    def __init__(self, shader, out_dir: str, usd_dir: str, roughness: str):
+        self.sh, self.out_dir, self.usd_dir, self.roughness = shader, out_dir, usd_dir, roughness
+        self.values: dict = {}
+        self.maps: dict = {}
+        self.spec_wf = _get(shader, "useSpecularWorkflow")
+
+    def map_text(self, tex, extra=()):
+        return _map_text(tex, self.out_dir, self.usd_dir, extra=extra)
+
+    def read(self):
+        special = {"ns": self.roughness_to_ns, "opacity": self.opacity, "normal": self.normal,
+                   "displacement": self.displacement}
+        for inp in IMPORT_INPUTS:
+            rows = rows_for(inp)
+            generic = [r for r in rows if r.usd.rule in GENERIC]
+            rules = [r.usd.rule for r in rows if r.usd.rule in special]
+            metallic_rows = any(r.usd.workflow == "metallic" for r in generic)
+            if rules and not (metallic_rows and self.spec_wf == 0):
+                special[rules[0]]()
+            else:
+                self.generic(inp, generic)
+        return self.values, self.maps
+
+    def generic(self, inp: str, rows):
+        value_row = next((r for r in rows if r.usd.rule != "texture"), None)
+        tex_row = next((r for r in rows if r.usd.rule == "texture"), None)
+        tex, _ = _texture(self.sh.GetInput(inp)) if tex_row is not None else (None, None)
+        if tex is not None:
+            self.maps[tex_row.keyword] = self.map_text(tex)
+            if tex_row.usd.factor:  # the export scales the texture by its factor statement
+                scale = _get(tex, "scale")
+                self.values[tex_row.usd.factor] = tuple(scale)[:3] if scale is not None else (1.0, 1.0, 1.0)
+            return
+        value = _get(self.sh, inp)
+        if value_row is None or value is None or (value_row.usd.workflow == "metallic" and self.spec_wf == 1):
+            return
+        self.values[value_row.keyword] = tuple(value) if value_row.usd.rule == "colour" else float(value)
+
+    def roughness_to_ns(self):
+        tex, _ = _texture(self.sh.GetInput("roughness"))
+        if tex is not None:
+            self.maps["map_Ns"] = self.map_text(tex)
+        elif _get(self.sh, "roughness") is not None:
+            r = float(_get(self.sh, "roughness"))
+            self.values["Ns"] = ns_from_roughness(r, self.roughness, self.values.get("Ks", (1.0, 1.0, 1.0)))
+
+    def opacity(self):
+        tex, out = _texture(self.sh.GetInput("opacity"))
+        if tex is not None:
+            chan = {"a": ["-imfchan m"], "r": ["-imfchan r"]}.get(out, [])
+            self.maps["map_d"] = self.map_text(tex, extra=chan)
+            scale = _get(tex, "scale")  # the export scales the opacity texture by d
+            self.values["d"] = float(scale[0]) if scale is not None else 1.0
+        elif _get(self.sh, "opacity") is not None:
+            self.values["d"] = float(_get(self.sh, "opacity"))
+
+    def normal(self):
+        tex, _ = _texture(self.sh.GetInput("normal"))
+        if tex is not None:
+            scale = _get(tex, "scale")
+            bm = float(scale[0]) / 2.0 if scale is not None else 1.0
+            self.maps["norm"] = self.map_text(tex, extra=[f"-bm {_n(bm)}"] if bm != 1.0 else [])
+
+    def displacement(self):
+        tex, _ = _texture(self.sh.GetInput("displacement"))
+        if tex is not None:
+            scale, bias = _get(tex, "scale"), _get(tex, "bias")
+            gain = float(scale[0]) if scale is not None else 1.0
+            base = float(bias[0]) if bias is not None else 0.0
+            mm = [f"-mm {_n(base)} {_n(gain)}"] if (base, gain) != (0.0, 1.0) else []
+            self.maps["disp"] = self.map_text(tex, extra=mm)
+
+
+def _write_material(doc, name: str, values: dict, maps: dict, kept: dict, usd_dir: str, out_dir: str):
+    """One material of the new library: the network's values, then what customData kept, in table
+    order; maps after them; unknown statements verbatim at the end."""
+    m = doc.add_material(name)
+    spelled = {}  # colours kept as written (spectral / xyz)
+    for row in st.STATEMENTS:
+        key = row.keyword
+        if key not in kept or row.form == st.NAME:
+            continue
+        v = kept[key]
+        if row.form == st.MAP:
+            maps.setdefault(key, _rebased(key, v, kept.get(key + "_file"), usd_dir, out_dir))
+        elif isinstance(v, str) and row.form == st.COLOR:
+            spelled[key] = v
+        else:
+            values.setdefault(key, tuple(v) if hasattr(v, "__len__") and not isinstance(v, str) else v)
+    for key, v in kept.items():
+        if key.endswith("_missing"):
+            maps.setdefault(key[: -len("_missing")], v)
+    for row in st.STATEMENTS:
+        if row.keyword in values and row.form != st.MAP:
+            m.set(row.keyword, round7(values[row.keyword]))
+        elif row.keyword in spelled:
+            m.set_text(row.keyword, spelled[row.keyword])
+    for key, text in maps.items():
+        m.set_text(key, text)
+    for line in kept.get("unknown", ()):
+        m.append_verbatim(line)
+
+
 def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> list[str]:
     """Write the USD file's UsdPreviewSurface materials as an MTL library; returns warnings."""
     from pxr import Usd, UsdShade
 
-    from mtlstudio.mtl.document import parse
     from mtlstudio.fileio import write_atomic
+    from mtlstudio.mtl.document import parse
 
     stage = Usd.Stage.Open(usd_path)
     usd_dir = os.path.dirname(os.path.abspath(usd_path))
@@ -132,84 +230,14 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> 
     for prim in stage.Traverse():
         if not prim.IsA(UsdShade.Material):
             continue
-        mat = UsdShade.Material(prim)
-        surface = mat.ComputeSurfaceSource()[0]
+        surface = UsdShade.Material(prim).ComputeSurfaceSource()[0]
         kept = dict(prim.GetCustomData().get("mtlstudio", {}))
         name = kept.pop("mtl_name", None) or prim.GetDisplayName() or prim.GetName()
-        m = doc.add_material(name)
-        values = {}
-        maps = {}
+        values, maps = {}, {}
         if not surface or surface.GetIdAttr().Get() != "UsdPreviewSurface":
             warnings.append(f"{prim.GetPath()}: no UsdPreviewSurface; written without values")
         else:
-            sh = surface
-            for inp, key, mkey in (("diffuseColor", "Kd", "map_Kd"), ("specularColor", "Ks", "map_Ks"),
-                                   ("emissiveColor", "Ke", "map_Ke")):
-                tex, _ = _texture(sh.GetInput(inp))
-                if tex is not None:
-                    scale = _get(tex, "scale")
-                    values[key] = tuple(scale)[:3] if scale is not None else (1.0, 1.0, 1.0)
-                    maps[mkey] = _map_text(tex, out_dir, usd_dir)
-                elif _get(sh, inp) is not None:
-                    values[key] = tuple(_get(sh, inp))
-            spec_wf = _get(sh, "useSpecularWorkflow")
-            for inp, key, mkey in (("metallic", "Pm", "map_Pm"), ("opacity", "d", "map_d"), ("ior", "Ni", None),
-                                   ("clearcoat", "Pc", None), ("clearcoatRoughness", "Pcr", None)):
-                tex, out = _texture(sh.GetInput(inp))
-                if tex is not None and mkey:
-                    chan = {"a": ["-imfchan m"], "r": ["-imfchan r"]}.get(out, []) if mkey == "map_d" else []
-                    maps[mkey] = _map_text(tex, out_dir, usd_dir, extra=chan)
-                    scale = _get(tex, "scale")
-                    if key == "d":  # the export scales the opacity texture by d
-                        values["d"] = float(scale[0]) if scale is not None else 1.0
-                elif _get(sh, inp) is not None and not (key == "Pm" and spec_wf == 1):
-                    values[key] = float(_get(sh, inp))
-            rough = sh.GetInput("roughness")
-            tex, _ = _texture(rough)
-            metallic_wf = spec_wf == 0
-            if tex is not None:
-                maps["map_Pr" if metallic_wf else "map_Ns"] = _map_text(tex, out_dir, usd_dir)
-            elif _get(sh, "roughness") is not None:
-                r = float(_get(sh, "roughness"))
-                if metallic_wf:
-                    values["Pr"] = r
-                else:
-                    values["Ns"] = ns_from_roughness(r, roughness, values.get("Ks", (1.0, 1.0, 1.0)))
-            tex, _ = _texture(sh.GetInput("normal"))
-            if tex is not None:
-                scale = _get(tex, "scale")
-                bm = float(scale[0]) / 2.0 if scale is not None else 1.0
-                maps["norm"] = _map_text(tex, out_dir, usd_dir, extra=[f"-bm {_n(bm)}"] if bm != 1.0 else [])
-            tex, _ = _texture(sh.GetInput("displacement"))
-            if tex is not None:
-                scale, bias = _get(tex, "scale"), _get(tex, "bias")
-                gain = float(scale[0]) if scale is not None else 1.0
-                base = float(bias[0]) if bias is not None else 0.0
-                mm = [f"-mm {_n(base)} {_n(gain)}"] if (base, gain) != (0.0, 1.0) else []
-                maps["disp"] = _map_text(tex, out_dir, usd_dir, extra=mm)
-        spelled = {}  # colours kept as written (spectral / xyz)
-        for key in ("Ka", "Tf", "sharpness", "illum", "Ps", "aniso", "anisor", "map_aat"):
-            if key in kept:
-                v = kept[key]
-                if isinstance(v, str) and key in ("Ka", "Tf"):
-                    spelled[key] = v
-                else:
-                    values[key] = tuple(v) if hasattr(v, "__len__") and not isinstance(v, str) else v
-        for key in ("map_Ka", "decal", "refl", "map_Ps"):
-            if key in kept:
-                maps[key] = _rebased(key, kept[key], kept.get(key + "_file"), usd_dir, out_dir)
-        for key, v in kept.items():
-            if key.endswith("_missing"):
-                maps.setdefault(key[: -len("_missing")], v)
-        for key in ORDER:
-            if key in values:
-                m.set(key, _round(values[key]))
-            elif key in spelled:
-                m.set_text(key, spelled[key])
-        for key, text in maps.items():
-            m.set_text(key, text)
-        for line in kept.get("unknown", ()):
-            m.append_verbatim(line)
+            values, maps = _Reader(surface, out_dir, usd_dir, roughness).read()
+        _write_material(doc, name, values, maps, kept, usd_dir, out_dir)
     write_atomic(out_path, doc.write())
     return warnings
-

@@ -1,0 +1,157 @@
+"""The MTL -> UsdPreviewSurface mapping, executable: the statement table's USD column read as the
+rows for each input, the Ns <-> roughness formulas, and the value conversions both directions share.
+
+The exporter (``export.py``) walks ``EXPORT_INPUTS`` and the importer (``importer.py``)
+``IMPORT_INPUTS``; for each input the statements that feed it come from the table
+(``rows_for``), so a new row with a ``Usd`` mapping is written and read back with no other
+change, and a row without one is kept in ``customData``.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+
+import numpy as np
+
+from mtlstudio.mtl import statements as st
+from mtlstudio.mtl.document import display_text
+from mtlstudio.mtl.semantics import luminance
+
+#: texture options -> how they map (docs/usd-mapping.md)
+OPTION_MAPPING = {
+    "s": "UsdTransform2d scale (u, v)", "o": "UsdTransform2d translation (u, v)",
+    "clamp": "wrapS / wrapT clamp when on, else repeat", "bm": "normal scale x, y",
+    "mm": "displacement bias and scale", "imfchan": "which output of the texture is connected",
+}
+ROUGHNESS_MODES = st.ROUGHNESS_MODES
+#: image formats a usdz package may hold (the usdz specification: PNG, JPEG, OpenEXR)
+USDZ_IMAGE_FORMATS = (".png", ".jpg", ".jpeg", ".exr")
+#: the UsdPreviewSurface inputs in the order the exporter authors them (the order of the layer)
+EXPORT_INPUTS = ("diffuseColor", "emissiveColor", "specularColor", "metallic", "roughness", "opacity", "ior",
+                 "clearcoat", "clearcoatRoughness", "displacement", "normal")
+#: the order the importer reads them back (the order of the MTL statements it writes)
+IMPORT_INPUTS = ("diffuseColor", "specularColor", "emissiveColor", "metallic", "opacity", "ior", "clearcoat",
+                 "clearcoatRoughness", "roughness", "normal", "displacement")
+#: the largest float32: USD's colours and floats are 32-bit, so an MTL value beyond it (Kd 1e300)
+#: is written as this rather than as inf
+FLT_MAX = 3.4028234663852886e38
+
+
+def rows_for(inp: str) -> list[st.Statement]:
+    """The statements the table maps to one UsdPreviewSurface input, in table order."""
+    return [r for r in st.STATEMENTS if r.usd.rule != "kept" and r.usd.input == inp]
+
+
+def kept_rows() -> list[st.Statement]:
+    """The statements kept in customData (no UsdPreviewSurface input), in table order."""
+    return [r for r in st.STATEMENTS if r.usd.rule == "kept" and r.form != st.NAME]
+
+
+def metallic_workflow(get) -> bool:
+    """A material is written in the metallic workflow when it gives a value (not a map) of a row
+    that belongs to it (Pm, Pr)."""
+    return any(get(r.keyword) is not None for r in st.STATEMENTS
+               if r.usd.workflow == "metallic" and r.form != st.MAP)
+
+
+# -- Ns <-> roughness ---------------------------------------------------------------------------
+def roughness_from_ns(ns, mode: str = "beckmann", ks=(1.0, 1.0, 1.0)):
+    """UsdPreviewSurface roughness for a Phong exponent (a number, or an array of them):
+    ``beckmann`` (2/(Ns+2))^(1/4), ``blender`` 1 - sqrt(Ns/1000), ``adobe`` sqrt(2/(Ns lum(Ks)+2))."""
+    scalar = np.ndim(ns) == 0
+    ns = np.maximum(np.asarray(ns, np.float64), 0.0)
+    if mode == "blender":
+        r = np.clip(1.0 - np.sqrt(np.minimum(ns, 1000.0) / 1000.0), 0.0, 1.0)
+    elif mode == "adobe":
+        r = np.sqrt(2.0 / (ns * luminance(ks) + 2.0))
+    else:
+        r = (2.0 / (ns + 2.0)) ** 0.25
+    return float(r) if scalar else r
+
+
+def ns_from_roughness(r: float, mode: str = "beckmann", ks=(1.0, 1.0, 1.0)) -> float:
+    """The inverse of ``roughness_from_ns``."""
+    r = min(max(float(r), 1e-6), 1.0)
+    if mode == "blender":
+        return (1.0 - r) ** 2 * 1000.0
+    if mode == "adobe":
+        return (2.0 / (r * r) - 2.0) / max(luminance(ks), 1e-6)
+    return 2.0 / r ** 4 - 2.0
+
+
+# -- values -------------------------------------------------------------------------------------
+def f32(x: float) -> float:
+    return max(-FLT_MAX, min(FLT_MAX, float(x)))
+
+
+def numbers(v) -> tuple:
+    """The numbers of a statement's value (a colour, a number, a texture's options)."""
+    if hasattr(v, "rgb"):
+        return tuple(v.rgb)
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return (v,)
+    if hasattr(v, "options"):
+        return tuple(x for o in v.options.values() if isinstance(o, tuple)
+                     for x in o if isinstance(x, (int, float)) and not isinstance(x, bool))
+    return ()
+
+
+def rgb(v):
+    return None if v is None else tuple(f32(c) for c in v.rgb)
+
+
+def plain(v):
+    """A statement's value as plain Python data for customData."""
+    if hasattr(v, "rgb"):
+        return [float(c) for c in v.rgb]
+    if hasattr(v, "path"):
+        return v.path
+    return v if isinstance(v, (bool, int, float, str)) else str(v)
+
+
+def usd_values(d: dict) -> dict:
+    """Python values as scene-description values (colours as Vec3f, lists of text as string arrays)."""
+    from pxr import Gf, Vt
+
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, list) and v and all(isinstance(x, str) for x in v):
+            out[k] = Vt.StringArray(v)
+        elif isinstance(v, list) and len(v) == 3:
+            out[k] = Gf.Vec3f(*(f32(x) if isinstance(x, (int, float)) else x for x in v))
+        else:
+            out[k] = v
+    return out
+
+
+def round7(v):
+    """USD stores float32: the 7 significant digits it holds, not its binary noise."""
+    if isinstance(v, tuple):
+        return tuple(round7(x) for x in v)
+    if isinstance(v, float):
+        return float(f"{v:.7g}")
+    return v
+
+
+# -- names --------------------------------------------------------------------------------------
+def identifier(name: str, used: set) -> str:
+    """A valid, unused prim name for an MTL name (``Tf.MakeValidIdentifier``, then ``_2``, ``_3``...)."""
+    from pxr import Tf
+
+    base = Tf.MakeValidIdentifier(display_text(name)) or "material"
+    cand, k = base, 2
+    while cand in used:
+        cand = f"{base}_{k}"
+        k += 1
+    used.add(cand)
+    return cand
+
+
+def file_ident(name: str) -> str:
+    """A material name as part of a file name (baked textures)."""
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", display_text(name)) or "material"
+
+
+def stem(name: str) -> str:
+    return os.path.splitext(os.path.basename(name))[0]

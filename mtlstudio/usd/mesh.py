@@ -1,0 +1,175 @@
+"""OBJ geometry as USD meshes: one Mesh per object / group, its faces in file order per material.
+
+The polygons and shared points are the file's (quads stay quads, each vertex once per mesh),
+normals and ``st`` face-varying; a mesh with several materials gets a ``GeomSubset`` per material
+(``materialBind`` family), each bound with ``MaterialBindingAPI``.  Every mesh's arrays are
+computed at once with numpy (slices per mesh) and authored through Sdf in one change block (the
+Usd API would notify the stage at every attribute).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from mtlstudio.mtl.document import display_text
+from mtlstudio.usd.mapping import FLT_MAX, identifier
+
+
+@dataclass
+class MeshArrays:
+    """Every mesh's data, concatenated; mesh ``k`` owns the slices its ``*_at`` bounds give."""
+
+    groups: list  # the object / group index of each mesh (-1: none)
+    corner_at: np.ndarray  # first corner of each sorted triangle
+    face_at: np.ndarray  # first face of each sorted triangle
+    starts: list  # first sorted triangle of each mesh
+    stops: list
+    point_at: np.ndarray  # first point of each mesh
+    counts: np.ndarray  # corners of each face
+    indices: np.ndarray  # face-vertex indices (per mesh: into its own points)
+    face_part: np.ndarray  # the part (material) of each face
+    points: np.ndarray  # float32
+    normals: np.ndarray  # float32, face-varying
+    uvs: np.ndarray  # float32, face-varying
+    uv_parts: list  # whether each part has uvs
+
+
+def mesh_arrays(model, report) -> MeshArrays:
+    """The meshes of a parsed OBJ.  Every triangle of every part, in part order, then sorted (stably)
+    by object / group: a mesh's triangles are its parts' in part order, each part's in file order."""
+    parts = model.parts
+    tri_group = np.concatenate([p.triangle_group for p in parts]) if parts else np.zeros(0, np.int64)
+    tri_part = np.concatenate([np.full(len(p.triangle_group), k) for k, p in enumerate(parts)]) if parts else \
+        np.zeros(0, np.int64)
+    all_pidx = np.concatenate([p.position_index for p in parts]) if parts else np.zeros(0, np.int64)
+    all_start = np.concatenate([p.face_start for p in parts]) if parts else np.zeros(0, bool)
+    all_nrm = np.vstack([p.normals for p in parts]) if parts else np.zeros((0, 3))
+    uv_parts = [p.uvs is not None for p in parts]
+    all_uv = np.vstack([p.uvs if p.uvs is not None else np.zeros((len(p.positions), 2)) for p in parts]) \
+        if parts else np.zeros((0, 2))
+    order = np.argsort(tri_group, kind="stable")
+    groups, starts = np.unique(tri_group[order], return_index=True)
+    stops = np.r_[starts[1:], len(order)]
+    # the OBJ's polygons again, for every mesh at once: a face's fan (0 1 2) (0 2 3) ... gives its
+    # first triangle's three corners, then the last corner of each further triangle (a face's
+    # triangles are together in file order, and stay so in the stable sort)
+    start = all_start[order]
+    keep = np.ones((len(order), 3), bool)
+    keep[~start, :2] = False
+    corners = (order[:, None] * 3 + np.arange(3))[keep]
+    corner_at = np.r_[0, np.cumsum(np.where(start, 3, 1))]
+    face_at = np.r_[0, np.cumsum(start)]
+    counts_all = (np.bincount(np.cumsum(start) - 1, minlength=int(start.sum())) + 2).astype(np.int32)
+    face_part = tri_part[order][start]
+    # shared points per mesh, as in the file: the vertices its faces use, each once, in file order
+    nv = max(len(model.vertices), 1)
+    mesh_of_corner = np.repeat(np.arange(len(groups)), np.diff(corner_at[np.r_[starts, len(order)]]))
+    keys, fvi_all = np.unique(mesh_of_corner * nv + all_pidx[corners], return_inverse=True)
+    point_at = np.searchsorted(keys, np.arange(len(groups) + 1) * nv)
+    fvi_all = (fvi_all - point_at[mesh_of_corner]).astype(np.int32)
+    P, N, UV = model.vertices[keys % nv], all_nrm[corners], all_uv[corners]
+    if max(np.abs(P).max(initial=0), np.abs(UV).max(initial=0), np.abs(N).max(initial=0)) > FLT_MAX:
+        big = np.abs(P).max(axis=1) > FLT_MAX
+        for g in range(len(groups)):  # which meshes, for the report
+            if big[point_at[g]:point_at[g + 1]].any() or max(
+                    np.abs(a[corner_at[starts[g]]:corner_at[stops[g]]]).max(initial=0) for a in (UV, N)) > FLT_MAX:
+                name = model.objects[groups[g]] if groups[g] >= 0 else "mesh"
+                report.warnings.append(f"{display_text(name)}: coordinates beyond float32 are written as "
+                                       f"+-{FLT_MAX:.7g}")
+        P, N, UV = (np.clip(a, -FLT_MAX, FLT_MAX) for a in (P, N, UV))
+    P32, N32, UV32 = (np.ascontiguousarray(a, np.float32) for a in (P, N, UV))
+    return MeshArrays(groups.tolist(), corner_at, face_at, starts.tolist(), stops.tolist(), point_at, counts_all,
+                      fvi_all, face_part, P32, N32, UV32, uv_parts)
+
+
+class _MeshWriter:
+    """Authors the meshes of one OBJ under ``/<Asset>/Geom``."""
+
+    def __init__(self, model, paths: dict, report):
+        from pxr import Sdf, Vt
+
+        self.Sdf, self.Vt, self.T = Sdf, Vt, Sdf.ValueTypeNames
+        self.model, self.paths, self.report = model, paths, report
+
+    def attr(self, prim, name, type_name, value, *, uniform=False, interpolation=None):
+        Sdf = self.Sdf
+        a = Sdf.AttributeSpec(prim, name, type_name, Sdf.VariabilityUniform if uniform else Sdf.VariabilityVarying)
+        a.default = value
+        if interpolation:
+            a.SetInfo("interpolation", interpolation)
+        return a
+
+    def bind(self, prim, material_path):
+        Sdf = self.Sdf
+        prim.SetInfo("apiSchemas", Sdf.TokenListOp.Create(prependedItems=["MaterialBindingAPI"]))
+        rel = Sdf.RelationshipSpec(prim, "material:binding", custom=False)
+        rel.targetPathList.explicitItems.append(material_path)
+
+    def material_of(self, k):
+        mname = self.model.parts[k].material
+        if mname in self.paths:
+            return self.paths[mname]
+        if mname is not None:
+            self.report.warnings.append(f"usemtl '{display_text(mname)}' is not in any mtllib: faces left unbound")
+        return None
+
+    def mesh(self, geom, name: str, arr: MeshArrays, k: int):
+        """Mesh ``k`` of ``arr``: its points, faces, normals, st, and its material bindings."""
+        T, Vt = self.T, self.Vt
+        a, b = arr.starts[k], arr.stops[k]
+        c0, c1 = int(arr.corner_at[a]), int(arr.corner_at[b])
+        f0, f1 = int(arr.face_at[a]), int(arr.face_at[b])
+        p0, p1 = int(arr.point_at[k]), int(arr.point_at[k + 1])
+        counts, fvi, M = arr.counts[f0:f1], arr.indices[c0:c1], arr.face_part[f0:f1]
+        has_uv = any(arr.uv_parts[j] for j in np.unique(M).tolist())
+        P = arr.points[p0:p1]
+        mesh = self.Sdf.PrimSpec(geom, name, self.Sdf.SpecifierDef, "Mesh")
+        self.attr(mesh, "subdivisionScheme", T.Token, "none", uniform=True)
+        self.attr(mesh, "points", T.Point3fArray, Vt.Vec3fArray.FromNumpy(P))
+        self.attr(mesh, "faceVertexCounts", T.IntArray, Vt.IntArray.FromNumpy(counts))
+        self.attr(mesh, "faceVertexIndices", T.IntArray, Vt.IntArray.FromNumpy(fvi))
+        self.attr(mesh, "extent", T.Float3Array, Vt.Vec3fArray.FromNumpy(np.stack([P.min(axis=0), P.max(axis=0)])))
+        self.attr(mesh, "normals", T.Normal3fArray, Vt.Vec3fArray.FromNumpy(arr.normals[c0:c1]),
+                  interpolation="faceVarying")
+        if has_uv:
+            self.attr(mesh, "primvars:st", T.TexCoord2fArray, Vt.Vec2fArray.FromNumpy(arr.uvs[c0:c1]),
+                      interpolation="faceVarying")
+        self.bind_materials(mesh, M)
+
+    def bind_materials(self, mesh, M):
+        """One material: bound on the mesh; several: a GeomSubset of its faces for each."""
+        T, Vt, Sdf = self.T, self.Vt, self.Sdf
+        kinds = list(dict.fromkeys(M.tolist()))
+        if len(kinds) == 1:
+            m = self.material_of(kinds[0])
+            if m is not None:
+                self.bind(mesh, m)
+            return
+        self.attr(mesh, "subsetFamily:materialBind:familyType", T.Token, "nonOverlapping", uniform=True)
+        mesh.SetInfo("apiSchemas", Sdf.TokenListOp.Create(prependedItems=["MaterialBindingAPI"]))
+        sub_names: set = set()
+        for k in kinds:
+            sub = Sdf.PrimSpec(mesh, identifier(self.model.parts[k].material or "unbound", sub_names),
+                               Sdf.SpecifierDef, "GeomSubset")
+            self.attr(sub, "elementType", T.Token, "face", uniform=True)
+            self.attr(sub, "familyName", T.Token, "materialBind", uniform=True)
+            self.attr(sub, "indices", T.IntArray, Vt.IntArray.FromNumpy(np.flatnonzero(M == k).astype(np.int32)))
+            m = self.material_of(k)
+            if m is not None:
+                self.bind(sub, m)
+
+
+def write_meshes(model, root, paths: dict, report) -> None:
+    """Every mesh of ``model`` under ``root``/Geom, bound to the material prims of ``paths``
+    (MTL name -> prim path)."""
+    from pxr import Sdf
+
+    arr = mesh_arrays(model, report)
+    writer = _MeshWriter(model, paths, report)
+    used: set = set()
+    with Sdf.ChangeBlock():
+        geom = Sdf.PrimSpec(root, "Geom", Sdf.SpecifierDef, "Scope")
+        for k, g in enumerate(arr.groups):
+            writer.mesh(geom, identifier(model.objects[g] if g >= 0 else "mesh", used), arr, k)

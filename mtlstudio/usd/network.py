@@ -1,0 +1,304 @@
+"""One MTL material as a UsdPreviewSurface network in an Sdf layer, by the statement table's USD column.
+
+Per material: a ``Material`` prim, one ``UsdPreviewSurface`` wired to ``outputs:surface`` and one
+``UsdPrimvarReader_float2`` reading ``st``; each input of ``mapping.EXPORT_INPUTS`` gets the
+statements the table maps to it: a value (``colour``, ``float``), a ``UsdUVTexture`` (``texture``,
+scaled by its ``factor`` statement), or a formula (``ns``, ``opacity``, ``displacement``,
+``normal``).  Everything else is kept in the prim's ``customData`` (``mtlstudio`` dictionary).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+
+from mtlstudio.fileio import next_free
+from mtlstudio.images import channel_count, convert_to_png
+from mtlstudio.mtl import statements as st
+from mtlstudio.mtl.document import display_text
+from mtlstudio.mtl.semantics import effective_opacity, map_factor
+from mtlstudio.usd import bake
+from mtlstudio.usd.mapping import (EXPORT_INPUTS, FLT_MAX, USDZ_IMAGE_FORMATS, f32, file_ident, kept_rows,
+                                   metallic_workflow, numbers, plain, rgb, roughness_from_ns, rows_for, stem,
+                                   usd_values)
+
+GENERIC = ("colour", "float", "texture")
+
+
+def _inside(path: str, folder: str) -> bool:
+    folder = os.path.abspath(folder)
+    return os.path.abspath(path).startswith(folder.rstrip(os.sep) + os.sep)
+
+
+class Author:
+    """Writes material networks into one Sdf layer (``report`` collects warnings and what was kept)."""
+
+    def __init__(self, layer, out_path: str, resolver, report, roughness: str, *, usdz: bool = False):
+        from pxr import Gf, Sdf
+
+        self.Sdf, self.Gf, self.T = Sdf, Gf, Sdf.ValueTypeNames
+        self.layer, self.resolver, self.report = layer, resolver, report
+        self.out_name, self.out_dir = out_path, os.path.dirname(os.path.abspath(out_path))
+        self.roughness, self.usdz = roughness, usdz
+        self.assets: dict = {}  # texture file on disk -> asset path written
+        self.staged_stems: set = set()  # names (lower case, no extension) taken in a usdz's textures/
+
+    # -- Sdf helpers ------------------------------------------------------------------------
+    def prim(self, parent, name, type_name):
+        return self.Sdf.PrimSpec(parent, name, self.Sdf.SpecifierDef, type_name)
+
+    def attr(self, prim, name, type_name, value=None, *, uniform=False):
+        Sdf = self.Sdf
+        a = Sdf.AttributeSpec(prim, name, type_name, Sdf.VariabilityUniform if uniform else Sdf.VariabilityVarying)
+        if value is not None:
+            a.default = value
+        return a
+
+    def connect(self, attr, path):
+        attr.connectionPathList.explicitItems.append(path)
+
+    def warn(self, text: str):
+        self.report.warnings.append(f"material '{display_text(self.mat.name)}': {text}")
+
+    # -- the network ------------------------------------------------------------------------
+    def material(self, parent, ident, mat):
+        T = self.T
+        m = self.prim(parent, ident, "Material")
+        if ident != display_text(mat.name):
+            m.SetInfo("displayName", display_text(mat.name))
+        shader = self.prim(m, "PreviewSurface", "Shader")
+        self.attr(shader, "info:id", T.Token, "UsdPreviewSurface", uniform=True)
+        out = self.attr(shader, "outputs:surface", T.Token)
+        self.connect(self.attr(m, "outputs:surface", T.Token), out.path)
+        reader = self.prim(m, "stReader", "Shader")
+        self.attr(reader, "info:id", T.Token, "UsdPrimvarReader_float2", uniform=True)
+        self.attr(reader, "inputs:varname", T.String, "st")
+        self.st_out = self.attr(reader, "outputs:result", T.Float2)
+        self.m, self.shader, self.mat = m, shader, mat
+        self.kept = {"mtl_name": display_text(mat.name)}
+        # one pass over the material's lines (the last of a repeated statement wins, as for look-ups)
+        self.lines = {ln.key: ln for ln in mat.lines if ln.key is not None and ln.value is not None}
+        self.values = {key: ln.value for key, ln in self.lines.items()}
+        if any(abs(x) > FLT_MAX for v in self.values.values() for x in numbers(v)):
+            self.warn(f"values beyond float32 are written as +-{FLT_MAX:.7g}")
+        self.workflow = "metallic" if metallic_workflow(self.values.get) else "specular"
+        for inp in EXPORT_INPUTS:
+            if inp == "metallic":
+                self.use_specular_workflow()
+            self.input(inp)
+        self.keep_the_rest()
+        return m
+
+    def use_specular_workflow(self):
+        get = self.values.get
+        if self.workflow == "metallic":
+            self.attr(self.shader, "inputs:useSpecularWorkflow", self.T.Int, 0)
+        elif any(get(r.keyword) is not None for r in st.STATEMENTS if r.usd.workflow == "specular"):
+            self.attr(self.shader, "inputs:useSpecularWorkflow", self.T.Int, 1)
+
+    def input(self, inp: str):
+        """Author one UsdPreviewSurface input from the rows the table maps to it."""
+        rows = [r for r in rows_for(inp) if r.usd.workflow in ("", self.workflow)]
+        if not self.generic(inp, [r for r in rows if r.usd.rule in GENERIC]):
+            special = {"ns": self.roughness_from_ns, "opacity": self.opacity, "displacement": self.displacement,
+                       "normal": self.normal}
+            for rule in dict.fromkeys(r.usd.rule for r in rows):
+                if rule in special:
+                    special[rule]()
+
+    def generic(self, inp: str, rows) -> bool:
+        """A value and / or a texture scaled by it; True when the input was authored."""
+        get = self.values.get
+        value_row = next((r for r in rows if r.usd.rule != "texture"), None)
+        tex_row = next((r for r in rows if r.usd.rule == "texture"), None)
+        colour = value_row is not None and value_row.usd.rule == "colour"
+        value = None if value_row is None else (rgb(get(value_row.keyword)) if colour else get(value_row.keyword))
+        tex = None
+        if tex_row is not None:
+            u = tex_row.usd
+            tex = self.texture(tex_row.keyword, get(tex_row.keyword), u.colorspace, u.channel,
+                               scale=value if u.factor else None, factor_key=u.factor or None)
+        if tex is None and value is None:
+            return False
+        a = self.attr(self.shader, f"inputs:{inp}", self.T.Color3f if colour else self.T.Float)
+        if tex is not None:
+            self.connect(a, tex)
+        else:
+            a.default = self.Gf.Vec3f(*value) if colour else f32(value)
+        return True
+
+    def roughness_from_ns(self):
+        get = self.values.get
+        ns, ks = get("Ns"), rgb(get("Ks"))
+        rough_tex = self.baked_roughness(get("map_Ns"), ns, ks)
+        if rough_tex is not None or ns is not None:
+            a = self.attr(self.shader, "inputs:roughness", self.T.Float)
+            if rough_tex is not None:
+                self.connect(a, rough_tex)
+            else:
+                a.default = roughness_from_ns(ns, self.roughness, ks or (1.0, 1.0, 1.0))
+
+    def opacity(self):
+        get = self.values.get
+        if get("d") is None and get("Tr") is None and get("map_d") is None:
+            return
+        opacity = effective_opacity(self.mat)[0]
+        dmap = get("map_d")
+        chan = None
+        if dmap is not None:
+            c = dmap.options.get("imfchan")
+            chan = "a" if c == "m" else "r" if c in ("l", "r", "g", "b", "z") else None
+        tex = self.texture("map_d", dmap, "raw", chan or "auto", scale=(opacity,) * 3)
+        a = self.attr(self.shader, "inputs:opacity", self.T.Float)
+        if tex is not None:
+            self.connect(a, tex)
+        else:
+            a.default = f32(opacity)
+
+    def displacement(self):
+        disp = self.values.get("disp")
+        if disp is not None:
+            base, gain = (f32(x) for x in disp.option("mm"))
+            tex = self.texture("disp", disp, "raw", "r", scale=(gain,) * 3, bias=(base,) * 3)
+            if tex is not None:
+                self.connect(self.attr(self.shader, "inputs:displacement", self.T.Float), tex)
+
+    def keep_the_rest(self):
+        """customData: the statements with no input (as written), those of the other workflow, the
+        unknown ones verbatim."""
+        kept, lines = self.kept, self.lines
+        for row in kept_rows() + [r for r in st.STATEMENTS if r.usd.workflow not in ("", self.workflow)]:
+            key = row.keyword
+            if key not in self.values:
+                continue
+            if row.form == st.MAP:  # the statement as written (options too), and the file relative to the output
+                kept[key] = display_text(lines[key].text)
+                r = self.resolver.resolve(self.values[key].path)
+                if r.found and not self.usdz:  # (a package does not hold these files)
+                    kept[key + "_file"] = os.path.relpath(r.path, self.out_dir).replace(os.sep, "/")
+                continue
+            text = lines[key].text  # a colour given as spectral or xyz: as written
+            spelled = row.form == st.COLOR and text.split(None, 1)[0].lower() in ("spectral", "xyz")
+            kept[key] = display_text(text) if spelled else plain(self.values[key])
+        unknown = [display_text(ln.text and f"{ln.keyword} {ln.text}" or ln.keyword)
+                   for ln in self.mat.unknown_statements()]
+        if unknown:
+            kept["unknown"] = unknown
+        self.m.customData = {"mtlstudio": usd_values(kept)}
+        self.report.kept[display_text(self.mat.name)] = sorted(k for k in kept if k != "mtl_name"
+                                                               and not k.endswith("_file"))
+
+    # -- textures ---------------------------------------------------------------------------
+    def asset(self, path: str) -> str:
+        """The asset path to write for a texture file: relative to the output's folder.  For a usdz
+        package the file is staged as ``textures/<name>`` beside the layer (so the package holds it
+        under that name and USD has nothing to relocate), and formats the usdz spec does not allow
+        (TGA, BMP, TIFF, DDS...) are converted to PNG on the way."""
+        hit = self.assets.get(path)
+        if hit is None:
+            staged = path
+            if self.usdz and not _inside(path, self.out_dir):
+                folder = os.path.join(self.out_dir, "textures")
+                os.makedirs(folder, exist_ok=True)
+                ext = os.path.splitext(path)[1].lower()
+                convert = ext not in USDZ_IMAGE_FORMATS
+                ext = ".png" if convert else ext
+                name = next_free(file_ident(stem(path)), self.staged_stems)
+                self.staged_stems.add(name.lower())
+                staged = os.path.join(folder, name + ext)
+                if convert:
+                    convert_to_png(path, staged)
+                    self.report.warnings.append(f"texture '{os.path.basename(path)}' converted to PNG for the usdz "
+                                                "package")
+                else:
+                    shutil.copyfile(path, staged)
+            hit = self.assets[path] = os.path.relpath(staged, self.out_dir).replace(os.sep, "/")
+        return hit
+
+    def texture(self, key, tmap, colorspace, channel, *, scale=None, bias=None, factor_key=None, file_path=None):
+        """A UsdUVTexture for ``tmap`` (or an already baked ``file_path``); its output path, or None."""
+        Gf, Sdf, T = self.Gf, self.Sdf, self.T
+        if tmap is None:
+            return None
+        if file_path is None:
+            r = self.resolver.resolve(tmap.path)
+            if not r.found:
+                self.warn(f"{key} '{display_text(tmap.path)}': {r.status}; not connected (kept in customData)")
+                self.kept[f"{key}_missing"] = display_text(tmap.path)
+                return None
+            file_path = r.path
+        if factor_key is not None:
+            scale, replaced = map_factor(scale)
+            if replaced:
+                self.warn(f"{factor_key} is 0 0 0 next to {key}: texture scale 1")
+        tex = self.prim(self.m, st.BY_KEYWORD[key].usd.prim, "Shader")
+        self.attr(tex, "info:id", T.Token, "UsdUVTexture", uniform=True)
+        self.attr(tex, "inputs:file", T.Asset, Sdf.AssetPath(self.asset(file_path)))
+        self.attr(tex, "inputs:sourceColorSpace", T.Token, colorspace)
+        wrap = "clamp" if tmap.option("clamp") else "repeat"
+        self.attr(tex, "inputs:wrapS", T.Token, wrap)
+        self.attr(tex, "inputs:wrapT", T.Token, wrap)
+        if scale is not None and tuple(scale) != (1.0, 1.0, 1.0):
+            self.attr(tex, "inputs:scale", T.Float4, Gf.Vec4f(*scale, 1.0))
+        if bias is not None and tuple(bias) != (0.0, 0.0, 0.0):
+            self.attr(tex, "inputs:bias", T.Float4, Gf.Vec4f(*bias, 0.0))
+        self.texture_coordinates(tex, tmap)
+        if channel == "auto":
+            channel = "a" if channel_count(file_path) in (2, 4) else "r"
+        if channel == "rgb":
+            return self.attr(tex, "outputs:rgb", T.Float3).path
+        return self.attr(tex, f"outputs:{channel}", T.Float).path
+
+    def texture_coordinates(self, tex, tmap):
+        """``st`` straight from the reader, or through a ``UsdTransform2d`` for ``-s`` / ``-o``."""
+        Gf, T = self.Gf, self.T
+        st_in = self.attr(tex, "inputs:st", T.Float2)
+        s, o = [f32(x) for x in tmap.option("s")], [f32(x) for x in tmap.option("o")]
+        if (s[0], s[1]) == (1.0, 1.0) and (o[0], o[1]) == (0.0, 0.0):
+            self.connect(st_in, self.st_out.path)
+            return
+        xf = self.prim(self.m, tex.name + "Transform", "Shader")
+        self.attr(xf, "info:id", T.Token, "UsdTransform2d", uniform=True)
+        self.connect(self.attr(xf, "inputs:in", T.Float2), self.st_out.path)
+        if (s[0], s[1]) != (1.0, 1.0):
+            self.attr(xf, "inputs:scale", T.Float2, Gf.Vec2f(s[0], s[1]))
+        if (o[0], o[1]) != (0.0, 0.0):
+            self.attr(xf, "inputs:translation", T.Float2, Gf.Vec2f(o[0], o[1]))
+        self.connect(st_in, self.attr(xf, "outputs:result", T.Float2).path)
+
+    def baked_roughness(self, tmap, ns, ks):
+        """map_Ns baked into a roughness texture (PNG next to the output) through the roughness formula."""
+        if tmap is None:
+            return None
+        r = self.resolver.resolve(tmap.path)
+        if not r.found:
+            return self.texture("map_Ns", tmap, "raw", "r")  # reports the missing file
+        out = bake.bake_roughness(r.path, bake.baked_name(self.out_name, self.mat.name, "roughness"), ns, ks,
+                                  self.roughness, tmap.options.get("imfchan"))
+        return self.texture("map_Ns", tmap, "raw", "r", file_path=out)
+
+    def normal(self):
+        from pxr import Gf, Sdf
+
+        get = self.values.get
+        norm, bump = get("norm"), get("bump")
+        tmap, key = (norm, "norm") if norm is not None else (bump, "bump")
+        if tmap is None:
+            return
+        bm = max(-FLT_MAX / 2, min(FLT_MAX / 2, float(tmap.option("bm"))))  # 2 * bm stays finite too
+        r = self.resolver.resolve(tmap.path)
+        path = None
+        if r.found and key == "bump" and channel_count(r.path) == 1:
+            path = bake.bake_normal(r.path, bake.baked_name(self.out_name, self.mat.name, "normal"), bm)
+            bm = 1.0
+        out = self.texture(key, tmap, "raw", "rgb", scale=(2.0 * bm, 2.0 * bm, 2.0), bias=(-bm, -bm, -1.0),
+                           file_path=path)
+        if out is None:
+            return
+        tex = self.layer.GetPrimAtPath(out.GetPrimPath())
+        tex.attributes["inputs:scale"].default = Gf.Vec4f(2.0 * bm, 2.0 * bm, 2.0, 1.0)
+        if "inputs:bias" not in tex.attributes:
+            self.attr(tex, "inputs:bias", Sdf.ValueTypeNames.Float4, Gf.Vec4f(-bm, -bm, -1.0, 0.0))
+        else:
+            tex.attributes["inputs:bias"].default = Gf.Vec4f(-bm, -bm, -1.0, 0.0)
+        self.connect(self.attr(self.shader, "inputs:normal", self.T.Normal3f), out)

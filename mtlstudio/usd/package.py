@@ -1,0 +1,46 @@
+"""usdz packages and usd-core's validators."""
+
+from __future__ import annotations
+
+import os
+
+from mtlstudio.fileio import atomic_output
+
+
+def validate(path: str) -> list[str]:
+    """usd-core's validators on a USD file: the error messages (none when it is valid)."""
+    from pxr import Usd, UsdValidation
+
+    stage = Usd.Stage.Open(path)
+    ctx = UsdValidation.ValidationContext(UsdValidation.ValidationRegistry().GetOrLoadAllValidators())
+    out = []
+    for e in ctx.Validate(stage):
+        if e.GetType() == UsdValidation.ValidationErrorType.Error:
+            out.append(e.GetMessage())
+    return out
+
+
+def package_usdz(usd_path: str, usdz_path: str) -> None:
+    """A usdz package of ``usd_path`` and the textures it references (written atomically).
+
+    The exporter stages every texture beside the layer (``textures/``), so the package is the layer
+    first and each file under the name the layer already uses (``Sdf.ZipFileWriter`` aligns them as
+    the usdz spec asks); ``UsdUtils.CreateNewUsdzPackage`` would move them into numbered folders
+    and warn about references it cannot resolve after doing so.  A layer that references files
+    elsewhere goes through ``CreateNewUsdzPackage``."""
+    from pxr import Sdf, UsdUtils
+
+    folder = os.path.dirname(os.path.abspath(usd_path))
+    _, assets, unresolved = UsdUtils.ComputeAllDependencies(usd_path)
+    rel = [os.path.relpath(a, folder) for a in assets]
+    with atomic_output(usdz_path, suffix=".usdz") as tmp:
+        if unresolved or any(r.startswith("..") or os.path.isabs(r) for r in rel):
+            if not UsdUtils.CreateNewUsdzPackage(usd_path, tmp):
+                raise OSError(f"{usdz_path}: the usdz package could not be written")
+        else:
+            writer = Sdf.ZipFileWriter.CreateNew(tmp)
+            writer.AddFile(usd_path, os.path.basename(usd_path))
+            for a, r in zip(assets, rel):
+                writer.AddFile(a, r.replace(os.sep, "/"))
+            if not writer.Save():
+                raise OSError(f"{usdz_path}: the usdz package could not be written")
