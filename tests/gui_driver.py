@@ -24,10 +24,9 @@ def register(ed):
 
     def preview(ctx):
         """The preview's pixels, read by the editor on its GL thread at its next redraw."""
-        ed.captured, ed.capture = None, True
-        ed._last_key = None  # force a redraw
+        ed.viewport.request_frame()  # (a redraw, read on the GL thread)
         ctx.yield_(3)
-        return ed.captured.astype(np.int32)
+        return ed.viewport.captured.astype(np.int32)
 
     def run(ctx):
         st = ed.state

@@ -1,0 +1,299 @@
+"""The editor's panels: plain functions of the ``AppState`` (and the editor's transient UI state) that
+draw ImGui widgets and never touch GL.
+
+The inspector is built from the statement table: every row with a ``Widget`` gets its widget, in
+table order, labelled ``"<keyword>  <label>"``, with the row's tooltip; a new row shows here
+with no other change.
+"""
+
+from __future__ import annotations
+
+import os
+
+from mtlstudio.app.state import AppState
+from mtlstudio.mtl import statements as st
+from mtlstudio.render.scene import replace_settings
+
+_IMAGES = (".png", ".jpg", ".jpeg", ".tga", ".tif", ".tiff", ".exr", ".bmp", ".hdr", ".dds")
+
+
+def f32(x) -> float:
+    """ImGui edits in float32: keep the shortest decimal that float32 value stands for (0.9, not
+    0.8999999761581421), so the saved file reads as the artist typed or dragged it."""
+    import numpy as np
+
+    return float(str(np.float32(x)))
+
+
+def images_under(folder: str, limit: int = 500) -> list[str]:
+    """Image files under ``folder`` (relative, with /), for the texture picker."""
+    out = []
+    for root, dirs, files in os.walk(folder):
+        dirs[:] = sorted(d for d in dirs if not d.startswith("."))
+        for f in sorted(files):
+            if f.lower().endswith(_IMAGES):
+                out.append(os.path.relpath(os.path.join(root, f), folder).replace(os.sep, "/"))
+                if len(out) >= limit:
+                    return out
+    return out
+
+
+def widget_label(row: st.Statement) -> str:
+    return f"{row.keyword}  {row.label}"
+
+
+def inspector_rows(kind: str | None = None) -> list[st.Statement]:
+    """The rows the inspector shows (of one widget kind), in table order."""
+    return [r for r in st.STATEMENTS if r.widget is not None and (kind is None or r.widget.kind == kind)]
+
+
+def draw_materials(state: AppState, ui) -> None:
+    from imgui_bundle import imgui
+
+    _, state.search = imgui.input_text("search", state.search)
+    for i in state.visible():
+        m = state.materials[i]
+        if imgui.selectable(f"{m.display_name}##{i}", i == state.selected)[0]:
+            state.selected = i
+    imgui.separator()
+    _, ui.new_name = imgui.input_text("name", ui.new_name)
+    name = ui.new_name.strip()
+    for label, action in (("add", state.add_material), ("duplicate", state.duplicate), ("rename", state.rename)):
+        if imgui.button(label) and name:
+            action(name)
+        imgui.same_line()
+    if imgui.button("delete"):
+        state.delete()
+
+
+def _tooltip(row: st.Statement) -> None:
+    from imgui_bundle import imgui
+
+    if imgui.is_item_hovered():
+        imgui.set_tooltip(row.tooltip)
+
+
+def _value_widget(state: AppState, row: st.Statement) -> None:
+    """One colour, slider, combo or checkbox for a row, editing the selected material."""
+    from imgui_bundle import imgui
+
+    mat, key, w = state.material, row.keyword, row.widget
+    v = mat.get(key)
+    if w.kind == "colour":
+        rgb = list(v.rgb) if v is not None else list(row.default)
+        changed, rgb = imgui.color_edit3(widget_label(row), rgb, imgui.ColorEditFlags_.float)
+        value = tuple(f32(c) for c in rgb)
+    elif w.kind in ("slider", "log-slider"):
+        x = v.factor if hasattr(v, "factor") else (v if v is not None else row.default)
+        flags = imgui.SliderFlags_.logarithmic if w.kind == "log-slider" else 0
+        changed, x = imgui.slider_float(widget_label(row), float(x), w.range[0], w.range[1], "%.4g", flags)
+        value = f32(x)
+    elif w.kind == "combo":
+        current = row.default if v is None else v
+        items = [f"{k}: {text}" for k, text in st.ILLUM_MODELS.items()]
+        changed, value = imgui.combo(key, min(max(current, 0), len(items) - 1), items)
+    else:  # flag
+        changed, value = imgui.checkbox(widget_label(row), bool(row.default if v is None else v))
+    dragged = w.kind in ("colour", "slider", "log-slider")
+    if dragged and imgui.is_item_activated():
+        state.snapshot()  # one undo step for a whole drag
+    _tooltip(row)
+    if changed:
+        state.set_value(key, value, snapshot=not dragged)
+
+
+def draw_inspector(state: AppState, ui) -> None:
+    """Every statement of the table that has a widget, for the selected material."""
+    from imgui_bundle import imgui
+
+    mat = state.material
+    if mat is None:
+        return
+    imgui.text(mat.display_name)
+    for row in inspector_rows():
+        if row.widget.kind != "map":
+            _value_widget(state, row)
+    imgui.separator()
+    for row in inspector_rows("map"):
+        texture_slot(state, ui, row)
+    file_picker(state, ui)
+
+
+def texture_slot(state: AppState, ui, row: st.Statement) -> None:
+    """One map: its value text (options and file), a file picker, -s / -o / -clamp (and -bm where the
+    statement takes it), a thumbnail."""
+    from imgui_bundle import imgui
+
+    from mtlstudio.mtl.values import render_value
+
+    key = row.keyword
+    tm = state.material.get(key)
+    imgui.push_id(key)
+    text = "" if tm is None else render_value(row, tm)
+    changed, text = imgui.input_text("##text", text, imgui.InputTextFlags_.enter_returns_true)
+    if changed:
+        if text.strip():
+            state.set_text(key, text.strip())
+        else:
+            state.remove(key)
+    imgui.same_line()
+    if imgui.small_button("..."):
+        ui.picking = key
+    imgui.same_line()
+    imgui.text(key)
+    _tooltip(row)
+    if tm is not None:
+        _map_options(state, row, tm)
+        ui.texture_thumbnail(key, tm)
+    imgui.pop_id()
+
+
+def _map_options(state: AppState, row: st.Statement, tm) -> None:
+    from imgui_bundle import imgui
+
+    s, o = tm.option("s"), tm.option("o")
+    c1, s2 = imgui.input_float2("-s", [s[0], s[1]])
+    c2, o2 = imgui.input_float2("-o", [o[0], o[1]])
+    c3, clamp = imgui.checkbox("-clamp", bool(tm.option("clamp")))
+    c4, bm = (False, tm.option("bm"))
+    if "bm" in row.options:
+        imgui.same_line()
+        imgui.set_next_item_width(80)
+        c4, bm = imgui.input_float("-bm", float(tm.option("bm")))
+    changes = {}
+    if c1:
+        changes["s"] = (f32(s2[0]), f32(s2[1]), s[2])
+    if c2:
+        changes["o"] = (f32(o2[0]), f32(o2[1]), o[2])
+    if c3:
+        changes["clamp"] = clamp
+    if c4:
+        changes["bm"] = f32(bm)
+    if changes:
+        state.set_value(row.keyword, tm.with_options(**changes))
+
+
+def file_picker(state: AppState, ui) -> None:
+    """A small file browser (images under the library's folder) for the slot being picked."""
+    from imgui_bundle import imgui
+
+    if ui.picking:
+        imgui.open_popup("Choose a texture")
+    if imgui.begin_popup_modal("Choose a texture", None, imgui.WindowFlags_.always_auto_resize)[0]:
+        folder = os.path.dirname(os.path.abspath(state.path))
+        for rel in images_under(folder):
+            if imgui.selectable(rel, False)[0]:
+                tm = state.material.get(ui.picking)
+                if tm is not None:
+                    state.set_value(ui.picking, type(tm)(rel, tm.options))
+                else:
+                    state.set_text(ui.picking, rel)
+                ui.picking = None
+                imgui.close_current_popup()
+        if imgui.button("Cancel"):
+            ui.picking = None
+            imgui.close_current_popup()
+        imgui.end_popup()
+
+
+def _light_widgets(lt) -> tuple[dict, bool]:
+    """The widgets of one light: ``(changed fields, a drag started)``."""
+    from imgui_bundle import imgui
+
+    activated = False
+    kw = {}
+
+    def edit(field, result):
+        nonlocal activated
+        activated |= imgui.is_item_activated()
+        if result[0]:
+            kw[field] = tuple(result[1]) if isinstance(result[1], list) else result[1]
+
+    edit("vector", imgui.slider_float3("direction" if lt.type == "directional" else "position", list(lt.vector),
+                                       -5.0, 5.0))
+    edit("color", imgui.color_edit3("colour", list(lt.color), imgui.ColorEditFlags_.float))
+    edit("diffuse", imgui.slider_float("Id", lt.diffuse, 0.0, 4.0))
+    edit("specular", imgui.slider_float("Is", lt.specular, 0.0, 4.0))
+    if lt.type != "directional":
+        edit("attenuation", imgui.slider_float3("kc kl kq", list(lt.attenuation), 0.0, 2.0))
+    if lt.type == "spot":
+        edit("spot_dir", imgui.slider_float3("spot direction", list(lt.spot_dir), -1.0, 1.0))
+        edit("cone", imgui.slider_float2("inner outer", [lt.inner_deg, lt.outer_deg], 0.0, 90.0))
+    if "cone" in kw:
+        kw["inner_deg"], kw["outer_deg"] = kw.pop("cone")
+    return kw, activated
+
+
+def draw_lights(state: AppState, ui=None) -> None:
+    from dataclasses import replace
+
+    from imgui_bundle import imgui
+
+    changed, amb = imgui.color_edit3("ambient", list(state.ambient), imgui.ColorEditFlags_.float)
+    if imgui.is_item_activated():
+        state.snapshot()
+    if changed:
+        state.ambient = tuple(f32(a) for a in amb)
+    for kind in ("directional", "point", "spot"):
+        if imgui.button(f"+ {kind}"):
+            state.add_light(kind)
+        imgui.same_line()
+    imgui.new_line()
+    for i, lt in enumerate(list(state.lights)):
+        imgui.push_id(i)
+        imgui.text(f"{i}: {lt.type}")
+        imgui.same_line()
+        if imgui.small_button("remove"):
+            state.remove_light(i)
+            imgui.pop_id()
+            break
+        kw, activated = _light_widgets(lt)
+        if activated:
+            state.snapshot()
+        if kw:
+            state.set_light(i, replace(lt, **kw))
+        imgui.pop_id()
+
+
+def draw_settings(state: AppState, ui=None) -> None:
+    from imgui_bundle import imgui
+
+    models = ["blinn-phong", "phong"]
+    c, i = imgui.combo("specular model", models.index(state.settings.model), models)
+    if c:
+        state.settings = replace_settings(state.settings, model=models[i])
+    shadings = ["phong", "gouraud", "flat"]
+    c, i = imgui.combo("shading", shadings.index(state.settings.shading), shadings)
+    if c:
+        state.settings = replace_settings(state.settings, shading=shadings[i])
+    samples = [1, 2, 4, 8]
+    c, i = imgui.combo("MSAA", samples.index(state.settings.msaa), [str(s) for s in samples])
+    if c:
+        state.settings = replace_settings(state.settings, msaa=samples[i])
+    _, state.split = imgui.checkbox("compare Blinn-Phong | Phong", state.split)
+    meshes = ["sphere", "cube", "plane"] + ([state.model] if state.model else [])
+    labels = meshes[:3] + ([os.path.basename(state.model)] if state.model else [])
+    c, i = imgui.combo("mesh", meshes.index(state.mesh) if state.mesh in meshes else 0, labels)
+    if c:
+        state.mesh = meshes[i]
+    if state.model and state.mesh == state.model:
+        _, state.own_materials = imgui.checkbox("each part with its own material", state.own_materials)
+
+
+def draw_text(state: AppState, ui=None) -> None:
+    from imgui_bundle import imgui
+
+    imgui.text_unformatted(state.material_text())
+
+
+def draw_diagnostics(state: AppState, ui=None) -> None:
+    from imgui_bundle import imgui
+
+    heads = [m.line for m in state.materials]
+    for k, d in enumerate(state.diagnostics()):
+        if imgui.selectable(f"{d.line}:{d.col}: {d.severity}: {d.message} [{d.code}]##{k}", False)[0]:
+            owners = [i for i, line in enumerate(heads) if line <= d.line]
+            if owners:
+                state.selected = owners[-1]
+    if state.message:
+        imgui.text_colored(imgui.ImVec4(1, 0.8, 0.3, 1), state.message)

@@ -1,0 +1,178 @@
+"""The editor's viewport: the GL side of the window (the preview renderer in the window's own
+context, the meshes it draws, the textures it shows).
+
+The picture is drawn again only when something it depends on changed, the same frame it
+changes; while something changes frame after frame (a slider or the camera being dragged) it is
+drawn at half resolution, then once at full resolution when it settles.  ``frame()`` gives the
+last frame's pixels (tests, screenshots) through a public call, never the renderer's insides.
+"""
+
+from __future__ import annotations
+
+import os
+
+from mtlstudio.app.state import AppState
+from mtlstudio.render.scene import replace_settings
+
+
+class Viewport:
+    """The preview of the selected material (or the OBJ with its materials), and texture thumbnails."""
+
+    def __init__(self, ctx):
+        from mtlstudio.render.gpu import GLRenderer
+
+        self.ctx = ctx
+        self.renderer = GLRenderer(ctx=ctx)
+        self.meshes: dict = {}
+        self.loader = None
+        self.loader_path = None
+        self.last_key = None  # what the shown picture was drawn from
+        self.changed_last_frame = False
+        self.low_res = False
+        self.shown: dict = {}  # panel -> the texture it shows
+        self.panels: dict = {}  # panel -> (texture, framebuffer) of its own copy
+        self.capture = False  # read the preview's pixels at the next redraw
+        self.captured = None
+
+    def invalidate(self) -> None:
+        """Draw again at the next frame."""
+        self.last_key = None
+
+    def request_frame(self) -> None:
+        """Ask for the pixels of the next drawn frame (they land in ``captured``)."""
+        self.captured, self.capture = None, True
+        self.invalidate()
+
+    def textures_for(self, path: str):
+        """The texture loader of the library's folder (texture names are relative to it)."""
+        from mtlstudio.mtl.resolver import FileResolver
+        from mtlstudio.render.textures import TextureLoader
+
+        if self.loader_path != path:
+            self.loader = TextureLoader(FileResolver(os.path.dirname(os.path.abspath(path))))
+            self.loader_path = path
+        return self.loader
+
+    def draw(self, state: AppState) -> None:
+        from imgui_bundle import imgui
+
+        from mtlstudio.render.pipeline import prepare_material, prepare_scene
+        from mtlstudio.render.scene import Scene
+
+        if state.material is None:
+            imgui.text("no material")
+            return
+        avail = imgui.get_content_region_avail()
+        models = ("blinn-phong", "phong") if state.split else (state.settings.model,)
+        per_row = 2 if state.split else 1  # the same material under both specular models, side by side
+        size = int(max(64, min(avail.x / per_row - (8 if state.split else 0), avail.y - 30, 1024)))
+        loader = self.textures_for(state.path)
+        pm = prepare_material(state.material)[0]
+        scene = prepare_scene(Scene(tuple(state.lights), state.ambient, state.camera()))[0]
+        settings = replace_settings(state.settings, size=size)
+        on_model = state.model is not None and state.mesh == state.model
+        model_parts = state.model_parts(self.model(state.model)) if on_model else None
+        redraw, settings = self._redraw(state, model_parts, settings, scene, models)
+        mesh = None if model_parts is not None else self.mesh(state.mesh, settings.size)
+        for k, model in enumerate(models):
+            if k:
+                imgui.same_line()
+            if redraw:
+                s = replace_settings(settings, model=model)
+                if model_parts is not None:
+                    self.renderer.render_parts(model_parts, scene, s, loader, read=False)
+                else:
+                    self.renderer.render(pm, scene, mesh, s, loader, read=False)
+                # two panels need a copy each (the renderer reuses its target); one shows it as is
+                tex = self.renderer.display_texture()
+                self.shown[k] = self.panel_texture(k, tex) if len(models) > 1 else tex
+            if self.capture and k == 0:  # the pixels asked for (read here, on the GL thread)
+                self.captured = self.renderer.read_display() if redraw else self.captured
+                self.capture = self.captured is None
+            self.ctx.screen.use()  # give the window's framebuffer back to ImGui
+            imgui.image(imgui.ImTextureRef(self.shown[k].glo), imgui.ImVec2(size, size), imgui.ImVec2(0, 1),
+                        imgui.ImVec2(1, 0))
+        self._orbit(state)
+        imgui.text(f"{pm.name}  |  features: {len(self.renderer.features_for(pm, scene, settings))}  |  "
+                   f"programs compiled: {self.renderer.programs.compiles}")
+
+    def _redraw(self, state, model_parts, settings, scene, models):
+        """``(draw again?, settings)``: the settings at half size while something is being dragged."""
+        shown_lines = tuple(ln.raw for ln in state.material.lines) + (state.material.head.raw,)
+        if model_parts is not None and state.own_materials:  # every part's material can change (undo, reload)
+            shown_lines = tuple(ln.raw for m in state.materials for ln in m.lines)
+        key = (shown_lines, tuple(state.lights), state.ambient, settings, scene.camera, state.mesh,
+               state.own_materials, models)
+        changed = key != self.last_key
+        self.last_key = key
+        dragging = changed and self.changed_last_frame
+        self.changed_last_frame = changed
+        redraw = changed or self.low_res or any(k not in self.shown for k in range(len(models)))
+        self.low_res = dragging
+        if dragging:
+            settings = replace_settings(settings, size=max(64, settings.size // 2))
+        return redraw, settings
+
+    @staticmethod
+    def _orbit(state: AppState) -> None:
+        """Drag to orbit, wheel to zoom, over the picture."""
+        from imgui_bundle import imgui
+
+        if not imgui.is_item_hovered():
+            return
+        io = imgui.get_io()
+        if imgui.is_mouse_dragging(0):
+            state.yaw -= io.mouse_delta.x * 0.5
+            state.pitch = max(-89.0, min(89.0, state.pitch + io.mouse_delta.y * 0.5))
+        if io.mouse_wheel:
+            state.distance = max(1.2, min(20.0, state.distance * (0.9 if io.mouse_wheel > 0 else 1.1)))
+
+    def mesh(self, name: str, size: int):
+        """The viewport's mesh; the sphere with only the segments this size needs (a quarter-pixel
+        outline), so a half-resolution frame while dragging also draws fewer triangles."""
+        from mtlstudio.geometry.meshes import sphere_segments, thumbnail_sphere
+        from mtlstudio.geometry.model import get_mesh
+
+        if name == "sphere":
+            key = ("sphere", sphere_segments(size))
+            if key not in self.meshes:
+                self.meshes[key] = thumbnail_sphere(size)
+            return self.meshes[key]
+        if name not in self.meshes:
+            self.meshes[name] = get_mesh(name)
+        return self.meshes[name]
+
+    def model(self, path: str):
+        """The OBJ's parts ``[(usemtl name, Mesh)]``, fitted to the unit sphere (read once)."""
+        from mtlstudio.geometry.model import load_model
+
+        key = ("model", path)
+        if key not in self.meshes:
+            self.meshes[key] = load_model(path).parts
+        return self.meshes[key]
+
+    def panel_texture(self, k, tex):
+        """Copy the encoded preview into this panel's own texture (so two panels can differ)."""
+        hit = self.panels.get(k)
+        if hit is None or hit[0].size != tex.size:
+            t = self.ctx.texture(tex.size, 4)
+            hit = self.panels[k] = (t, self.ctx.framebuffer(t))
+        self.ctx.copy_framebuffer(hit[1], self.renderer.encoded_framebuffer(tex.size))
+        self.ctx.screen.use()
+        return hit[0]
+
+    def texture_thumbnail(self, key: str, tm, state: AppState) -> None:
+        """A 64-pixel picture of a map's file (its raw texels), or the warning it gives."""
+        from imgui_bundle import imgui
+
+        from mtlstudio.mtl.statements import BY_KEYWORD
+        from mtlstudio.render.material import MapSlot
+
+        slot = MapSlot(key, tm.path, BY_KEYWORD[key].colorspace == "srgb")
+        image, warning = self.textures_for(state.path).load(slot)
+        if warning:
+            imgui.text_colored(imgui.ImVec4(1, 0.6, 0.3, 1), warning)
+            return
+        tex = self.renderer.texture(image, False, False, "bilinear")  # raw texels, as the file holds them
+        self.ctx.screen.use()
+        imgui.image(imgui.ImTextureRef(tex.glo), imgui.ImVec2(64, 64), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
