@@ -119,6 +119,14 @@ def physical_lines(text: str) -> list[str]:
 
 
 _ROW_BY_CASE: dict[str, st.Statement | None] = {}  # keyword as written -> row (memo of BY_SPELLING)
+_MEMO_OF: list = [st.BY_SPELLING]  # the table the memo was made from
+
+
+def sync_memo() -> None:
+    """Forget the keyword memo when the statement table was swapped (``statements.using``)."""
+    if _MEMO_OF[0] is not st.BY_SPELLING:
+        _ROW_BY_CASE.clear()
+        _MEMO_OF[0] = st.BY_SPELLING
 
 
 def analyze(content: str) -> tuple:
@@ -177,6 +185,7 @@ def analyze(content: str) -> tuple:
 
 
 def make_line(raw: str, lineno: int) -> Line:
+    sync_memo()
     return Line(raw, lineno, analyze(content_eol(raw)[0]))
 
 
@@ -217,6 +226,7 @@ def index_blocks(lines: list[Line]) -> list[tuple[Line, list[Line]]]:
 
 def parse_lf(text: str) -> list[Line]:
     """Fast path: LF line endings only and no continuations."""
+    sync_memo()
     contents = text.split("\n")
     last = contents.pop()
     lines: list[Line] = []
@@ -249,6 +259,7 @@ def parse_lf(text: str) -> list[Line]:
 
 def parse_general(phys: list[str]) -> list[Line]:
     """Any line endings, ``\\`` continuations (joined with a space)."""
+    sync_memo()
     lines: list[Line] = []
     append = lines.append
     n = len(phys)

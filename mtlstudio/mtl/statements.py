@@ -17,6 +17,7 @@ References
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 
 # Value forms.  The parser has one function per form (see ``values.py``).
@@ -367,6 +368,22 @@ ILLUM_MODELS: dict[int, str] = {
     9: "Transparency: glass on, reflection: ray trace off",
     10: "Casts shadows onto invisible surfaces",
 }
+
+
+@contextlib.contextmanager
+def using(rows: tuple[Statement, ...]):
+    """Use another table while the block runs (a copy with a row added, in tests): the parser, the
+    checker, ``set``, the editor's inspector, the docs and the USD exporter and importer all read
+    the rows through this module, so a new row reaches each of them."""
+    global STATEMENTS, BY_KEYWORD, BY_SPELLING
+    saved = STATEMENTS, BY_KEYWORD, BY_SPELLING
+    STATEMENTS = tuple(rows)
+    BY_KEYWORD = {s.keyword: s for s in STATEMENTS}
+    BY_SPELLING = {sp.lower(): s for s in STATEMENTS for sp in s.spellings}
+    try:
+        yield STATEMENTS
+    finally:
+        STATEMENTS, BY_KEYWORD, BY_SPELLING = saved
 
 
 def lookup(keyword: str) -> Statement | None:

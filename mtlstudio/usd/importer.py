@@ -142,7 +142,9 @@ class _Reader:
             self.maps[tex_row.keyword] = self.map_text(tex)
             if tex_row.usd.factor:  # the export scales the texture by its factor statement
                 scale = _get(tex, "scale")
-                self.values[tex_row.usd.factor] = tuple(scale)[:3] if scale is not None else (1.0, 1.0, 1.0)
+                rgb = tuple(scale)[:3] if scale is not None else (1.0, 1.0, 1.0)
+                self.values[tex_row.usd.factor] = rgb if value_row is None or value_row.usd.rule == "colour" \
+                    else float(rgb[0])
             return
         value = _get(self.sh, inp)
         if value_row is None or value is None or (value_row.usd.workflow == "metallic" and self.spec_wf == 1):

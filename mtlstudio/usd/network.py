@@ -116,8 +116,11 @@ class Author:
         tex = None
         if tex_row is not None:
             u = tex_row.usd
-            tex = self.texture(tex_row.keyword, get(tex_row.keyword), u.colorspace, u.channel,
-                               scale=value if u.factor else None, factor_key=u.factor or None)
+            scale = None
+            if u.factor and value is not None:  # the texture times its factor statement (a colour or a number)
+                scale = value if colour else (f32(value),) * 3
+            tex = self.texture(tex_row.keyword, get(tex_row.keyword), u.colorspace, u.channel, scale=scale,
+                               factor_key=u.factor or None)
         if tex is None and value is None:
             return False
         a = self.attr(self.shader, f"inputs:{inp}", self.T.Color3f if colour else self.T.Float)

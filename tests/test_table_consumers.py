@@ -1,0 +1,87 @@
+"""One table of statements feeds every consumer: a row added to a copy of the table reaches the
+parser, the editor's inspector, the docs and USD (mapped or kept), and comes back from USD."""
+
+from __future__ import annotations
+
+import os
+import shutil
+
+import pytest
+
+from helpers import SAMPLES
+from mtlstudio import docgen
+from mtlstudio.app import panels
+from mtlstudio.mtl import statements as st
+from mtlstudio.mtl.check import check_document
+from mtlstudio.mtl.document import parse
+
+#: a scalar UsdPreviewSurface has no input for (kept in customData), and a map that feeds one
+SPARKLE = st.Statement("Psp", st.SCALAR, "Sparkle", default=0.0, valid=(0.0, 1.0), group="pbr",
+                       doc="Glitter strength (a test row).", widget=st.PBR_SLIDER)
+CLEARCOAT_MAP = st.Statement("map_Pc", st.MAP, "Clearcoat map", colorspace="linear", options=("clamp", "s", "o"),
+                             group="pbr", doc="Scalar clearcoat map (a test row).", widget=st.PBR_MAP_UI,
+                             usd=st.Usd("texture", "clearcoat", "r", "raw", factor="Pc", prim="clearcoatTexture",
+                                        how="UsdUVTexture .r, raw, scale = Pc"))
+
+
+@pytest.fixture
+def table():
+    with st.using(st.STATEMENTS + (SPARKLE, CLEARCOAT_MAP)) as rows:
+        yield rows
+
+
+def test_the_parser_and_checker_know_the_new_rows(table):
+    doc = parse(b"newmtl m\nPsp 0.25\nmap_Pc -s 2 2 tex.png\n")
+    mat = doc.materials[0]
+    assert mat.get("Psp") == 0.25 and mat.get("map_Pc").path == "tex.png"
+    assert not [d for d in check_document(doc) if d.code == "unknown-statement"]
+    assert [d.code for d in check_document(parse(b"newmtl m\nPsp 2\n"))] == ["out-of-range"]
+
+
+def test_after_the_swap_the_rows_are_gone():
+    assert "Psp" not in st.BY_KEYWORD
+    codes = [d.code for d in check_document(parse(b"newmtl m\nPsp 0.25\n"))]
+    assert codes == ["unknown-statement"]
+
+
+def test_the_inspector_shows_them(table):
+    rows = panels.inspector_rows()
+    assert SPARKLE in rows and CLEARCOAT_MAP in panels.inspector_rows("map")
+    assert panels.widget_label(SPARKLE) == "Psp  Sparkle"
+    assert "USD: kept in customData" in SPARKLE.tooltip and "USD only" in SPARKLE.tooltip
+    assert "USD: inputs:clearcoat" in CLEARCOAT_MAP.tooltip
+
+
+def test_the_docs_list_them(table):
+    statements = docgen.statements_md()
+    assert "| `Psp` |" in statements and "Glitter strength (a test row)." in statements
+    mapping = docgen.usd_mapping_md()
+    assert "| `Psp` | customData | kept |" in mapping
+    assert "| `map_Pc` | `inputs:clearcoat` | UsdUVTexture .r, raw, scale = Pc |" in mapping
+
+
+def test_usd_maps_or_keeps_them_and_brings_them_back(table, tmp_path):
+    from pxr import Usd, UsdShade
+
+    from mtlstudio.usd.export import convert_document, validate
+    from mtlstudio.usd.importer import usd_to_mtl
+
+    shutil.copyfile(os.path.join(SAMPLES, "textures", "disc_alpha.png"), tmp_path / "coat.png")
+    src = tmp_path / "lib.mtl"
+    src.write_bytes(b"newmtl m\nKd 0.5 0.5 0.5\nPc 0.5\nPsp 0.25\nmap_Pc -s 2 2 coat.png\n")
+    out = tmp_path / "lib.usda"
+    report = convert_document(parse(src.read_bytes()), str(src), str(out))
+    assert validate(str(out)) == []
+    assert "Psp" in report.kept["m"]
+    stage = Usd.Stage.Open(str(out))
+    prim = stage.GetPrimAtPath("/lib/Materials/m")
+    assert prim.GetCustomData()["mtlstudio"]["Psp"] == 0.25
+    shader = UsdShade.Shader(stage.GetPrimAtPath("/lib/Materials/m/PreviewSurface"))
+    source = shader.GetInput("clearcoat").GetConnectedSources()[0][0]
+    assert source.source.GetPrim().GetName() == "clearcoatTexture" and source.sourceName == "r"
+    back = tmp_path / "back" / "lib.mtl"
+    back.parent.mkdir()
+    usd_to_mtl(str(out), str(back))
+    mat = parse(back.read_bytes()).materials[0]
+    assert mat.get("Psp") == 0.25 and mat.get("Pc") == 0.5 and mat.get("Kd").rgb == (0.5, 0.5, 0.5)
+    assert mat.get("map_Pc").path == "../coat.png" and mat.get("map_Pc").option("s")[:2] == (2.0, 2.0)
