@@ -24,7 +24,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-from mtlstudio.batch import thumbs  # noqa: E402
+from mtlstudio.batch import jobs, thumbs  # noqa: E402
 
 
 def _f3d_engine(size):
@@ -43,16 +43,16 @@ def _f3d_engine(size):
 def bench_models(objs, size, repeat):
     """Median time per model thumbnail, ours and f3d's, measured in alternation (model by model,
     round by round) so that a machine getting faster or slower during the run favours neither."""
-    opts = thumbs.Options(size=size)
-    thumbs._worker_init(opts)
+    opts = jobs.Options(size=size)
+    jobs.worker_init(opts)
     eng = _f3d_engine(size)
     ours = {p: [] for p in objs}
     theirs = {p: [] for p in objs}
     with tempfile.TemporaryDirectory() as tmp:
         def run_ours(path):
-            thumbs.reset_caches()  # each model as if first met in the batch: textures read again
+            jobs.reset_caches()  # each model as if first met in the batch: textures read again
             t = time.perf_counter()
-            res = thumbs.run_job(thumbs.Job("model", path, os.path.join(tmp, "ours.png")))
+            res = jobs.run_job(jobs.Job("model", path, os.path.join(tmp, "ours.png")))
             dt = time.perf_counter() - t
             assert res.ok, res.error
             return dt

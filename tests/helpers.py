@@ -40,3 +40,20 @@ def dying_worker(opts, jobs, counter, chunk, queue):
         counter.value += 1
     open(os.environ["MTLSTUDIO_TEST_DIED"], "w").close()
     os._exit(3)
+
+
+def model_with_library_elsewhere(tmp_path):
+    """models/m.obj names ../mats/lib.mtl and ../mats2/lib.mtl, whose textures are relative to
+    each library's own folder (outside the OBJ's folder: read with --allow-outside only)."""
+    import shutil
+
+    (tmp_path / "models").mkdir()
+    for lib, mat, tex in (("mats", "red", "c.png"), ("mats2", "blue", "d.png")):
+        (tmp_path / lib / "tex").mkdir(parents=True)
+        shutil.copyfile(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), tmp_path / lib / "tex" / tex)
+        (tmp_path / lib / "lib.mtl").write_bytes(f"newmtl {mat}\nKd 1 1 1\nmap_Kd tex/{tex}\n".encode())
+    obj = tmp_path / "models" / "m.obj"
+    obj.write_bytes(b"mtllib ../mats/lib.mtl\nmtllib ../mats2/lib.mtl\n"
+                    b"v -1 -1 0\nv 0 -1 0\nv 0 1 0\nv -1 1 0\nv 1 -1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                    b"usemtl red\nf 1/1 2/2 3/3 4/4\nusemtl blue\nf 2/1 5/2 6/3 3/4\n")
+    return obj

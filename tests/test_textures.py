@@ -79,11 +79,11 @@ def test_prefetch_gives_what_load_gives(tmp_path):
     ahead = TextureLoader(FileResolver(str(tmp_path)), max_size=256)
     with ThreadPoolExecutor(2) as pool:
         ahead.prefetch(slots + slots, pool)  # twice: read once
-        assert len(ahead._pending) == 2
+        assert ahead.pending == 2
         for slot in slots:
             (a, wa), (b, wb) = direct.load(slot), ahead.load(slot)
             assert np.array_equal(a.pixels, b.pixels) and wa == wb
-    assert not ahead._pending
+    assert ahead.pending == 0
 
 
 def test_fallbacks_are_shared_and_read_only():

@@ -10,7 +10,7 @@ import pytest
 
 from gl_helpers import gpu
 from golden_helpers import compare, read8
-from helpers import SAMPLES, STUDIO, corpus_params
+from helpers import SAMPLES, STUDIO, corpus_params, model_with_library_elsewhere
 from mtlstudio import fileio
 from mtlstudio.batch import thumbs
 from mtlstudio.cli import main
@@ -160,25 +160,8 @@ def test_golden_metric_catches_a_change(tmp_path):
         compare(str(tmp_path / "x.png"), "studio_glossy_plastic.png", False)
 
 
-def _model_with_library_elsewhere(tmp_path):
-    """models/m.obj names ../mats/lib.mtl and ../mats2/lib.mtl, whose textures are relative to
-    each library's own folder (outside the OBJ's folder: read with --allow-outside only)."""
-    import shutil
-
-    (tmp_path / "models").mkdir()
-    for lib, mat, tex in (("mats", "red", "c.png"), ("mats2", "blue", "d.png")):
-        (tmp_path / lib / "tex").mkdir(parents=True)
-        shutil.copyfile(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), tmp_path / lib / "tex" / tex)
-        (tmp_path / lib / "lib.mtl").write_bytes(f"newmtl {mat}\nKd 1 1 1\nmap_Kd tex/{tex}\n".encode())
-    obj = tmp_path / "models" / "m.obj"
-    obj.write_bytes(b"mtllib ../mats/lib.mtl\nmtllib ../mats2/lib.mtl\n"
-                    b"v -1 -1 0\nv 0 -1 0\nv 0 1 0\nv -1 1 0\nv 1 -1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
-                    b"usemtl red\nf 1/1 2/2 3/3 4/4\nusemtl blue\nf 2/1 5/2 6/3 3/4\n")
-    return obj
-
-
 def test_textures_are_found_next_to_a_library_in_another_folder(tmp_path, capsys):
-    obj = _model_with_library_elsewhere(tmp_path)
+    obj = model_with_library_elsewhere(tmp_path)
     assert run(str(obj), "-o", str(tmp_path / "out"), "--size", "32", "--allow-outside") == 0
     err = capsys.readouterr().err
     assert "c.png" not in err and "d.png" not in err and "fallback" not in err  # read, not the checker

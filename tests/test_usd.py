@@ -372,9 +372,9 @@ def test_outside_textures_are_not_packed(tmp_path):
 
 def test_obj_textures_resolve_against_their_library_folder(tmp_path):
     from mtlstudio.usd.export import convert_obj
-    from test_thumbs import _model_with_library_elsewhere
+    from helpers import model_with_library_elsewhere
 
-    obj = _model_with_library_elsewhere(tmp_path)
+    obj = model_with_library_elsewhere(tmp_path)
     out = tmp_path / "out" / "m.usda"
     out.parent.mkdir()
     report = convert_obj(str(obj), str(out), allow_outside=True)

@@ -51,6 +51,11 @@ class TextureLoader:
         self._cache: dict[str, TextureImage | str] = {}
         self._pending: dict = {}  # path -> Future of a read started by prefetch
 
+    @property
+    def pending(self) -> int:
+        """How many reads started by ``prefetch`` have not been taken by ``load`` yet."""
+        return len(self._pending)
+
     def prefetch(self, slots, executor) -> None:
         """Start reading these textures on ``executor``'s threads (the decoders release the GIL),
         so that they are ready when ``load`` asks: a model's geometry is parsed meanwhile."""

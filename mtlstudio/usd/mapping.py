@@ -9,6 +9,7 @@ change, and a row without one is kept in ``customData``.
 
 from __future__ import annotations
 
+import math
 import os
 import re
 
@@ -38,36 +39,86 @@ IMPORT_INPUTS = ("diffuseColor", "specularColor", "emissiveColor", "metallic", "
 FLT_MAX = 3.4028234663852886e38
 
 
+_INDEX: dict = {}  # the table it was made from -> its rows grouped (made once per table)
+
+
+def _index() -> dict:
+    index = _INDEX.get("table")
+    if index is None or index[0] is not st.STATEMENTS:
+        rows = st.STATEMENTS
+        groups = {"kept": tuple(r for r in rows if r.usd.rule == "kept" and r.form != st.NAME),
+                  "metallic values": tuple(r.keyword for r in rows if r.usd.workflow == "metallic"
+                                           and r.form != st.MAP)}
+        for r in rows:
+            if r.usd.rule != "kept":
+                groups.setdefault(("input", r.usd.input), []).append(r)
+            if r.usd.workflow:
+                groups.setdefault(("workflow", r.usd.workflow), []).append(r)
+        index = _INDEX["table"] = (rows, groups)
+    return index[1]
+
+
 def rows_for(inp: str) -> list[st.Statement]:
     """The statements the table maps to one UsdPreviewSurface input, in table order."""
-    return [r for r in st.STATEMENTS if r.usd.rule != "kept" and r.usd.input == inp]
+    return _index().get(("input", inp), [])
 
 
-def kept_rows() -> list[st.Statement]:
+def kept_rows() -> tuple[st.Statement, ...]:
     """The statements kept in customData (no UsdPreviewSurface input), in table order."""
-    return [r for r in st.STATEMENTS if r.usd.rule == "kept" and r.form != st.NAME]
+    return _index()["kept"]
+
+
+def workflow_rows(workflow: str) -> list[st.Statement]:
+    """The statements that belong to one workflow (``specular``: Ks, map_Ks; ``metallic``: Pm, Pr...)."""
+    return _index().get(("workflow", workflow), [])
+
+
+#: the rules that are a value or a texture of the input itself; the others have a formula each
+GENERIC_RULES = ("colour", "float", "texture")
+
+
+def export_plan(workflow: str) -> tuple:
+    """``(input, value row, texture row, special rules)`` for every input of ``EXPORT_INPUTS`` in one
+    workflow, made once per table: the exporter's walk over the table for each material."""
+    key = ("plan", workflow)
+    index = _index()
+    plan = index.get(key)
+    if plan is None:
+        plan = []
+        for inp in EXPORT_INPUTS:
+            rows = [r for r in rows_for(inp) if r.usd.workflow in ("", workflow)]
+            value_row = next((r for r in rows if r.usd.rule in ("colour", "float")), None)
+            tex_row = next((r for r in rows if r.usd.rule == "texture"), None)
+            specials = tuple(dict.fromkeys(r.usd.rule for r in rows if r.usd.rule not in GENERIC_RULES))
+            plan.append((inp, value_row, tex_row, specials))
+        plan = index[key] = tuple(plan)
+    return plan
 
 
 def metallic_workflow(get) -> bool:
     """A material is written in the metallic workflow when it gives a value (not a map) of a row
     that belongs to it (Pm, Pr)."""
-    return any(get(r.keyword) is not None for r in st.STATEMENTS
-               if r.usd.workflow == "metallic" and r.form != st.MAP)
+    return any(get(key) is not None for key in _index()["metallic values"])
 
 
 # -- Ns <-> roughness ---------------------------------------------------------------------------
-def roughness_from_ns(ns, mode: str = "beckmann", ks=(1.0, 1.0, 1.0)):
-    """UsdPreviewSurface roughness for a Phong exponent (a number, or an array of them):
-    ``beckmann`` (2/(Ns+2))^(1/4), ``blender`` 1 - sqrt(Ns/1000), ``adobe`` sqrt(2/(Ns lum(Ks)+2))."""
-    scalar = np.ndim(ns) == 0
-    ns = np.maximum(np.asarray(ns, np.float64), 0.0)
+def _roughness(ns, mode, lum, sqrt, minimum, clip01):
+    """The formulas, written once for numbers (``math``) and arrays (numpy); ``ns`` >= 0."""
     if mode == "blender":
-        r = np.clip(1.0 - np.sqrt(np.minimum(ns, 1000.0) / 1000.0), 0.0, 1.0)
-    elif mode == "adobe":
-        r = np.sqrt(2.0 / (ns * luminance(ks) + 2.0))
-    else:
-        r = (2.0 / (ns + 2.0)) ** 0.25
-    return float(r) if scalar else r
+        return clip01(1.0 - sqrt(minimum(ns, 1000.0) / 1000.0))
+    if mode == "adobe":
+        return sqrt(2.0 / (ns * lum + 2.0))
+    return (2.0 / (ns + 2.0)) ** 0.25
+
+
+def roughness_from_ns(ns, mode: str = "beckmann", ks=(1.0, 1.0, 1.0)):
+    """UsdPreviewSurface roughness for a Phong exponent (a number, or a numpy array of them):
+    ``beckmann`` (2/(Ns+2))^(1/4), ``blender`` 1 - sqrt(Ns/1000), ``adobe`` sqrt(2/(Ns lum(Ks)+2))."""
+    if isinstance(ns, np.ndarray):
+        return _roughness(np.maximum(ns, 0.0), mode, luminance(ks), np.sqrt, np.minimum,
+                          lambda r: np.clip(r, 0.0, 1.0))
+    return float(_roughness(max(float(ns), 0.0), mode, luminance(ks), math.sqrt, min,
+                            lambda r: min(max(r, 0.0), 1.0)))
 
 
 def ns_from_roughness(r: float, mode: str = "beckmann", ks=(1.0, 1.0, 1.0)) -> float:

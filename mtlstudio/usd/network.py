@@ -1,7 +1,7 @@
 """One MTL material as a UsdPreviewSurface network in an Sdf layer, by the statement table's USD column.
 
 Per material: a ``Material`` prim, one ``UsdPreviewSurface`` wired to ``outputs:surface`` and one
-``UsdPrimvarReader_float2`` reading ``st``; each input of ``mapping.EXPORT_INPUTS`` gets the
+``UsdPrimvarReader_float2`` reading ``st``; each input of ``mapping.EXPORT_INPUTS`` (walked through ``export_plan``) gets the
 statements the table maps to it: a value (``colour``, ``float``), a ``UsdUVTexture`` (``texture``,
 scaled by its ``factor`` statement), or a formula (``ns``, ``opacity``, ``displacement``,
 ``normal``).  Everything else is kept in the prim's ``customData`` (``mtlstudio`` dictionary).
@@ -18,11 +18,9 @@ from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
 from mtlstudio.mtl.semantics import effective_opacity, map_factor
 from mtlstudio.usd import bake
-from mtlstudio.usd.mapping import (EXPORT_INPUTS, FLT_MAX, USDZ_IMAGE_FORMATS, f32, file_ident, kept_rows,
-                                   metallic_workflow, numbers, plain, rgb, roughness_from_ns, rows_for, stem,
-                                   usd_values)
-
-GENERIC = ("colour", "float", "texture")
+from mtlstudio.usd.mapping import (FLT_MAX, USDZ_IMAGE_FORMATS, export_plan, f32, file_ident,
+                                   metallic_workflow, numbers, plain, rgb, roughness_from_ns, stem, usd_values,
+                                   workflow_rows)
 
 
 def _inside(path: str, folder: str) -> bool:
@@ -82,10 +80,18 @@ class Author:
         if any(abs(x) > FLT_MAX for v in self.values.values() for x in numbers(v)):
             self.warn(f"values beyond float32 are written as +-{FLT_MAX:.7g}")
         self.workflow = "metallic" if metallic_workflow(self.values.get) else "specular"
-        for inp in EXPORT_INPUTS:
+        special = {"ns": self.roughness_from_ns, "opacity": self.opacity, "displacement": self.displacement,
+                   "normal": self.normal}
+        values = self.values
+        for inp, value_row, tex_row, specials in export_plan(self.workflow):
             if inp == "metallic":
                 self.use_specular_workflow()
-            self.input(inp)
+            given = (value_row is not None and value_row.keyword in values) or (tex_row is not None and
+                                                                                 tex_row.keyword in values)
+            if not (given and self.generic(inp, value_row, tex_row)):
+                for rule in specials:
+                    if rule in special:
+                        special[rule]()
         self.keep_the_rest()
         return m
 
@@ -93,24 +99,12 @@ class Author:
         get = self.values.get
         if self.workflow == "metallic":
             self.attr(self.shader, "inputs:useSpecularWorkflow", self.T.Int, 0)
-        elif any(get(r.keyword) is not None for r in st.STATEMENTS if r.usd.workflow == "specular"):
+        elif any(get(r.keyword) is not None for r in workflow_rows("specular")):
             self.attr(self.shader, "inputs:useSpecularWorkflow", self.T.Int, 1)
 
-    def input(self, inp: str):
-        """Author one UsdPreviewSurface input from the rows the table maps to it."""
-        rows = [r for r in rows_for(inp) if r.usd.workflow in ("", self.workflow)]
-        if not self.generic(inp, [r for r in rows if r.usd.rule in GENERIC]):
-            special = {"ns": self.roughness_from_ns, "opacity": self.opacity, "displacement": self.displacement,
-                       "normal": self.normal}
-            for rule in dict.fromkeys(r.usd.rule for r in rows):
-                if rule in special:
-                    special[rule]()
-
-    def generic(self, inp: str, rows) -> bool:
+    def generic(self, inp: str, value_row, tex_row) -> bool:
         """A value and / or a texture scaled by it; True when the input was authored."""
         get = self.values.get
-        value_row = next((r for r in rows if r.usd.rule != "texture"), None)
-        tex_row = next((r for r in rows if r.usd.rule == "texture"), None)
         colour = value_row is not None and value_row.usd.rule == "colour"
         value = None if value_row is None else (rgb(get(value_row.keyword)) if colour else get(value_row.keyword))
         tex = None
@@ -170,9 +164,11 @@ class Author:
         """customData: the statements with no input (as written), those of the other workflow, the
         unknown ones verbatim."""
         kept, lines = self.kept, self.lines
-        for row in kept_rows() + [r for r in st.STATEMENTS if r.usd.workflow not in ("", self.workflow)]:
-            key = row.keyword
-            if key not in self.values:
+        other = "specular" if self.workflow == "metallic" else "metallic"
+        by_keyword = st.BY_KEYWORD
+        for key in self.values:  # (customData is a dictionary: its order is USD's)
+            row = by_keyword[key]
+            if not ((row.usd.rule == "kept" and row.form != st.NAME) or row.usd.workflow == other):
                 continue
             if row.form == st.MAP:  # the statement as written (options too), and the file relative to the output
                 kept[key] = display_text(lines[key].text)
