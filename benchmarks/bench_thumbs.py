@@ -24,7 +24,8 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-from mtlstudio.batch import jobs, thumbs  # noqa: E402
+from mtlstudio.batch import jobs as batch_jobs  # noqa: E402
+from mtlstudio.batch import thumbs  # noqa: E402
 
 
 def _f3d_engine(size):
@@ -43,16 +44,16 @@ def _f3d_engine(size):
 def bench_models(objs, size, repeat):
     """Median time per model thumbnail, ours and f3d's, measured in alternation (model by model,
     round by round) so that a machine getting faster or slower during the run favours neither."""
-    opts = jobs.Options(size=size)
-    jobs.worker_init(opts)
+    opts = batch_jobs.Options(size=size)
+    batch_jobs.worker_init(opts)
     eng = _f3d_engine(size)
     ours = {p: [] for p in objs}
     theirs = {p: [] for p in objs}
     with tempfile.TemporaryDirectory() as tmp:
         def run_ours(path):
-            jobs.reset_caches()  # each model as if first met in the batch: textures read again
+            batch_jobs.reset_caches()  # each model as if first met in the batch: textures read again
             t = time.perf_counter()
-            res = jobs.run_job(jobs.Job("model", path, os.path.join(tmp, "ours.png")))
+            res = batch_jobs.run_job(batch_jobs.Job("model", path, os.path.join(tmp, "ours.png")))
             dt = time.perf_counter() - t
             assert res.ok, res.error
             return dt
