@@ -147,7 +147,11 @@ def run_jobs(jobs: list, opts: Options, progress, *, worker=worker_loop) -> list
     return results
 
 
-def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *, out=None, err=None) -> int:
+def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *, out=None, err=None,
+              written: list | None = None) -> int:
+    """Thumbnails of every input; messages go to ``err``, the summary to ``out``; the exit status
+    (1 when an input failed).  ``written``: a list the paths of the written images are added to."""
+    written = [] if written is None else written
     out = out or sys.stdout
     err = err or sys.stderr
     files, missing = expand_inputs(inputs)
@@ -182,12 +186,14 @@ def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *,
             print(f"{where}{res.where}: error: {res.error} (no {os.path.basename(res.job.out)})", file=err)
             bad_sources.add(res.job.source)
     failed += len(bad_sources)
+    written += [res.job.out for res in results if res.ok]
     for path, sheet_path, first, n, labels in sheets:
         tiles = [results[i].tile for i in range(first, first + n)]
         if any(t is None for t in tiles):
             print(f"{display_text(path)}: error: contact sheet not written (a tile failed)", file=err)
             continue
         write_sheet(sheet_path, contact_sheet(tiles, labels, opts.size, linear=opts.fmt == "exr"))
+        written.append(sheet_path)
     ok = sum(r.ok for r in results)
     print(f"{ok} thumbnail(s) written to {outdir}" + (f", {failed} input(s) failed" if failed else ""), file=out)
     return 1 if failed else 0

@@ -53,6 +53,7 @@ class Diagnostic:
     message: str
     line: int
     col: int = 1
+    path: str = ""  # the file it is about, where known (``mtlstudio.check`` sets it)
 
     def format(self, path: str, *, strict: bool = False) -> str:
         sev = ERROR if strict else self.severity

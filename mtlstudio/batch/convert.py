@@ -1,0 +1,156 @@
+"""A conversion batch: MTL libraries and OBJ assets to USD (usda, usdc, usdz), USD back to MTL.
+
+``plan`` names every output (``OUTDIR/<input stem>.<format>``, ``.mtl`` for USD inputs; stems
+that collide get ``-2``, ``-3``... and a note saying which input became which output);
+``run`` converts them here or in worker processes, one input per task, and a bad input fails only
+its own task.  The command line (``cli/convert.py``) and the Python API (``mtlstudio.to_usd``,
+``mtlstudio.from_usd``) are both this.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+
+from mtlstudio.fileio import next_free, safe_name
+from mtlstudio.mtl.document import display_text
+
+USD_EXTENSIONS = (".usd", ".usda", ".usdc", ".usdz")
+FORMATS = ("usda", "usdc", "usdz")
+
+
+@dataclass(frozen=True)
+class Task:
+    source: str
+    out: str
+    fmt: str = "usda"
+    roughness: str = "beckmann"
+    allow_outside: bool = False
+
+
+@dataclass
+class Result:
+    task: Task
+    ok: bool
+    messages: list = field(default_factory=list)  # "path: warning: ..." / "path: error: ..." lines
+
+
+def is_usd(path: str) -> bool:
+    return path.lower().endswith(USD_EXTENSIONS)
+
+
+def plan(files: list[str], outdir: str, *, fmt: str = "usda", force: bool = False, roughness: str = "beckmann",
+         allow_outside: bool = False) -> tuple[list[Task], list[str], list[str]]:
+    """``(tasks, errors, notes)``: a task per input; an existing output without ``force`` is an error."""
+    tasks, errors, notes, taken = [], [], [], {}
+    for f in files:
+        base = safe_name(os.path.splitext(os.path.basename(f))[0])
+        name = next_free(base, taken)
+        if name != base:
+            notes.append(f"{display_text(f)}: written as '{name}' ('{base}' is taken by "
+                         f"{display_text(taken[base.lower()])})")
+        taken[name.lower()] = f
+        out = os.path.join(outdir, f"{name}.{'mtl' if is_usd(f) else fmt}")  # USD comes back as MTL
+        if os.path.exists(out) and not force:
+            errors.append(f"{display_text(out)}: error: exists (use --force to overwrite)")
+            continue
+        tasks.append(Task(f, out, fmt, roughness, allow_outside))
+    return tasks, errors, notes
+
+
+def _message(e: Exception) -> str:
+    text = str(e).strip()
+    return text.splitlines()[-1] if text else type(e).__name__
+
+
+def _from_usd(task: Task) -> Result:
+    from mtlstudio.usd.importer import usd_to_mtl
+
+    where = display_text(task.source)
+    try:
+        warnings = usd_to_mtl(task.source, task.out, roughness=task.roughness)
+    except Exception as e:  # a file USD cannot open
+        return Result(task, False, [f"{where}: error: {_message(e)}"])
+    return Result(task, True, [f"{where}: warning: {w}" for w in warnings])
+
+
+def _writer(task: Task):
+    """``(write(target) -> Report, None)``, or ``(None, Result)`` for an MTL that cannot be converted."""
+    from mtlstudio.mtl.check import check_file
+    from mtlstudio.mtl.resolver import FileResolver
+    from mtlstudio.usd.export import convert_document, convert_obj
+
+    path, usdz = task.source, task.fmt == "usdz"
+    if path.lower().endswith(".obj"):
+        return (lambda target: convert_obj(path, target, roughness=task.roughness, allow_outside=task.allow_outside,
+                                           usdz=usdz)), None
+    where = display_text(path)
+    try:
+        doc, diags = check_file(path, allow_outside=task.allow_outside)
+    except OSError as e:
+        return None, Result(task, False, [f"{where}:1:1: error: cannot read the file: {e.strerror or e}"])
+    errors = [d for d in diags if d.is_error]
+    if errors:
+        return None, Result(task, False, [d.format(where) for d in errors])
+    if not doc.materials:
+        return None, Result(task, False, [f"{where}: error: the file defines no material"])
+    resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=task.allow_outside)
+    return (lambda target: convert_document(doc, path, target, resolver=resolver, roughness=task.roughness,
+                                            usdz=usdz)), None
+
+
+def convert_one(task: Task) -> Result:
+    """Convert one input (here or in a worker process)."""
+    if is_usd(task.source):
+        return _from_usd(task)
+    from mtlstudio.geometry.obj import ObjError
+    from mtlstudio.usd.package import package_usdz, validate
+
+    where = display_text(task.source)
+    write, failed = _writer(task)
+    if failed is not None:
+        return failed
+    try:
+        if task.fmt == "usdz":
+            import tempfile
+
+            with tempfile.TemporaryDirectory(dir=os.path.dirname(os.path.abspath(task.out))) as tmp:
+                staged = os.path.join(tmp, os.path.splitext(os.path.basename(task.out))[0] + ".usdc")
+                report = write(staged)
+                package_usdz(staged, task.out)
+        else:
+            report = write(task.out)
+        problems = validate(task.out)
+    except ObjError as e:
+        return Result(task, False, [f"{where}:{e.line}:{e.col}: error: {e.message}"])
+    except OSError as e:
+        return Result(task, False, [f"{where}: error: {e}"])
+    except Exception as e:  # USD raises Tf errors of many kinds
+        return Result(task, False, [f"{where}: error: {_message(e)}"])
+    msgs = [f"{where}: warning: {w}" for w in report.warnings]
+    kept = {k: v for k, v in report.kept.items() if v}
+    if kept:
+        msgs.append(f"{where}: note: kept in customData (UsdPreviewSurface has no input for them): " + "; ".join(
+            f"{m}: {', '.join(v)}" for m, v in kept.items()))
+    if problems:
+        return Result(task, False, msgs + [f"{display_text(task.out)}: error: {p} [usd-validation]" for p in problems])
+    return Result(task, True, msgs)
+
+
+def run(tasks: list[Task], jobs: int = 1, progress=None) -> list[Result]:
+    """Every task, in order: here, or in ``jobs`` worker processes (never more than the tasks)."""
+    results = []
+    if jobs > 1 and len(tasks) > 1:
+        import multiprocessing as mp
+
+        with mp.get_context("spawn").Pool(min(jobs, len(tasks))) as pool:
+            for res in pool.imap(convert_one, tasks):
+                results.append(res)
+                if progress is not None:
+                    progress.step(os.path.basename(res.task.out))
+        return results
+    for t in tasks:
+        results.append(convert_one(t))
+        if progress is not None:
+            progress.step(os.path.basename(t.out))
+    return results
