@@ -2,11 +2,11 @@
 
 Both extensions are optional: without a C compiler the package installs and works, OBJ numbers
 are then read by numpy (``mtlstudio.geometry.obj.NATIVE``) and mipmaps made by the GL driver
-(``mtlstudio.render.mipmaps.NATIVE``): the same results, slower.
+(``mtlstudio.preview.mipmaps.NATIVE``): the same results, slower.
 """
 
 from setuptools import Extension, setup
 
 setup(ext_modules=[Extension(f"mtlstudio.{pkg}.{name}", [f"mtlstudio/{pkg}/{name}.c"], optional=True,
                              extra_compile_args=["-O2"])
-                   for pkg, name in (("geometry", "native_scan"), ("render", "native_mipmaps"))])
+                   for pkg, name in (("geometry", "native_scan"), ("preview", "native_mipmaps"))])

@@ -21,10 +21,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
 from mtlstudio import parse  # noqa: E402
-from mtlstudio.render import DEFAULT_LIGHTS, Scene, Settings, parse_light, preview_material  # noqa: E402
-from mtlstudio.render.gpu import GLRenderer  # noqa: E402
+from mtlstudio.preview import DEFAULT_LIGHTS, Scene, Settings, parse_light, preview_material  # noqa: E402
+from mtlstudio.preview.gpu import GLRenderer  # noqa: E402
 from mtlstudio.geometry.meshes import sphere  # noqa: E402
-from mtlstudio.render.textures import TextureLoader  # noqa: E402
+from mtlstudio.preview.textures import TextureLoader  # noqa: E402
 from mtlstudio.mtl.resolver import FileResolver  # noqa: E402
 
 EVERY_MAP = b"""newmtl every_map

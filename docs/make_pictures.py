@@ -13,11 +13,11 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
 
 from mtlstudio import parse  # noqa: E402
-from mtlstudio.render import (DEFAULT_LIGHTS, PreviewMaterial, Scene, Settings, parse_light, preview_material, shared_gpu_renderer)
+from mtlstudio.preview import (DEFAULT_LIGHTS, PreviewMaterial, Scene, Settings, parse_light, preview_material, shared_gpu_renderer)
 from mtlstudio.images import write_image  # noqa: E402
 from mtlstudio.geometry.meshes import Mesh, plane, sphere  # noqa: E402
-from mtlstudio.render.reference import ReferenceRenderer  # noqa: E402
-from mtlstudio.render.textures import TextureLoader  # noqa: E402
+from mtlstudio.preview.reference import ReferenceRenderer  # noqa: E402
+from mtlstudio.preview.textures import TextureLoader  # noqa: E402
 from mtlstudio.mtl.resolver import FileResolver  # noqa: E402
 
 OUT = os.path.join(HERE, "images")

@@ -9,7 +9,7 @@ import pytest
 
 @functools.lru_cache(maxsize=1)
 def _renderer():
-    from mtlstudio.render import shared_gpu_renderer
+    from mtlstudio.preview import shared_gpu_renderer
 
     try:
         return shared_gpu_renderer(), None

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from gl_helpers import gpu
-from mtlstudio.render import accuracy
+from mtlstudio.preview import accuracy
 from mtlstudio.cli import main
-from mtlstudio.render.scene import Camera, Scene
+from mtlstudio.preview.scene import Camera, Scene
 
 
 @pytest.fixture(scope="module")

@@ -110,7 +110,7 @@ def test_open_an_obj_edits_its_library_and_shows_the_model():
 
 def test_the_model_is_drawn_with_each_part_s_own_material(tmp_path):
     from helpers import SAMPLES
-    from mtlstudio.render import PreviewMaterial
+    from mtlstudio.preview import PreviewMaterial
     from mtlstudio.geometry.model import load_model
 
     for name in ("studio_scene.obj", "studio.mtl"):

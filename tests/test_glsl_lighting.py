@@ -1,5 +1,5 @@
 """The GLSL lighting functions, run on the GPU (llvmpipe in CI) over tables of inputs,
-against their float64 twins in mtlstudio/render/lighting64.py -- hard cases included."""
+against their float64 twins in mtlstudio/preview/lighting64.py -- hard cases included."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as hs
 
 from gl_helpers import gpu
-from mtlstudio.render import lighting64 as lg
+from mtlstudio.preview import lighting64 as lg
 
 FIELDS = [("in_N", 3), ("in_L", 3), ("in_V", 3), ("in_Ns", 1), ("in_att", 3), ("in_d", 1), ("in_D", 3),
           ("in_cone", 2), ("in_x", 1)]

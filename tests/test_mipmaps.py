@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gl_helpers import gpu
-from mtlstudio.render import mipmaps
+from mtlstudio.preview import mipmaps
 
 pytestmark = pytest.mark.skipif(not mipmaps.NATIVE, reason="the native mipmap extension was not built "
                                                             "(no C compiler at install)")
@@ -103,11 +103,11 @@ def test_levels_reach_gl():
 
 def test_cpu_and_driver_mipmaps_render_alike():
     """A minified texture drawn with the CPU chain and with glGenerateMipmap: the same picture."""
-    from mtlstudio.render import Settings, render_material
-    from mtlstudio.render.gpu import GLRenderer
+    from mtlstudio.preview import Settings, render_material
+    from mtlstudio.preview.gpu import GLRenderer
     from mtlstudio.geometry.model import get_mesh
     from mtlstudio.mtl.document import parse
-    from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene
+    from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene
     import os
 
     cpu = gpu()

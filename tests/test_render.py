@@ -12,12 +12,12 @@ from hypothesis import strategies as hs
 from gl_helpers import gpu
 from helpers import SAMPLES, STUDIO
 from mtlstudio import parse
-from mtlstudio.render import (DEFAULT_LIGHTS, Camera, PreviewMaterial, Scene, Settings, parse_light, preview_material, render_material)
-from mtlstudio.render import lighting64 as lg
-from mtlstudio.render.features import scene_features
+from mtlstudio.preview import (DEFAULT_LIGHTS, Camera, PreviewMaterial, Scene, Settings, parse_light, preview_material, render_material)
+from mtlstudio.preview import lighting64 as lg
+from mtlstudio.preview.features import scene_features
 from mtlstudio.geometry.meshes import Mesh, cube, plane, sphere
-from mtlstudio.render.reference import ReferenceRenderer
-from mtlstudio.render.textures import TextureLoader
+from mtlstudio.preview.reference import ReferenceRenderer
+from mtlstudio.preview.textures import TextureLoader
 from mtlstudio.mtl.resolver import FileResolver
 
 SPHERE = sphere()

@@ -21,10 +21,10 @@ from helpers import SAMPLES
 from mtlstudio import parse
 from mtlstudio.mtl.check import check_document
 from mtlstudio.mtl.dump import document_to_json
-from mtlstudio.render import Camera, DEFAULT_AMBIENT, DEFAULT_LIGHTS, Scene, Settings, preview_material
+from mtlstudio.preview import Camera, DEFAULT_AMBIENT, DEFAULT_LIGHTS, Scene, Settings, preview_material
 from mtlstudio.geometry.meshes import sphere
-from mtlstudio.render.reference import ReferenceRenderer
-from mtlstudio.render.textures import TextureLoader
+from mtlstudio.preview.reference import ReferenceRenderer
+from mtlstudio.preview.textures import TextureLoader
 from mtlstudio.mtl.resolver import FileResolver
 from mtlstudio.mtl.statements import STATEMENTS
 from mtlstudio.usd.export import convert_document, validate
@@ -130,7 +130,7 @@ HUGE_OBJ = b"v 1e308 0 0\nv 1.5e308 1e308 0\nv 0 1 1e308\nvn 1e300 0 0\nf 1//1 2
 def test_a_model_with_huge_coordinates_renders_and_exports(tmp_path):
     from pxr import Usd, UsdGeom
 
-    from mtlstudio.render import Settings as S
+    from mtlstudio.preview import Settings as S
     from mtlstudio.geometry.model import load_model
     from mtlstudio.usd.export import convert_obj
 

@@ -8,9 +8,9 @@ import numpy as np
 import OpenImageIO as oiio
 import pytest
 
-from mtlstudio.render.material import MapSlot
+from mtlstudio.preview.material import MapSlot
 from mtlstudio.images import halve, read_image
-from mtlstudio.render.textures import TextureLoader, fallback
+from mtlstudio.preview.textures import TextureLoader, fallback
 from mtlstudio.mtl.resolver import FileResolver
 
 

@@ -12,7 +12,7 @@ import os
 
 from mtlstudio.app.state import AppState
 from mtlstudio.mtl import statements as st
-from mtlstudio.render.scene import replace_settings
+from mtlstudio.preview.scene import replace_settings
 
 _IMAGES = (".png", ".jpg", ".jpeg", ".tga", ".tif", ".tiff", ".exr", ".bmp", ".hdr", ".dds")
 

@@ -13,7 +13,7 @@ from mtlstudio.mtl.check import check_document
 from mtlstudio.mtl.document import EditError, parse
 from mtlstudio.fileio import write_atomic
 from mtlstudio.resources import sample_path
-from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, MAX_LIGHTS_PER_TYPE, Camera, Light, Settings
+from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, MAX_LIGHTS_PER_TYPE, Camera, Light, Settings
 
 SAMPLE = sample_path("studio.mtl")
 
@@ -68,8 +68,8 @@ class AppState:
         each part with its own material from the library as edited (the first of a repeated name;
         the default material where the library has none), or, with ``own_materials`` off, every
         part with the selected material."""
-        from mtlstudio.render.material import PreviewMaterial
-        from mtlstudio.render.pipeline import prepare_material
+        from mtlstudio.preview.material import PreviewMaterial
+        from mtlstudio.preview.pipeline import prepare_material
 
         if not self.own_materials and self.material is not None:
             pm = prepare_material(self.material)[0]

@@ -12,14 +12,14 @@ from __future__ import annotations
 import os
 
 from mtlstudio.app.state import AppState
-from mtlstudio.render.scene import replace_settings
+from mtlstudio.preview.scene import replace_settings
 
 
 class Viewport:
     """The preview of the selected material (or the OBJ with its materials), and texture thumbnails."""
 
     def __init__(self, ctx):
-        from mtlstudio.render.gpu import GLRenderer
+        from mtlstudio.preview.gpu import GLRenderer
 
         self.ctx = ctx
         self.renderer = GLRenderer(ctx=ctx)
@@ -46,7 +46,7 @@ class Viewport:
     def textures_for(self, path: str):
         """The texture loader of the library's folder (texture names are relative to it)."""
         from mtlstudio.mtl.resolver import FileResolver
-        from mtlstudio.render.textures import TextureLoader
+        from mtlstudio.preview.textures import TextureLoader
 
         if self.loader_path != path:
             self.loader = TextureLoader(FileResolver(os.path.dirname(os.path.abspath(path))))
@@ -56,8 +56,8 @@ class Viewport:
     def draw(self, state: AppState) -> None:
         from imgui_bundle import imgui
 
-        from mtlstudio.render.pipeline import prepare_material, prepare_scene
-        from mtlstudio.render.scene import Scene
+        from mtlstudio.preview.pipeline import prepare_material, prepare_scene
+        from mtlstudio.preview.scene import Scene
 
         if state.material is None:
             imgui.text("no material")
@@ -166,7 +166,7 @@ class Viewport:
         from imgui_bundle import imgui
 
         from mtlstudio.mtl.statements import BY_KEYWORD
-        from mtlstudio.render.material import MapSlot
+        from mtlstudio.preview.material import MapSlot
 
         slot = MapSlot(key, tm.path, BY_KEYWORD[key].colorspace == "srgb")
         image, warning = self.textures_for(state.path).load(slot)

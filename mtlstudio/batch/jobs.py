@@ -77,7 +77,7 @@ def worker_init(opts: Options):
 
 def reset_caches() -> None:
     """Forget loaded documents and textures (GPU copies too); the GL context and programs stay."""
-    from mtlstudio.render.pipeline import shared_gpu_renderer
+    from mtlstudio.preview.pipeline import shared_gpu_renderer
 
     _STATE["docs"].clear()
     _STATE["loaders"].clear()
@@ -85,7 +85,7 @@ def reset_caches() -> None:
 
 
 def _loader(folder: str):
-    from mtlstudio.render.textures import TextureLoader
+    from mtlstudio.preview.textures import TextureLoader
     from mtlstudio.mtl.resolver import FileResolver
 
     opts = _STATE["opts"]
@@ -109,8 +109,8 @@ def _doc(path: str):
 
 
 def _scene(camera):
-    from mtlstudio.render.pipeline import prepare_scene
-    from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene
+    from mtlstudio.preview.pipeline import prepare_scene
+    from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene
 
     opts = _STATE["opts"]  # (the command line has checked the light specs: nothing to warn about)
     return prepare_scene(Scene(opts.lights or DEFAULT_LIGHTS, opts.ambient or DEFAULT_AMBIENT, Camera(camera)))[0]
@@ -118,8 +118,8 @@ def _scene(camera):
 
 def _material_job(job: Job) -> Result:
     from mtlstudio.geometry.model import get_mesh
-    from mtlstudio.render.pipeline import prepare_material, shared_gpu_renderer
-    from mtlstudio.render.scene import Settings
+    from mtlstudio.preview.pipeline import prepare_material, shared_gpu_renderer
+    from mtlstudio.preview.scene import Settings
 
     opts = _STATE["opts"]
     doc = _doc(job.source)
@@ -153,7 +153,7 @@ def _model_materials(obj_path: str, libs: list[str]):
     the first library that defines a name wins."""
     from mtlstudio.mtl.check import check_document
     from mtlstudio.mtl.library import read_mtllibs
-    from mtlstudio.render.pipeline import prepare_material
+    from mtlstudio.preview.pipeline import prepare_material
 
     docs, warnings = read_mtllibs(obj_path, libs, allow_outside=_STATE["opts"].allow_outside)
     warnings = [f"{w}; default material used" for w in warnings]
@@ -171,10 +171,10 @@ def _model_materials(obj_path: str, libs: list[str]):
 
 def _model_job(job: Job) -> Result:
     from mtlstudio.geometry.obj import scan_statements
-    from mtlstudio.render.material import PreviewMaterial
-    from mtlstudio.render.pipeline import shared_gpu_renderer
-    from mtlstudio.render.scene import Settings
-    from mtlstudio.render.features import used_maps
+    from mtlstudio.preview.material import PreviewMaterial
+    from mtlstudio.preview.pipeline import shared_gpu_renderer
+    from mtlstudio.preview.scene import Settings
+    from mtlstudio.preview.features import used_maps
     from mtlstudio.geometry.model import load_model
 
     opts = _STATE["opts"]

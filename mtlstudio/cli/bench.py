@@ -21,7 +21,7 @@ def add_parser(sub):
 
 
 def run(args) -> int:
-    from mtlstudio.render.accuracy import write_report
+    from mtlstudio.preview.accuracy import write_report
 
     size = args.size or (128 if args.quick else 256)
     if not 16 <= size <= 2048:

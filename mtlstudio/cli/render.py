@@ -38,10 +38,11 @@ def add_parser(sub):
 
 
 def run(args) -> int:
-    from mtlstudio.render import Camera, Scene, Settings, render_material
+    from mtlstudio.api import MtlstudioError, find_material
+    from mtlstudio.preview import Camera, Scene, Settings, render_material
     from mtlstudio.images import image_format, write_image
     from mtlstudio.geometry.model import get_mesh
-    from mtlstudio.render.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, SpecError, parse_light, parse_vec3
+    from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, SpecError, parse_light, parse_vec3
 
     where = display_text(args.file)
 
@@ -70,16 +71,10 @@ def run(args) -> int:
         print(d.format(where), file=sys.stderr)
     if errors:
         return 1
-    if not doc.materials:
-        return fail(f"{where}: the file defines no material")
-    if args.material is None:
-        mat = doc.materials[0]
-    else:
-        try:
-            mat = doc.material(args.material)
-        except KeyError:
-            names = ", ".join(m.display_name for m in doc.materials)
-            return fail(f"{where}: no material named '{display_text(args.material)}' (materials: {names})")
+    try:
+        mat = find_material(doc, args.material, where)
+    except MtlstudioError as e:
+        return fail(str(e))
     try:
         mesh = get_mesh(args.mesh)
     except (OSError, ValueError) as e:
@@ -91,7 +86,7 @@ def run(args) -> int:
     scene = Scene(lights, ambient, Camera(camera, (0.0, 0.0, 0.0), args.fov))
     try:
         image, warnings = render_material(mat, os.path.dirname(os.path.abspath(args.file)), mesh, scene, settings,
-                                          reference=args.reference)
+                                          reference=args.reference, allow_outside=args.allow_outside)
     except ValueError as e:
         return fail(str(e))
     except RuntimeError as e:  # no GL context

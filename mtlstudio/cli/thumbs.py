@@ -27,7 +27,7 @@ def add_parser(sub):
 
 def run(args) -> int:
     from mtlstudio.geometry.model import get_mesh
-    from mtlstudio.render.scene import DEFAULT_AMBIENT, SpecError, parse_light, parse_vec3
+    from mtlstudio.preview.scene import DEFAULT_AMBIENT, SpecError, parse_light, parse_vec3
     from mtlstudio.batch.thumbs import Options, run_batch
 
     def fail(msg):

@@ -13,9 +13,9 @@ This module only gathers the names a caller needs; modules of the package import
 
 from __future__ import annotations
 
-from mtlstudio.render.material import PreviewMaterial, preview_material, sanitize_material
-from mtlstudio.render.pipeline import prepare_material, prepare_scene, render_material, shared_gpu_renderer
-from mtlstudio.render.scene import (DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Light, Scene, Settings, parse_light,
+from mtlstudio.preview.material import PreviewMaterial, preview_material, sanitize_material
+from mtlstudio.preview.pipeline import prepare_material, prepare_scene, render_material, shared_gpu_renderer
+from mtlstudio.preview.scene import (DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Light, Scene, Settings, parse_light,
                                     sanitize_light)
 
 __all__ = ["Camera", "DEFAULT_AMBIENT", "DEFAULT_LIGHTS", "Light", "PreviewMaterial", "Scene", "Settings",

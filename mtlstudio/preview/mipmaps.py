@@ -13,7 +13,7 @@ from __future__ import annotations
 import ctypes
 
 try:
-    from mtlstudio.render import native_mipmaps
+    from mtlstudio.preview import native_mipmaps
 except ImportError:  # pragma: no cover - depends on the build
     native_mipmaps = None
 

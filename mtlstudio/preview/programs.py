@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 
-from mtlstudio.render.scene import MAX_LIGHTS_PER_TYPE
+from mtlstudio.preview.scene import MAX_LIGHTS_PER_TYPE
 from mtlstudio.resources import shader_text
 
 GLSL_VERSION = "#version 330 core"

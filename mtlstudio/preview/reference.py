@@ -17,9 +17,9 @@ import math
 import numpy as np
 
 from mtlstudio.images import srgb_to_linear
-from mtlstudio.render import lighting64 as lg
-from mtlstudio.render.textures import TextureImage, fallback
-from mtlstudio.render.transforms import look_at, normal_matrix, perspective, scale_matrix
+from mtlstudio.preview import lighting64 as lg
+from mtlstudio.preview.textures import TextureImage, fallback
+from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, scale_matrix
 
 BUMP_SCALE = 0.05  # as in preview.frag
 
@@ -139,7 +139,7 @@ class ReferenceRenderer:
         return big
 
     def _render(self, mat, scene, mesh, settings, textures, size):
-        from mtlstudio.render.features import scene_features
+        from mtlstudio.preview.features import scene_features
 
         feats = scene_features(mat, scene.lights, scene.ambient, settings)
         if settings.shading == "flat":

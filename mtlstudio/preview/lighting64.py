@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from mtlstudio.render.transforms import safe_unit
+from mtlstudio.preview.transforms import safe_unit
 
 ATT_MIN_DENOM = 1e-4
 

@@ -12,11 +12,11 @@ import math
 import numpy as np
 
 from mtlstudio.mtl import statements as st
-from mtlstudio.render import features as ft
-from mtlstudio.render.programs import ProgramCache
-from mtlstudio.render.scene import DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
-from mtlstudio.render.textures import TextureImage, TextureLoader, fallback, neutral_texel
-from mtlstudio.render.transforms import look_at, normal_matrix, perspective, safe_unit, scale_matrix
+from mtlstudio.preview import features as ft
+from mtlstudio.preview.programs import ProgramCache
+from mtlstudio.preview.scene import DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
+from mtlstudio.preview.textures import TextureImage, TextureLoader, fallback, neutral_texel
+from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, safe_unit, scale_matrix
 
 GL_SRGB8_ALPHA8 = 0x8C43
 GL_RGBA8 = 0x8058
@@ -80,7 +80,7 @@ class GLRenderer:
     """One GL context, its program cache, textures and meshes; reuse it for many renders."""
 
     def __init__(self, ctx=None, *, cpu_mipmaps: bool = True):
-        from mtlstudio.render.mipmaps import LevelUploader
+        from mtlstudio.preview.mipmaps import LevelUploader
 
         self.ctx = ctx or create_context()
         # 8-bit textures get mipmap chains made on the CPU where the extension was built (see mipmaps.py)

@@ -21,12 +21,12 @@ import numpy as np
 
 from mtlstudio.resources import sample_path
 
-from mtlstudio.render import lighting64 as lg
-from mtlstudio.render.material import MapSlot, PreviewMaterial
+from mtlstudio.preview import lighting64 as lg
+from mtlstudio.preview.material import MapSlot, PreviewMaterial
 from mtlstudio.geometry.meshes import sphere
-from mtlstudio.render.scene import Camera, Scene, Settings, parse_light
+from mtlstudio.preview.scene import Camera, Scene, Settings, parse_light
 from mtlstudio.images import linear_to_srgb, read_image, srgb_to_linear
-from mtlstudio.render.textures import TextureLoader
+from mtlstudio.preview.textures import TextureLoader
 
 LIGHTS = (parse_light("directional:1,1,2:1,0.98,0.95:id=0.9:is=1"),
           parse_light("point:-2,1.5,2.5:0.6,0.7,1:0.5,0.1,0.05"))
@@ -182,8 +182,8 @@ def run(size: int = 256, *, quick: bool = False, ss: int = 8, frames: int | None
     """Measure every knob: the rows (coarsest setting first within each knob) and the ground truths
     (``"default"``, and ``"filtering"`` for the textured material)."""
     from mtlstudio.mtl import resolver
-    from mtlstudio.render.pipeline import shared_gpu_renderer
-    from mtlstudio.render.reference import ReferenceRenderer
+    from mtlstudio.preview.pipeline import shared_gpu_renderer
+    from mtlstudio.preview.reference import ReferenceRenderer
 
     frames = frames or (5 if quick else 15)
     gpu = shared_gpu_renderer()

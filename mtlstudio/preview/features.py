@@ -30,7 +30,7 @@ compiled in, driven by uniforms; tests check that each variant matches it.
 from __future__ import annotations
 
 from mtlstudio.mtl import statements as st
-from mtlstudio.render.scene import DIRECTIONAL, POINT, SPOT
+from mtlstudio.preview.scene import DIRECTIONAL, POINT, SPOT
 
 #: the map rows of the statement table the preview samples, in table order
 PREVIEW_MAP_ROWS = tuple(r for r in st.STATEMENTS if r.preview is not None and r.preview.feature)

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import os
 
-from mtlstudio.render.material import PreviewMaterial, preview_material, sanitize_material
-from mtlstudio.render.scene import Scene, sanitize_light
+from mtlstudio.preview.material import PreviewMaterial, preview_material, sanitize_material
+from mtlstudio.preview.scene import Scene, sanitize_light
 
 _GPU = None
 
@@ -21,7 +21,7 @@ def shared_gpu_renderer():
     """One GL renderer per process (one context, one program cache)."""
     global _GPU
     if _GPU is None:
-        from mtlstudio.render.gpu import GLRenderer
+        from mtlstudio.preview.gpu import GLRenderer
 
         _GPU = GLRenderer()
     return _GPU
@@ -48,26 +48,27 @@ def prepare_scene(scene: Scene) -> tuple[Scene, list[str]]:
 
 
 def render_material(material, folder: str, mesh, scene: Scene, settings, *, reference: bool = False,
-                    renderer=None):
+                    renderer=None, allow_outside: bool = False):
     """Render a ``Material`` view (or a ``PreviewMaterial``).  ``folder`` is where its textures are
-    looked up.  Negative or non-finite values are clamped here, with a warning for each.
+    looked up (and only there, unless ``allow_outside``).  Negative or non-finite values are clamped
+    here, with a warning for each.
 
     Returns ``(image, warnings)``: a float (size, size, 4) premultiplied linear image, row 0 at the top.
     """
     from mtlstudio.mtl.resolver import FileResolver
-    from mtlstudio.render.textures import TextureLoader
+    from mtlstudio.preview.textures import TextureLoader
 
     pm, warnings = prepare_material(material)
     scene, notes = prepare_scene(scene)
     warnings += notes
     if renderer is None:
         if reference:
-            from mtlstudio.render.reference import ReferenceRenderer
+            from mtlstudio.preview.reference import ReferenceRenderer
 
             renderer = ReferenceRenderer()
         else:
             renderer = shared_gpu_renderer()
-    loader = TextureLoader(FileResolver(os.path.abspath(folder)))
+    loader = TextureLoader(FileResolver(os.path.abspath(folder), allow_outside=allow_outside))
     image = renderer.render(pm, scene, mesh, settings, loader)
     warnings += renderer.warnings
     return image, warnings
