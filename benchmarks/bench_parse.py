@@ -1,6 +1,7 @@
 """Parse and validate a generated 100,000-material library (about 8 MB).
 
-Goal (issue 2): under 2 s on a 2-core machine.  Prints MB/s, and the ratio
+Goal (issue 2): under 2 s on a 2-core machine; ``mtlstudio dump`` of the file at most 1.5x what
+``mtlstudio check`` of it costs (issue 14).  Prints MB/s, and the ratio
 against trimesh's MTL reader on the same bytes, measured in the same run
 (a reader that keeps far less: no comments, no order, no options).
 
@@ -71,8 +72,14 @@ def main():
         with open(path, "wb") as f:
             f.write(data)
         cmd = [sys.executable, "-m", "mtlstudio", "check", path]
-        t_cli = best_of(lambda: subprocess.run(cmd, stdout=subprocess.DEVNULL, check=False), args.repeat)
+        dump = [sys.executable, "-m", "mtlstudio", "dump", path]
+        t_cli, t_dump = float("inf"), float("inf")
+        for _ in range(args.repeat):  # alternating, the best of each
+            t_cli = min(t_cli, best_of(lambda: subprocess.run(cmd, stdout=subprocess.DEVNULL, check=False), 1))
+            t_dump = min(t_dump, best_of(lambda: subprocess.run(dump, stdout=subprocess.DEVNULL, check=False), 1))
     print(f"`mtlstudio check` on the file, whole process: {t_cli:.3f} s")
+    print(f"`mtlstudio dump` on the file, whole process: {t_dump:.3f} s, {t_dump / t_cli:.2f}x check "
+          f"(goal <= 1.5x: {'met' if t_dump <= 1.5 * t_cli else 'NOT met'})")
     try:
         from trimesh.exchange.obj import parse_mtl
     except ImportError:

@@ -211,3 +211,18 @@ def test_check_and_dump_start_without_numpy():
             "assert 'numpy' not in sys.modules and 'pxr' not in sys.modules, sorted(sys.modules)\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr[-2000:]
+
+
+_JSON_LEAF = hs.one_of(hs.floats(allow_nan=False, allow_infinity=False), hs.integers(-10**6, 10**6), hs.booleans(),
+                       hs.text(max_size=12), hs.sampled_from([1e-5, 1e-7, -2.5e-10, 0.0001, 1e16, 5e-324, -0.0]))
+_JSON = hs.recursive(_JSON_LEAF, lambda kids: hs.lists(kids, max_size=4) | hs.dictionaries(
+    hs.sampled_from(["Kd", "Ns", "name", "maps", "s", "path"]), kids, max_size=4), max_leaves=20)
+
+
+@given(_JSON)
+@settings(max_examples=300, deadline=None)
+def test_dump_json_text_is_exactly_what_json_writes(obj):
+    """dump's JSON (orjson where it gives the same text) is json.dumps(indent=2) byte for byte."""
+    from mtlstudio.mtl.dump import to_text
+
+    assert to_text({"materials": [obj]}) == json.dumps({"materials": [obj]}, indent=2, ensure_ascii=False)

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import json
 import sys
 
 from mtlstudio.cli.common import read_error
 from mtlstudio.mtl import diagnostics as dg
 from mtlstudio.mtl.check import check_file
-from mtlstudio.mtl.dump import document_to_json
+from mtlstudio.mtl.dump import document_to_json, to_bytes
 
 
 def add_parser(sub):
@@ -25,6 +24,12 @@ def run(args) -> int:
     except OSError as e:
         print(read_error(args.file, e), file=sys.stderr)
         return 1
-    json.dump(document_to_json(doc, diags), sys.stdout, indent=2, ensure_ascii=False)
-    sys.stdout.write("\n")
+    data = to_bytes(document_to_json(doc, diags)) + b"\n"
+    out = getattr(sys.stdout, "buffer", None)
+    if out is None:  # a text-only stream
+        sys.stdout.write(data.decode("utf-8", "surrogateescape"))
+    else:
+        sys.stdout.flush()
+        out.write(data)
+        out.flush()
     return 1 if dg.has_errors(diags) else 0

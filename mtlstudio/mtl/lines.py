@@ -191,6 +191,8 @@ def make_line(raw: str, lineno: int) -> Line:
 
 def display_text(s: str) -> str:
     """Text for humans and JSON: bytes that are not UTF-8 are read as Latin-1."""
+    if s.isascii():  # (nearly every name: no character to look at)
+        return s
     return "".join(chr(ord(c) - 0xDC00) if "\udc80" <= c <= "\udcff" else c for c in s) \
         if any("\udc80" <= c <= "\udcff" for c in s) else s
 
