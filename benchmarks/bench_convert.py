@@ -19,6 +19,7 @@ import argparse
 import glob
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -59,6 +60,35 @@ def usd_write_time(done: str, tmp: str, fmt: str, repeat: int) -> float:
     return min(ts)
 
 
+def batch_default_vs_one(corpus: str, copies: int, repeat: int, fmt: str) -> None:
+    """A batch of the corpus assets (``copies`` of each), whole process, ``mtlstudio convert`` with
+    the default ``--jobs`` against ``--jobs 1`` and ``--jobs 2``, alternating, best of ``repeat``:
+    the default must never be slower than one process."""
+    objs = sorted(glob.glob(os.path.join(corpus, "**", "*.obj"), recursive=True))
+    with tempfile.TemporaryDirectory() as tmp:
+        inputs = []
+        for k in range(copies):
+            for path in objs:
+                folder = os.path.join(tmp, f"copy{k}", os.path.basename(os.path.dirname(path)))
+                if not os.path.isdir(folder):
+                    shutil.copytree(os.path.dirname(path), folder)
+                inputs.append(os.path.join(folder, os.path.basename(path)))
+        variants = {"default": [], "--jobs 1": ["--jobs", "1"], "--jobs 2": ["--jobs", "2"]}
+        best = {v: float("inf") for v in variants}
+        for _ in range(repeat):
+            for name, flags in variants.items():
+                out = os.path.join(tmp, "out")
+                shutil.rmtree(out, ignore_errors=True)
+                t = time.perf_counter()
+                subprocess.run([sys.executable, "-m", "mtlstudio", "convert", *inputs, "-o", out, "--format", fmt,
+                                *flags], capture_output=True, check=True)
+                best[name] = min(best[name], time.perf_counter() - t)
+    print(f"batch of {len(inputs)} assets to {fmt}, whole process, best of {repeat} (alternating): " +
+          ", ".join(f"{k} {v:.2f} s" for k, v in best.items()))
+    ratio = best["default"] / best["--jobs 1"]
+    print(f"default / --jobs 1: {ratio:.2f}x (goal <= 1: {'met' if ratio <= 1.05 else 'NOT met'}, 5% noise allowed)")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--corpus", default=os.path.join(os.path.dirname(ROOT), "shared", "corpus"))
@@ -66,8 +96,12 @@ def main():
     ap.add_argument("--blender-python", default=None, help="a python with bpy (default: skip Blender)")
     ap.add_argument("--repeat", type=int, default=3, help="runs per asset, both tools: the best is kept")
     ap.add_argument("--format", choices=("usdc", "usda"), default="usdc", help="the output of both tools")
+    ap.add_argument("--copies", type=int, default=4, help="copies of each corpus asset in the batch measurement")
     args = ap.parse_args()
     objs = sorted(glob.glob(os.path.join(args.corpus, "**", "*.obj"), recursive=True))
+    if not objs:
+        sys.exit(f"no OBJ files under {args.corpus}: give --corpus (the shared corpus is ../shared/corpus)")
+    batch_default_vs_one(args.corpus, args.copies, args.repeat, args.format)
     with tempfile.TemporaryDirectory() as tmp:
         mtl, lib_obj = library(args.materials, tmp)
         ours, floor = {}, {}

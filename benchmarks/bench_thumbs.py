@@ -169,12 +169,19 @@ def main():
                      f"(goal >= 3x: {'met' if theirs_b / ours_b >= 3 else 'NOT met'})")
         print(line)
     else:
-        print(f"no corpus at {args.corpus}: model thumbnails skipped")
-    for jobs in (1, os.cpu_count() or 1):
-        rate, dt = bench_materials(args.materials, args.size, jobs)
-        print(f"material spheres, {args.materials} at {args.size}x{args.size}, PNG written, --jobs {jobs}: "
-              f"{rate:.0f}/s ({dt:.2f} s)" + (f" (goal >= 100/s: {'met' if rate >= 100 else 'NOT met'})"
-                                             if jobs > 1 else ""))
+        sys.exit(f"no OBJ files under {args.corpus}: give --corpus (the shared corpus is ../shared/corpus)")
+    cores = os.cpu_count() or 1
+    rates = {1: [], cores: [], None: []}
+    for _ in range(2):  # alternating: --jobs 1, --jobs <cores>, the default
+        for jobs in rates:
+            rates[jobs].append(bench_materials(args.materials, args.size, jobs)[0])
+    for jobs, rs in rates.items():
+        label = f"--jobs {jobs}" if jobs else "default --jobs"
+        print(f"material spheres, {args.materials} at {args.size}x{args.size}, PNG written, {label}: {max(rs):.0f}/s"
+              + (f" (goal >= 100/s: {'met' if max(rs) >= 100 else 'NOT met'})" if jobs == cores else ""))
+    ratio = max(rates[None]) / max(rates[1])
+    print(f"default / --jobs 1 throughput: {ratio:.2f}x (goal >= 1: {'met' if ratio >= 0.95 else 'NOT met'}, "
+          "5% noise allowed)")
 
 
 if __name__ == "__main__":

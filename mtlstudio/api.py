@@ -223,17 +223,18 @@ def _batch_report(messages: list[str], failures: list[str], written: list[str], 
     return written
 
 
-def to_usd(inputs, outdir: PathLike, *, format: str = "usda", jobs: int = 1, force: bool = False,
+def to_usd(inputs, outdir: PathLike, *, format: str = "usda", jobs: int | None = None, force: bool = False,
            roughness: str = "beckmann", allow_outside: bool = False, errors: str = "warn") -> list[str]:
     """Convert MTL libraries and OBJ assets (files, folders, globs) to USD, as ``mtlstudio convert``
     does: ``outdir/<input stem>.<format>`` for each (usda, usdc or usdz).  USD inputs come back as
-    MTL (see ``from_usd``).  Returns the paths written; inputs that failed are warnings, or one
-    ``BatchError`` at the end with ``errors="raise"``."""
+    MTL (see ``from_usd``); ``jobs``: processes (default: chosen from the batch).  Returns the paths
+    written; inputs that failed are warnings, or one ``BatchError`` at the end with
+    ``errors="raise"``."""
     return _to_usd(inputs, outdir, format=format, jobs=jobs, force=force, roughness=roughness,
                    allow_outside=allow_outside, errors=errors)
 
 
-def _to_usd(inputs, outdir, *, format="usda", jobs=1, force=False, roughness="beckmann", allow_outside=False,
+def _to_usd(inputs, outdir, *, format="usda", jobs=None, force=False, roughness="beckmann", allow_outside=False,
             errors="warn") -> list[str]:
     from mtlstudio.batch import convert
     from mtlstudio.batch.inputs import expand_inputs
@@ -245,14 +246,14 @@ def _to_usd(inputs, outdir, *, format="usda", jobs=1, force=False, roughness="be
     os.makedirs(outdir, exist_ok=True)
     tasks, problems, notes = convert.plan(files, outdir, fmt=format, force=force, roughness=roughness,
                                           allow_outside=allow_outside)
-    results = convert.run(tasks, jobs)
+    results = convert.run(tasks, jobs or convert.default_jobs([t.source for t in tasks]))
     messages = notes + [m for r in results if r.ok for m in r.messages]
     failures = [f"{display_text(m)}: error: no such file, folder or match" for m in missing] + problems + \
         [m for r in results if not r.ok for m in r.messages if ": error: " in m]
     return _batch_report(messages, failures, [r.task.out for r in results if r.ok], errors, 2)
 
 
-def from_usd(inputs, outdir: PathLike, *, roughness: str = "beckmann", force: bool = False, jobs: int = 1,
+def from_usd(inputs, outdir: PathLike, *, roughness: str = "beckmann", force: bool = False, jobs: int | None = None,
              errors: str = "warn") -> list[str]:
     """UsdPreviewSurface materials of USD files (usda, usdc, usdz) back to MTL libraries:
     ``outdir/<input stem>.mtl`` for each.  Returns the MTL paths written."""
@@ -264,7 +265,7 @@ def from_usd(inputs, outdir: PathLike, *, roughness: str = "beckmann", force: bo
 
 
 def thumbnails(inputs, outdir: PathLike, *, size: int = 256, sheet: bool = False, mesh: str = "sphere",
-               format: str = "png", lights: Iterable = (), ambient=None, msaa: int = 1, jobs: int = 1,
+               format: str = "png", lights: Iterable = (), ambient=None, msaa: int = 1, jobs: int | None = None,
                allow_outside: bool = False, errors: str = "warn") -> list[str]:
     """Thumbnails as ``mtlstudio thumbs`` makes them: ``outdir/<library>/<material>.<format>`` for
     each material of an MTL, ``outdir/<model>.<format>`` for each OBJ, and with ``sheet`` a contact

@@ -202,3 +202,31 @@ def test_batch_leaves_the_switch_interval_as_it_was(tmp_path):
     before = sys.getswitchinterval()
     assert run(STUDIO, "-o", str(tmp_path), "--size", "16") == 0
     assert sys.getswitchinterval() == before
+
+
+def test_the_default_jobs_follow_the_batch():
+    from mtlstudio.batch import inputs
+    from mtlstudio.batch.jobs import Job, Options
+
+    small = [Job("material", STUDIO, "x.png", i) for i in range(12)]
+    large = [Job("material", STUDIO, "x.png", i) for i in range(600)]
+    assert thumbs.default_jobs(small, Options(), cores=8) == 1  # a worker would cost more than it saves
+    assert thumbs.default_jobs(large, Options(), cores=2) == 2
+    assert thumbs.default_jobs(large[:3], Options(size=4096), cores=8) == 3  # never more than the jobs
+    assert inputs.default_jobs([STUDIO] * 48, seconds_per_item=0.010, seconds_per_mb=0.060, cores=2) == 1
+    assert inputs.default_jobs([STUDIO] * 1000, seconds_per_item=0.010, seconds_per_mb=0.060, cores=2) == 2
+
+
+def test_more_jobs_than_images_start_no_idle_worker(tmp_path, monkeypatch):
+    started = []
+    real = thumbs.run_jobs
+
+    def spy(jobs, opts, progress, **kw):
+        started.append(opts.workers)
+        return real(jobs, opts, progress, **kw)
+
+    monkeypatch.setattr(thumbs, "run_jobs", spy)
+    (tmp_path / "two.mtl").write_bytes(b"newmtl a\nKd 1 0 0\nnewmtl b\nKd 0 1 0\n")
+    assert main(["thumbs", str(tmp_path / "two.mtl"), "-o", str(tmp_path / "out"), "--size", "16",
+                 "--jobs", "40"]) == 0
+    assert started == [2]

@@ -137,6 +137,14 @@ def convert_one(task: Task) -> Result:
     return Result(task, True, msgs)
 
 
+def default_jobs(files: list[str]) -> int:
+    """The processes for a batch of these inputs (see ``inputs.default_jobs``): a conversion costs
+    about 10 ms plus 60 ms per MB of input (corpus assets, usdc, this machine)."""
+    from mtlstudio.batch.inputs import default_jobs as choose
+
+    return choose(files, seconds_per_item=0.010, seconds_per_mb=0.060)
+
+
 def run(tasks: list[Task], jobs: int = 1, progress=None) -> list[Result]:
     """Every task, in order: here, or in ``jobs`` worker processes (never more than the tasks)."""
     results = []

@@ -46,3 +46,27 @@ class Progress:
     def close(self):
         if self.on:
             self.stream.write("\n")
+
+
+#: what a worker process costs before it does any work (spawn, imports, a GL context or usd-core):
+#: measured 0.35-0.5 s on the 2-core machine
+WORKER_START_S = 0.5
+
+
+def default_jobs(files: list[str], *, seconds_per_item: float, seconds_per_mb: float, cores: int | None = None) -> int:
+    """How many processes a batch should use when ``--jobs`` is not given: one, unless the work
+    (estimated from the number of items and their size) is long enough that the workers pay for
+    their start; never more than the cores or the items.  Never slower than one process by more
+    than a worker's start, and usually faster (``benchmarks/bench_convert.py`` measures it)."""
+    cores = cores or os.cpu_count() or 1
+    total_mb = 0.0
+    for f in files:
+        try:
+            total_mb += os.stat(f).st_size / 1e6
+        except OSError:
+            pass
+    work = len(files) * seconds_per_item + total_mb * seconds_per_mb
+    # k workers save about work * (1 - 1/k) and cost (k - 1) starts: worth it while a start is less
+    # than a quarter of each worker's share
+    k = int(work / (4 * WORKER_START_S))
+    return max(1, min(cores, len(files), k))

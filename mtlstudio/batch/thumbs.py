@@ -147,6 +147,27 @@ def run_jobs(jobs: list, opts: Options, progress, *, worker=worker_loop) -> list
     return results
 
 
+def default_jobs(jobs: list, opts: Options, cores: int | None = None) -> int:
+    """The processes for these thumbnails when ``--jobs`` is not given: this process renders while
+    the workers start, so a worker pays for itself once its share of the work is about its start
+    (0.5 s; measured: 150 materials render at 128/s with one process, 174/s with two); a material thumbnail costs about 8 ms at 256 pixels (more with size and MSAA), a
+    model about 10 ms plus 200 ms per MB of OBJ."""
+    from mtlstudio.batch.inputs import WORKER_START_S
+
+    cores = cores or os.cpu_count() or 1
+    per_material = 0.008 * max(1.0, (opts.size / 256) ** 2) * max(1, opts.msaa) ** 0.5
+    work = 0.0
+    for job in jobs:
+        if job.kind == "material":
+            work += per_material
+        else:
+            try:
+                work += 0.010 + os.stat(job.source).st_size / 1e6 * 0.2
+            except OSError:
+                pass
+    return max(1, min(cores, len(jobs), int(work / WORKER_START_S)))
+
+
 def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *, out=None, err=None,
               written: list | None = None) -> int:
     """Thumbnails of every input; messages go to ``err``, the summary to ``out``; the exit status
@@ -169,7 +190,9 @@ def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *,
         print(f"warning: {n}", file=err)
     os.makedirs(outdir, exist_ok=True)
     progress = Progress(len(jobs), err)
-    opts.workers = jobs_n if len(jobs) >= 2 else 1
+    if jobs_n is None:
+        jobs_n = default_jobs(jobs, opts)
+    opts.workers = max(1, min(jobs_n, len(jobs)))  # never more processes than jobs
     interval = sys.getswitchinterval()
     worker_init(opts)  # this process renders too (and sets what the workers inherit)
     try:

@@ -12,7 +12,9 @@ def add_parser(sub):
     c.add_argument("inputs", nargs="+", metavar="INPUT")
     c.add_argument("-o", "--output", required=True, metavar="OUTDIR")
     c.add_argument("--format", choices=("usda", "usdc", "usdz"), default="usda")
-    c.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes (default: cores)")
+    c.add_argument("--jobs", type=int, default=None,
+                   help="processes (default: chosen from the batch: one for a small batch, up to the cores for a "
+                        "large one)")
     c.add_argument("--force", action="store_true", help="overwrite existing outputs")
     from mtlstudio.mtl.statements import ROUGHNESS_MODES
 
@@ -39,8 +41,12 @@ def run(args) -> int:
     for n in notes:
         print(f"warning: {n}", file=sys.stderr)
     failed += len(errors)
+    if args.jobs is not None and args.jobs < 1:
+        print(f"mtlstudio convert: error: --jobs must be 1 or more, got {args.jobs}", file=sys.stderr)
+        return 2
+    jobs = args.jobs or convert.default_jobs([t.source for t in tasks])
     progress = Progress(len(tasks))
-    results = convert.run(tasks, args.jobs, progress)
+    results = convert.run(tasks, jobs, progress)
     progress.close()
     ok = 0
     for res in results:

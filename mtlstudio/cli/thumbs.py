@@ -14,7 +14,9 @@ def add_parser(sub):
     t.add_argument("-o", "--output", required=True, metavar="OUTDIR")
     t.add_argument("--size", type=int, default=256, help="thumbnail size in pixels (default 256)")
     t.add_argument("--mesh", default="sphere", help="sphere, cube, plane or PATH.obj for materials (default sphere)")
-    t.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="processes rendering at once: this one and N-1 workers (default: cores)")
+    t.add_argument("--jobs", type=int, default=None,
+                   help="processes rendering at once: this one and N-1 workers (default: chosen from the batch: "
+                        "one for a small batch, up to the cores for a large one)")
     t.add_argument("--sheet", action="store_true", help="also write OUTDIR/<stem>.<ext>, a labelled contact sheet")
     t.add_argument("--format", choices=("png", "jpg", "exr", "tif"), default="png")
     t.add_argument("--light", action="append", default=[], metavar="SPEC", help="as in `render` (default: studio rig)")
@@ -41,7 +43,7 @@ def run(args) -> int:
         return fail(str(e))
     if not 8 <= args.size <= 8192:
         return fail(f"--size must be 8..8192, got {args.size}")
-    if args.jobs < 1:
+    if args.jobs is not None and args.jobs < 1:
         return fail(f"--jobs must be 1 or more, got {args.jobs}")
     try:
         get_mesh(args.mesh)
