@@ -17,6 +17,7 @@ import io
 import os
 import shutil
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -135,6 +136,27 @@ def bench_materials(n, size, jobs):
     return n / dt, dt
 
 
+def bench_sheet(n: int, size: int, repeat: int) -> tuple[float, float]:
+    """``(seconds without --sheet, seconds with it)``: ``mtlstudio thumbs`` of an ``n``-material
+    library at ``size`` pixels, one process, whole command, alternating, best of ``repeat``."""
+    with tempfile.TemporaryDirectory() as tmp:
+        lib = os.path.join(tmp, "lib.mtl")
+        with open(lib, "w", encoding="utf-8") as f:
+            for i in range(n):
+                f.write(f"newmtl material_with_a_long_exporter_name_{i:05d}\nKd {(i % 7) / 7:.3f} 0.5 0.4\n"
+                        f"Ks 0.5 0.5 0.5\nNs {8 + i % 300}\nillum 2\n")
+        best = {False: float("inf"), True: float("inf")}
+        for _ in range(repeat):
+            for sheet in (False, True):
+                out = os.path.join(tmp, "out")
+                shutil.rmtree(out, ignore_errors=True)
+                cmd = [sys.executable, "-m", "mtlstudio", "thumbs", lib, "-o", out, "--size", str(size), "--jobs", "1"]
+                t = time.perf_counter()
+                subprocess.run(cmd + (["--sheet"] if sheet else []), capture_output=True, check=True)
+                best[sheet] = min(best[sheet], time.perf_counter() - t)
+    return best[False], best[True]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--corpus", default=os.path.join(os.path.dirname(ROOT), "shared", "corpus"))
@@ -170,6 +192,10 @@ def main():
         print(line)
     else:
         sys.exit(f"no OBJ files under {args.corpus}: give --corpus (the shared corpus is ../shared/corpus)")
+    plain, with_sheet = bench_sheet(150, 128, 3)
+    extra = with_sheet / plain - 1
+    print(f"150 materials at 128x128, one process, whole command: {plain:.2f} s, with --sheet {with_sheet:.2f} s: "
+          f"+{extra * 100:.0f}% (goal <= 30%: {'met' if extra <= 0.30 else 'NOT met'})")
     cores = os.cpu_count() or 1
     rates = {1: [], cores: [], None: []}
     for _ in range(2):  # alternating: --jobs 1, --jobs <cores>, the default

@@ -66,6 +66,31 @@ def image_format(path: str) -> str:
     return FORMATS[ext]
 
 
+def output_spec(path: str, width: int, height: int, channels: int, pixel_type):
+    """The OpenImageIO spec every image mtlstudio writes uses: EXR zip-compressed; PNG quick to
+    write, straight alpha; JPEG quality 95 (3 channels: JPEG has no alpha); no time stamp."""
+    import OpenImageIO as oiio
+
+    fmt = image_format(path)
+    if fmt == "jpg":
+        channels = min(channels, 3)
+    spec = oiio.ImageSpec(width, height, channels, pixel_type)
+    if fmt == "exr":
+        spec.attribute("compression", "zip")
+    elif fmt != "jpg":
+        spec.attribute("oiio:UnassociatedAlpha", 1)  # the alpha is straight already
+    if fmt == "png":
+        # zlib level 3 and no row filter: 5x faster to write than the defaults (level 6, adaptive
+        # filters) for a rendered 256 x 256 image, files about 40% larger
+        spec.attribute("png:compressionLevel", 3)
+        spec.attribute("png:filter", 8)
+    if fmt == "jpg":
+        spec.attribute("Compression", "jpeg:95")
+    spec.attribute("Software", "mtlstudio")
+    spec.attribute("DateTime", "")  # same input, same bytes
+    return spec
+
+
 def write_image(path: str, rgba: np.ndarray) -> None:
     """Write an image; the format follows the extension.  ``rgba`` is a premultiplied linear float
     image, or (for PNG, TIFF, JPEG) display pixels already encoded (uint8, as ``display_pixels``)."""
@@ -77,22 +102,10 @@ def write_image(path: str, rgba: np.ndarray) -> None:
         if rgba.dtype == np.uint8:
             raise ValueError(f"{path}: EXR needs the linear float image, not display pixels")
         pixels = np.ascontiguousarray(rgba, np.float32)
-        spec = oiio.ImageSpec(w, h, 4, oiio.FLOAT)
-        spec.attribute("compression", "zip")
+        spec = output_spec(path, w, h, 4, oiio.FLOAT)
     else:
         pixels = rgba if rgba.dtype == np.uint8 else display_pixels(rgba, alpha=fmt != "jpg")
-        spec = oiio.ImageSpec(w, h, pixels.shape[2], oiio.UINT8)
-        if fmt != "jpg":
-            spec.attribute("oiio:UnassociatedAlpha", 1)  # the alpha is straight already
-        if fmt == "png":
-            # zlib level 3 and no row filter: 5x faster to write than the defaults (level 6, adaptive
-            # filters) for a rendered 256 x 256 image, files about 40% larger
-            spec.attribute("png:compressionLevel", 3)
-            spec.attribute("png:filter", 8)
-        if fmt == "jpg":
-            spec.attribute("Compression", "jpeg:95")
-    spec.attribute("Software", "mtlstudio")
-    spec.attribute("DateTime", "")  # same input, same bytes
+        spec = output_spec(path, w, h, pixels.shape[2], oiio.UINT8)
     with atomic_output(path) as tmp:
         out = oiio.ImageOutput.create(tmp)
         if out is None or not out.open(tmp, spec):

@@ -230,3 +230,41 @@ def test_more_jobs_than_images_start_no_idle_worker(tmp_path, monkeypatch):
     assert main(["thumbs", str(tmp_path / "two.mtl"), "-o", str(tmp_path / "out"), "--size", "16",
                  "--jobs", "40"]) == 0
     assert started == [2]
+
+
+def test_sheet_labels_fit_their_cells_with_an_ellipsis():
+    from mtlstudio.batch.sheet import Layout
+
+    lay = Layout(4, 64)
+    short, long = "clay", "a_very_long_material_name_from_an_exporter_that_never_ends"
+    assert lay.fit(short) == short
+    cut = lay.fit(long)
+    assert cut.endswith("...") and long.startswith(cut[:-3]) and len(cut) < len(long)
+    room = lay.cw - lay.pad
+    assert lay.font.getlength(cut) <= room < lay.font.getlength(long[: len(cut) - 2] + "...")  # one more: too long
+
+
+@pytest.mark.parametrize("fmt", ["png", "exr", "jpg"])
+def test_sheet_from_the_written_files(tmp_path, fmt):
+    """A sheet is put together from the files (what another process wrote), one row at a time."""
+    from mtlstudio.batch import sheet
+    from mtlstudio.images import read_image
+
+    lib = tmp_path / "lib.mtl"
+    lib.write_bytes(b"".join(b"newmtl m%d\nKd %g 0.5 0.2\n" % (i, i / 5) for i in range(5)))
+    assert run(str(lib), "-o", str(tmp_path / "out"), "--size", "32", "--format", fmt) == 0
+    files = sorted(str(p) for p in (tmp_path / "out" / "lib").iterdir())
+    sheet.forget_tiles()
+    sheet.write_sheet(str(tmp_path / f"s.{fmt}"), files, [os.path.basename(f) for f in files], 32)
+    img = read_image(str(tmp_path / f"s.{fmt}"))
+    lay = sheet.Layout(5, 32)
+    assert img.pixels.shape[:2] == (lay.height, lay.width)
+
+
+def test_sheet_adds_little_and_keeps_no_tiles(tmp_path):
+    from mtlstudio.batch import sheet
+
+    lib = tmp_path / "lib.mtl"
+    lib.write_bytes(b"".join(b"newmtl m%d\nKd 0.5 0.5 0.2\n" % i for i in range(6)))
+    assert run(str(lib), "-o", str(tmp_path / "out"), "--size", "16", "--sheet") == 0
+    assert (tmp_path / "out" / "lib.png").is_file() and sheet.kept_bytes() == 0

@@ -39,7 +39,6 @@ class Job:
     source: str  # the .mtl or .obj
     out: str
     index: int = 0  # material index in the .mtl
-    want_tile: bool = False  # return the display tile for a contact sheet
 
 
 @dataclass
@@ -49,7 +48,6 @@ class Result:
     warnings: list = field(default_factory=list)
     error: str | None = None
     where: str = ""  # ":line:col" of an error in the input, when known
-    tile: np.ndarray | None = None
 
 
 # -- the worker side ------------------------------------------------------------------
@@ -224,11 +222,11 @@ def _finish(job: Job, img, warnings, renderer) -> Result:
         img = renderer.read_display(alpha=_STATE["opts"].fmt != "jpg")
     os.makedirs(os.path.dirname(os.path.abspath(job.out)), exist_ok=True)
     write_image(job.out, img)
-    tile = None
-    if job.want_tile:
-        tile = img if img.shape[-1] == 4 else np.concatenate([img, np.full(img.shape[:2] + (1,), 255, np.uint8)],
-                                                             axis=-1)
-    return Result(job, True, warnings, tile=tile)
+    if _STATE["opts"].sheet and job.kind == "material":
+        from mtlstudio.batch.sheet import remember
+
+        remember(job.out, img)
+    return Result(job, True, warnings)
 
 
 def run_job(job: Job) -> Result:

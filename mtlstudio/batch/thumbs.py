@@ -15,7 +15,7 @@ import sys
 
 from mtlstudio.batch.inputs import Progress, expand_inputs
 from mtlstudio.batch.jobs import Job, Options, Result, run_job, worker_init
-from mtlstudio.batch.sheet import contact_sheet, write_sheet
+from mtlstudio.batch.sheet import forget_tiles, write_sheet
 from mtlstudio.fileio import next_free, safe_name, unique_names
 from mtlstudio.mtl.document import display_text
 
@@ -66,7 +66,7 @@ def plan(files: list[str], outdir: str, opts: Options):
         folder = os.path.join(outdir, claim(stem, path, "folder", folders_taken))
         first = len(jobs)
         for i, n in enumerate(names):
-            jobs.append(Job("material", path, os.path.join(folder, f"{n}.{ext}"), i, want_tile=opts.sheet))
+            jobs.append(Job("material", path, os.path.join(folder, f"{n}.{ext}"), i))
         if opts.sheet:
             sheet = claim(stem, path, "contact sheet", files_taken)
             sheets.append((path, os.path.join(outdir, f"{sheet}.{ext}"), first, len(names),
@@ -211,12 +211,16 @@ def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *,
     failed += len(bad_sources)
     written += [res.job.out for res in results if res.ok]
     for path, sheet_path, first, n, labels in sheets:
-        tiles = [results[i].tile for i in range(first, first + n)]
-        if any(t is None for t in tiles):
+        if not all(results[i].ok for i in range(first, first + n)):
             print(f"{display_text(path)}: error: contact sheet not written (a tile failed)", file=err)
             continue
-        write_sheet(sheet_path, contact_sheet(tiles, labels, opts.size, linear=opts.fmt == "exr"))
+        try:
+            write_sheet(sheet_path, [results[i].job.out for i in range(first, first + n)], labels, opts.size)
+        except OSError as e:
+            print(f"{display_text(path)}: error: contact sheet not written ({e})", file=err)
+            continue
         written.append(sheet_path)
+    forget_tiles()
     ok = sum(r.ok for r in results)
     print(f"{ok} thumbnail(s) written to {outdir}" + (f", {failed} input(s) failed" if failed else ""), file=out)
     return 1 if failed else 0
