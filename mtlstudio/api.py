@@ -224,28 +224,32 @@ def _batch_report(messages: list[str], failures: list[str], written: list[str], 
 
 
 def to_usd(inputs, outdir: PathLike, *, format: str = "usda", jobs: int | None = None, force: bool = False,
-           roughness: str = "beckmann", allow_outside: bool = False, errors: str = "warn") -> list[str]:
+           roughness: str = "beckmann", allow_outside: bool = False, textures: str = "reference",
+           errors: str = "warn") -> list[str]:
     """Convert MTL libraries and OBJ assets (files, folders, globs) to USD, as ``mtlstudio convert``
     does: ``outdir/<input stem>.<format>`` for each (usda, usdc or usdz).  USD inputs come back as
     MTL (see ``from_usd``); ``jobs``: processes (default: chosen from the batch).  Returns the paths
     written; inputs that failed are warnings, or one ``BatchError`` at the end with
-    ``errors="raise"``."""
+    ``errors="raise"``.  ``textures="copy"`` copies the textures into ``outdir/<stem>_textures/``
+    so that ``outdir`` can be moved on its own (``"reference"``: named where they lie)."""
     return _to_usd(inputs, outdir, format=format, jobs=jobs, force=force, roughness=roughness,
-                   allow_outside=allow_outside, errors=errors)
+                   allow_outside=allow_outside, textures=textures, errors=errors)
 
 
 def _to_usd(inputs, outdir, *, format="usda", jobs=None, force=False, roughness="beckmann", allow_outside=False,
-            errors="warn") -> list[str]:
+            textures="reference", errors="warn") -> list[str]:
     from mtlstudio.batch import convert
     from mtlstudio.batch.inputs import expand_inputs
 
     if format not in convert.FORMATS:
         raise MtlstudioError(f"format must be one of {', '.join(convert.FORMATS)}, got {format!r}")
+    if textures not in convert.TEXTURE_MODES:
+        raise MtlstudioError(f"textures must be one of {', '.join(convert.TEXTURE_MODES)}, got {textures!r}")
     outdir = os.fspath(outdir)
     files, missing = expand_inputs(_paths(inputs))
     os.makedirs(outdir, exist_ok=True)
     tasks, problems, notes = convert.plan(files, outdir, fmt=format, force=force, roughness=roughness,
-                                          allow_outside=allow_outside)
+                                          allow_outside=allow_outside, textures=textures)
     results = convert.run(tasks, jobs or convert.default_jobs([t.source for t in tasks]))
     messages = notes + [m for r in results if r.ok for m in r.messages]
     failures = [f"{display_text(m)}: error: no such file, folder or match" for m in missing] + problems + \

@@ -39,7 +39,12 @@ def atomic_output(path: str, *, suffix: str | None = None) -> Iterator[str]:
     ends the temporary name, for writers that choose the format by extension."""
     folder = os.path.dirname(os.path.abspath(path))
     ext = os.path.splitext(path)[1] if suffix is None else suffix
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=ext or ".tmp", dir=folder)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=ext or ".tmp", dir=folder)
+    except FileNotFoundError:
+        raise FileNotFoundError(2, f"cannot write {path}: the folder {folder} does not exist") from None
+    except OSError as e:
+        raise type(e)(e.errno, f"cannot write {path}: {e.strerror}") from None
     os.close(fd)
     try:
         yield tmp

@@ -464,3 +464,33 @@ def test_usdz_textures_of_the_same_name_in_two_folders_both_go_in(tmp_path):
     z = zipfile.ZipFile(tmp_path / "o" / "c.usdz")
     assert sorted(z.namelist()[1:]) == ["textures/wood-2.png", "textures/wood.png"]
     assert z.read("textures/wood.png") != z.read("textures/wood-2.png")
+
+
+@pytest.mark.parametrize("fmt", ["usda", "usdc"])
+def test_textures_copy_makes_an_output_folder_that_moves(tmp_path, fmt):
+    from pxr import UsdUtils
+
+    from mtlstudio.cli import main
+
+    shutil.copytree(SAMPLES, tmp_path / "samples", ignore=shutil.ignore_patterns("*.py", "__pycache__"))
+    out = tmp_path / "out"
+    assert main(["convert", str(tmp_path / "samples" / "studio.mtl"), str(tmp_path / "samples" / "studio_scene.obj"),
+                 "-o", str(out), "--format", fmt, "--textures", "copy", "--jobs", "1"]) == 0
+    copied = sorted(os.listdir(out / "studio_textures"))
+    assert "checker_diffuse.png" in copied and "bumps_normal.png" in copied
+    moved = tmp_path / "elsewhere"
+    shutil.move(str(out), moved)
+    shutil.rmtree(tmp_path / "samples")  # nothing may point back at the inputs
+    for layer in (f"studio.{fmt}", f"studio_scene.{fmt}"):
+        _, assets, unresolved = UsdUtils.ComputeAllDependencies(str(moved / layer))
+        assert not unresolved and assets and all(str(moved) in a for a in assets), (layer, assets, unresolved)
+        assert validate(str(moved / layer)) == []
+
+
+def test_textures_reference_names_them_where_they_lie(tmp_path):
+    from mtlstudio.cli import main
+
+    out = tmp_path / "out"
+    assert main(["convert", os.path.join(SAMPLES, "studio.mtl"), "-o", str(out), "--jobs", "1"]) == 0
+    assert not (out / "studio_textures").exists()
+    assert "textures/checker_diffuse.png@" in (out / "studio.usda").read_text()

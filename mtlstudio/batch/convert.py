@@ -17,6 +17,7 @@ from mtlstudio.mtl.document import display_text
 
 USD_EXTENSIONS = (".usd", ".usda", ".usdc", ".usdz")
 FORMATS = ("usda", "usdc", "usdz")
+TEXTURE_MODES = ("reference", "copy")
 
 
 @dataclass(frozen=True)
@@ -26,6 +27,7 @@ class Task:
     fmt: str = "usda"
     roughness: str = "beckmann"
     allow_outside: bool = False
+    textures: str = "reference"
 
 
 @dataclass
@@ -40,7 +42,7 @@ def is_usd(path: str) -> bool:
 
 
 def plan(files: list[str], outdir: str, *, fmt: str = "usda", force: bool = False, roughness: str = "beckmann",
-         allow_outside: bool = False) -> tuple[list[Task], list[str], list[str]]:
+         allow_outside: bool = False, textures: str = "reference") -> tuple[list[Task], list[str], list[str]]:
     """``(tasks, errors, notes)``: a task per input; an existing output without ``force`` is an error."""
     tasks, errors, notes, taken = [], [], [], {}
     for f in files:
@@ -54,7 +56,7 @@ def plan(files: list[str], outdir: str, *, fmt: str = "usda", force: bool = Fals
         if os.path.exists(out) and not force:
             errors.append(f"{display_text(out)}: error: exists (use --force to overwrite)")
             continue
-        tasks.append(Task(f, out, fmt, roughness, allow_outside))
+        tasks.append(Task(f, out, fmt, roughness, allow_outside, textures))
     return tasks, errors, notes
 
 
@@ -83,7 +85,7 @@ def _writer(task: Task):
     path, usdz = task.source, task.fmt == "usdz"
     if path.lower().endswith(".obj"):
         return (lambda target: convert_obj(path, target, roughness=task.roughness, allow_outside=task.allow_outside,
-                                           usdz=usdz)), None
+                                           usdz=usdz, textures=task.textures)), None
     where = display_text(path)
     try:
         doc, diags = check_file(path, allow_outside=task.allow_outside)
@@ -96,7 +98,7 @@ def _writer(task: Task):
         return None, Result(task, False, [f"{where}: error: the file defines no material"])
     resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=task.allow_outside)
     return (lambda target: convert_document(doc, path, target, resolver=resolver, roughness=task.roughness,
-                                            usdz=usdz)), None
+                                            usdz=usdz, textures=task.textures)), None
 
 
 def convert_one(task: Task) -> Result:

@@ -21,6 +21,9 @@ def add_parser(sub):
     c.add_argument("--roughness", choices=ROUGHNESS_MODES, default="beckmann",
                    help="how Ns becomes roughness (default beckmann)")
     c.add_argument("--allow-outside", action="store_true", help="use textures outside an MTL's folder")
+    c.add_argument("--textures", choices=("reference", "copy"), default="reference",
+                   help="reference: the layer names the textures where they lie (default); copy: they are copied "
+                        "into OUTDIR/<stem>_textures/ so the output folder can be moved (usdz packs them anyway)")
     return c
 
 
@@ -35,7 +38,8 @@ def run(args) -> int:
         failed += 1
     os.makedirs(args.output, exist_ok=True)
     tasks, errors, notes = convert.plan(files, args.output, fmt=args.format, force=args.force,
-                                        roughness=args.roughness, allow_outside=args.allow_outside)
+                                        roughness=args.roughness, allow_outside=args.allow_outside,
+                                        textures=args.textures)
     for e in errors:
         print(e, file=sys.stderr)
     for n in notes:

@@ -31,13 +31,18 @@ def _inside(path: str, folder: str) -> bool:
 class Author:
     """Writes material networks into one Sdf layer (``report`` collects warnings and what was kept)."""
 
-    def __init__(self, layer, out_path: str, resolver, report, roughness: str, *, usdz: bool = False):
+    def __init__(self, layer, out_path: str, resolver, report, roughness: str, *, usdz: bool = False,
+                 textures: str = "reference"):
         from pxr import Gf, Sdf
 
         self.Sdf, self.Gf, self.T = Sdf, Gf, Sdf.ValueTypeNames
         self.layer, self.resolver, self.report = layer, resolver, report
         self.out_name, self.out_dir = out_path, os.path.dirname(os.path.abspath(out_path))
         self.roughness, self.usdz = roughness, usdz
+        # where texture files are copied to, named relative to the layer: a usdz package's
+        # textures/, or with --textures copy <stem>_textures/ (the output folder moves on its own)
+        self.stage_dir = os.path.join(self.out_dir, "textures") if usdz else \
+            os.path.join(self.out_dir, f"{stem(out_path)}_textures") if textures == "copy" else None
         self.assets: dict = {}  # texture file on disk -> asset path written
         self.staged_stems: set = set()  # names (lower case, no extension) taken in a usdz's textures/
 
@@ -174,7 +179,8 @@ class Author:
                 kept[key] = display_text(lines[key].text)
                 r = self.resolver.resolve(self.values[key].path)
                 if r.found and not self.usdz:  # (a package does not hold these files)
-                    kept[key + "_file"] = os.path.relpath(r.path, self.out_dir).replace(os.sep, "/")
+                    kept[key + "_file"] = self.asset(r.path) if self.stage_dir else \
+                        os.path.relpath(r.path, self.out_dir).replace(os.sep, "/")
                 continue
             text = lines[key].text  # a colour given as spectral or xyz: as written
             spelled = row.form == st.COLOR and text.split(None, 1)[0].lower() in ("spectral", "xyz")
@@ -191,13 +197,14 @@ class Author:
     def asset(self, path: str) -> str:
         """The asset path to write for a texture file: relative to the output's folder.  For a usdz
         package the file is staged as ``textures/<name>`` beside the layer (so the package holds it
-        under that name and USD has nothing to relocate), and formats the usdz spec does not allow
-        (TGA, BMP, TIFF, DDS...) are converted to PNG on the way."""
+        under that name and USD has nothing to relocate), with ``--textures copy`` as
+        ``<stem>_textures/<name>``; formats the usdz spec does not allow (TGA, BMP, TIFF, DDS...)
+        are converted to PNG on the way."""
         hit = self.assets.get(path)
         if hit is None:
             staged = path
-            if self.usdz and not _inside(path, self.out_dir):
-                folder = os.path.join(self.out_dir, "textures")
+            if self.stage_dir is not None and not _inside(path, self.out_dir):
+                folder = self.stage_dir
                 os.makedirs(folder, exist_ok=True)
                 ext = os.path.splitext(path)[1].lower()
                 convert = ext not in USDZ_IMAGE_FORMATS
@@ -207,8 +214,8 @@ class Author:
                 staged = os.path.join(folder, name + ext)
                 if convert:
                     convert_to_png(path, staged)
-                    self.report.warnings.append(f"texture '{os.path.basename(path)}' converted to PNG for the usdz "
-                                                "package")
+                    self.report.warnings.append(f"texture '{os.path.basename(path)}' converted to PNG "
+                                                f"({'for the usdz package' if self.usdz else 'USD readers take PNG'})")
                 else:
                     shutil.copyfile(path, staged)
             hit = self.assets[path] = os.path.relpath(staged, self.out_dir).replace(os.sep, "/")
