@@ -2,8 +2,10 @@
 
 * ``atomic_output(path)``: a temporary file in the same folder that becomes ``path`` by a rename
   only when the writing succeeded, so a reader sees the old file or the new one, never half of
-  one, and a failed or interrupted write leaves nothing behind.  The new file gets the mode of
-  the file it replaces, or what the user's umask gives (0644 under umask 022).
+  one, and a failed or interrupted write leaves nothing behind.  The new file gets the mode (and,
+  where allowed, the owner) of the file it replaces, or what the user's umask gives (0644 under
+  umask 022).  A symbolic link is written through (to its target, beside it); a FIFO, device or
+  folder is refused.
 * ``write_atomic(path, data)``: the same for bytes, synced to disk before the rename.
 * ``safe_name`` / ``next_free`` / ``unique_names``: file names for material names.
 """
@@ -32,11 +34,29 @@ def _mode_for(path: str) -> int:
         return 0o666 & ~umask
 
 
+def output_path(path: str) -> str:
+    """Where writing ``path`` goes: through a symbolic link to its target (the link stays a link);
+    ``OSError`` for anything but a regular file or a new name (a FIFO, a device, a folder: as root,
+    replacing ``/dev/null`` would be a disaster)."""
+    if not path:
+        raise FileNotFoundError(2, "no output file name (an empty path)")
+    real = os.path.realpath(path) if os.path.islink(path) else path
+    try:
+        st = os.stat(real)
+    except FileNotFoundError:
+        return real
+    if not stat.S_ISREG(st.st_mode):
+        raise OSError(21 if stat.S_ISDIR(st.st_mode) else 1,
+                      f"{path} is not a regular file (a folder, FIFO or device); mtlstudio writes regular files only")
+    return real
+
+
 @contextlib.contextmanager
 def atomic_output(path: str, *, suffix: str | None = None) -> Iterator[str]:
     """Yield a temporary path beside ``path`` to write to; it replaces ``path`` when the block ends
     without an exception, and is removed otherwise.  ``suffix`` (default: ``path``'s extension)
     ends the temporary name, for writers that choose the format by extension."""
+    path = output_path(path)
     folder = os.path.dirname(os.path.abspath(path))
     ext = os.path.splitext(path)[1] if suffix is None else suffix
     try:
@@ -49,10 +69,25 @@ def atomic_output(path: str, *, suffix: str | None = None) -> Iterator[str]:
     try:
         yield tmp
         os.chmod(tmp, _mode_for(path))
+        _keep_owner(path, tmp)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def _keep_owner(path: str, tmp: str) -> None:
+    """The new file gets the owner and group of the one it replaces, where this process may (root
+    editing another user's file leaves it theirs)."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        return
+    if (st.st_uid, st.st_gid) != (os.getuid(), os.getgid()):
+        try:
+            os.chown(tmp, st.st_uid, st.st_gid)
+        except OSError:
+            pass
 
 
 def write_atomic(path: str, data: bytes) -> None:

@@ -183,3 +183,47 @@ def test_latin1_names_are_found_and_kept():
     assert m.display_name == "Terraind\u00e6k"
     m.set("Ns", 2)
     assert doc.write() == b"newmtl Terraind\xe6k\nKd 1\nNs 2\n"
+
+
+# -- an edit changes one statement, never more ------------------------------------------
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as hs  # noqa: E402
+
+from mtlstudio.mtl import statements as _st  # noqa: E402
+
+_NASTY = hs.text(alphabet=hs.sampled_from(list("ab #\\\n\r\t\x0b\x0c.-_0129e") + ["\x00", "\u2028", "é"]),
+                 max_size=16)
+
+
+@given(hs.sampled_from([r.keyword for r in _st.STATEMENTS]), _NASTY)
+@settings(max_examples=600, deadline=None)
+def test_set_any_text_reads_back_as_that_one_statement_or_is_refused(key, text):
+    doc = parse(b"newmtl m\nKd 1 0 0\nnewmtl other\nKd 0 1 0\n")
+    mat = doc.materials[0]
+    try:
+        if key == "newmtl":
+            mat.rename(text)
+        else:
+            mat.set_text(key, text)
+    except EditError:
+        assert doc.write() == b"newmtl m\nKd 1 0 0\nnewmtl other\nKd 0 1 0\n"  # refused: nothing changed
+        return
+    again = parse(doc.write())
+    assert [m.name for m in again.materials][1:] == ["other"] and len(again.materials) == 2
+    assert again.materials[1].get("Kd").rgb == (0.0, 1.0, 0.0)  # the next material is untouched
+    m = again.materials[0]
+    if key == "newmtl":
+        assert m.name == text
+    else:
+        assert m.get(key) == mat.get(key) and m.get(key) is not None
+        others = [ln.key for ln in m.lines if ln.key not in (None, key)]
+        assert others == (["Kd"] if key != "Kd" else [])
+
+
+@pytest.mark.parametrize("key, text", [("map_Kd", "tex\\"), ("map_Kd", "a #b.png"), ("Kd", "1 0 0\nKd 9 9 9"),
+                                       ("map_Kd", "x.png\rKd 9 9 9"), ("newmtl", "tail\\"), ("newmtl", "other"),
+                                       ("newmtl", "x #y")])
+def test_the_edits_the_attack_found_are_refused(key, text):
+    doc = parse(b"newmtl m\nKd 1 0 0\nnewmtl other\n")
+    with pytest.raises(EditError):
+        doc.materials[0].rename(text) if key == "newmtl" else doc.materials[0].set_text(key, text)

@@ -174,6 +174,23 @@ class Document:
         return new
 
 
+def _checked(content: str, eol: str, key: str, text: str) -> Line:
+    """The edited line, if it reads back as exactly the statement asked for: one line (no line
+    break, no ``\\`` that would join the next), the same statement, the same value (a ``#`` that
+    would start a comment, a value the fast reader sees otherwise...).  Else ``EditError``."""
+    if "\n" in text or "\r" in text or "\0" in text or content.rstrip(WS).endswith("\\"):
+        raise EditError(f"{key}: {text!r} is not one line (line breaks, NUL or a trailing \\)")
+    new = make_line(content + eol, 0)
+    row = st.BY_KEYWORD[key]
+    if row.form == st.NAME:
+        want = text
+    else:
+        want, _ = vl.parse_value(row, text)
+    if new.key != key or new.value != want:
+        raise EditError(f"{key}: {text!r} would not read back as the value written (a '#' starts a comment)")
+    return new
+
+
 def _check_name(name: str):
     if not name or name != name.strip(WS) or "\n" in name or "\r" in name:
         raise EditError(f"invalid material name {name!r}: it must be non-empty, one line, without "
@@ -296,7 +313,10 @@ class Material:
         return self._insert(row, text)
 
     def rename(self, new_name: str) -> None:
+        """Give the material another name; refused (``EditError``) when another material has it."""
         _check_name(new_name)
+        if any(m.name == new_name and m != self for m in self.doc.materials):
+            raise EditError(f"a material named {new_name!r} exists already")
         self._rerender(self.head, new_name)
 
     def remove(self, key: str) -> bool:
@@ -328,7 +348,7 @@ class Material:
         indent, kw, sep, _old, trail, comment, eol = ln.split_layout()
         if not sep:
             sep = " "
-        new = make_line(indent + kw + sep + text + trail + comment + eol, 0)
+        new = _checked(indent + kw + sep + text + trail + comment, eol, ln.key, text)
         # keep the node's identity so views stay valid
         for slot in Line.__slots__:
             if slot != "lineno":
@@ -341,7 +361,7 @@ class Material:
         doc = self.doc
         anchor = self.lines[-1] if self.lines else self.head
         indent = self.lines[0].split_layout()[0] if self.lines else ""
-        new = make_line(f"{indent}{row.keyword} {text}{doc.eol}", 0)
+        new = _checked(f"{indent}{row.keyword} {text}", doc.eol, row.keyword, text)
         doc._insert_lines(doc.lines.index(anchor) + 1, [new])
         return new
 

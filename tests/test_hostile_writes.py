@@ -1,0 +1,93 @@
+"""Nothing is damaged: edits and outputs write regular files only, through links to their targets,
+keep owner and mode, refuse read-only files unless --force, and concurrent edits lose nothing."""
+
+from __future__ import annotations
+
+import os
+import stat
+import subprocess
+import sys
+import threading
+
+import pytest
+
+from mtlstudio.cli import main
+
+LIB = b"newmtl a\nKd 1 0 0\nnewmtl b\nKd 0 1 0\n"
+
+
+@pytest.fixture
+def lib(tmp_path):
+    p = tmp_path / "lib.mtl"
+    p.write_bytes(LIB)
+    return p
+
+
+def test_set_with_an_empty_output_is_a_usage_error_and_edits_nothing(lib, capsys):
+    assert main(["set", str(lib), "a", "Kd", "0", "0", "1", "-o", ""]) == 2
+    assert lib.read_bytes() == LIB and "empty" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["set", "render"])
+def test_a_fifo_as_output_is_refused_and_stays_a_fifo(lib, tmp_path, capsys, command):
+    fifo = tmp_path / "out.png"
+    os.mkfifo(fifo)
+    argv = (["set", str(lib), "a", "Ns", "5", "-o", str(fifo)] if command == "set" else
+            ["render", str(lib), "--size", "8", "--reference", "-o", str(fifo)])
+    assert main(argv) == 1
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode) and "not a regular file" in capsys.readouterr().err
+
+
+def test_set_on_a_fifo_input_does_not_hang(tmp_path, capsys):
+    fifo = tmp_path / "lib.mtl"
+    os.mkfifo(fifo)
+    assert main(["set", str(fifo), "a", "Ns", "5"]) == 1
+    assert "not a regular file" in capsys.readouterr().err
+
+
+def test_set_on_a_symlink_edits_the_target_and_keeps_the_link(lib, tmp_path):
+    link = tmp_path / "link.mtl"
+    os.symlink(lib.name, link)
+    assert main(["set", str(link), "a", "Ns", "5"]) == 0
+    assert os.path.islink(link) and b"Ns 5" in lib.read_bytes()
+
+
+def test_set_on_a_read_only_file_needs_force(lib, capsys):
+    os.chmod(lib, 0o444)
+    assert main(["set", str(lib), "a", "Ns", "5"]) == 1
+    assert lib.read_bytes() == LIB and "read-only" in capsys.readouterr().err
+    assert main(["set", "--force", str(lib), "a", "Ns", "5"]) == 0
+    assert b"Ns 5" in lib.read_bytes() and stat.S_IMODE(os.stat(lib).st_mode) == 0o444
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="changing a file's owner needs root")
+def test_root_editing_another_users_file_leaves_it_theirs(lib):
+    os.chown(lib, 1234, 2345)
+    os.chmod(lib, 0o640)
+    assert main(["set", str(lib), "a", "Ns", "5"]) == 0
+    st = os.stat(lib)
+    assert (st.st_uid, st.st_gid, stat.S_IMODE(st.st_mode)) == (1234, 2345, 0o640)
+
+
+def test_concurrent_sets_on_different_materials_lose_no_edit(lib):
+    """Twenty pairs of set runs at once, each on its own material: every edit lands."""
+    for k in range(20):
+        procs = [subprocess.Popen([sys.executable, "-m", "mtlstudio", "set", str(lib), m, "Ns", str(k)])
+                 for m in ("a", "b")]
+        assert [p.wait() for p in procs] == [0, 0]
+        text = lib.read_bytes().decode()
+        assert text.count(f"Ns {k}\n") == 2, text
+
+
+def test_concurrent_sets_in_threads_lose_no_edit(lib):
+    errors = []
+
+    def edit(m, k):
+        errors.append(main(["set", str(lib), m, "Ni", str(1 + k / 10)]))
+
+    threads = [threading.Thread(target=edit, args=(m, k)) for k in range(5) for m in ("a", "b")]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert errors == [0] * 10 and lib.read_bytes().decode().count("Ni ") == 2
