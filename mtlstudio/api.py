@@ -123,8 +123,9 @@ def load(path: PathLike) -> Library:
     """Read an MTL library.  Raises ``OSError`` when the file cannot be read; problems in its text
     are not errors here (see ``Library.check`` / ``check``)."""
     path = os.fspath(path)
-    with open(path, "rb") as f:
-        return Library(parse(f.read()), path)
+    from mtlstudio.mtl.resolver import read_input
+
+    return Library(parse(read_input(path)), path)
 
 
 def check(path: PathLike, *, allow_outside: bool = False) -> list[Diagnostic]:

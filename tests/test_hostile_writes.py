@@ -91,3 +91,29 @@ def test_concurrent_sets_in_threads_lose_no_edit(lib):
     for t in threads:
         t.join()
     assert errors == [0] * 10 and lib.read_bytes().decode().count("Ni ") == 2
+
+
+# -- reads: regular files only, of a bounded size ---------------------------------------
+def test_devices_and_fifos_are_not_read(tmp_path, capsys):
+    fifo = tmp_path / "m.obj"
+    os.mkfifo(fifo)
+    (tmp_path / "z.obj").write_bytes(b"mtllib /dev/zero\nmtllib zero.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    os.symlink("/dev/zero", tmp_path / "zero.mtl")
+    for argv in (["check", "/dev/zero"], ["thumbs", str(fifo), "-o", str(tmp_path / "t"), "--jobs", "1"],
+                 ["convert", str(fifo), "-o", str(tmp_path / "u"), "--jobs", "1"]):
+        assert main(argv) == 1
+        said = capsys.readouterr()
+        assert "not a regular file" in said.out + said.err, (argv, said)
+    assert main(["convert", str(tmp_path / "z.obj"), "-o", str(tmp_path / "u2"), "--jobs", "1"]) == 0
+    err = capsys.readouterr().err
+    assert "mtllib '/dev/zero'" in err and "mtllib 'zero.mtl'" in err  # outside / not a regular file: not read
+
+
+def test_a_file_over_the_size_limit_is_refused_with_the_way_to_raise_it(tmp_path):
+    p = tmp_path / "big.mtl"
+    p.write_bytes(b"newmtl a\nKd 1 0 0\n" * 40000)  # 720 KB
+    env = dict(os.environ, MTLSTUDIO_MAX_FILE_MB="0.5")
+    r = subprocess.run([sys.executable, "-m", "mtlstudio", "check", str(p)], env=env, capture_output=True, text=True)
+    assert r.returncode == 1 and "MTLSTUDIO_MAX_FILE_MB" in r.stdout + r.stderr
+    r = subprocess.run([sys.executable, "-m", "mtlstudio", "check", str(p)], capture_output=True, text=True)
+    assert r.returncode == 0

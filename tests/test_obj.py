@@ -183,7 +183,7 @@ def test_mtllib_names_several_files_or_one_with_a_space(tmp_path):
         (tmp_path / name).write_bytes(f"newmtl {name[0]}\n".encode())
     obj = str(tmp_path / "m.obj")
     docs, warnings = read_mtllibs(obj, ["a.mtl b.mtl", "my lib.mtl", "c.mtl a.mtl"])
-    assert [os.path.basename(p) for _, p in docs] == ["a.mtl", "b.mtl", "my lib.mtl", "a.mtl"]
+    assert [os.path.basename(p) for _, p in docs] == ["a.mtl", "b.mtl", "my lib.mtl"]  # a.mtl named twice: read once
     assert warnings == ["mtllib 'c.mtl': cannot read (No such file or directory)"]
 
 

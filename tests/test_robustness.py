@@ -149,3 +149,14 @@ def test_a_model_with_huge_coordinates_renders_and_exports(tmp_path):
     stage = Usd.Stage.Open(out)
     points = UsdGeom.Mesh(stage.GetPrimAtPath("/huge/Geom/mesh")).GetPointsAttr().Get()
     assert np.isfinite(np.array(points)).all()
+
+
+def test_an_integer_of_5000_digits_is_a_diagnostic_not_an_internal_error(tmp_path, capsys):
+    from mtlstudio.cli import main
+
+    p = tmp_path / "big.mtl"
+    p.write_text("newmtl a\nillum " + "1" * 5000 + "\nKd 1 0 0\n")
+    for argv in (["check", str(p)], ["dump", str(p)], ["set", str(p), "a", "illum", "2" * 5000]):
+        assert main(argv) == 1
+        err = capsys.readouterr()
+        assert "internal error" not in err.out + err.err and "digits" in err.out + err.err

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 from mtlstudio.mtl.check import check_document
 from mtlstudio.mtl.document import EditError, parse
+from mtlstudio.mtl.resolver import read_input
 from mtlstudio.fileio import write_atomic
 from mtlstudio.resources import sample_path
 from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, MAX_LIGHTS_PER_TYPE, Camera, Light, Settings
@@ -51,8 +52,7 @@ class AppState:
             from mtlstudio.geometry.obj import parse_obj
             from mtlstudio.mtl.library import library_paths
 
-            with open(path, "rb") as f:
-                libs = parse_obj(f.read()).mtllibs
+            libs = parse_obj(read_input(path)).mtllibs
             found = [p for _, p, _ in library_paths(path, libs) if p is not None]
             if not found:
                 raise FileNotFoundError(f"{path}: it names no material library that exists")
@@ -90,8 +90,7 @@ class AppState:
         return out
 
     def load(self):
-        with open(self.path, "rb") as f:
-            data = f.read()
+        data = read_input(self.path)
         self.doc = parse(data)
         self.saved = data
         self.mtime = os.stat(self.path).st_mtime

@@ -14,6 +14,7 @@ import numpy as np
 
 from mtlstudio.geometry.meshes import thumbnail_sphere
 from mtlstudio.mtl.document import display_text
+from mtlstudio.mtl.resolver import read_input
 
 
 #: the camera of model thumbnails: a three-quarter view from above, distance 3 (frames the unit sphere)
@@ -96,14 +97,15 @@ def _loader(folder: str):
     return ld
 
 
-def _doc(path: str):
+def _materials(path: str) -> list:
+    """The materials of a library, read and listed once per worker (a job per material must not
+    list them again: that made a 40,000-material batch quadratic)."""
     from mtlstudio.mtl.document import parse
 
-    doc = _STATE["docs"].get(path)
-    if doc is None:
-        with open(path, "rb") as f:
-            doc = _STATE["docs"][path] = parse(f.read())
-    return doc
+    mats = _STATE["docs"].get(path)
+    if mats is None:
+        mats = _STATE["docs"][path] = parse(read_input(path)).materials
+    return mats
 
 
 def _scene(camera):
@@ -120,8 +122,7 @@ def _material_job(job: Job) -> Result:
     from mtlstudio.preview.scene import Settings
 
     opts = _STATE["opts"]
-    doc = _doc(job.source)
-    mat = doc.materials[job.index]
+    mat = _materials(job.source)[job.index]
     mesh = _STATE["meshes"].get(opts.mesh)
     if mesh is None:
         mesh = _STATE["meshes"][opts.mesh] = thumbnail_sphere(opts.size) if opts.mesh == "sphere" else \
@@ -179,8 +180,7 @@ def _model_job(job: Job) -> Result:
     r = shared_gpu_renderer()
     scene, settings = _scene(MODEL_CAMERA), Settings(size=opts.size, msaa=opts.msaa)
     folder = os.path.dirname(os.path.abspath(job.source))
-    with open(job.source, "rb") as f:
-        data = f.read()
+    data = read_input(job.source)
     # a quick look at the mtllib / usemtl lines, to read the textures while the geometry is parsed
     libs = scan_statements(data, b"mtllib")
     materials, lib_warnings = _model_materials(job.source, libs)

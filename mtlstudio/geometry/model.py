@@ -40,8 +40,9 @@ def load_model(path: str, *, fit: bool = True, data: bytes | None = None) -> Mod
     centre the whole model and scale it into the unit sphere (so the default camera frames it).
     Raises ``ObjError``."""
     if data is None:
-        with open(path, "rb") as f:
-            data = f.read()
+        from mtlstudio.mtl.resolver import read_input
+
+        data = read_input(path)
     model = parse_obj(data)
     _tame(model)
     smooth_normals(model)

@@ -114,9 +114,7 @@ def check_file(path: str, *, allow_outside: bool = False):
 
     Raises ``OSError`` when the file cannot be read.
     """
-    with open(path, "rb") as f:
-        data = f.read()
-    doc = parse(data)
+    doc = parse(rs.read_input(path))
     diags = check_document(doc)
     if doc.binary_at is None:
         folder = os.path.dirname(os.path.abspath(path))

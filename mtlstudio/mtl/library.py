@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 
 from mtlstudio.mtl.document import Document, display_text, parse
-from mtlstudio.mtl.resolver import MISSING, NOT_FILE, OK, OUTSIDE, FileResolver
+from mtlstudio.mtl.resolver import MISSING, NOT_FILE, OK, OUTSIDE, FileResolver, read_input
 
 _UNREAD = {MISSING: "cannot read (No such file or directory)", NOT_FILE: "cannot read (not a regular file)",
            OUTSIDE: "it leaves the OBJ's folder; it is not read (use --allow-outside to read it)"}
@@ -44,18 +44,21 @@ def library_paths(obj_path: str, names: list[str], *, allow_outside: bool = Fals
 
 def read_mtllibs(obj_path: str, names: list[str], *, allow_outside: bool = False
                  ) -> tuple[list[tuple[Document, str]], list[str]]:
-    """Parse the material libraries an OBJ names.
+    """Parse the material libraries an OBJ names, each once however often it is named.
 
     Returns ``([(document, mtl path), ...], warnings)``; a library that cannot be read is a warning.
     """
     docs, warnings = [], []
-    for name, path, status in library_paths(obj_path, names, allow_outside=allow_outside):
+    seen: set = set()
+    for name, path, status in library_paths(obj_path, dict.fromkeys(names), allow_outside=allow_outside):
+        if path is not None and os.path.realpath(path) in seen:
+            continue
+        seen.add(os.path.realpath(path) if path is not None else None)
         if path is None:
             warnings.append(f"mtllib '{display_text(name)}': " + _UNREAD.get(status, f"cannot read ({status})"))
             continue
         try:
-            with open(path, "rb") as f:
-                docs.append((parse(f.read()), path))
+            docs.append((parse(read_input(path)), path))
         except OSError as e:
             warnings.append(f"mtllib '{display_text(name)}': cannot read ({e.strerror or e})")
     return docs, warnings

@@ -22,6 +22,25 @@ from dataclasses import dataclass
 
 OK, MISSING, OUTSIDE, NOT_FILE, CASE = "ok", "missing", "outside", "not-file", "case"
 
+#: the largest input file mtlstudio reads (MTL, OBJ, a library): a sane default against /dev/zero and
+#: runaway files; ``MTLSTUDIO_MAX_FILE_MB`` in the environment raises it
+MAX_FILE_BYTES = int(float(os.environ.get("MTLSTUDIO_MAX_FILE_MB", "512")) * 2 ** 20)
+
+
+def read_input(path: str) -> bytes:
+    """The bytes of an input file: a regular file (never a FIFO, device or folder, which could hang
+    or never end) of at most ``MAX_FILE_BYTES``.  Raises ``OSError`` saying which limit it hit."""
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)  # (a FIFO opened to be looked at, not waited on)
+    with os.fdopen(fd, "rb") as f:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise OSError(22, "not a regular file (a folder, FIFO or device): not read")
+        if st.st_size > MAX_FILE_BYTES:
+            raise OSError(27, f"{st.st_size / 2 ** 20:.0f} MB is over the {MAX_FILE_BYTES / 2 ** 20:.0f} MB limit "
+                              "(MTLSTUDIO_MAX_FILE_MB raises it)")
+        return f.read(MAX_FILE_BYTES + 1)
+
+
 #: what a status means, in a few words (for messages)
 STATUS_TEXT = {MISSING: "file not found", OUTSIDE: "path leaves the MTL's folder (not read)",
                NOT_FILE: "not a regular file"}

@@ -259,6 +259,8 @@ def parse_int(text: str, row: st.Statement):
         except NumberError as e:
             return None, [(e.code, f"{row.keyword}: {e}", off)]
         return None, [("bad-integer", f"{row.keyword} expects an integer, found '{tok}'", off)]
+    if len(tok) > 40:  # (Python refuses to convert integers of over 4300 digits; none means anything here)
+        return None, [("bad-integer", f"{row.keyword} expects a small integer, found one of {len(tok)} digits", off)]
     v = int(tok)
     problems = []
     lo, hi = row.valid

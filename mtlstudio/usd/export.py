@@ -98,11 +98,10 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
     its mtllibs (``textures`` as for ``convert_document``).  Raises ``ObjError``."""
     from mtlstudio.geometry.obj import parse_obj, smooth_normals
     from mtlstudio.mtl.library import read_mtllibs
-    from mtlstudio.mtl.resolver import FileResolver
+    from mtlstudio.mtl.resolver import FileResolver, read_input
     from mtlstudio.usd.mesh import write_meshes
 
-    with open(obj_path, "rb") as f:
-        model = parse_obj(f.read())
+    model = parse_obj(read_input(obj_path))
     smooth_normals(model)
     report = Report()
     folder = os.path.dirname(os.path.abspath(obj_path))
