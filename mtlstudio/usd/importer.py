@@ -186,9 +186,13 @@ class _Reader:
             self.maps["disp"] = self.map_text(tex, extra=mm)
 
 
-def _write_material(doc, name: str, values: dict, maps: dict, kept: dict, usd_dir: str, out_dir: str):
-    """One material of the new library: the network's values, then what customData kept, in table
-    order; maps after them; unknown statements verbatim at the end."""
+def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_dir: str, out_dir: str) -> bytes:
+    """One material of the new library, as its own small document (so a library of thousands is
+    written in linear time): the network's values, then what customData kept, in table order; maps
+    after them; unknown statements verbatim at the end."""
+    from mtlstudio.mtl.document import parse
+
+    doc = parse(b"")
     m = doc.add_material(name)
     spelled = {}  # colours kept as written (spectral / xyz)
     for row in st.STATEMENTS:
@@ -214,6 +218,7 @@ def _write_material(doc, name: str, values: dict, maps: dict, kept: dict, usd_di
         m.set_text(key, text)
     for line in kept.get("unknown", ()):
         m.append_verbatim(line)
+    return doc.write()
 
 
 def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> list[str]:
@@ -221,13 +226,11 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> 
     from pxr import Usd, UsdShade
 
     from mtlstudio.fileio import write_atomic
-    from mtlstudio.mtl.document import parse
 
     stage = Usd.Stage.Open(usd_path)
     usd_dir = os.path.dirname(os.path.abspath(usd_path))
     out_dir = os.path.dirname(os.path.abspath(out_path))
-    doc = parse(b"# converted from " + os.path.basename(usd_path).encode("utf-8", "surrogateescape") +
-                b" by mtlstudio\n")
+    parts = [b"# converted from " + os.path.basename(usd_path).encode("utf-8", "surrogateescape") + b" by mtlstudio\n"]
     warnings = []
     for prim in stage.Traverse():
         if not prim.IsA(UsdShade.Material):
@@ -240,6 +243,6 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> 
             warnings.append(f"{prim.GetPath()}: no UsdPreviewSurface; written without values")
         else:
             values, maps = _Reader(surface, out_dir, usd_dir, roughness).read()
-        _write_material(doc, name, values, maps, kept, usd_dir, out_dir)
-    write_atomic(out_path, doc.write())
+        parts.append(b"\n" + _material_bytes(name, values, maps, kept, usd_dir, out_dir))
+    write_atomic(out_path, b"".join(parts))
     return warnings
