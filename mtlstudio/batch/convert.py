@@ -153,7 +153,9 @@ def run(tasks: list[Task], jobs: int = 1, progress=None) -> list[Result]:
     if jobs > 1 and len(tasks) > 1:
         import multiprocessing as mp
 
-        with mp.get_context("spawn").Pool(min(jobs, len(tasks))) as pool:
+        from mtlstudio.batch.inputs import become_worker
+
+        with mp.get_context("spawn").Pool(min(jobs, len(tasks)), initializer=become_worker) as pool:
             for res in pool.imap(convert_one, tasks):
                 results.append(res)
                 if progress is not None:

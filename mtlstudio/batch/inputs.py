@@ -70,3 +70,24 @@ def default_jobs(files: list[str], *, seconds_per_item: float, seconds_per_mb: f
     # than a quarter of each worker's share
     k = int(work / (4 * WORKER_START_S))
     return max(1, min(cores, len(files), k))
+
+
+def become_worker() -> None:
+    """What every worker process of a batch does first: leave Ctrl-C to the main process (which
+    stops the batch and says so once, instead of a traceback per worker), turn a termination into
+    a clean exit (temporary files removed by their ``finally``), and die with its parent even when
+    the parent is killed with -9 (Linux ``PR_SET_PDEATHSIG``)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() == 1:  # the parent died before we got here
+        sys.exit(143)

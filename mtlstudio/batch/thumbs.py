@@ -13,7 +13,7 @@ from __future__ import annotations
 import os
 import sys
 
-from mtlstudio.batch.inputs import Progress, expand_inputs
+from mtlstudio.batch.inputs import Progress, become_worker, expand_inputs
 from mtlstudio.batch.jobs import Job, Options, Result, run_job, worker_init
 from mtlstudio.batch.sheet import forget_tiles, write_sheet
 from mtlstudio.fileio import next_free, safe_name, unique_names
@@ -87,6 +87,7 @@ def _claim(counter, n: int, chunk: int):
 
 def worker_loop(opts: Options, jobs: list, counter, chunk: int, queue) -> None:
     """A worker process: render jobs until the counter runs out, each result sent back by index."""
+    become_worker()
     worker_init(opts)
     for i in _claim(counter, len(jobs), chunk):
         queue.put((i, run_job(jobs[i])))
@@ -97,54 +98,69 @@ def run_jobs(jobs: list, opts: Options, progress, *, worker=worker_loop) -> list
     """Run the jobs here and in ``opts.workers - 1`` worker processes that share one job counter:
     this process starts at once (a spawned worker needs about 0.35 s to import and make its GL
     context, as long as 20 model thumbnails), the workers join in when ready.  A worker that dies
-    (a driver crash) fails the jobs it had taken; the others go on."""
-    import queue as queue_mod
-
+    (a driver crash) fails the jobs it had taken; the others go on.  Ctrl-C (or any failure here)
+    stops the workers at once."""
     results: list = [None] * len(jobs)
 
     def done(i, res):
         results[i] = res
         progress.step(os.path.basename(res.job.out))
 
-    def take(message):  # from a worker: (job index, result), or (None, its pid) when it is done
-        nonlocal workers
-        j, res = message
-        if j is None:
-            workers = [w for w in workers if w.pid != res]
-        else:
-            done(j, res)
-
-    workers = []
+    live: list = []  # the workers that have not said they are done
+    counter = queue = None
+    chunk = 1
     if opts.workers > 1:
         import multiprocessing as mp
 
         ctx = mp.get_context("spawn")  # a fresh GL context per worker; never fork one
         counter, queue = ctx.Value("q", 0), ctx.Queue()
         chunk = max(1, min(8, len(jobs) // (opts.workers * 8)))
-        workers = [ctx.Process(target=worker, args=(opts, jobs, counter, chunk, queue), daemon=True)
-                   for _ in range(opts.workers - 1)]
-        for w in workers:
+        live = [ctx.Process(target=worker, args=(opts, jobs, counter, chunk, queue), daemon=True)
+                for _ in range(opts.workers - 1)]
+        for w in live:
             w.start()
-    procs = list(workers)
-    for i in _claim(counter, len(jobs), chunk) if workers else range(len(jobs)):
-        done(i, run_job(jobs[i]))
-        while workers:  # results that came in meanwhile: keep the progress bar true
-            try:
-                take(queue.get_nowait())
-            except queue_mod.Empty:
-                break
-    while workers:
-        try:
-            take(queue.get(timeout=0.5))
-        except queue_mod.Empty:
-            if not any(w.is_alive() for w in workers):
-                break  # the rest died without a word (their results are all read: the queue is empty)
-    for w in procs:  # reap them (they have finished, or died)
-        w.join(timeout=5)
+    procs = list(live)
+    try:
+        _collect(jobs, live, counter, chunk, queue, done)
+    except BaseException:  # Ctrl-C, or this process failing: stop the workers now, leave nothing running
+        for w in procs:
+            if w.is_alive():
+                w.terminate()
+        raise
+    finally:
+        for w in procs:  # reap them (they have finished, died, or were stopped)
+            w.join(timeout=5)
     for i, res in enumerate(results):
         if res is None:
             results[i] = Result(jobs[i], False, error="its worker process stopped unexpectedly")
     return results
+
+
+def _collect(jobs, live, counter, chunk, queue, done) -> None:
+    """Run jobs here until none are left, taking the workers' results as they come; then wait for
+    the workers' last results (or their deaths).  ``live`` loses each worker that says it is done."""
+    import queue as queue_mod
+
+    def take(message):  # from a worker: (job index, result), or (None, its pid) when it is done
+        j, res = message
+        if j is None:
+            live[:] = [w for w in live if w.pid != res]
+        else:
+            done(j, res)
+
+    for i in _claim(counter, len(jobs), chunk) if live else range(len(jobs)):
+        done(i, run_job(jobs[i]))
+        while live:  # results that came in meanwhile: keep the progress bar true
+            try:
+                take(queue.get_nowait())
+            except queue_mod.Empty:
+                break
+    while live:
+        try:
+            take(queue.get(timeout=0.5))
+        except queue_mod.Empty:
+            if not any(w.is_alive() for w in live):
+                break  # the rest died without a word (their results are all read: the queue is empty)
 
 
 def default_jobs(jobs: list, opts: Options, cores: int | None = None) -> int:

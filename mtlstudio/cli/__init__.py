@@ -42,6 +42,17 @@ def _setup_streams():
             pass
 
 
+def _quiet_stdout() -> None:
+    """After standard output failed (a closed pipe, a full disk), point it at /dev/null so that the
+    interpreter's last flush does not print a second error."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run one command line (``sys.argv[1:]`` by default); returns the exit status."""
     _setup_streams()
@@ -72,7 +83,13 @@ def _main(argv: list[str]) -> int:
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:
+        _quiet_stdout()
         return 0
+    except OSError as e:  # the machine's side (a full disk, an unwritable folder): one line, no traceback
+        where = f"{e.filename}: " if e.filename and str(e.filename) not in str(e.strerror) else ""
+        print(f"mtlstudio: error: {where}{e.strerror or e}", file=sys.stderr)
+        _quiet_stdout()
+        return 1
     except Exception as e:  # a bug: say so plainly, no traceback
         print(f"mtlstudio: internal error: {type(e).__name__}: {e} (please report it)", file=sys.stderr)
         if os.environ.get("MTLSTUDIO_DEBUG"):

@@ -36,6 +36,9 @@ def run(args) -> int:
     for m in missing:
         print(f"{m}: error: no such file, folder or match", file=sys.stderr)
         failed += 1
+    if os.path.exists(args.output) and not os.path.isdir(args.output):
+        print(f"mtlstudio convert: error: -o {args.output}: exists and is not a folder", file=sys.stderr)
+        return 1
     os.makedirs(args.output, exist_ok=True)
     tasks, errors, notes = convert.plan(files, args.output, fmt=args.format, force=args.force,
                                         roughness=args.roughness, allow_outside=args.allow_outside,

@@ -45,6 +45,9 @@ def run(args) -> int:
         return fail(f"--size must be 8..8192, got {args.size}")
     if args.jobs is not None and args.jobs < 1:
         return fail(f"--jobs must be 1 or more, got {args.jobs}")
+    if os.path.exists(args.output) and not os.path.isdir(args.output):
+        print(f"mtlstudio thumbs: error: -o {args.output}: exists and is not a folder", file=sys.stderr)
+        return 1
     try:
         get_mesh(args.mesh)
     except Exception as e:
