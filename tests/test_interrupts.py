@@ -44,7 +44,7 @@ pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="re
 
 
 def test_ctrl_c_during_a_thumbs_batch(tmp_path):
-    lib = _library(tmp_path / "lib.mtl")
+    lib = _library(tmp_path / "lib.mtl", 20000)  # (far more than 2 s of work: the signal comes mid-batch)
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "mtlstudio", "thumbs", str(lib), "-o", str(out), "--size", "32",
                              "--jobs", "2"], stderr=subprocess.PIPE, text=True, start_new_session=True)
@@ -60,7 +60,7 @@ def test_ctrl_c_during_a_thumbs_batch(tmp_path):
 
 def test_convert_usdz_interrupted_leaves_no_temporary_folder(tmp_path):
     assets = []
-    for k in range(40):
+    for k in range(200):  # (far more than 3 s of work: the signal comes mid-batch)
         p = tmp_path / f"a{k}.mtl"
         _library(p, 300)
         assets.append(str(p))
@@ -78,7 +78,7 @@ def test_convert_usdz_interrupted_leaves_no_temporary_folder(tmp_path):
 
 
 def test_workers_die_with_a_killed_batch(tmp_path):
-    lib = _library(tmp_path / "lib.mtl", 6000)
+    lib = _library(tmp_path / "lib.mtl", 20000)
     proc = subprocess.Popen([sys.executable, "-m", "mtlstudio", "thumbs", str(lib), "-o", str(tmp_path / "out"),
                              "--size", "32", "--jobs", "2"], stderr=subprocess.DEVNULL, start_new_session=True)
     workers = [k for k in _wait_for_workers(proc) if k != proc.pid]

@@ -79,8 +79,12 @@ def become_worker() -> None:
     the parent is killed with -9 (Linux ``PR_SET_PDEATHSIG``)."""
     import signal
 
+    def terminated(*_):
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)  # once: a second one (the parent's death) must not
+        sys.exit(143)  # cut short the clean-up that this exit runs
+
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
+    signal.signal(signal.SIGTERM, terminated)
     if sys.platform.startswith("linux"):
         try:
             import ctypes
