@@ -117,3 +117,58 @@ def test_a_file_over_the_size_limit_is_refused_with_the_way_to_raise_it(tmp_path
     assert r.returncode == 1 and "MTLSTUDIO_MAX_FILE_MB" in r.stdout + r.stderr
     r = subprocess.run([sys.executable, "-m", "mtlstudio", "check", str(p)], capture_output=True, text=True)
     assert r.returncode == 0
+
+
+def test_the_letter_case_fallback_does_not_list_a_linked_folder_outside(tmp_path, monkeypatch):
+    from mtlstudio.mtl.resolver import FileResolver
+
+    (tmp_path / "secret").mkdir()
+    (tmp_path / "secret" / "Private.png").write_bytes(b"x")
+    (tmp_path / "lib").mkdir()
+    os.symlink(tmp_path / "secret", tmp_path / "lib" / "tex")
+    listed = []
+    real_listdir = os.listdir
+    monkeypatch.setattr(os, "listdir", lambda p: listed.append(os.path.realpath(p)) or real_listdir(p))
+    r = FileResolver(str(tmp_path / "lib")).resolve("TEX/private.png")
+    assert not r.found and str(tmp_path / "secret") not in listed
+    assert FileResolver(str(tmp_path / "lib"), allow_outside=True).resolve("tex/private.png").found
+
+
+# -- USD -> MTL composes only what lies inside, and writes only whole statements --------
+def test_usd_sublayers_and_references_outside_are_not_composed(tmp_path, capsys):
+    (tmp_path / "secret").mkdir()
+    (tmp_path / "secret" / "private.usda").write_text(
+        '#usda 1.0\ndef Material "Leak" (customData = {dictionary mtlstudio = {string mtl_name = "leak"}})\n{\n}\n')
+    (tmp_path / "in").mkdir()
+    for kind, text in (("sub", 'subLayers = [@../secret/private.usda@]'), ("ref", "")):
+        body = '#usda 1.0\n(\n    %s\n)\n' % text
+        if kind == "ref":
+            body += 'def "X" (references = @../secret/private.usda@)\n{\n}\n'
+        (tmp_path / "in" / f"{kind}.usda").write_text(body)
+        assert main(["convert", str(tmp_path / "in" / f"{kind}.usda"), "-o", str(tmp_path / "out"), "--jobs", "1",
+                     "--force"]) == 1
+        err = capsys.readouterr().err
+        assert "outside its folder" in err and "--allow-outside" in err, err
+        assert not (tmp_path / "out" / f"{kind}.mtl").exists()
+    assert main(["convert", str(tmp_path / "in" / "sub.usda"), "-o", str(tmp_path / "out"), "--jobs", "1",
+                 "--allow-outside"]) == 0
+    assert "newmtl leak" in (tmp_path / "out" / "sub.mtl").read_text()
+
+
+def test_usd_sublayer_that_is_a_fifo_does_not_hang(tmp_path, capsys):
+    os.mkfifo(tmp_path / "pipe.usda")
+    (tmp_path / "a.usda").write_text('#usda 1.0\n(\n    subLayers = [@./pipe.usda@]\n)\n')
+    assert main(["convert", str(tmp_path / "a.usda"), "-o", str(tmp_path / "out"), "--jobs", "1"]) == 1
+    assert "not a regular file" in capsys.readouterr().err
+
+
+def test_customdata_text_cannot_add_statements_to_the_mtl(tmp_path, capsys):
+    (tmp_path / "evil.usda").write_text(
+        '#usda 1.0\ndef Material "M" (customData = {dictionary mtlstudio = {\n'
+        '    string mtl_name = "m"\n    string map_Ks_missing = "x.png\\nKd 9 9 9"\n'
+        '    string map_Ka = "tex\\\\"\n    string[] unknown = ["foo 1\\rKd 8 8 8", "newmtl other"]\n}})\n{\n}\n')
+    assert main(["convert", str(tmp_path / "evil.usda"), "-o", str(tmp_path / "out"), "--jobs", "1"]) == 0
+    text = (tmp_path / "out" / "evil.mtl").read_text()
+    assert "Kd" not in text and "other" not in text and text.count("newmtl") == 1, text
+    err = capsys.readouterr().err
+    assert err.count("not written") == 4, err

@@ -70,7 +70,7 @@ def _from_usd(task: Task) -> Result:
 
     where = display_text(task.source)
     try:
-        warnings = usd_to_mtl(task.source, task.out, roughness=task.roughness)
+        warnings = usd_to_mtl(task.source, task.out, roughness=task.roughness, allow_outside=task.allow_outside)
     except Exception as e:  # a file USD cannot open
         return Result(task, False, [f"{where}: error: {_message(e)}"])
     return Result(task, True, [f"{where}: warning: {w}" for w in warnings])

@@ -336,11 +336,13 @@ class Material:
     def append_verbatim(self, text: str) -> Line:
         """Put a statement mtlstudio does not know after the material's last line, exactly as
         given (USD -> MTL brings back what the export kept); one line, or ``EditError``."""
-        if "\n" in text or "\r" in text:
-            raise EditError(f"{text!r}: a statement is one line")
+        if "\n" in text or "\r" in text or "\0" in text or text.rstrip(WS).endswith("\\"):
+            raise EditError(f"{text!r}: a statement is one line (no line break, NUL or trailing \\)")
         doc = self.doc
         anchor = self.lines[-1] if self.lines else self.head
         new = make_line(text + doc.eol, 0)
+        if new.key == "newmtl":
+            raise EditError(f"{text!r} would start another material")
         doc._insert_lines(doc.lines.index(anchor) + 1, [new])
         return new
 

@@ -124,6 +124,8 @@ class FileResolver:
             if part == "..":
                 cur = os.path.dirname(cur)
                 continue
+            if not self.allow_outside and not self._inside(os.path.realpath(cur)):
+                return None  # (a folder, or a link to one, outside: not even listed)
             listing = self._listing.get(cur)
             if listing is None:
                 try:

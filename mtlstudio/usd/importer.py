@@ -9,6 +9,7 @@ import functools
 import os
 
 from mtlstudio.mtl import statements as st
+from mtlstudio.mtl.document import display_text
 from mtlstudio.usd.mapping import IMPORT_INPUTS, ns_from_roughness, round7, rows_for
 
 GENERIC = ("colour", "float", "texture")
@@ -186,14 +187,27 @@ class _Reader:
             self.maps["disp"] = self.map_text(tex, extra=mm)
 
 
-def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_dir: str, out_dir: str) -> bytes:
+def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_dir: str, out_dir: str,
+                    warnings: list) -> bytes:
     """One material of the new library, as its own small document (so a library of thousands is
     written in linear time): the network's values, then what customData kept, in table order; maps
-    after them; unknown statements verbatim at the end."""
-    from mtlstudio.mtl.document import parse
+    after them; unknown statements verbatim at the end.  A value that would not be exactly one
+    statement (a line break, a trailing backslash, a '#': customData is anybody's text) is left
+    out with a warning; a name that cannot be one leaves the material out."""
+    from mtlstudio.mtl.document import EditError, parse
+
+    def put(edit, key, value):
+        try:
+            edit(key, value)
+        except (EditError, TypeError, ValueError) as e:
+            warnings.append(f"material '{display_text(name)}': {key} not written: {display_text(str(e))}")
 
     doc = parse(b"")
-    m = doc.add_material(name)
+    try:
+        m = doc.add_material(name)
+    except EditError as e:
+        warnings.append(f"a material not written: {display_text(str(e))}")
+        return b""
     spelled = {}  # colours kept as written (spectral / xyz)
     for row in st.STATEMENTS:
         key = row.keyword
@@ -211,22 +225,63 @@ def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_dir: st
             maps.setdefault(key[: -len("_missing")], v)
     for row in st.STATEMENTS:
         if row.keyword in values and row.form != st.MAP:
-            m.set(row.keyword, round7(values[row.keyword]))
+            put(m.set, row.keyword, round7(values[row.keyword]))
         elif row.keyword in spelled:
-            m.set_text(row.keyword, spelled[row.keyword])
+            put(m.set_text, row.keyword, spelled[row.keyword])
     for key, text in maps.items():
-        m.set_text(key, text)
+        put(m.set_text, key, text)
     for line in kept.get("unknown", ()):
-        m.append_verbatim(line)
+        put(lambda _, text: m.append_verbatim(text), "an unknown statement", line)
     return doc.write()
 
 
-def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> list[str]:
-    """Write the USD file's UsdPreviewSurface materials as an MTL library; returns warnings."""
+class CompositionError(OSError):
+    """A USD file that pulls in a layer from outside its folder (or a FIFO, a device...)."""
+
+
+def check_composition(usd_path: str, *, allow_outside: bool = False) -> None:
+    """Open the layer and, one by one, every layer it pulls in (sublayers, references, payloads),
+    each only after it is found to be a regular file inside the input's folder (unless
+    ``allow_outside``): nothing outside is composed, copied or even read, and a FIFO cannot hang
+    the read.  Raises ``CompositionError`` naming the first layer that is not."""
+    import stat
+
+    from pxr import Sdf
+
+    root = os.path.realpath(os.path.dirname(os.path.abspath(usd_path)))
+    todo, seen = [os.path.abspath(usd_path)], set()
+    while todo:
+        path = todo.pop()
+        real = os.path.realpath(path)
+        if real in seen:
+            continue
+        seen.add(real)
+        if not allow_outside and not (real == root or real.startswith(root + os.sep)):
+            raise CompositionError(f"{display_text(usd_path)}: it pulls in {display_text(path)}, outside its folder; "
+                                   "not read (--allow-outside reads it)")
+        try:
+            regular = stat.S_ISREG(os.stat(real).st_mode)
+        except OSError:
+            continue  # a layer that does not exist: USD reports it (and composes without it)
+        if not regular:
+            raise CompositionError(f"{display_text(usd_path)}: it pulls in {display_text(path)}, which is not a "
+                                   "regular file; not read")
+        layer = Sdf.Layer.FindOrOpen(real)
+        if layer is None or real.lower().endswith(".usdz"):
+            continue  # (a package's own layers lie inside it)
+        for ref in layer.GetExternalReferences():
+            if ref and "://" not in ref:
+                todo.append(ref if os.path.isabs(ref) else os.path.join(os.path.dirname(real), ref))
+
+
+def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", allow_outside: bool = False) -> list[str]:
+    """Write the USD file's UsdPreviewSurface materials as an MTL library; returns warnings.
+    Raises ``CompositionError`` for a file that pulls in a layer from outside its folder."""
     from pxr import Usd, UsdShade
 
     from mtlstudio.fileio import write_atomic
 
+    check_composition(usd_path, allow_outside=allow_outside)
     stage = Usd.Stage.Open(usd_path)
     usd_dir = os.path.dirname(os.path.abspath(usd_path))
     out_dir = os.path.dirname(os.path.abspath(out_path))
@@ -243,6 +298,8 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann") -> 
             warnings.append(f"{prim.GetPath()}: no UsdPreviewSurface; written without values")
         else:
             values, maps = _Reader(surface, out_dir, usd_dir, roughness).read()
-        parts.append(b"\n" + _material_bytes(name, values, maps, kept, usd_dir, out_dir))
+        material = _material_bytes(name, values, maps, kept, usd_dir, out_dir, warnings)
+        if material:
+            parts.append(b"\n" + material)
     write_atomic(out_path, b"".join(parts))
     return warnings
