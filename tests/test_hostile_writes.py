@@ -172,3 +172,17 @@ def test_customdata_text_cannot_add_statements_to_the_mtl(tmp_path, capsys):
     assert "Kd" not in text and "other" not in text and text.count("newmtl") == 1, text
     err = capsys.readouterr().err
     assert err.count("not written") == 4, err
+
+
+def test_a_texture_over_the_pixel_limit_is_a_clear_warning_not_gigabytes(tmp_path):
+    import shutil
+
+    from helpers import SAMPLES
+
+    shutil.copyfile(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), tmp_path / "big.png")
+    (tmp_path / "m.mtl").write_bytes(b"newmtl m\nKd 1 1 1\nmap_Kd big.png\n")
+    env = dict(os.environ, MTLSTUDIO_MAX_TEXTURE_PIXELS="100")
+    r = subprocess.run([sys.executable, "-m", "mtlstudio", "render", str(tmp_path / "m.mtl"), "--size", "16",
+                        "-o", str(tmp_path / "x.png")], env=env, capture_output=True, text=True)
+    assert r.returncode == 0 and "over the texture limit" in r.stderr and "MTLSTUDIO_MAX_TEXTURE_PIXELS" in r.stderr
+    assert "Traceback" not in r.stderr and (tmp_path / "x.png").is_file()

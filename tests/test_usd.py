@@ -494,3 +494,27 @@ def test_textures_reference_names_them_where_they_lie(tmp_path):
     assert main(["convert", os.path.join(SAMPLES, "studio.mtl"), "-o", str(out), "--jobs", "1"]) == 0
     assert not (out / "studio_textures").exists()
     assert "textures/checker_diffuse.png@" in (out / "studio.usda").read_text()
+
+
+def test_a_baked_texture_is_not_overwritten_without_force(tmp_path, capsys):
+    from mtlstudio.cli import main
+
+    out = tmp_path / "out"
+    out.mkdir()
+    baked = out / "studio_bumpy_stone_normal.png"
+    baked.write_bytes(b"mine")
+    assert main(["convert", STUDIO, "-o", str(out), "--jobs", "1"]) == 1
+    assert baked.read_bytes() == b"mine" and "use --force" in capsys.readouterr().err
+    assert main(["convert", STUDIO, "-o", str(out), "--jobs", "1", "--force"]) == 0
+    assert baked.read_bytes() != b"mine"
+
+
+def test_an_unreadable_map_ns_is_a_warning_and_the_library_converts(tmp_path, capsys):
+    from mtlstudio.cli import main
+
+    (tmp_path / "ns.png").write_text("not a PNG at all")
+    (tmp_path / "ns.mtl").write_bytes(b"newmtl m\nKd 0.5 0.5 0.5\nKs 1 1 1\nNs 100\nmap_Ns ns.png\n")
+    assert main(["convert", str(tmp_path / "ns.mtl"), "-o", str(tmp_path / "out"), "--jobs", "1"]) == 0
+    err = capsys.readouterr().err
+    assert "material 'm': map_Ns 'ns.png': cannot read the texture" in err
+    assert (tmp_path / "out" / "ns.usda").is_file()

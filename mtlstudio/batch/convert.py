@@ -28,6 +28,7 @@ class Task:
     roughness: str = "beckmann"
     allow_outside: bool = False
     textures: str = "reference"
+    force: bool = False
 
 
 @dataclass
@@ -56,7 +57,7 @@ def plan(files: list[str], outdir: str, *, fmt: str = "usda", force: bool = Fals
         if os.path.exists(out) and not force:
             errors.append(f"{display_text(out)}: error: exists (use --force to overwrite)")
             continue
-        tasks.append(Task(f, out, fmt, roughness, allow_outside, textures))
+        tasks.append(Task(f, out, fmt, roughness, allow_outside, textures, force))
     return tasks, errors, notes
 
 
@@ -85,7 +86,7 @@ def _writer(task: Task):
     path, usdz = task.source, task.fmt == "usdz"
     if path.lower().endswith(".obj"):
         return (lambda target: convert_obj(path, target, roughness=task.roughness, allow_outside=task.allow_outside,
-                                           usdz=usdz, textures=task.textures)), None
+                                           usdz=usdz, textures=task.textures, force=task.force)), None
     where = display_text(path)
     try:
         doc, diags = check_file(path, allow_outside=task.allow_outside)
@@ -98,7 +99,7 @@ def _writer(task: Task):
         return None, Result(task, False, [f"{where}: error: the file defines no material"])
     resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=task.allow_outside)
     return (lambda target: convert_document(doc, path, target, resolver=resolver, roughness=task.roughness,
-                                            usdz=usdz, textures=task.textures)), None
+                                            usdz=usdz, textures=task.textures, force=task.force)), None
 
 
 def convert_one(task: Task) -> Result:

@@ -68,7 +68,10 @@ def render_material(material, folder: str, mesh, scene: Scene, settings, *, refe
             renderer = ReferenceRenderer()
         else:
             renderer = shared_gpu_renderer()
-    loader = TextureLoader(FileResolver(os.path.abspath(folder), allow_outside=allow_outside))
+    # textures read reduced to what a frame of this size can show (a 12000 x 12000 map is not needed
+    # whole, and JPEGs decode straight at the smaller size)
+    loader = TextureLoader(FileResolver(os.path.abspath(folder), allow_outside=allow_outside),
+                           max_size=max(4096, 4 * settings.size))
     image = renderer.render(pm, scene, mesh, settings, loader)
     warnings += renderer.warnings
     return image, warnings

@@ -32,13 +32,13 @@ class Author:
     """Writes material networks into one Sdf layer (``report`` collects warnings and what was kept)."""
 
     def __init__(self, layer, out_path: str, resolver, report, roughness: str, *, usdz: bool = False,
-                 textures: str = "reference"):
+                 textures: str = "reference", force: bool = True):
         from pxr import Gf, Sdf
 
         self.Sdf, self.Gf, self.T = Sdf, Gf, Sdf.ValueTypeNames
         self.layer, self.resolver, self.report = layer, resolver, report
         self.out_name, self.out_dir = out_path, os.path.dirname(os.path.abspath(out_path))
-        self.roughness, self.usdz = roughness, usdz
+        self.roughness, self.usdz, self.force = roughness, usdz, force
         # where texture files are copied to, named relative to the layer: a usdz package's
         # textures/, or with --textures copy <stem>_textures/ (the output folder moves on its own)
         self.stage_dir = os.path.join(self.out_dir, "textures") if usdz else \
@@ -279,9 +279,26 @@ class Author:
         r = self.resolver.resolve(tmap.path)
         if not r.found:
             return self.texture("map_Ns", tmap, "raw", "r")  # reports the missing file
-        out = bake.bake_roughness(r.path, bake.baked_name(self.out_name, self.mat.name, "roughness"), ns, ks,
-                                  self.roughness, tmap.options.get("imfchan"))
-        return self.texture("map_Ns", tmap, "raw", "r", file_path=out)
+        out = self.bake("map_Ns", tmap, "roughness", lambda target: bake.bake_roughness(
+            r.path, target, ns, ks, self.roughness, tmap.options.get("imfchan")))
+        return None if out is None else self.texture("map_Ns", tmap, "raw", "r", file_path=out)
+
+    def bake(self, key, tmap, what, write):
+        """A texture baked next to the output (``OUTDIR/<stem>_<material>_<what>.png``): written by
+        ``write(target)``; an existing one is replaced only with ``force``; a texture that cannot be
+        read is a warning, and the map is kept in customData."""
+        target = bake.baked_name(self.out_name, self.mat.name, what)
+        if os.path.exists(target) and not self.force:
+            raise FileExistsError(17, f"{target} exists (a texture baked for another conversion; use --force "
+                                      "to overwrite)")
+        try:
+            return write(target)
+        except OSError as e:
+            self.warn(f"{key} '{display_text(tmap.path)}': cannot read the texture "
+                      f"({display_text(str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__)}); "
+                      "not connected (kept in customData)")
+            self.kept[f"{key}_missing"] = display_text(tmap.path)
+            return None
 
     def normal(self):
         from pxr import Gf, Sdf
@@ -295,7 +312,9 @@ class Author:
         r = self.resolver.resolve(tmap.path)
         path = None
         if r.found and key == "bump" and channel_count(r.path) == 1:
-            path = bake.bake_normal(r.path, bake.baked_name(self.out_name, self.mat.name, "normal"), bm)
+            path = self.bake(key, tmap, "normal", lambda target: bake.bake_normal(r.path, target, bm))
+            if path is None:
+                return
             bm = 1.0
         out = self.texture(key, tmap, "raw", "rgb", scale=(2.0 * bm, 2.0 * bm, 2.0), bias=(-bm, -bm, -1.0),
                            file_path=path)
