@@ -207,3 +207,12 @@ def test_mtllib_that_is_a_fifo_is_not_read(tmp_path):
     os.mkfifo(tmp_path / "lib.mtl")
     docs, warnings = read_mtllibs(str(tmp_path / "m.obj"), ["lib.mtl"])
     assert docs == [] and warnings == ["mtllib 'lib.mtl': cannot read (not a regular file)"]
+
+
+@pytest.mark.parametrize("data, message", [(b"v 1_0 0 0\n", "expected a number"),
+                                           ("v \u0663 0 0\n".encode(), "expected a number"),
+                                           (b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3_0\n", "bad face corner"),
+                                           ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \u0663\n".encode(), "bad face corner")])
+def test_the_obj_reader_reads_numbers_as_the_mtl_reader_does(data, message):
+    with pytest.raises(ObjError, match=message):
+        parse_obj(data)

@@ -9,7 +9,11 @@ from mtlstudio.geometry.obj_model import ObjError, ObjModel, ObjPart
 
 
 def _num(tok, lineno, col):
+    # one number grammar with the MTL reader: ASCII digits, no "_" separators (float() takes "1_0"
+    # and Arabic-Indic digits, which no exporter writes and the MTL reader refuses)
     try:
+        if not tok.isascii() or "_" in tok:
+            raise ValueError
         x = float(tok)
     except ValueError:
         raise ObjError(lineno, col, f"expected a number, found '{tok}'") from None
@@ -104,6 +108,8 @@ def _face(rest: str, lineno: int, nv: int, nt: int, nn: int) -> list[list[int]]:
                 idx.append(-1)
                 continue
             try:
+                if not p.isascii() or "_" in p:
+                    raise ValueError
                 i = int(p)
             except ValueError:
                 raise ObjError(lineno, 3, f"bad face corner '{tok}'") from None
