@@ -74,7 +74,7 @@ def test_convert_usdz_interrupted_leaves_no_temporary_folder(tmp_path):
     assert proc.returncode == 130, err[-2000:]
     assert "Traceback" not in err, err[-2000:]
     time.sleep(0.5)
-    assert [n for n in os.listdir(out) if n.startswith(("tmp", "."))] == []
+    assert [n for n in os.listdir(out) if n.startswith(("tmp", "."))] == []  # (staging folders and temporary files)
 
 
 def test_workers_die_with_a_killed_batch(tmp_path):

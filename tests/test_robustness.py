@@ -160,3 +160,20 @@ def test_an_integer_of_5000_digits_is_a_diagnostic_not_an_internal_error(tmp_pat
         assert main(argv) == 1
         err = capsys.readouterr()
         assert "internal error" not in err.out + err.err and "digits" in err.out + err.err
+
+
+def test_huge_coordinates_and_lights_give_warnings_not_numpy_noise(tmp_path):
+    import subprocess
+    import sys
+
+    from helpers import STUDIO
+
+    obj = tmp_path / "huge.obj"
+    obj.write_text("v 1e308 0 0\nv -1e308 1e308 0\nv 0 -1e308 1e308\nf 1 2 3\n")
+    for argv in (["convert", str(obj), "-o", str(tmp_path / "u"), "--jobs", "1"],
+                 ["thumbs", str(obj), "-o", str(tmp_path / "t"), "--jobs", "1", "--size", "16"],
+                 ["render", STUDIO, "--size", "16", "--light", "point:1e308,0,0", "-o", str(tmp_path / "x.png")],
+                 ["render", STUDIO, "--size", "16", "--mesh", str(obj), "-o", str(tmp_path / "y.png")]):
+        r = subprocess.run([sys.executable, "-m", "mtlstudio", *argv], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        assert "RuntimeWarning" not in r.stderr and ".py:" not in r.stderr, r.stderr

@@ -117,7 +117,8 @@ def convert_one(task: Task) -> Result:
         if task.fmt == "usdz":
             import tempfile
 
-            with tempfile.TemporaryDirectory(dir=os.path.dirname(os.path.abspath(task.out))) as tmp:
+            with tempfile.TemporaryDirectory(prefix=_scratch_prefix(task.out),
+                                             dir=os.path.dirname(os.path.abspath(task.out))) as tmp:
                 staged = os.path.join(tmp, os.path.splitext(os.path.basename(task.out))[0] + ".usdc")
                 report = write(staged)
                 package_usdz(staged, task.out)
@@ -148,8 +149,34 @@ def default_jobs(files: list[str]) -> int:
     return choose(files, seconds_per_item=0.010, seconds_per_mb=0.060)
 
 
+def _scratch_prefix(out: str) -> str:
+    """The name start of the folder a usdz is staged in (``.<output name>.staging-``)."""
+    return "." + os.path.basename(out) + ".staging-"
+
+
+def _remove_scratch(tasks: list[Task]) -> None:
+    """After an interrupted batch: the staging folders and temporary files its outputs left, if a
+    worker was stopped before its own clean-up ran."""
+    import glob
+    import shutil
+
+    for t in tasks:
+        folder = os.path.dirname(os.path.abspath(t.out))
+        for left in glob.glob(os.path.join(glob.escape(folder), glob.escape("." + os.path.basename(t.out)) + ".*")):
+            shutil.rmtree(left, ignore_errors=True) if os.path.isdir(left) else os.unlink(left)
+
+
 def run(tasks: list[Task], jobs: int = 1, progress=None) -> list[Result]:
-    """Every task, in order: here, or in ``jobs`` worker processes (never more than the tasks)."""
+    """Every task, in order: here, or in ``jobs`` worker processes (never more than the tasks).
+    Interrupted (Ctrl-C), it stops the workers and removes what they left half-written."""
+    try:
+        return _run(tasks, jobs, progress)
+    except BaseException:
+        _remove_scratch(tasks)
+        raise
+
+
+def _run(tasks: list[Task], jobs: int, progress) -> list[Result]:
     results = []
     if jobs > 1 and len(tasks) > 1:
         import multiprocessing as mp

@@ -11,6 +11,7 @@ import argparse
 import importlib
 import os
 import sys
+import warnings
 
 from mtlstudio.cli.common import UsageError
 from mtlstudio.mtl.document import no_gc
@@ -53,9 +54,15 @@ def _quiet_stdout() -> None:
         pass
 
 
+def _plain_warning(message, category, filename, lineno, file=None, line=None):
+    """A Python warning from a library (numpy overflow...) as one line, without a source path."""
+    print(f"mtlstudio: warning: {message}", file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run one command line (``sys.argv[1:]`` by default); returns the exit status."""
     _setup_streams()
+    warnings.showwarning = _plain_warning
     argv = list(sys.argv[1:] if argv is None else argv)
     # a command over possibly huge files: the cyclic GC would only re-scan the
     # document's objects (documents make no reference cycles)

@@ -48,10 +48,14 @@ def smooth_normals(model: ObjModel) -> None:
         return
     acc = np.zeros_like(model.vertices)
     n = len(model.vertices)
+    big = max(float(np.abs(part.positions).max(initial=0.0)) for part in model.parts)
+    # one uniform scale for every part (the area weights stay comparable): 1e300 coordinates would
+    # overflow in the cross products, and the normals' directions do not change with it
+    k = 2.0 ** -int(np.frexp(big)[1]) if big > 1e150 else 1.0
     for part in model.parts:
         if part.normals is not None:
             continue
-        p = part.positions.reshape(-1, 3, 3)
+        p = part.positions.reshape(-1, 3, 3) * k
         fn = np.repeat(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), 3, axis=0)
         acc += np.stack([np.bincount(part.position_index, fn[:, j], minlength=n) for j in range(3)], axis=1)
     ln = np.linalg.norm(acc, axis=1, keepdims=True)

@@ -160,6 +160,8 @@ def parse_light(spec: str) -> Light:
 #: the largest light colour component and intensity (with the material's limits, nothing a light
 #: adds up to can overflow the GPU's float32)
 LIGHT_LIMIT = 1e4
+#: the largest light coordinate the preview uses (float32 holds 3.4e38, but distances are squared)
+POSITION_LIMIT = 1e6
 
 
 def sanitize_light(light: Light) -> tuple[Light, list[str]]:
@@ -192,6 +194,15 @@ def sanitize_light(light: Light) -> tuple[Light, list[str]]:
             notes.append("attenuation 0,0,0 has no meaning; using 1,0,0")
         if att != tuple(light.attenuation):
             changes["attenuation"] = att
+    for k in ("vector", "spot_dir"):  # a position of 1e308 is only an overflow in float32: far away is 1e6
+        v = getattr(light, k)
+        if any(not math.isfinite(c) or abs(c) > POSITION_LIMIT for c in v):
+            scale = max(abs(c) for c in v if math.isfinite(c)) if any(math.isfinite(c) for c in v) else 0.0
+            fixed = tuple(c * POSITION_LIMIT / scale if math.isfinite(c) and scale > 0 else 0.0 for c in v)
+            notes.append(f"light {'position' if k == 'vector' and light.type != DIRECTIONAL else 'direction'} "
+                         f"{tuple(v)} brought within {POSITION_LIMIT:g}")
+            changes[k] = fixed
+            light = replace(light, **{k: fixed})
     if light.type in (DIRECTIONAL, SPOT):
         v = light.vector if light.type == DIRECTIONAL else light.spot_dir
         if math.hypot(*v) == 0.0:
