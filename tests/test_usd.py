@@ -518,3 +518,24 @@ def test_an_unreadable_map_ns_is_a_warning_and_the_library_converts(tmp_path, ca
     err = capsys.readouterr().err
     assert "material 'm': map_Ns 'ns.png': cannot read the texture" in err
     assert (tmp_path / "out" / "ns.usda").is_file()
+
+
+def test_usdz_textures_come_out_whole_even_deflated(tmp_path):
+    import zipfile
+
+    from mtlstudio.usd.importer import usd_to_mtl
+
+    from mtlstudio.cli import main
+
+    assert main(["convert", os.path.join(SAMPLES, "studio_scene.obj"), "-o", str(tmp_path), "--format", "usdz",
+                 "--jobs", "1"]) == 0
+    src = tmp_path / "studio_scene.usdz"
+    deflated = tmp_path / "deflated.usdz"
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(deflated, "w") as zout:
+        for info in zin.infolist():  # the layer stays stored (USD maps it); the textures are deflated
+            kind = zipfile.ZIP_STORED if info.filename.endswith(".usdc") else zipfile.ZIP_DEFLATED
+            zout.writestr(info.filename, zin.read(info), compress_type=kind)
+    usd_to_mtl(str(deflated), str(tmp_path / "back" / "x.mtl"))
+    out = tmp_path / "back" / "deflated_textures" / "textures" / "checker_diffuse.png"
+    with open(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), "rb") as f:
+        assert out.read_bytes() == f.read()

@@ -59,10 +59,27 @@ def _map_text(tex, out_dir, usd_dir, *, extra=()):
 @functools.lru_cache(maxsize=4)
 def _open_package(package: str, stamp: tuple):
     """A usdz package opened once for all the textures taken out of it (``stamp``: its size and
-    modification time, so a package written again is opened again)."""
-    from pxr import Sdf
+    modification time, so a package written again is opened again); Python's zipfile reads a
+    deflated entry too (the usdz spec stores them, but packages from elsewhere may not)."""
+    import zipfile
 
-    return Sdf.ZipFile.Open(package)
+    try:
+        return zipfile.ZipFile(package)
+    except (OSError, zipfile.BadZipFile):
+        return None
+
+
+def _package_entry(zf, inner: str) -> bytes | None:
+    """An entry's bytes (at most the input size limit), or None."""
+    from mtlstudio.mtl.resolver import MAX_FILE_BYTES
+
+    try:
+        info = zf.getinfo(inner)
+    except KeyError:
+        return None
+    if info.file_size > MAX_FILE_BYTES:
+        return None
+    return zf.read(info)
 
 
 def _unpacked(path: str, out_dir: str) -> str:
@@ -74,14 +91,14 @@ def _unpacked(path: str, out_dir: str) -> str:
     from mtlstudio.fileio import write_atomic
 
     package, inner = path[:-1].split("[", 1)
-    if ".." in inner.split("/"):
-        return path
-    target = os.path.join(out_dir, os.path.splitext(os.path.basename(package))[0] + "_textures",
-                          *inner.split("/"))
+    parts = inner.replace("\\", "/").split("/")  # (an entry named with backslashes is a path too)
+    if ".." in parts or inner.startswith(("/", "\\")) or "]" in inner or not all(parts):
+        return path  # an entry that would land outside the folder it is copied to: not copied
+    target = os.path.join(out_dir, os.path.splitext(os.path.basename(package))[0] + "_textures", *parts)
     if not os.path.exists(target):
         st = os.stat(package)
         zf = _open_package(package, (st.st_size, st.st_mtime_ns))
-        data = zf.GetFile(inner) if zf else None
+        data = _package_entry(zf, inner) if zf else None
         if data is None:
             return path
         os.makedirs(os.path.dirname(target), exist_ok=True)
