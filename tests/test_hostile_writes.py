@@ -186,3 +186,21 @@ def test_a_texture_over_the_pixel_limit_is_a_clear_warning_not_gigabytes(tmp_pat
                         "-o", str(tmp_path / "x.png")], env=env, capture_output=True, text=True)
     assert r.returncode == 0 and "over the texture limit" in r.stderr and "MTLSTUDIO_MAX_TEXTURE_PIXELS" in r.stderr
     assert "Traceback" not in r.stderr and (tmp_path / "x.png").is_file()
+
+
+def test_an_empty_texture_in_a_usdz_is_a_warning(tmp_path, capsys):
+    (tmp_path / "empty.png").write_bytes(b"")
+    (tmp_path / "z.mtl").write_bytes(b"newmtl a\nKd 1 1 1\nmap_Kd empty.png\n")
+    assert main(["convert", str(tmp_path / "z.mtl"), "-o", str(tmp_path / "out"), "--format", "usdz",
+                 "--jobs", "1"]) == 0
+    err = capsys.readouterr().err
+    assert "map_Kd 'empty.png': an empty file; not connected" in err and "SdfZipFileWriter" not in err
+
+
+def test_usd_errors_are_one_line_without_cpp_internals(tmp_path, capsys):
+    (tmp_path / "bad.usda").write_text('#usda 1.0\ndef Material "M" {\n  garbage here\n')
+    assert main(["convert", str(tmp_path / "bad.usda"), "-o", str(tmp_path / "out"), "--jobs", "1"]) == 1
+    assert main(["check", str(tmp_path / "bad.usda")]) == 1
+    said = capsys.readouterr()
+    for text in (said.err, said.out):
+        assert "bad.usda:4:1: Expected }" in text and "pxrInternal" not in text and ".cpp" not in text, text

@@ -62,8 +62,9 @@ def plan(files: list[str], outdir: str, *, fmt: str = "usda", force: bool = Fals
 
 
 def _message(e: Exception) -> str:
-    text = str(e).strip()
-    return text.splitlines()[-1] if text else type(e).__name__
+    from mtlstudio.usd.package import usd_message
+
+    return usd_message(e)
 
 
 def _from_usd(task: Task) -> Result:

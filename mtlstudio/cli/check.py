@@ -43,12 +43,12 @@ def _check_usd(path: str) -> int:
     if not os.path.isfile(path):
         print(f"{display_text(path)}:1:1: error: cannot read the file [io-error]")
         return 1
-    from mtlstudio.usd.export import validate
+    from mtlstudio.usd.package import usd_message, validate
 
     try:
         problems = validate(path)
     except Exception as e:  # a file USD cannot open
-        problems = [f"USD cannot open it: {str(e).strip().splitlines()[-1] if str(e).strip() else e}"]
+        problems = [f"USD cannot open it: {usd_message(e)}"]
     for p in problems:
         print(f"{display_text(path)}:1:1: error: {p} [usd-validation]")
     return 1 if problems else 0

@@ -228,8 +228,9 @@ class Author:
             return None
         if file_path is None:
             r = self.resolver.resolve(tmap.path)
-            if not r.found:
-                self.warn(f"{key} '{display_text(tmap.path)}': {r.status}; not connected (kept in customData)")
+            status = r.status if not r.found else "an empty file" if os.path.getsize(r.path) == 0 else None
+            if status is not None:
+                self.warn(f"{key} '{display_text(tmap.path)}': {status}; not connected (kept in customData)")
                 self.kept[f"{key}_missing"] = display_text(tmap.path)
                 return None
             file_path = r.path

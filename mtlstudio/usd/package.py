@@ -3,8 +3,23 @@
 from __future__ import annotations
 
 import os
+import re
 
 from mtlstudio.fileio import atomic_output
+
+
+_TF_ERROR = re.compile(r"Error in '[^']*' at line \d+ in file [^:]*: '(.*?)'\s*(?=\n\s*Error in|\Z)", re.S)
+
+
+def usd_message(e: Exception) -> str:
+    """What a usd-core exception says, for a person: the message of its first error, without the
+    C++ function, source file and line it came from."""
+    text = str(e).strip()
+    found = [m.strip() for m in _TF_ERROR.findall(text) if m.strip()]
+    if found:
+        return " ".join(found[0].split())
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip().strip("'")]
+    return lines[-1] if lines else type(e).__name__
 
 
 def validate(path: str) -> list[str]:
