@@ -117,6 +117,12 @@ def test_a_file_over_the_size_limit_is_refused_with_the_way_to_raise_it(tmp_path
     assert r.returncode == 1 and "MTLSTUDIO_MAX_FILE_MB" in r.stdout + r.stderr
     r = subprocess.run([sys.executable, "-m", "mtlstudio", "check", str(p)], capture_output=True, text=True)
     assert r.returncode == 0
+    r = subprocess.run([sys.executable, "-m", "mtlstudio", "--max-file-mb", "0.5", "check", str(p)],
+                       capture_output=True, text=True)
+    assert r.returncode == 1 and "over the 0.5 MB limit" in r.stdout + r.stderr, r.stdout + r.stderr
+    r = subprocess.run([sys.executable, "-m", "mtlstudio", "--max-file-mb=2", "check", str(p)], env=env,
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
 
 
 def test_the_letter_case_fallback_does_not_list_a_linked_folder_outside(tmp_path, monkeypatch):

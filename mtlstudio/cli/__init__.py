@@ -28,6 +28,8 @@ def _command(name: str):
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="mtlstudio", description="Material authoring for Wavefront MTL files.")
     p.add_argument("--version", action="version", version=f"mtlstudio {VERSION}")
+    p.add_argument("--max-file-mb", metavar="MB", help="the largest input file read, before the command (default "
+                                                        "512; also MTLSTUDIO_MAX_FILE_MB)")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         _command(name).add_parser(sub)
@@ -70,10 +72,30 @@ def main(argv: list[str] | None = None) -> int:
         return _main(argv)
 
 
+def _limits(argv: list[str]) -> list[str]:
+    """``--max-file-mb N`` before the command: the largest input file read (default 512 MB), for
+    this process and the workers it starts (through ``MTLSTUDIO_MAX_FILE_MB``)."""
+    from mtlstudio.mtl import resolver
+
+    while argv and argv[0].startswith("--max-file-mb"):
+        word = argv.pop(0)
+        value = word.split("=", 1)[1] if "=" in word else (argv.pop(0) if argv else "")
+        try:
+            mb = float(value)
+            if not mb > 0:
+                raise ValueError
+        except ValueError:
+            raise UsageError(f"--max-file-mb needs a size in MB, got {value!r}") from None
+        os.environ["MTLSTUDIO_MAX_FILE_MB"] = value
+        resolver.MAX_FILE_BYTES = int(mb * 2 ** 20)
+    return argv
+
+
 def _main(argv: list[str]) -> int:
     from mtlstudio.cli.set import SET_USAGE
 
     try:
+        argv = _limits(argv)
         if argv and argv[0] == "set":  # read by hand: its values may start with a dash
             return _command("set").run(argv[1:])
         parser = build_parser()

@@ -36,7 +36,7 @@ def read_input(path: str) -> bytes:
         if not stat.S_ISREG(st.st_mode):
             raise OSError(22, "not a regular file (a folder, FIFO or device): not read")
         if st.st_size > MAX_FILE_BYTES:
-            raise OSError(27, f"{st.st_size / 2 ** 20:.0f} MB is over the {MAX_FILE_BYTES / 2 ** 20:.0f} MB limit "
+            raise OSError(27, f"{st.st_size / 2 ** 20:.1f} MB is over the {MAX_FILE_BYTES / 2 ** 20:g} MB limit "
                               "(MTLSTUDIO_MAX_FILE_MB raises it)")
         return f.read(MAX_FILE_BYTES + 1)
 
