@@ -221,8 +221,8 @@ def parse_color(text: str, row: st.Statement):
     return Color(tuple(vals), kind), problems
 
 
-def parse_scalar(text: str, row: st.Statement):
-    toks = _tokens(text)
+def _one_number(toks, row: st.Statement):
+    """``(number or None, problems)`` of a statement that takes exactly one number."""
     if len(toks) != 1:
         return None, [_arity(row, "1 number", len(toks))]
     vals, probs = _numbers(toks, row)
@@ -233,19 +233,15 @@ def parse_scalar(text: str, row: st.Statement):
     return vals[0], problems
 
 
+def parse_scalar(text: str, row: st.Statement):
+    return _one_number(_tokens(text), row)
+
+
 def parse_opacity(text: str, row: st.Statement):
     toks = _tokens(text)
     halo = bool(toks) and toks[0][1].lower() == "-halo"
-    if halo:
-        toks = toks[1:]
-    if len(toks) != 1:
-        return None, [_arity(row, "1 number", len(toks))]
-    vals, probs = _numbers(toks, row)
-    if probs:
-        return None, probs
-    problems = []
-    _range_check(row, vals, problems)
-    return Opacity(vals[0], halo), problems
+    v, problems = _one_number(toks[1:] if halo else toks, row)
+    return (None if v is None else Opacity(v, halo)), problems
 
 
 def parse_int(text: str, row: st.Statement):
