@@ -156,7 +156,7 @@ def test_set_rename(capsys, lib):
     (["red", "Ns"], "Ns expects 1 number, got 0"),
     (["red", "Ns", "inf"], "not a finite number"),
     (["red", "Kq", "1"], "unknown statement 'Kq'"),
-    (["red", "map_Kd", "-foo", "x.png"], "unknown texture option '-foo'"),
+    (["red", "map_Kd", "-s"], "option -s expects"),
 ])
 def test_set_refusals_leave_the_file_untouched(capsys, lib, argv, message):
     before = lib.read_bytes()
@@ -226,3 +226,9 @@ def test_dump_json_text_is_exactly_what_json_writes(obj):
     from mtlstudio.mtl.dump import to_text
 
     assert to_text({"materials": [obj]}) == json.dumps({"materials": [obj]}, indent=2, ensure_ascii=False)
+
+
+def test_set_keeps_an_unknown_texture_option_as_written(capsys, lib):
+    """tinyobjloader's -colorspace: a warning when read, kept verbatim when set (the map is used)."""
+    assert run(capsys, "set", str(lib), "red", "map_Kd", "-colorspace", "sRGB", "-s", "2", "2", "x.png")[0] == 0
+    assert b"map_Kd -colorspace sRGB -s 2 2 x.png\n" in lib.read_bytes()

@@ -32,6 +32,8 @@ TEXT_CASES = {
     "d-and-tr": (b"newmtl a\nd 0.5\nTr 0.2\n", 3, 4),
     "tr-opaque": (b"newmtl a\nillum 2\nTr 1\n", 3, 4),
     "invisible": (b"newmtl a\nillum 4\nd 0\n", 3, 3),
+    "map-not-file": (b"newmtl a\nrefl 0.4 0.4 0.4\n", 2, 6),
+    "integral-float": (b"newmtl a\nillum 0.0\n", 2, 7),
 }
 FILE_CASES = ("texture-missing", "texture-outside", "texture-not-file", "texture-case")
 

@@ -100,7 +100,7 @@ def test_set_map_from_a_texture_map():
 
 
 @pytest.mark.parametrize("key, text", [("Kd", "1 1"), ("Kd", "x"), ("Ns", ""), ("Ns", "nan"), ("map_Kd", ""),
-                                       ("map_Kd", "-zz 1 a.png"), ("illum", "2.5"), ("Kq", "1")])
+                                       ("map_Kd", "-s"), ("illum", "2.5"), ("Kq", "1")])
 def test_bad_edits_are_refused_and_change_nothing(key, text):
     doc = parse(SRC)
     with pytest.raises(EditError):

@@ -115,3 +115,38 @@ def test_output_is_deterministic(tmp_path):
     for name in ("a.png", "b.png"):
         assert main(["render", STUDIO, "-m", "checker_wood", "-o", str(tmp_path / name), "--size", "32"]) == 0
     assert (tmp_path / "a.png").read_bytes() == (tmp_path / "b.png").read_bytes()
+
+
+@pytest.mark.parametrize("lines, says", [
+    (b"Kd 0.8 0.8 0.8\nKs 0.5 0.5 0.5\nNs 0\nillum 2\n", "Ns 0 (written, or by default) with Ks above 0"),
+    (b"Kd 0.8 0.8 0.8\nd 0\n", "the material is invisible"),
+])
+def test_render_says_when_the_preview_would_mislead(tmp_path, capsys, lines, says):
+    from mtlstudio.cli import main
+
+    p = tmp_path / "m.mtl"
+    p.write_bytes(b"newmtl m\n" + lines)
+    assert main(["render", str(p), "--size", "16", "--reference", "-o", str(tmp_path / "x.png")]) == 0
+    assert says in capsys.readouterr().err
+
+
+def test_a_tinkercad_illum_0_0_renders_and_exits_0(tmp_path, capsys):
+    from mtlstudio.cli import main
+
+    p = tmp_path / "tinkercad.mtl"
+    p.write_bytes(b"newmtl color_1\nKd 0.2 0.5 0.9\nillum 0.0\n")
+    assert main(["check", str(p)]) == 0
+    assert "illum 0.0 read as the integer 0 [integral-float]" in capsys.readouterr().out
+    assert main(["render", str(p), "--size", "16", "--reference", "-o", str(tmp_path / "x.png")]) == 0
+    assert main(["convert", str(p), "-o", str(tmp_path / "u"), "--jobs", "1"]) == 0
+
+
+def test_an_unknown_texture_option_keeps_the_map(tmp_path):
+    from mtlstudio import parse
+    from mtlstudio.mtl.check import check_document
+
+    doc = parse(b"newmtl m\nmap_Kd -colorspace sRGB -s 2 2 tex.png\nbump -colorspace linear -bm 0.5 h.png\n")
+    m = doc.materials[0]
+    assert m.get("map_Kd").path == "tex.png" and m.get("map_Kd").option("s")[:2] == (2.0, 2.0)
+    assert m.get("bump").path == "h.png" and m.get("bump").option("bm") == 0.5
+    assert {d.code: d.severity for d in check_document(doc)} == {"unknown-option": "warning"}

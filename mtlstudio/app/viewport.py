@@ -95,6 +95,8 @@ class Viewport:
         self._orbit(state)
         imgui.text(f"{pm.name}  |  features: {len(self.renderer.features_for(pm, scene, settings))}  |  "
                    f"programs compiled: {self.renderer.programs.compiles}")
+        for note in pm.notes:  # what would make this picture mislead (Ns 0, an invisible material...)
+            imgui.text_colored(imgui.ImVec4(1.0, 0.75, 0.3, 1.0), note)
 
     def _redraw(self, state, model_parts, settings, scene, models):
         """``(draw again?, settings)``: the settings at half size while something is being dragged."""

@@ -197,15 +197,21 @@ def _model_job(job: Job) -> Result:
         materials, lib_warnings = _model_materials(job.source, model.mtllibs)
     warnings = list(model.warnings) + lib_warnings
     parts = []
+    notes: dict = {}  # note -> the materials it is about (said once, naming the first and how many more)
     for name, mesh in model.parts:
         if name in materials:
             pm, m, mfolder = materials[name]
-            warnings += [f"material '{m.display_name}': {n}" for n in pm.notes]
+            for n in pm.notes:
+                notes.setdefault(n, []).append(m.display_name)
             parts.append((pm, mesh, _loader(mfolder)))
         else:
             if name is not None:
                 warnings.append(f"usemtl '{display_text(name)}' is not in any mtllib; default material used")
             parts.append((PreviewMaterial(), mesh, _loader(folder)))
+    for n, names in notes.items():
+        names = list(dict.fromkeys(names))
+        more = f" (and {len(names) - 1} more)" if len(names) > 1 else ""
+        warnings.append(f"material '{names[0]}'{more}: {n}")
     try:
         img = r.render_parts(parts, scene, settings, read=opts.fmt == "exr")
         return _finish(job, img, warnings + r.warnings, r)

@@ -163,6 +163,19 @@ def _collect(jobs, live, counter, chunk, queue, done) -> None:
                 break  # the rest died without a word (their results are all read: the queue is empty)
 
 
+def _print_warnings(results: list, err) -> None:
+    """Each warning once per input file: a note that many materials of one library share (3ds Max
+    writes Ka 0 0 0 next to every map_Ka) names the first image and how many more."""
+    by_source: dict = {}
+    for res in results:
+        for w in dict.fromkeys(res.warnings):
+            by_source.setdefault(res.job.source, {}).setdefault(w, []).append(os.path.basename(res.job.out))
+    for source, warnings in by_source.items():
+        for w, outs in warnings.items():
+            more = f" (and {len(outs) - 1} more)" if len(outs) > 1 else ""
+            print(f"{display_text(source)}: warning: {outs[0]}{more}: {w}", file=err)
+
+
 def default_jobs(jobs: list, opts: Options, cores: int | None = None) -> int:
     """The processes for these thumbnails when ``--jobs`` is not given: this process renders while
     the workers start, so a worker pays for itself once its share of the work is about its start
@@ -217,10 +230,9 @@ def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *,
         sys.setswitchinterval(interval)  # this process may be the editor's
     progress.close()
     bad_sources = set()
+    _print_warnings(results, err)
     for res in results:
         where = display_text(res.job.source)
-        for w in dict.fromkeys(res.warnings):
-            print(f"{where}: warning: {os.path.basename(res.job.out)}: {w}", file=err)
         if not res.ok:
             print(f"{where}{res.where}: error: {res.error} (no {os.path.basename(res.job.out)})", file=err)
             bad_sources.add(res.job.source)

@@ -19,7 +19,10 @@ CODES: dict[str, tuple[str, str]] = {
     "bad-integer": (ERROR, "a value that should be an integer is not one"),
     "arity": (ERROR, "a statement with the wrong number of values"),
     "bad-value": (ERROR, "a value that is not one of the allowed words (on/off, channel, map type)"),
-    "unknown-option": (ERROR, "a texture option the spec does not define"),
+    "unknown-option": (WARNING, "a texture option the spec does not define; kept in the text, not used "
+                                "(the map is)"),
+    "map-not-file": (WARNING, "numbers where a map statement expects a file name (Refl 0.4 0.4 0.4); ignored"),
+    "integral-float": (WARNING, "an integer written as a float with no fraction (illum 0.0); read as the integer"),
     "missing-file-name": (ERROR, "a map statement without a file name"),
     "missing-name": (ERROR, "newmtl without a material name"),
     "out-of-range": (WARNING, "a value outside its usual range"),

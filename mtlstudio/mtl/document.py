@@ -302,8 +302,10 @@ class Material:
         errors = [p for p in problems if dg.CODES[p[0]][0] == dg.ERROR]
         if errors:
             raise EditError(errors[0][1])
-        if value is not None and row.form == st.MAP:  # canonical: options in order, shortest numbers
-            text = vl.render_value(row, value)
+        if value is None:  # (a warning that leaves nothing to use: numbers where a file is expected)
+            raise EditError(problems[0][1] if problems else f"{row.keyword}: no value in {text!r}")
+        if value is not None and row.form == st.MAP and not any(p[0] == "unknown-option" for p in problems):
+            text = vl.render_value(row, value)  # canonical: options in order, shortest numbers
         elif value is not None and row.form != st.NAME:  # the form as given, numbers in shortest form
             text = vl.normalize_numbers(text)
         ln = self.find_line(key)

@@ -251,9 +251,16 @@ def parse_int(text: str, row: st.Statement):
     off, tok = toks[0]
     if not _INT.match(tok):
         try:
-            to_number(tok)
+            x = to_number(tok)
         except NumberError as e:
             return None, [(e.code, f"{row.keyword}: {e}", off)]
+        if x == int(x) and abs(x) < 2 ** 31:  # Tinkercad writes illum 0.0: the integer it means, said once
+            v = int(x)
+            lo, hi = row.valid
+            problems = [("integral-float", f"{row.keyword} {tok} read as the integer {v}", off)]
+            if v < lo or v > hi:
+                problems.append(("out-of-range", f"{row.keyword} {v} is outside {lo}..{hi}", off))
+            return v, problems
         return None, [("bad-integer", f"{row.keyword} expects an integer, found '{tok}'", off)]
     if len(tok) > 40:  # (Python refuses to convert integers of over 4300 digits; none means anything here)
         return None, [("bad-integer", f"{row.keyword} expects a small integer, found one of {len(tok)} digits", off)]
@@ -288,11 +295,13 @@ class _OptionError(Exception):
         self.problem = (code, message, offset)
 
 
-def _parse_options(toks, i, row, opts, offsets=None):
+def _parse_options(toks, i, row, opts, offsets=None, unknown=None):
     """Parse texture options from ``toks[i]`` on while the token is an option.
 
-    Returns the index of the first token that is not an option.  Raises
-    ``_OptionError`` on an unknown option or a bad argument.
+    Returns the index of the first token that is not an option.  Raises ``_OptionError`` on a bad
+    argument, and on an unknown option unless ``unknown`` (a list) collects a warning for it: it is
+    then skipped with the words after it up to the next option, keeping at least one for the file
+    (tinyobjloader's ``-colorspace sRGB``).
     """
     n = len(toks)
     while i < n:
@@ -304,7 +313,14 @@ def _parse_options(toks, i, row, opts, offsets=None):
         if opt is None:
             if looks_numeric(tok):
                 return i
-            raise _OptionError("unknown-option", f"{row.keyword}: unknown texture option '{tok}'", off)
+            if unknown is None:
+                raise _OptionError("unknown-option", f"{row.keyword}: unknown texture option '{tok}'", off)
+            i += 1
+            while i < n - 1 and not toks[i][1].startswith("-"):
+                i += 1
+            unknown.append(("unknown-option", f"{row.keyword}: unknown texture option '{tok}' (kept in the text, "
+                                              "not used)", off))
+            continue
         if offsets is not None:
             offsets[name] = off
         i += 1
@@ -363,11 +379,15 @@ def parse_map(text: str, row: st.Statement):
     offsets: dict = {}
     problems = []
     try:
-        i = _parse_options(toks, 0, row, opts, offsets)
+        i = _parse_options(toks, 0, row, opts, offsets, unknown=problems)
     except _OptionError as e:
         return None, [e.problem]
     if i >= len(toks):
         return None, [("missing-file-name", f"{row.keyword} has no file name", len(text))]
+    if 1 <= len(toks) - i <= 3 and all(looks_numeric(t) for _, t in toks[i:]):
+        found = " ".join(t for _, t in toks[i:])
+        return None, problems + [("map-not-file", f"{row.keyword} expects a texture file, found numbers '{found}' "
+                                                  "(a colour?); ignored", toks[i][0])]
     start = toks[i][0]
     end = len(text)
     # options after the file name: the shortest tail that parses fully as options

@@ -139,8 +139,22 @@ def preview_material(mat) -> PreviewMaterial:
     if illum > 2:
         notes.append(f"illum {illum} needs ray tracing: the preview shows it as illum 2")
     opacity, _ = effective_opacity(mat)
+    notes += misleading(float(ns), colours["Ks"], min(int(illum), 2), float(opacity))
     return PreviewMaterial(mat.display_name, colours["Ka"], colours["Kd"], colours["Ks"], colours["Ke"], float(ns),
                            float(opacity), int(illum), maps, tuple(notes))
+
+
+def misleading(ns: float, ks, lighting: int, opacity: float) -> list[str]:
+    """What would make the Blinn-Phong picture mislead (said by render, thumbs and the editor)."""
+    notes = []
+    if lighting >= 2 and max(ks) > 0 and ns == 0.0:
+        notes.append("Ns 0 (written, or by default) with Ks above 0: Blinn-Phong with exponent 0 spreads the "
+                     "highlight over the whole lit side (a flat white look); exporters (Blender, MeshLab) write Ns 0 "
+                     "for a rough surface, which the USD export reads as roughness 1")
+    if opacity <= 0.0:
+        notes.append("the material is invisible (opacity 0: d 0, or Tr 1 on a transparent illum); the preview "
+                     "shows nothing")
+    return notes
 
 
 def sanitize_material(pm: PreviewMaterial) -> tuple[PreviewMaterial, list[str]]:
