@@ -216,3 +216,12 @@ def test_mtllib_that_is_a_fifo_is_not_read(tmp_path):
 def test_the_obj_reader_reads_numbers_as_the_mtl_reader_does(data, message):
     with pytest.raises(ObjError, match=message):
         parse_obj(data)
+
+
+def test_mtllib_with_backslash_escaped_spaces(tmp_path):
+    from mtlstudio.mtl.library import read_mtllibs
+
+    (tmp_path / "a b.mtl").write_bytes(b"newmtl ab\n")
+    (tmp_path / "c.mtl").write_bytes(b"newmtl c\n")
+    docs, warnings = read_mtllibs(str(tmp_path / "m.obj"), ["a\\ b.mtl c.mtl"])
+    assert [d.materials[0].name for d, _ in docs] == ["ab", "c"] and warnings == []

@@ -89,3 +89,13 @@ def test_tab_after_keyword():
     doc = parse(b"newmtl\ta\nKd\t1\t0\t0\nmap_Kd\tt.png\n")
     m = doc.material("a")
     assert m["Kd"].rgb == (1.0, 0.0, 0.0) and m["map_Kd"].path == "t.png"
+
+
+def test_d_and_tr_that_agree_say_nothing_and_disagreeing_ones_warn():
+    from mtlstudio import parse
+    from mtlstudio.mtl.check import check_document
+
+    agree = parse(b"newmtl a\nd 0.25\nTr 0.75\n")
+    assert [d.code for d in check_document(agree)] == []
+    disagree = parse(b"newmtl a\nd 0.25\nTr 0.2\n")
+    assert [d.code for d in check_document(disagree)] == ["d-and-tr"]

@@ -87,7 +87,8 @@ def check_document(doc: Document) -> list[dg.Diagnostic]:
 
 _MESSAGES = {
     rs.MISSING: ("texture-missing", "texture file '{}' does not exist"),
-    rs.OUTSIDE: ("texture-outside", "texture path '{}' leaves the MTL's folder; it is not read"),
+    rs.OUTSIDE: ("texture-outside", "texture path '{}' leaves the MTL's folder; it is not read "
+                                    "(--allow-outside reads it)"),
     rs.NOT_FILE: ("texture-not-file", "texture path '{}' is not a regular file"),
     rs.CASE: ("texture-case", "texture file '{}' exists only with different letter case"),
 }

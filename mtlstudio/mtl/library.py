@@ -9,6 +9,7 @@ name with a space, as Blender writes it); ``\\`` is read as ``/``.
 from __future__ import annotations
 
 import os
+import re
 
 from mtlstudio.mtl.document import Document, display_text, parse
 from mtlstudio.mtl.resolver import MISSING, NOT_FILE, OK, OUTSIDE, FileResolver, read_input
@@ -18,9 +19,14 @@ _UNREAD = {MISSING: "cannot read (No such file or directory)", NOT_FILE: "cannot
 
 
 def library_names(resolver: FileResolver, names: list[str]) -> list[str]:
-    """The library file names of an OBJ's ``mtllib`` lines (see the module's note on spaces)."""
+    """The library file names of an OBJ's ``mtllib`` lines (see the module's note on spaces); a
+    backslash before a space escapes it (``mtllib a\\ b.mtl c.mtl``: "a b.mtl" and "c.mtl", as
+    tinyobjloader reads it)."""
     out = []
     for lib in names:
+        if "\\ " in lib:
+            out += [w.replace("\\ ", " ") for w in re.split(r"(?<!\\)\s+", lib) if w]
+            continue
         words = lib.split()
         out += [lib] if len(words) < 2 or resolver.resolve(lib).found else words
     return out

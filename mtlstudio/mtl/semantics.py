@@ -47,9 +47,9 @@ def effective_opacity(mat) -> tuple[float, list[tuple[str, str, object]]]:
     tr = tr_line.value if tr_line is not None else None
     if d is not None:
         opacity = _clamp01(d.factor)
-        if tr_line is not None:
-            notes.append(("d-and-tr", f"material '{mat.display_name}' has both d and Tr; d ({d.factor:g}) wins",
-                          tr_line))
+        if tr is not None and abs(d.factor - (1.0 - tr)) > 1e-6:  # (3ds Max writes both, agreeing: no word)
+            notes.append(("d-and-tr", f"material '{mat.display_name}' has both d ({d.factor:g}) and Tr ({tr:g}), "
+                                      f"which disagree; d wins", tr_line))
     elif tr is not None:
         illum = mat.get("illum")
         if tr >= 1.0 and (illum is None or 0 <= illum <= 2):
