@@ -36,6 +36,8 @@ TEXT_CASES = {
     "integral-float": (b"newmtl a\nillum 0.0\n", 2, 7),
 }
 FILE_CASES = ("texture-missing", "texture-outside", "texture-not-file", "texture-case")
+#: codes about an OBJ (check model.obj): test_check_of_an_obj_checks_its_libraries_and_usemtl_names
+OBJ_CASES = ("obj-error", "mtllib-unread", "usemtl-unknown")
 
 
 def codes_of(data: bytes):
@@ -43,7 +45,7 @@ def codes_of(data: bytes):
 
 
 def test_every_code_has_a_case():
-    assert set(TEXT_CASES) | set(FILE_CASES) == set(dg.CODES)
+    assert set(TEXT_CASES) | set(FILE_CASES) | set(OBJ_CASES) == set(dg.CODES)
 
 
 @pytest.mark.parametrize("code", sorted(TEXT_CASES))
@@ -135,3 +137,21 @@ def test_allow_outside_reads_outside(folder):
     r = FileResolver(str(folder / "tex"), allow_outside=True)
     assert r.resolve("../adir").status == "not-file"
     assert r.resolve("../escape.png").status == "ok"
+
+
+def test_check_of_an_obj_checks_its_libraries_and_usemtl_names(tmp_path, capsys):
+    from mtlstudio.cli import main
+
+    (tmp_path / "lib.mtl").write_bytes(b"newmtl red\nKd 1 1\n")
+    obj = tmp_path / "m.obj"
+    obj.write_bytes(b"mtllib lib.mtl\nmtllib none.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n"
+                    b"usemtl ghost\nf 1 2 3\n")
+    assert main(["check", str(obj)]) == 1  # the library's error
+    out = capsys.readouterr().out.splitlines()
+    assert out == [f"{tmp_path / 'lib.mtl'}:2:4: error: Kd expects 1 or 3 numbers, got 2 [arity]",
+                   f"{obj}:1:1: warning: mtllib 'none.mtl': cannot read (No such file or directory) [mtllib-unread]",
+                   f"{obj}:8:1: warning: usemtl 'ghost' names no material of the OBJ's libraries [usemtl-unknown]"]
+    bad = tmp_path / "bad.obj"
+    bad.write_bytes(b"v 0 0\n")
+    assert main(["check", str(bad)]) == 1
+    assert capsys.readouterr().out == f"{bad}:1:3: error: v expects 3 numbers, got 2 [obj-error]\n"

@@ -25,6 +25,9 @@ def run(args) -> int:
         if path.lower().endswith((".usd", ".usda", ".usdc", ".usdz")):
             status |= _check_usd(path)
             continue
+        if path.lower().endswith(".obj"):
+            status |= _check_obj(path, args)
+            continue
         try:
             _, diags = check_file(path, allow_outside=args.allow_outside)
         except OSError as e:
@@ -36,6 +39,51 @@ def run(args) -> int:
             if d.is_error or args.strict:
                 status = 1
     return status
+
+
+def _print(path: str, diags, strict: bool) -> int:
+    status = 0
+    for d in diags:
+        print(d.format(display_text(path), strict=strict))
+        if d.is_error or strict:
+            status = 1
+    return status
+
+
+def _check_obj(path: str, args) -> int:
+    """An OBJ: its geometry, its material libraries (each checked as an MTL file) and its usemtl
+    names against them."""
+    from mtlstudio.geometry.obj import ObjError, parse_obj
+    from mtlstudio.mtl import diagnostics as dg
+    from mtlstudio.mtl.library import library_paths, usemtl_lines, why_unread
+    from mtlstudio.mtl.resolver import read_input
+
+    try:
+        data = read_input(path)
+        model = parse_obj(data)
+    except OSError as e:
+        print(read_error(path, e))
+        return 1
+    except ObjError as e:
+        return _print(path, [dg.make("obj-error", e.message, e.line, e.col)], args.strict)
+    status, names = 0, set()
+    own = []
+    for name, lib, why in library_paths(path, model.mtllibs, allow_outside=args.allow_outside):
+        if lib is None:
+            own.append(dg.make("mtllib-unread", f"mtllib '{display_text(name)}': {why_unread(why)}", 1))
+            continue
+        try:
+            doc, diags = check_file(lib, allow_outside=args.allow_outside)
+        except OSError as e:
+            own.append(dg.make("mtllib-unread", f"mtllib '{display_text(name)}': {e.strerror or e}", 1))
+            continue
+        names |= {m.name for m in doc.materials}
+        status |= _print(lib, diags, args.strict)
+    for line, name in usemtl_lines(data):
+        if name and name not in names:
+            own.append(dg.make("usemtl-unknown", f"usemtl '{display_text(name)}' names no material of the OBJ's "
+                                                 "libraries", line))
+    return status | _print(path, own, args.strict)
 
 
 def _check_usd(path: str) -> int:

@@ -18,6 +18,11 @@ _UNREAD = {MISSING: "cannot read (No such file or directory)", NOT_FILE: "cannot
            OUTSIDE: "it leaves the OBJ's folder; it is not read (use --allow-outside to read it)"}
 
 
+def why_unread(status: str) -> str:
+    """Why a library of that resolver status is not read, in a few words."""
+    return _UNREAD.get(status, f"cannot read ({status})")
+
+
 def library_names(resolver: FileResolver, names: list[str]) -> list[str]:
     """The library file names of an OBJ's ``mtllib`` lines (see the module's note on spaces); a
     backslash before a space escapes it (``mtllib a\\ b.mtl c.mtl``: "a b.mtl" and "c.mtl", as
@@ -61,10 +66,20 @@ def read_mtllibs(obj_path: str, names: list[str], *, allow_outside: bool = False
             continue
         seen.add(os.path.realpath(path) if path is not None else None)
         if path is None:
-            warnings.append(f"mtllib '{display_text(name)}': " + _UNREAD.get(status, f"cannot read ({status})"))
+            warnings.append(f"mtllib '{display_text(name)}': " + why_unread(status))
             continue
         try:
             docs.append((parse(read_input(path)), path))
         except OSError as e:
             warnings.append(f"mtllib '{display_text(name)}': cannot read ({e.strerror or e})")
     return docs, warnings
+
+
+def usemtl_lines(data: bytes) -> list[tuple[int, str]]:
+    """``(line number, name)`` of every ``usemtl`` line of OBJ bytes (for messages)."""
+    out = []
+    for n, raw in enumerate(data.split(b"\n"), 1):
+        line = raw.strip().decode("utf-8", "surrogateescape")
+        if line.startswith("usemtl") and (len(line) == 6 or line[6] in " \t"):
+            out.append((n, line[6:].strip()))
+    return out
