@@ -539,3 +539,23 @@ def test_usdz_textures_come_out_whole_even_deflated(tmp_path):
     out = tmp_path / "back" / "deflated_textures" / "textures" / "checker_diffuse.png"
     with open(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), "rb") as f:
         assert out.read_bytes() == f.read()
+
+
+def test_illum_0_and_1_without_ks_have_no_highlight_in_usd_and_no_ks_back(tmp_path):
+    from pxr import Usd, UsdShade
+
+    from mtlstudio.usd.importer import usd_to_mtl
+
+    src = tmp_path / "m.mtl"
+    src.write_bytes(b"newmtl flat\nKd 0.5 0.5 0.5\nillum 1\nnewmtl shiny\nKd 0.5 0.5 0.5\nillum 2\n")
+    out = tmp_path / "m.usda"
+    convert_document(parse(src.read_bytes()), str(src), str(out))
+    stage = Usd.Stage.Open(str(out))
+    flat = UsdShade.Shader(stage.GetPrimAtPath("/m/Materials/flat/PreviewSurface"))
+    assert tuple(flat.GetInput("specularColor").Get()) == (0, 0, 0)
+    assert flat.GetInput("useSpecularWorkflow").Get() == 1
+    shiny = UsdShade.Shader(stage.GetPrimAtPath("/m/Materials/shiny/PreviewSurface"))
+    assert not shiny.GetInput("specularColor")  # illum 2 keeps UsdPreviewSurface's own default
+    usd_to_mtl(str(out), str(tmp_path / "back.mtl"))
+    back = parse((tmp_path / "back.mtl").read_bytes())
+    assert back.material("flat").get("Ks") is None and back.material("flat").get("illum") == 1

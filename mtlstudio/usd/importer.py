@@ -315,6 +315,8 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
             warnings.append(f"{prim.GetPath()}: no UsdPreviewSurface; written without values")
         else:
             values, maps = _Reader(surface, out_dir, usd_dir, roughness).read()
+            if kept.pop("no_highlight", False) and values.get("Ks") == (0.0, 0.0, 0.0):
+                del values["Ks"]  # the export's black specularColor for illum 0 / 1: not a statement of the MTL
         material = _material_bytes(name, values, maps, kept, usd_dir, out_dir, warnings)
         if material:
             parts.append(b"\n" + material)

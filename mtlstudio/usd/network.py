@@ -85,6 +85,11 @@ class Author:
         if any(abs(x) > FLT_MAX for v in self.values.values() for x in numbers(v)):
             self.warn(f"values beyond float32 are written as +-{FLT_MAX:.7g}")
         self.workflow = "metallic" if metallic_workflow(self.values.get) else "specular"
+        # illum 0 and 1 have no highlight: without Ks, UsdPreviewSurface's default (F0 0.04) would add one
+        self.no_highlight = self.workflow == "specular" and self.values.get("illum") in (0, 1) and not any(
+            r.keyword in self.values for r in workflow_rows("specular"))
+        if self.no_highlight:
+            self.kept["no_highlight"] = True  # (USD -> MTL writes no Ks for the black specularColor)
         special = {"ns": self.roughness_from_ns, "opacity": self.opacity, "displacement": self.displacement,
                    "normal": self.normal}
         values = self.values
@@ -93,7 +98,9 @@ class Author:
                 self.use_specular_workflow()
             given = (value_row is not None and value_row.keyword in values) or (tex_row is not None and
                                                                                  tex_row.keyword in values)
-            if not (given and self.generic(inp, value_row, tex_row)):
+            if inp == "specularColor" and self.no_highlight:
+                self.attr(self.shader, "inputs:specularColor", self.T.Color3f, self.Gf.Vec3f(0.0, 0.0, 0.0))
+            elif not (given and self.generic(inp, value_row, tex_row)):
                 for rule in specials:
                     if rule in special:
                         special[rule]()
@@ -104,7 +111,7 @@ class Author:
         get = self.values.get
         if self.workflow == "metallic":
             self.attr(self.shader, "inputs:useSpecularWorkflow", self.T.Int, 0)
-        elif any(get(r.keyword) is not None for r in workflow_rows("specular")):
+        elif self.no_highlight or any(get(r.keyword) is not None for r in workflow_rows("specular")):
             self.attr(self.shader, "inputs:useSpecularWorkflow", self.T.Int, 1)
 
     def generic(self, inp: str, value_row, tex_row) -> bool:
@@ -190,8 +197,8 @@ class Author:
         if unknown:
             kept["unknown"] = unknown
         self.m.customData = {"mtlstudio": usd_values(kept)}
-        self.report.kept[display_text(self.mat.name)] = sorted(k for k in kept if k != "mtl_name"
-                                                               and not k.endswith("_file"))
+        self.report.kept[display_text(self.mat.name)] = sorted(
+            k for k in kept if k not in ("mtl_name", "no_highlight") and not k.endswith("_file"))
 
     # -- textures ---------------------------------------------------------------------------
     def asset(self, path: str) -> str:
