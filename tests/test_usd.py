@@ -559,3 +559,21 @@ def test_illum_0_and_1_without_ks_have_no_highlight_in_usd_and_no_ks_back(tmp_pa
     usd_to_mtl(str(out), str(tmp_path / "back.mtl"))
     back = parse((tmp_path / "back.mtl").read_bytes())
     assert back.material("flat").get("Ks") is None and back.material("flat").get("illum") == 1
+
+
+def test_a_nameless_blender_material_converts_renders_and_binds(tmp_path):
+    from pxr import Usd, UsdShade
+
+    from mtlstudio.cli import main
+
+    (tmp_path / "b.mtl").write_bytes(b"# Blender MTL File\nnewmtl \nKd 0.8 0.1 0.1\nillum 2\n")
+    (tmp_path / "b.obj").write_bytes(b"mtllib b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl \nf 1 2 3\n")
+    assert main(["check", str(tmp_path / "b.mtl")]) == 0
+    assert main(["convert", str(tmp_path / "b.obj"), "-o", str(tmp_path / "out"), "--jobs", "1"]) == 0
+    stage = Usd.Stage.Open(str(tmp_path / "out" / "b.usda"))
+    mesh = next(p for p in stage.Traverse() if p.GetTypeName() == "Mesh")
+    bound = UsdShade.MaterialBindingAPI(mesh).ComputeBoundMaterial()[0]
+    assert bound and tuple(UsdShade.Shader(bound.GetPrim().GetChild("PreviewSurface")).GetInput(
+        "diffuseColor").Get()) == pytest.approx((0.8, 0.1, 0.1))
+    assert main(["render", str(tmp_path / "b.mtl"), "--size", "16", "--reference", "-o",
+                 str(tmp_path / "x.png")]) == 0

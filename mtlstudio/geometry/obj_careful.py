@@ -77,7 +77,7 @@ def parse_careful(data: bytes) -> ObjModel:
             if group is not None and group not in groups[current]:
                 groups[current].append(group)
         elif kw == "usemtl":
-            current = rest or None
+            current = rest  # ("" is a name: Blender writes `newmtl ` and `usemtl ` for a nameless material)
         elif kw == "mtllib":
             if rest:
                 mtllibs.append(rest)

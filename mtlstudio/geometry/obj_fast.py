@@ -53,7 +53,7 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
         kw = line.split(None, 1)[0] if line else ""
         rest = line[len(kw):].strip()
         if kw == "usemtl":
-            name = rest or None
+            name = rest  # ("" is a name, as in the careful parser)
             if name not in mat_index:
                 mat_index[name] = len(mats)
                 mats.append(name)

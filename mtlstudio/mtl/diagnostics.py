@@ -27,7 +27,7 @@ CODES: dict[str, tuple[str, str]] = {
     "usemtl-unknown": (WARNING, "an OBJ's usemtl names a material none of its libraries defines"),
     "integral-float": (WARNING, "an integer written as a float with no fraction (illum 0.0); read as the integer"),
     "missing-file-name": (ERROR, "a map statement without a file name"),
-    "missing-name": (ERROR, "newmtl without a material name"),
+    "missing-name": (WARNING, "newmtl without a material name: the material is named '' (Blender writes it)"),
     "out-of-range": (WARNING, "a value outside its usual range"),
     "unknown-statement": (WARNING, "a statement mtlstudio does not know; it is kept verbatim"),
     "before-newmtl": (WARNING, "a statement before the first newmtl; it is ignored"),

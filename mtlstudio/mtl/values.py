@@ -284,8 +284,9 @@ def parse_flag(text: str, row: st.Statement):
 
 def parse_name(text: str, row: st.Statement):
     name = text.strip(" \t\v\f")
-    if not name:
-        return None, [("missing-name", "newmtl without a material name", 0)]
+    if not name:  # Blender writes `newmtl ` for a nameless material: the empty name, said
+        return "", [("missing-name", "newmtl without a material name: the material is named '' (an OBJ's "
+                                     "`usemtl ` with no name uses it)", 0)]
     return name, []
 
 
