@@ -255,7 +255,7 @@ def _to_usd(inputs, outdir, *, format="usda", jobs=None, force=False, roughness=
     messages = notes + [m for r in results if r.ok for m in r.messages]
     failures = [f"{display_text(m)}: error: no such file, folder or match" for m in missing] + problems + \
         [m for r in results if not r.ok for m in r.messages if ": error: " in m]
-    return _batch_report(messages, failures, [r.task.out for r in results if r.ok], errors, 2)
+    return _batch_report(messages, failures, [r.task.out for r in results if r.ok or r.wrote], errors, 2)
 
 
 def from_usd(inputs, outdir: PathLike, *, roughness: str = "beckmann", force: bool = False, jobs: int | None = None,

@@ -102,11 +102,12 @@ def test_a_bad_input_is_a_warning_or_one_batch_error(workdir):
 
     open("bad.mtl", "w").write("newmtl a\nKd 1 1\n")
     with pytest.warns(mtlstudio.MtlstudioWarning, match="bad.mtl:2:4: error"):
-        written = mtlstudio.to_usd(["bad.mtl", "samples/studio.mtl"], "o1")
-    assert written == [os.path.join("o1", "studio.usda")]
+        written = mtlstudio.to_usd(["bad.mtl", "nope.mtl", "samples/studio.mtl"], "o1")
+    # a library with an error is still written from what it says readably; a missing one is not
+    assert written == [os.path.join("o1", "bad.usda"), os.path.join("o1", "studio.usda")]
     with pytest.raises(mtlstudio.BatchError) as e:
-        mtlstudio.to_usd(["bad.mtl", "samples/studio.mtl"], "o2", errors="raise")
-    assert e.value.written == [os.path.join("o2", "studio.usda")] and "bad.mtl:2:4" in e.value.failures[0]
+        mtlstudio.to_usd(["nope.mtl", "samples/studio.mtl"], "o2", errors="raise")
+    assert e.value.written == [os.path.join("o2", "studio.usda")] and "nope.mtl" in e.value.failures[0]
 
 
 def test_import_mtlstudio_stays_light():

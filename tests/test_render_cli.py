@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import OpenImageIO as oiio
 import pytest
@@ -150,3 +152,20 @@ def test_an_unknown_texture_option_keeps_the_map(tmp_path):
     assert m.get("map_Kd").path == "tex.png" and m.get("map_Kd").option("s")[:2] == (2.0, 2.0)
     assert m.get("bump").path == "h.png" and m.get("bump").option("bm") == 0.5
     assert {d.code: d.severity for d in check_document(doc)} == {"unknown-option": "warning"}
+
+
+def test_one_bad_statement_never_makes_a_file_unusable(tmp_path, capsys):
+    """A statement that cannot be read is reported and skipped; render, thumbs and convert write
+    every material they can read, and exit 1 because the input has an error."""
+    from mtlstudio.cli import main
+
+    p = tmp_path / "odd.mtl"
+    p.write_bytes(b"newmtl good\nKd 0.2 0.6 0.2\nKs 1 1\nNs 40\nnewmtl other\nKd 0.9 0.1 0.1\n")
+    assert main(["render", str(p), "--size", "16", "--reference", "-o", str(tmp_path / "x.png")]) == 1
+    assert (tmp_path / "x.png").is_file()
+    assert main(["thumbs", str(p), "-o", str(tmp_path / "t"), "--size", "16", "--jobs", "1"]) == 1
+    assert sorted(os.listdir(tmp_path / "t" / "odd")) == ["good.png", "other.png"]
+    assert main(["convert", str(p), "-o", str(tmp_path / "u"), "--jobs", "1"]) == 1
+    assert "other" in (tmp_path / "u" / "odd.usda").read_text()
+    err = capsys.readouterr().err
+    assert err.count(f"{p}:3:4: error: Ks expects 1 or 3 numbers, got 2 [arity]") == 3 and "skipped" not in err

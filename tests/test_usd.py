@@ -187,7 +187,8 @@ def test_convert_batch_goes_on_past_bad_inputs(tmp_path, capsys):
     assert main(["convert", str(bad), STUDIO, "-o", str(tmp_path / "o"), "--jobs", "2"]) == 1
     err = capsys.readouterr().err
     assert f"{bad}:2:4: error: Kd expects 1 or 3 numbers, got 2 [arity]" in err
-    assert (tmp_path / "o" / "studio.usda").exists() and not (tmp_path / "o" / "bad.usda").exists()
+    # the bad library is still written from what it says readably (material a, without the bad Kd)
+    assert (tmp_path / "o" / "studio.usda").exists() and (tmp_path / "o" / "bad.usda").exists()
 
 
 def test_check_reports_invalid_usd(tmp_path, capsys):

@@ -36,6 +36,7 @@ class Result:
     task: Task
     ok: bool
     messages: list = field(default_factory=list)  # "path: warning: ..." / "path: error: ..." lines
+    wrote: bool = False  # the output was written although the input had errors (ok is False)
 
 
 def is_usd(path: str) -> bool:
@@ -79,7 +80,9 @@ def _from_usd(task: Task) -> Result:
 
 
 def _writer(task: Task):
-    """``(write(target) -> Report, None)``, or ``(None, Result)`` for an MTL that cannot be converted."""
+    """``(write(target) -> Report, errors, None)``, or ``(None, [], Result)`` for an MTL that cannot be
+    converted at all; ``errors``: what is wrong in an MTL that is converted all the same (its other
+    statements)."""
     from mtlstudio.mtl.check import check_file
     from mtlstudio.mtl.resolver import FileResolver
     from mtlstudio.usd.export import convert_document, convert_obj
@@ -87,20 +90,20 @@ def _writer(task: Task):
     path, usdz = task.source, task.fmt == "usdz"
     if path.lower().endswith(".obj"):
         return (lambda target: convert_obj(path, target, roughness=task.roughness, allow_outside=task.allow_outside,
-                                           usdz=usdz, textures=task.textures, force=task.force)), None
+                                           usdz=usdz, textures=task.textures, force=task.force)), [], None
     where = display_text(path)
     try:
         doc, diags = check_file(path, allow_outside=task.allow_outside)
     except OSError as e:
-        return None, Result(task, False, [f"{where}:1:1: error: cannot read the file: {e.strerror or e}"])
-    errors = [d for d in diags if d.is_error]
-    if errors:
-        return None, Result(task, False, [d.format(where) for d in errors])
+        return None, [], Result(task, False, [f"{where}:1:1: error: cannot read the file: {e.strerror or e}"])
+    errors = [d.format(where) for d in diags if d.is_error]
+    if doc.binary_at is not None:
+        return None, [], Result(task, False, errors)
     if not doc.materials:
-        return None, Result(task, False, [f"{where}: error: the file defines no material"])
+        return None, [], Result(task, False, errors + [f"{where}: error: the file defines no material"])
     resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=task.allow_outside)
     return (lambda target: convert_document(doc, path, target, resolver=resolver, roughness=task.roughness,
-                                            usdz=usdz, textures=task.textures, force=task.force)), None
+                                            usdz=usdz, textures=task.textures, force=task.force)), errors, None
 
 
 def convert_one(task: Task) -> Result:
@@ -111,7 +114,7 @@ def convert_one(task: Task) -> Result:
     from mtlstudio.usd.package import package_usdz, validate
 
     where = display_text(task.source)
-    write, failed = _writer(task)
+    write, errors, failed = _writer(task)
     if failed is not None:
         return failed
     try:
@@ -139,6 +142,8 @@ def convert_one(task: Task) -> Result:
             f"{m}: {', '.join(v)}" for m, v in kept.items()))
     if problems:
         return Result(task, False, msgs + [f"{display_text(task.out)}: error: {p} [usd-validation]" for p in problems])
+    if errors:  # written, from the statements that could be read; the input still counts as failed
+        return Result(task, False, errors + msgs, wrote=True)
     return Result(task, True, msgs)
 
 

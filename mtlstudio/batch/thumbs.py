@@ -55,9 +55,10 @@ def plan(files: list[str], outdir: str, opts: Options):
             problems.append((path, [f"cannot read the file: {e.strerror or e}"]))
             continue
         errors = [d for d in diags if d.is_error]
-        if errors:
+        if errors:  # reported, the file counts as failed, and every material it defines still gets its image
             problems.append((path, [d.format(display_text(path)) for d in errors]))
-            continue
+            if doc.binary_at is not None:
+                continue
         if not doc.materials:
             problems.append((path, ["the file defines no material"]))
             continue
@@ -210,10 +211,12 @@ def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *,
         print(f"{display_text(m)}: error: no such file, folder or match", file=err)
         failed += 1
     jobs, problems, notes, sheets = plan(files, outdir, opts)
+    planned = {job.source for job in jobs}
     for path, msgs in problems:
         for m in msgs:
             print(m if m.startswith(display_text(path)) else f"{display_text(path)}: error: {m}", file=err)
-        print(f"{display_text(path)}: skipped", file=err)
+        if path not in planned:
+            print(f"{display_text(path)}: skipped", file=err)
         failed += 1
     for n in notes:
         print(f"warning: {n}", file=err)

@@ -59,7 +59,7 @@ def run(args) -> int:
     for res in results:
         for m in res.messages:
             print(m, file=sys.stderr)
-        ok += res.ok
+        ok += res.ok or res.wrote  # (a library with errors is written from what could be read, and fails)
         failed += not res.ok
     print(f"{ok} file(s) written to {args.output}" + (f", {failed} input(s) failed" if failed else ""))
     return 1 if failed else 0

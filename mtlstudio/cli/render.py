@@ -67,9 +67,9 @@ def run(args) -> int:
     except OSError as e:
         return fail(f"{where}: cannot read the file: {e.strerror or e}")
     errors = [d for d in diags if d.is_error]
-    for d in errors:
+    for d in errors:  # (the statements they are about are skipped; the rest of the material is used)
         print(d.format(where), file=sys.stderr)
-    if errors:
+    if doc.binary_at is not None:
         return 1
     try:
         mat = find_material(doc, args.material, where)
@@ -97,7 +97,7 @@ def run(args) -> int:
         write_image(args.output, image)
     except OSError as e:
         return fail(str(e))
-    return 0
+    return 1 if errors else 0
 
 
 
