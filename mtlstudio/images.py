@@ -197,6 +197,21 @@ def _check_pixels(width: int, height: int, channels: int) -> None:
                           "(MTLSTUDIO_MAX_TEXTURE_PIXELS raises it)")
 
 
+def _verify_png(path: str) -> None:
+    """A broken PNG is refused here, with one clear message: libpng would print its own
+    ``libpng error:`` line straight to the terminal before OpenImageIO gives up."""
+    with open(path, "rb") as f:
+        if f.read(8) != b"\x89PNG\r\n\x1a\n":
+            return
+    from PIL import Image
+
+    try:
+        with Image.open(path) as im:
+            im.verify()  # every chunk's length and checksum, without decoding the pixels
+    except Exception as e:  # Pillow raises SyntaxError, OSError, struct.error... for broken files
+        raise OSError(f"a broken PNG file ({str(e).strip() or type(e).__name__})") from None
+
+
 def read_image(path: str, max_size: int | None = None) -> TextureImage:
     """Read an image file (8-bit data stays 8-bit); with ``max_size``, halve it until it fits
     (large JPEGs are decoded at reduced size instead).  Raises ``OSError`` with OpenImageIO's
@@ -210,6 +225,7 @@ def read_image(path: str, max_size: int | None = None) -> TextureImage:
         small = _read_jpeg(data, max_size) if data is not None else None
         if small is not None:
             return small
+    _verify_png(path)
     inp = oiio.ImageInput.open(path)
     if inp is None:
         raise OSError(oiio.geterror() or f"cannot open {path}")

@@ -210,3 +210,13 @@ def test_usd_errors_are_one_line_without_cpp_internals(tmp_path, capsys):
     said = capsys.readouterr()
     for text in (said.err, said.out):
         assert "bad.usda:4:1: Expected }" in text and "pxrInternal" not in text and ".cpp" not in text, text
+
+
+def test_a_broken_png_texture_is_one_clear_warning_without_libpng_noise(tmp_path):
+    (tmp_path / "trunc.png").write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x00\x10")
+    (tmp_path / "t.mtl").write_bytes(b"newmtl a\nKd 1 1 1\nmap_Kd trunc.png\n")
+    for argv in (["render", str(tmp_path / "t.mtl"), "--size", "16", "-o", str(tmp_path / "x.png")],
+                 ["thumbs", str(tmp_path / "t.mtl"), "-o", str(tmp_path / "th"), "--size", "16", "--jobs", "1"]):
+        r = subprocess.run([sys.executable, "-m", "mtlstudio", *argv], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        assert "libpng" not in r.stderr and "map_Kd 'trunc.png': unreadable (a broken PNG file" in r.stderr
