@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import shutil
 
+import numpy as np
 import pytest
 from pxr import Sdf, Usd, UsdShade
 
@@ -578,3 +579,33 @@ def test_a_nameless_blender_material_converts_renders_and_binds(tmp_path):
         "diffuseColor").Get()) == pytest.approx((0.8, 0.1, 0.1))
     assert main(["render", str(tmp_path / "b.mtl"), "--size", "16", "--reference", "-o",
                  str(tmp_path / "x.png")]) == 0
+
+
+def _rgb_png(path, px):
+    from mtlstudio.images import write_png8
+
+    write_png8(str(path), np.ascontiguousarray(px, np.uint8))
+
+
+@pytest.mark.parametrize("kind", ["grey", "normal", "colour"])
+def test_a_bump_map_is_a_height_map_unless_it_really_is_a_normal_map(tmp_path, capsys, kind):
+    from mtlstudio.cli import main
+
+    y, x = np.mgrid[0:32, 0:32]
+    if kind == "grey":  # a height map saved as RGB, R = G = B
+        px = np.repeat(((np.sin(x / 3.0) + 1) * 120)[..., None], 3, axis=2)
+    elif kind == "normal":  # blue-dominant, red and green around 0.5
+        px = np.stack([128 + 20 * np.sin(x / 3.0), 128 + 20 * np.cos(y / 3.0), np.full(x.shape, 240)], axis=-1)
+    else:
+        px = np.stack([x * 8, y * 8, np.full(x.shape, 60)], axis=-1)
+    _rgb_png(tmp_path / "b.png", px)
+    (tmp_path / "m.mtl").write_bytes(b"newmtl m\nKd 0.5 0.5 0.5\nbump -bm 0.5 b.png\n")
+    assert main(["convert", str(tmp_path / "m.mtl"), "-o", str(tmp_path / "out"), "--jobs", "1"]) == 0
+    err = capsys.readouterr().err
+    text = (tmp_path / "out" / "m.usda").read_text()
+    baked = (tmp_path / "out" / "m_m_normal.png").exists()
+    if kind == "normal":
+        assert not baked and "@../b.png@" in text and "used as a tangent-space normal map" in err
+    else:
+        assert baked and "m_m_normal.png" in text
+        assert ("luminance is used as the height" in err) == (kind == "colour")

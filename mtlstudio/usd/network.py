@@ -319,11 +319,18 @@ class Author:
         bm = max(-FLT_MAX / 2, min(FLT_MAX / 2, float(tmap.option("bm"))))  # 2 * bm stays finite too
         r = self.resolver.resolve(tmap.path)
         path = None
-        if r.found and key == "bump" and channel_count(r.path) == 1:
-            path = self.bake(key, tmap, "normal", lambda target: bake.bake_normal(r.path, target, bm))
-            if path is None:
-                return
-            bm = 1.0
+        if r.found and key == "bump" and os.path.getsize(r.path) > 0:
+            try:
+                kind, note = bake.bump_kind(r.path)
+            except OSError:
+                kind, note = "height", None  # (bake says it cannot read the file, and keeps the map)
+            if note:
+                self.warn(f"bump '{display_text(tmap.path)}': {note}")
+            if kind == "height":
+                path = self.bake(key, tmap, "normal", lambda target: bake.bake_normal(r.path, target, bm))
+                if path is None:
+                    return
+                bm = 1.0
         out = self.texture(key, tmap, "raw", "rgb", scale=(2.0 * bm, 2.0 * bm, 2.0), bias=(-bm, -bm, -1.0),
                            file_path=path)
         if out is None:
