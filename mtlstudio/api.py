@@ -135,7 +135,9 @@ def check(path: PathLike, *, allow_outside: bool = False) -> list[Diagnostic]:
     from dataclasses import replace
 
     path = os.fspath(path)
-    if path.lower().endswith((".usd", ".usda", ".usdc", ".usdz")):
+    from mtlstudio.batch.convert import is_usd
+
+    if is_usd(path):
         from mtlstudio.usd.package import validate
 
         if not os.path.isfile(path):
@@ -262,8 +264,10 @@ def from_usd(inputs, outdir: PathLike, *, roughness: str = "beckmann", force: bo
              errors: str = "warn") -> list[str]:
     """UsdPreviewSurface materials of USD files (usda, usdc, usdz) back to MTL libraries:
     ``outdir/<input stem>.mtl`` for each.  Returns the MTL paths written."""
+    from mtlstudio.batch.convert import is_usd
+
     paths = _paths(inputs)
-    not_usd = [p for p in paths if not p.lower().endswith((".usd", ".usda", ".usdc", ".usdz"))]
+    not_usd = [p for p in paths if not is_usd(p)]
     if not_usd:
         raise MtlstudioError(f"not a USD file: {', '.join(not_usd)} (to_usd converts MTL and OBJ)")
     return _to_usd(paths, outdir, roughness=roughness, force=force, jobs=jobs, errors=errors)

@@ -170,7 +170,7 @@ def _read_jpeg(data: bytes, max_size: int) -> TextureImage | None:
                 return None
             channels = len(im.mode)
             w, h = im.size
-            _check_pixels(w, h, channels)
+            _check_pixels(w, h)
             k = 0
             while k < 3 and max(w, h) > max_size * (1 << k):
                 k += 1
@@ -191,7 +191,7 @@ def _read_jpeg(data: bytes, max_size: int) -> TextureImage | None:
 MAX_TEXTURE_PIXELS = int(os.environ.get("MTLSTUDIO_MAX_TEXTURE_PIXELS", str(16384 * 16384)))
 
 
-def _check_pixels(width: int, height: int, channels: int) -> None:
+def _check_pixels(width: int, height: int) -> None:
     if width * height > MAX_TEXTURE_PIXELS:
         raise OSError(27, f"{width} x {height} pixels is over the texture limit of {MAX_TEXTURE_PIXELS} pixels "
                           "(MTLSTUDIO_MAX_TEXTURE_PIXELS raises it)")
@@ -231,7 +231,7 @@ def read_image(path: str, max_size: int | None = None) -> TextureImage:
         raise OSError(oiio.geterror() or f"cannot open {path}")
     try:
         spec = inp.spec()
-        _check_pixels(spec.width, spec.height, spec.nchannels)  # before any pixel is decoded
+        _check_pixels(spec.width, spec.height)  # before any pixel is decoded
         is_float = spec.format.basetype in (oiio.FLOAT, oiio.HALF, oiio.DOUBLE)
         eight_bit = spec.format.basetype in (oiio.UINT8, oiio.INT8)
         px = inp.read_image(0, 0, 0, spec.nchannels, oiio.UINT8 if eight_bit else oiio.FLOAT)

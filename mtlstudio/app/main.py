@@ -72,39 +72,29 @@ class Editor:
 
     def prompts(self):
         """The modal questions: unsaved changes on exit, a file changed on disk under our edits."""
-        from imgui_bundle import hello_imgui, imgui
+        from imgui_bundle import hello_imgui
 
         st = self.state
-        if self.asking_exit:
-            imgui.open_popup("Unsaved changes")
-        if imgui.begin_popup_modal("Unsaved changes", None, imgui.WindowFlags_.always_auto_resize)[0]:
-            imgui.text(f"{os.path.basename(st.path)} has unsaved changes.")
-            if imgui.button("Save and quit"):
-                st.save()
-                hello_imgui.get_runner_params().app_shall_exit = True
-            imgui.same_line()
-            if imgui.button("Quit without saving"):
-                hello_imgui.get_runner_params().app_shall_exit = True
-            imgui.same_line()
-            if imgui.button("Cancel"):
-                self.asking_exit = False
-                imgui.close_current_popup()
-            imgui.end_popup()
-        if self.asking_reload:
-            imgui.open_popup("Changed on disk")
-        if imgui.begin_popup_modal("Changed on disk", None, imgui.WindowFlags_.always_auto_resize)[0]:
-            imgui.text(f"{os.path.basename(st.path)} changed on disk, and you have edits.")
-            if imgui.button("Reload (drop my edits)"):
-                st.load()
-                self.asking_reload = False
-                imgui.close_current_popup()
-            imgui.same_line()
-            if imgui.button("Keep my edits"):
-                self.asking_reload = False
-                imgui.close_current_popup()
-            imgui.end_popup()
 
-    # -- the frame ----------------------------------------------------------------------
+        def quit_app():
+            hello_imgui.get_runner_params().app_shall_exit = True
+
+        def stop_asking_exit():
+            self.asking_exit = False
+
+        def reload():
+            st.load()
+            self.asking_reload = False
+
+        def keep():
+            self.asking_reload = False
+
+        _modal("Unsaved changes", self.asking_exit, f"{os.path.basename(st.path)} has unsaved changes.",
+               [("Save and quit", lambda: (st.save(), quit_app()), False), ("Quit without saving", quit_app, False),
+                ("Cancel", stop_asking_exit, True)])
+        _modal("Changed on disk", self.asking_reload,
+               f"{os.path.basename(st.path)} changed on disk, and you have edits.",
+               [("Reload (drop my edits)", reload, True), ("Keep my edits", keep, True)])
 
     # -- the panels ---------------------------------------------------------------------
     def draw_viewport(self):
@@ -216,6 +206,24 @@ class Editor:
                 st.message = "reloaded: the file changed on disk"
         if self.frames is not None and self.frame >= self.frames:
             hello_imgui.get_runner_params().app_shall_exit = True
+
+
+def _modal(title: str, asking: bool, text: str, buttons) -> None:
+    """A modal question: ``text`` and a row of ``(label, action, closes)`` buttons."""
+    from imgui_bundle import imgui
+
+    if asking:
+        imgui.open_popup(title)
+    if imgui.begin_popup_modal(title, None, imgui.WindowFlags_.always_auto_resize)[0]:
+        imgui.text(text)
+        for k, (label, action, closes) in enumerate(buttons):
+            if k:
+                imgui.same_line()
+            if imgui.button(label):
+                action()
+                if closes:
+                    imgui.close_current_popup()
+        imgui.end_popup()
 
 
 def run(path: str | None = None, *, screenshot: str | None = None, frames: int | None = None,

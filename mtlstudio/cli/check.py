@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 
+from mtlstudio.batch.convert import is_usd
 from mtlstudio.cli.common import read_error
 from mtlstudio.mtl.check import check_file
 from mtlstudio.mtl.document import display_text
@@ -22,7 +23,7 @@ def add_parser(sub):
 def run(args) -> int:
     status = 0
     for path in args.files:
-        if path.lower().endswith((".usd", ".usda", ".usdc", ".usdz")):
+        if is_usd(path):
             status |= _check_usd(path)
             continue
         if path.lower().endswith(".obj"):

@@ -14,17 +14,7 @@ import re
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import STATEMENT, Document, Material, display_text
 from mtlstudio.mtl.semantics import effective_opacity
-from mtlstudio.mtl.values import Color, Opacity, TextureMap
-
-
-def _json_value(v):
-    if isinstance(v, (Color, TextureMap)):
-        return v.to_json()
-    if isinstance(v, Opacity):
-        return v.factor
-    if isinstance(v, str):
-        return display_text(v)
-    return v
+from mtlstudio.mtl.values import Opacity
 
 
 def material_to_json(mat: Material) -> dict:
@@ -64,8 +54,8 @@ def _block_to_json(doc: Document, head, lines) -> dict:
             out["d"] = effective_opacity(Material(doc, head))[0]
             if v.halo:
                 out["d_halo"] = True
-        else:
-            out[key] = _json_value(v)
+        else:  # (an opacity statement other than d: its factor)
+            out[key] = v.factor if isinstance(v, Opacity) else v
     if "d" not in out and last.get("Tr") is not None:
         out["d"] = effective_opacity(Material(doc, head))[0]
     out["maps"] = maps

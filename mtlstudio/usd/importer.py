@@ -10,9 +10,7 @@ import os
 
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
-from mtlstudio.usd.mapping import IMPORT_INPUTS, ns_from_roughness, round7, rows_for
-
-GENERIC = ("colour", "float", "texture")
+from mtlstudio.usd.mapping import GENERIC_RULES, IMPORT_INPUTS, ns_from_roughness, round7, rows_for
 
 
 def _texture(shader_input):
@@ -143,7 +141,7 @@ class _Reader:
                    "displacement": self.displacement}
         for inp in IMPORT_INPUTS:
             rows = rows_for(inp)
-            generic = [r for r in rows if r.usd.rule in GENERIC]
+            generic = [r for r in rows if r.usd.rule in GENERIC_RULES]
             rules = [r.usd.rule for r in rows if r.usd.rule in special]
             metallic_rows = any(r.usd.workflow == "metallic" for r in generic)
             if rules and not (metallic_rows and self.spec_wf == 0):
