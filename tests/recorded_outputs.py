@@ -85,18 +85,24 @@ def record(samples: str = SAMPLES, corpus: str | None = None, exe: list[str] | N
     # inputs are copied so that nothing is written next to the real samples
     local_samples = os.path.join(work, "samples")
     shutil.copytree(samples, local_samples, ignore=shutil.ignore_patterns("*.py", "__pycache__"))
+    # the corpus too: convert writes texture paths relative to its output, and those must not
+    # depend on where the checkout lies (CI clones it elsewhere)
+    local_corpus = None
+    if corpus:
+        local_corpus = os.path.join(work, "corpus")
+        shutil.copytree(corpus, local_corpus)
 
     def clean(text: bytes) -> str:
         s = text.decode("utf-8", "replace")
         for path, tag in ((os.path.join(work, "out"), "<OUT>"), (local_samples, "<SAMPLES>"),
-                          (corpus or "\0", "<CORPUS>"), (work, "<WORK>")):
+                          (local_corpus or "\0", "<CORPUS>"), (work, "<WORK>")):
             s = s.replace(path, tag)
         return s
 
     out: dict = {}
     env = dict(os.environ, PYTHONHASHSEED="0")
     try:
-        for name, argv in commands(local_samples, corpus):
+        for name, argv in commands(local_samples, local_corpus):
             os.makedirs(os.path.join(work, "out", name), exist_ok=True)
             p = subprocess.run(exe + argv, cwd=work, capture_output=True, env=env, timeout=600)
             folder = os.path.join(work, "out", name)
