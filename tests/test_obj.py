@@ -35,6 +35,8 @@ def same(a, b):
         assert pa.groups == pb.groups
         assert np.array_equal(pa.triangle_group, pb.triangle_group)
         assert np.array_equal(pa.face_start, pb.face_start) and pa.face_start.dtype == bool
+        assert (pa.smoothing is None) == (pb.smoothing is None)
+        assert pa.smoothing is None or np.array_equal(pa.smoothing, pb.smoothing)
 
 
 CASES = {
@@ -63,6 +65,8 @@ CASES = {
     "keywords alike": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvp 1 2\nv# 1\nusemtlx a\nf 1 2 3\nfo 1\nusemtl#a\n",
     "unicode blanks": "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\u00a0\n\u3000v 5 5 5\nf 1 2 3\nusemtl b\u2028v 9 9 9\n"
                       "f 1 2 3\n# note\x0cv 7 7 7\nf 1 2 3\nusemtl\u00a0c\nf 1 2 3\n".encode(),
+    "smoothing groups": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\ns 1\nf 1 2 3\ns off\nf 1 2 3\ns 4 # c\nf 1 2 3\n"
+                        b"s 0\nf 1 2 3\ns 1\nusemtl b\nf 1 2 3\ns\nf 1 2 3\n",
     "utf8 names": "mtllib m\u00e4t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl \u6750\u8cea\nf 1 2 3\n".encode(),
 }
 
@@ -89,7 +93,7 @@ def test_native_scanner_reads_the_common_cases():
         pytest.skip("the native OBJ scanner was not built (no C compiler at install)")
     for name in ("triangles", "negative", "mixed formats", "vt widths", "materials", "groups", "indent and blanks",
                  "crlf", "latin1 name", "interleaved runs", "four numbers", "comments after numbers", "number forms",
-                 "tabs and lone cr", "extra words", "keywords alike", "utf8 names"):
+                 "tabs and lone cr", "extra words", "keywords alike", "utf8 names", "smoothing groups"):
         parse_fast(CASES[name])
 
 
@@ -122,7 +126,7 @@ def test_native_numbers_are_pythons_floats(words):
 _LINES = st.sampled_from([
     b"v 0 0 0", b"v 1 0 0", b"v 0.5 1 -2", b"  v 1 1 1", b"v  2  0   1 ", b"v 1 2 3 1", b"vt 0 0", b"vt 1",
     b"vt 0.25 0.75 0", b"vn 0 0 1", b"vn 1 0 0", b"", b"# note", b"g part", b"o obj", b"usemtl a", b"usemtl b c",
-    b"mtllib x.mtl", b"s 1", b"f 1 2 3", b"f -1 -2 -3", b"f 1/1 2/1 3/1", b"f 1//1 2//1 3//1", b"f 1/1/1 2/1/1 3/1/1",
+    b"mtllib x.mtl", b"s 1", b"s 2", b"s off", b"s 0", b"f 1 2 3", b"f -1 -2 -3", b"f 1/1 2/1 3/1", b"f 1//1 2//1 3//1", b"f 1/1/1 2/1/1 3/1/1",
     b"f 1 2 3 1", b" f 3 2 1", b"f 1 2", b"v 1 x 0", b"f 9 9 9"])
 
 

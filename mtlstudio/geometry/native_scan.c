@@ -9,7 +9,7 @@
  *   corners     bytearray of int64, 3 per face corner: zero-based (v, vt, vn) indices, -1 absent
  *   counts      bytearray of int64: corners per face line
  *   face_rows   bytearray of int64: the line index of each face line
- *   state       list of (line index, bytes) for the usemtl / mtllib / o / g lines, as written
+ *   state       list of (line index, bytes) for the usemtl / mtllib / o / g / s lines, as written
  *               (from the keyword to the end of the line)
  *
  * The pass runs without the GIL (texture threads decode meanwhile).
@@ -312,7 +312,7 @@ static int scan_lines(const char *data, Py_ssize_t len, Scan *s, PyThreadState *
             if (put(&s->counts, &n, sizeof n) < 0 || put(&s->rows, &row, sizeof row) < 0)
                 return SCAN_NO_MEMORY;
         } else if ((kwlen == 6 && (!memcmp(kw, "usemtl", 6) || !memcmp(kw, "mtllib", 6))) ||
-                   (kwlen == 1 && (kw[0] == 'o' || kw[0] == 'g'))) {
+                   (kwlen == 1 && (kw[0] == 'o' || kw[0] == 'g' || kw[0] == 's'))) {
             int64_t at[3] = {row, kw - data, end - kw};
             if (put(&s->state, at, sizeof at) < 0)
                 return SCAN_NO_MEMORY;

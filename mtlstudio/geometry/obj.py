@@ -5,7 +5,7 @@ Why not trimesh for this: mtlstudio needs the exact ``usemtl`` and
 that ``usemtl`` an unknown material kept and reported, and objects with no
 faces reported rather than dropped silently; trimesh re-reads the MTL itself
 (losing options) and merges or renames materials.  This reader keeps all of
-that and nothing else: ``v vt vn f usemtl mtllib o g`` (with negative
+that and nothing else: ``v vt vn f usemtl mtllib o g s`` (with negative
 indices, polygons as triangle fans, ``\\`` continuations); other statements
 are skipped.  Like the MTL parser it never opens a file itself.
 """

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mtlstudio.geometry.obj_model import ObjError, ObjModel, ObjPart
+from mtlstudio.geometry.obj_model import ObjError, ObjModel, ObjPart, smoothing_id
 
 
 def _num(tok, lineno, col):
@@ -38,6 +38,9 @@ def parse_careful(data: bytes) -> ObjModel:
     groups: dict = {}
     tri_groups: dict = {}
     starts: dict = {}  # material -> face_start of each triangle
+    smoothing: dict = {}  # material -> smoothing group of each triangle
+    s_names: dict = {}
+    s_now = 0
     current = None
     group = None
     order: list = []
@@ -68,12 +71,14 @@ def parse_careful(data: bytes) -> ObjModel:
                 groups[current] = []
                 tri_groups[current] = []
                 starts[current] = []
+                smoothing[current] = []
                 order.append(current)
             lst = corners[current]
             for k in range(1, len(face) - 1):
                 lst.extend((face[0], face[k], face[k + 1]))
             tri_groups[current].extend([len(objects) - 1 if group is not None else -1] * (len(face) - 2))
             starts[current].extend([True] + [False] * (len(face) - 3))
+            smoothing[current].extend([s_now] * (len(face) - 2))
             if group is not None and group not in groups[current]:
                 groups[current].append(group)
         elif kw == "usemtl":
@@ -81,12 +86,16 @@ def parse_careful(data: bytes) -> ObjModel:
         elif kw == "mtllib":
             if rest:
                 mtllibs.append(rest)
+        elif kw == "s":
+            s_now = smoothing_id(rest, s_names)
         elif kw in ("o", "g"):
             group = rest or None
             if group:
                 objects.append(group)
     vertices = np.asarray(v, np.float64).reshape(-1, 3)
     parts = _parts(order, corners, groups, tri_groups, starts, vertices, vt, vn)
+    for part, mat in zip(parts, order):
+        part.smoothing = np.asarray(smoothing[mat], np.int64) if s_names else None
     if not parts:
         warnings.append((0, "the OBJ has no faces"))
     return ObjModel(mtllibs, parts, vertices, warnings, objects)

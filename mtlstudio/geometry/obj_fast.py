@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mtlstudio.geometry.obj_model import Irregular, ObjModel, ObjPart
+from mtlstudio.geometry.obj_model import Irregular, ObjModel, ObjPart, smoothing_id
 
 try:  # the native number scanner (setup.py builds it where a C compiler is found)
     from mtlstudio.geometry import native_scan
@@ -47,7 +47,8 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
     groups: list = []
     mtllibs: list[str] = []
     objects: list[str] = []
-    mat_rows, mat_ids, grp_rows, grp_ids = [], [], [], []
+    mat_rows, mat_ids, grp_rows, grp_ids, s_rows, s_ids = [], [], [], [], [], []
+    s_names: dict = {}
     for r, text in state_lines:
         line = text.decode("utf-8", "surrogateescape").strip()
         kw = line.split(None, 1)[0] if line else ""
@@ -68,6 +69,9 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
                 groups.append(rest)
             grp_rows.append(r)
             grp_ids.append(len(groups) - 1 if rest else -1)
+        elif kw == "s":
+            s_rows.append(r)
+            s_ids.append(smoothing_id(rest, s_names))
         elif kw in ("v", "vt", "vn", "f"):  # told apart by Unicode blanks the scanner does not know
             raise Irregular
     ntri = counts - 2
@@ -84,6 +88,7 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
 
     fmat = state(mat_rows, mat_ids)[face_of_tri]
     fgrp = state(grp_rows, grp_ids)[face_of_tri]
+    fsmooth = np.maximum(state(s_rows, s_ids), 0)[face_of_tri] if any(s_ids) else None
     parts = []
     for m in dict.fromkeys(fmat.tolist()):
         sel_t = fmat == m
@@ -95,6 +100,7 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
         nrm = vn[c[:, 2]] if len(vn) and (c[:, 2] >= 0).all() else None
         gids = sorted(set(fgrp[sel_t].tolist()) - {-1})
         parts.append(ObjPart(mats[m] if m >= 0 else None, v[c[:, 0]], uv, nrm, c[:, 0],
-                             list(dict.fromkeys(groups[g] for g in gids)), fgrp[sel_t], (kk == 1)[sel_t]))
+                             list(dict.fromkeys(groups[g] for g in gids)), fgrp[sel_t], (kk == 1)[sel_t],
+                             None if fsmooth is None else fsmooth[sel_t]))
     warnings = [] if parts else [(0, "the OBJ has no faces")]
     return ObjModel(mtllibs, parts, v, warnings, objects)

@@ -27,6 +27,9 @@ class ObjPart:
     # (t,) True where a triangle is the first of its face's fan: a face of n corners is n - 2 triangles
     # in a row, (0 1 2) (0 2 3) ..., so the faces can be put together again (USD keeps polygons)
     face_start: np.ndarray | None = None
+    # (t,) the smoothing group in force at each triangle (the ``s`` statement): 0 where none, or
+    # ``s off`` / ``s 0`` (flat), else a number > 0 per group name; None: every triangle is 0
+    smoothing: np.ndarray | None = None
 
 
 @dataclass
@@ -42,24 +45,53 @@ class Irregular(Exception):
     """The fast path met something it does not handle; the careful parser takes over."""
 
 
+def smoothing_id(arg: str, ids: dict) -> int:
+    """The number of an ``s`` statement's group: 0 for none (``s``, ``s off``, ``s 0``), else one
+    number > 0 per distinct name, counted in ``ids``."""
+    arg = arg.split("#", 1)[0].strip()
+    if arg in ("", "off", "0"):
+        return 0
+    return ids.setdefault(arg, len(ids) + 1)
+
+
 def smooth_normals(model: ObjModel) -> None:
-    """Fill missing normals with area-weighted vertex normals shared across parts."""
+    """Fill missing normals by the OBJ's smoothing groups: a triangle in no group (no ``s``, or
+    ``s off`` / ``s 0``) gets its face normal (flat), a triangle in group N the area-weighted
+    normal of the triangles of group N that share its vertex, across parts (materials)."""
     if all(part.normals is not None for part in model.parts):
         return
-    acc = np.zeros_like(model.vertices)
-    n = len(model.vertices)
     big = max(float(np.abs(part.positions).max(initial=0.0)) for part in model.parts)
     # one uniform scale for every part (the area weights stay comparable): 1e300 coordinates would
     # overflow in the cross products, and the normals' directions do not change with it
     k = 2.0 ** -int(np.frexp(big)[1]) if big > 1e150 else 1.0
-    for part in model.parts:
-        if part.normals is not None:
-            continue
-        p = part.positions.reshape(-1, 3, 3) * k
-        fn = np.repeat(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), 3, axis=0)
-        acc += np.stack([np.bincount(part.position_index, fn[:, j], minlength=n) for j in range(3)], axis=1)
-    ln = np.linalg.norm(acc, axis=1, keepdims=True)
-    unit = np.divide(acc, ln, out=np.zeros_like(acc), where=ln > 0)
-    for part in model.parts:
-        if part.normals is None:
-            part.normals = unit[part.position_index]
+    todo = [part for part in model.parts if part.normals is None]
+    face = np.concatenate([_face_normals(part, k) for part in todo])
+    group = np.concatenate([np.repeat(_smoothing(part), 3) for part in todo])
+    normals = _unit(face)  # flat: the face normal
+    if group.any():
+        # one key per (vertex, group): corners of one group meeting at a vertex share a normal
+        vertex = np.concatenate([part.position_index for part in todo]).astype(np.int64)
+        key = vertex * (int(group.max()) + 1) + group
+        uniq, inverse = np.unique(key, return_inverse=True)
+        acc = np.stack([np.bincount(inverse, face[:, j], minlength=len(uniq)) for j in range(3)], axis=1)
+        smooth = _unit(acc)[inverse]
+        normals = np.where((group > 0)[:, None], smooth, normals)
+    at = 0
+    for part in todo:
+        part.normals, at = normals[at:at + len(part.position_index)], at + len(part.position_index)
+
+
+def _smoothing(part: ObjPart) -> np.ndarray:
+    t = len(part.position_index) // 3
+    return np.zeros(t, np.int64) if part.smoothing is None else np.asarray(part.smoothing, np.int64)
+
+
+def _face_normals(part: ObjPart, k: float) -> np.ndarray:
+    """Each corner's (unnormalised, area-weighted) face normal."""
+    p = part.positions.reshape(-1, 3, 3) * k
+    return np.repeat(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), 3, axis=0)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    ln = np.linalg.norm(v, axis=1, keepdims=True)
+    return np.divide(v, ln, out=np.zeros_like(v), where=ln > 0)
