@@ -291,11 +291,13 @@ class Material:
             raise EditError(f"{row.keyword}: cannot write {value!r}: {e}") from None
         return self.set_text(key, text)
 
-    def set_text(self, key: str, text: str) -> Line:
+    def set_text(self, key: str, text: str, *, as_written: bool = False) -> Line:
         """Set a statement from value text; refused (``EditError``) if the text has errors.
 
         An existing statement keeps its spelling and layout; a new one is
-        inserted after the material's last statement.
+        inserted after the material's last statement.  A map's options are written in canonical
+        form (order, shortest numbers, defaults dropped) unless ``as_written`` (text a file once
+        held, given back as it was).
         """
         row = _row(key)
         value, problems = vl.parse_value(row, text)
@@ -304,7 +306,9 @@ class Material:
             raise EditError(errors[0][1])
         if value is None:  # (a warning that leaves nothing to use: numbers where a file is expected)
             raise EditError(problems[0][1] if problems else f"{row.keyword}: no value in {text!r}")
-        if value is not None and row.form == st.MAP and not any(p[0] == "unknown-option" for p in problems):
+        if as_written:
+            pass
+        elif value is not None and row.form == st.MAP and not any(p[0] == "unknown-option" for p in problems):
             text = vl.render_value(row, value)  # canonical: options in order, shortest numbers
         elif value is not None and row.form != st.NAME:  # the form as given, numbers in shortest form
             text = vl.normalize_numbers(text)

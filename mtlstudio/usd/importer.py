@@ -10,7 +10,8 @@ import os
 
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
-from mtlstudio.usd.mapping import GENERIC_RULES, IMPORT_INPUTS, ns_from_roughness, round7, rows_for
+from mtlstudio.usd.mapping import (GENERIC_RULES, IMPORT_INPUTS, ns_from_roughness, number_word, option_words, round7,
+                                   rows_for, unkept_bytes)
 
 
 def _texture(shader_input):
@@ -35,18 +36,13 @@ def _map_text(tex, out_dir, usd_dir, *, extra=()):
     """The value text of a map statement for a UsdUVTexture: options, then the file."""
     from pxr import UsdShade
 
-    opts = list(extra)
+    s = t = None
     st = tex.GetInput("st")
     if st and st.HasConnectedSource():
         xf = UsdShade.Shader(st.GetConnectedSources()[0][0].source.GetPrim())
         if xf.GetIdAttr().Get() == "UsdTransform2d":
             s, t = _get(xf, "scale"), _get(xf, "translation")
-            if s is not None and tuple(s) != (1.0, 1.0):
-                opts.append(f"-s {_n(s[0])} {_n(s[1])}")
-            if t is not None and tuple(t) != (0.0, 0.0):
-                opts.append(f"-o {_n(t[0])} {_n(t[1])}")
-    if _get(tex, "wrapS") == "clamp":
-        opts.append("-clamp on")
+    opts = option_words(extra, s, t, _get(tex, "wrapS") == "clamp")
     asset = _get(tex, "file")
     path = asset.resolvedPath or os.path.join(usd_dir, asset.path) if asset is not None else ""
     path = _unpacked(path, out_dir)
@@ -104,24 +100,25 @@ def _unpacked(path: str, out_dir: str) -> str:
     return target
 
 
-def _rebased(key: str, text: str, file: str | None, usd_dir: str, out_dir: str) -> str:
+def _rebased(key: str, text: str, file: str | None, usd_path: str, out_dir: str) -> str:
     """A map statement kept as written, its file name made relative to the new MTL's folder when the
-    export recorded where the file is (relative to the USD file)."""
+    export recorded where the file is (relative to the USD file; in a usdz, inside the package,
+    and copied out of it)."""
     from mtlstudio.mtl.document import parse
 
-    if not file:
+    if not file or not isinstance(file, str):
         return text
     tmap = parse(f"newmtl m\n{key} {text}\n".encode("utf-8", "surrogateescape")).materials[0].get(key)
     if tmap is None or not text.endswith(tmap.path):
         return text
-    new = os.path.relpath(os.path.join(usd_dir, file), out_dir).replace(os.sep, "/")
+    usd_dir = os.path.dirname(os.path.abspath(usd_path))
+    where = os.path.join(usd_dir, file)
+    if usd_path.lower().endswith(".usdz"):
+        where = _unpacked(f"{os.path.abspath(usd_path)}[{file}]", out_dir)
+        if where.endswith("]"):
+            return text  # (not in the package)
+    new = os.path.relpath(where, out_dir).replace(os.sep, "/")
     return text[: len(text) - len(tmap.path)] + new
-
-
-def _n(x):
-    from mtlstudio.mtl.values import format_number
-
-    return format_number(round(float(x), 7))
 
 
 class _Reader:
@@ -131,9 +128,12 @@ class _Reader:
         self.sh, self.out_dir, self.usd_dir, self.roughness = shader, out_dir, usd_dir, roughness
         self.values: dict = {}
         self.maps: dict = {}
+        self.assets: dict = {}  # map statement -> the asset path its texture names, as authored
         self.spec_wf = _get(shader, "useSpecularWorkflow")
 
-    def map_text(self, tex, extra=()):
+    def map_text(self, tex, extra=(), *, key):
+        asset = _get(tex, "file")
+        self.assets[key] = asset.path if asset is not None else None
         return _map_text(tex, self.out_dir, self.usd_dir, extra=extra)
 
     def read(self):
@@ -148,14 +148,14 @@ class _Reader:
                 special[rules[0]]()
             else:
                 self.generic(inp, generic)
-        return self.values, self.maps
+        return self.values, self.maps, self.assets
 
     def generic(self, inp: str, rows):
         value_row = next((r for r in rows if r.usd.rule != "texture"), None)
         tex_row = next((r for r in rows if r.usd.rule == "texture"), None)
         tex, _ = _texture(self.sh.GetInput(inp)) if tex_row is not None else (None, None)
         if tex is not None:
-            self.maps[tex_row.keyword] = self.map_text(tex)
+            self.maps[tex_row.keyword] = self.map_text(tex, key=tex_row.keyword)
             if tex_row.usd.factor:  # the export scales the texture by its factor statement
                 scale = _get(tex, "scale")
                 rgb = tuple(scale)[:3] if scale is not None else (1.0, 1.0, 1.0)
@@ -170,7 +170,7 @@ class _Reader:
     def roughness_to_ns(self):
         tex, _ = _texture(self.sh.GetInput("roughness"))
         if tex is not None:
-            self.maps["map_Ns"] = self.map_text(tex)
+            self.maps["map_Ns"] = self.map_text(tex, key="map_Ns")
         elif _get(self.sh, "roughness") is not None:
             r = float(_get(self.sh, "roughness"))
             self.values["Ns"] = ns_from_roughness(r, self.roughness, self.values.get("Ks", (1.0, 1.0, 1.0)))
@@ -179,7 +179,7 @@ class _Reader:
         tex, out = _texture(self.sh.GetInput("opacity"))
         if tex is not None:
             chan = {"a": ["-imfchan m"], "r": ["-imfchan r"]}.get(out, [])
-            self.maps["map_d"] = self.map_text(tex, extra=chan)
+            self.maps["map_d"] = self.map_text(tex, extra=chan, key="map_d")
             scale = _get(tex, "scale")  # the export scales the opacity texture by d
             self.values["d"] = float(scale[0]) if scale is not None else 1.0
         elif _get(self.sh, "opacity") is not None:
@@ -190,7 +190,7 @@ class _Reader:
         if tex is not None:
             scale = _get(tex, "scale")
             bm = float(scale[0]) / 2.0 if scale is not None else 1.0
-            self.maps["norm"] = self.map_text(tex, extra=[f"-bm {_n(bm)}"] if bm != 1.0 else [])
+            self.maps["norm"] = self.map_text(tex, extra=[f"-bm {number_word(bm)}"] if bm != 1.0 else [], key="norm")
 
     def displacement(self):
         tex, _ = _texture(self.sh.GetInput("displacement"))
@@ -198,11 +198,42 @@ class _Reader:
             scale, bias = _get(tex, "scale"), _get(tex, "bias")
             gain = float(scale[0]) if scale is not None else 1.0
             base = float(bias[0]) if bias is not None else 0.0
-            mm = [f"-mm {_n(base)} {_n(gain)}"] if (base, gain) != (0.0, 1.0) else []
-            self.maps["disp"] = self.map_text(tex, extra=mm)
+            mm = [f"-mm {number_word(base)} {number_word(gain)}"] if (base, gain) != (0.0, 1.0) else []
+            self.maps["disp"] = self.map_text(tex, extra=mm, key="disp")
 
 
-def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_dir: str, out_dir: str,
+def _as_written(maps: dict, assets: dict, kept: dict, usd_path: str, out_dir: str) -> None:
+    """Maps the export could not write as they were (baked, or with options USD has no place for)
+    back as the statements written, where their texture is still the asset the export wrote: a
+    baked roughness as ``map_Ns`` with its own file, a baked normal as ``bump -bm 0.8 h.png``."""
+    for key in [k[: -len("_written")] for k in kept if k.endswith("_written")]:
+        asset = kept.get(key + "_asset")
+        stands_for = next((k for k, a in assets.items() if a is not None and a == asset), None)
+        if stands_for is None or st.BY_KEYWORD.get(key) is None:
+            continue  # the texture was changed in USD since: what USD says wins
+        del maps[stands_for]
+        maps[key] = _rebased(key, kept[key + "_written"], kept.get(key + "_file"), usd_path, out_dir)
+
+
+def _values_as_written(values: dict, surface, kept: dict) -> None:
+    """Statements the export turned into an input by a formula (Ns -> roughness, d and Tr ->
+    opacity) back as written, where the input still has the value the export gave it (the
+    formula's inverse in float32 would give 323.9999 for Ns 324, and d for Tr)."""
+    from mtlstudio.usd.mapping import f32
+
+    for inp, keys, inverse in (("roughness", ("Ns",), ("Ns",)), ("opacity", ("d", "Tr"), ("d",))):
+        authored = kept.pop(inp + "_value", None)
+        written = {k: kept.pop(k + "_value") for k in keys if k + "_value" in kept}
+        tex, _ = _texture(surface.GetInput(inp))
+        now = _get(tex, "scale")[0] if tex is not None and _get(tex, "scale") is not None else _get(surface, inp)
+        if authored is None or now is None or f32(float(now)) != f32(float(authored)):
+            continue  # changed in USD since: what USD says wins
+        for k in inverse:
+            values.pop(k, None)
+        values.update(written)
+
+
+def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_path: str, out_dir: str,
                     warnings: list) -> bytes:
     """One material of the new library, as its own small document (so a library of thousands is
     written in linear time): the network's values, then what customData kept, in table order; maps
@@ -230,21 +261,21 @@ def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_dir: st
             continue
         v = kept[key]
         if row.form == st.MAP:
-            maps.setdefault(key, _rebased(key, v, kept.get(key + "_file"), usd_dir, out_dir))
+            maps.setdefault(key, _rebased(key, v, kept.get(key + "_file"), usd_path, out_dir))
         elif isinstance(v, str) and row.form == st.COLOR:
             spelled[key] = v
         else:
             values.setdefault(key, tuple(v) if hasattr(v, "__len__") and not isinstance(v, str) else v)
     for key, v in kept.items():
-        if key.endswith("_missing"):
+        if key.endswith("_missing") and isinstance(v, str):
             maps.setdefault(key[: -len("_missing")], v)
     for row in st.STATEMENTS:
         if row.keyword in values and row.form != st.MAP:
             put(m.set, row.keyword, round7(values[row.keyword]))
         elif row.keyword in spelled:
-            put(m.set_text, row.keyword, spelled[row.keyword])
+            put(lambda k, t: m.set_text(k, t, as_written=True), row.keyword, spelled[row.keyword])
     for key, text in maps.items():
-        put(m.set_text, key, text)
+        put(lambda k, t: m.set_text(k, t, as_written=True), key, text)
     for line in kept.get("unknown", ()):
         put(lambda _, text: m.append_verbatim(text), "an unknown statement", line)
     return doc.write()
@@ -306,16 +337,18 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
         if not prim.IsA(UsdShade.Material):
             continue
         surface = UsdShade.Material(prim).ComputeSurfaceSource()[0]
-        kept = dict(prim.GetCustomData().get("mtlstudio", {}))
+        kept = unkept_bytes(dict(prim.GetCustomData().get("mtlstudio", {})))
         name = kept.pop("mtl_name", None) or prim.GetDisplayName() or prim.GetName()
         values, maps = {}, {}
         if not surface or surface.GetIdAttr().Get() != "UsdPreviewSurface":
             warnings.append(f"{prim.GetPath()}: no UsdPreviewSurface; written without values")
         else:
-            values, maps = _Reader(surface, out_dir, usd_dir, roughness).read()
+            values, maps, assets = _Reader(surface, out_dir, usd_dir, roughness).read()
             if kept.pop("no_highlight", False) and values.get("Ks") == (0.0, 0.0, 0.0):
                 del values["Ks"]  # the export's black specularColor for illum 0 / 1: not a statement of the MTL
-        material = _material_bytes(name, values, maps, kept, usd_dir, out_dir, warnings)
+            _as_written(maps, assets, kept, usd_path, out_dir)
+            _values_as_written(values, surface, kept)
+        material = _material_bytes(name, values, maps, kept, usd_path, out_dir, warnings)
         if material:
             parts.append(b"\n" + material)
     write_atomic(out_path, b"".join(parts))

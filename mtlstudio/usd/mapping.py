@@ -176,6 +176,46 @@ def usd_values(d: dict) -> dict:
     return out
 
 
+def keep_bytes(kept: dict, key: str, text: str) -> None:
+    """Beside ``kept[key]`` (text for people: bytes that are not UTF-8 read as Latin-1), the exact
+    bytes as hex under ``key + "_bytes"`` when the text is not UTF-8, so USD -> MTL writes them back
+    byte for byte (a Latin-1 name must still match the OBJ's ``usemtl``)."""
+    if display_text(text) != text:
+        kept[key + "_bytes"] = text.encode("utf-8", "surrogateescape").hex()
+
+
+def unkept_bytes(kept: dict) -> dict:
+    """The inverse of ``keep_bytes`` over a customData dictionary: each ``<key>_bytes`` back in ``key``."""
+    out = {}
+    for k, v in kept.items():
+        if k.endswith("_bytes") and isinstance(v, str):
+            try:
+                out[k[:-6]] = bytes.fromhex(v).decode("utf-8", "surrogateescape")
+            except ValueError:
+                pass
+    return {**{k: v for k, v in kept.items() if not k.endswith("_bytes")}, **out}
+
+
+def number_word(x) -> str:
+    """A number as USD -> MTL writes it: the 7 significant digits float32 holds, shortest form."""
+    from mtlstudio.mtl.values import format_number
+
+    return format_number(round(float(x), 7))
+
+
+def option_words(extra=(), scale=None, offset=None, clamp: bool = False) -> list[str]:
+    """The texture options USD -> MTL writes for a UsdUVTexture, in its order: ``extra`` (the
+    input's own: -imfchan, -bm, -mm), then -s and -o (u, v) where not the default, -clamp on."""
+    words = list(extra)
+    if scale is not None and tuple(scale)[:2] != (1.0, 1.0):
+        words.append(f"-s {number_word(scale[0])} {number_word(scale[1])}")
+    if offset is not None and tuple(offset)[:2] != (0.0, 0.0):
+        words.append(f"-o {number_word(offset[0])} {number_word(offset[1])}")
+    if clamp:
+        words.append("-clamp on")
+    return words
+
+
 def round7(v):
     """USD stores float32: the 7 significant digits it holds, not its binary noise."""
     if isinstance(v, tuple):

@@ -18,9 +18,9 @@ from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
 from mtlstudio.mtl.semantics import effective_opacity, map_factor
 from mtlstudio.usd import bake
-from mtlstudio.usd.mapping import (FLT_MAX, USDZ_IMAGE_FORMATS, export_plan, f32, file_ident,
-                                   metallic_workflow, numbers, plain, rgb, roughness_from_ns, stem, usd_values,
-                                   workflow_rows)
+from mtlstudio.usd.mapping import (FLT_MAX, USDZ_IMAGE_FORMATS, export_plan, f32, file_ident, keep_bytes,
+                                   metallic_workflow, ns_from_roughness, number_word, numbers, option_words,
+                                   plain, rgb, round7, roughness_from_ns, stem, usd_values, workflow_rows)
 
 
 def _inside(path: str, folder: str) -> bool:
@@ -79,6 +79,10 @@ class Author:
         self.st_out = self.attr(reader, "outputs:result", T.Float2)
         self.m, self.shader, self.mat = m, shader, mat
         self.kept = {"mtl_name": display_text(mat.name)}
+        keep_bytes(self.kept, "mtl_name", mat.name)
+        # statements written as inputs (the rest is kept in customData), and map -> (asset, baked)
+        self.used: set = set()
+        self.connected: dict = {}
         # one pass over the material's lines (the last of a repeated statement wins, as for look-ups)
         self.lines = {ln.key: ln for ln in mat.lines if ln.key is not None and ln.value is not None}
         self.values = {key: ln.value for key, ln in self.lines.items()}
@@ -129,6 +133,7 @@ class Author:
                                factor_key=u.factor or None)
         if tex is None and value is None:
             return False
+        self.used.update(r.keyword for r in (value_row, tex_row) if r is not None and r.keyword in self.values)
         a = self.attr(self.shader, f"inputs:{inp}", self.T.Color3f if colour else self.T.Float)
         if tex is not None:
             self.connect(a, tex)
@@ -140,18 +145,27 @@ class Author:
         get = self.values.get
         ns, ks = get("Ns"), rgb(get("Ks"))
         rough_tex = self.baked_roughness(get("map_Ns"), ns, ks)
+        if rough_tex is None and ns is not None:
+            self.used.add("Ns")  # (baked into a texture, Ns is kept: it comes back beside its map_Ns)
         if rough_tex is not None or ns is not None:
             a = self.attr(self.shader, "inputs:roughness", self.T.Float)
             if rough_tex is not None:
                 self.connect(a, rough_tex)
             else:
                 a.default = roughness_from_ns(ns, self.roughness, ks or (1.0, 1.0, 1.0))
+                back = ns_from_roughness(f32(a.default), self.roughness, ks or (1.0, 1.0, 1.0))
+                if round7(back) != round7(float(ns)):  # the formula's inverse in float32 does not give Ns back
+                    self.kept.update(Ns_value=float(ns), roughness_value=f32(a.default))
 
     def opacity(self):
         get = self.values.get
         if get("d") is None and get("Tr") is None and get("map_d") is None:
             return
         opacity = effective_opacity(self.mat)[0]
+        self.used.update(k for k in ("d", "Tr") if k in self.values)
+        if get("Tr") is not None:  # USD -> MTL writes d from opacity: Tr as it was, while opacity is unchanged
+            self.kept.update({f"{k}_value": float(plain(get(k))) for k in ("d", "Tr") if get(k) is not None})
+            self.kept["opacity_value"] = f32(opacity)
         dmap = get("map_d")
         chan = None
         if dmap is not None:
@@ -173,32 +187,71 @@ class Author:
                 self.connect(self.attr(self.shader, "inputs:displacement", self.T.Float), tex)
 
     def keep_the_rest(self):
-        """customData: the statements with no input (as written), those of the other workflow, the
-        unknown ones verbatim."""
+        """customData: every statement not written as an input (those with no input, those of the
+        other workflow, Ns baked into a roughness map...) as written, the unknown ones verbatim, and
+        for a connected map that USD -> MTL would not read back as written (baked, or options USD
+        has no place for) the statement as written beside the asset that stands for it."""
         kept, lines = self.kept, self.lines
-        other = "specular" if self.workflow == "metallic" else "metallic"
-        by_keyword = st.BY_KEYWORD
         for key in self.values:  # (customData is a dictionary: its order is USD's)
-            row = by_keyword[key]
-            if not ((row.usd.rule == "kept" and row.form != st.NAME) or row.usd.workflow == other):
+            row = st.BY_KEYWORD[key]
+            if key in self.used or row.form == st.NAME:
                 continue
             if row.form == st.MAP:  # the statement as written (options too), and the file relative to the output
-                kept[key] = display_text(lines[key].text)
-                r = self.resolver.resolve(self.values[key].path)
-                if r.found and not self.usdz:  # (a package does not hold these files)
-                    kept[key + "_file"] = self.asset(r.path) if self.stage_dir else \
-                        os.path.relpath(r.path, self.out_dir).replace(os.sep, "/")
+                self.keep_text(key, lines[key].text)
+                self.keep_file(key)
                 continue
             text = lines[key].text  # a colour given as spectral or xyz: as written
             spelled = row.form == st.COLOR and text.split(None, 1)[0].lower() in ("spectral", "xyz")
-            kept[key] = display_text(text) if spelled else plain(self.values[key])
+            if spelled:
+                self.keep_text(key, text)
+            else:
+                kept[key] = plain(self.values[key])
+        for key, (asset, baked, channel) in self.connected.items():
+            if baked or not self.read_back_as_written(key, channel):
+                self.keep_text(key + "_written", lines[key].text)
+                kept[key + "_asset"] = asset
+                self.keep_file(key)
         unknown = [display_text(ln.text and f"{ln.keyword} {ln.text}" or ln.keyword)
                    for ln in self.mat.unknown_statements()]
         if unknown:
             kept["unknown"] = unknown
         self.m.customData = {"mtlstudio": usd_values(kept)}
         self.report.kept[display_text(self.mat.name)] = sorted(
-            k for k in kept if k not in ("mtl_name", "no_highlight") and not k.endswith("_file"))
+            k for k in kept if k not in ("mtl_name", "no_highlight")
+            and not k.endswith(("_file", "_bytes", "_written", "_asset", "_value")))
+
+    def keep_text(self, key: str, text: str):
+        self.kept[key] = display_text(text)
+        keep_bytes(self.kept, key, text)
+
+    def keep_file(self, key: str):
+        """Where a kept map's file is, relative to the output (in a usdz: packed with it)."""
+        r = self.resolver.resolve(self.values[key].path)
+        if r.found:
+            self.kept[key + "_file"] = self.asset(r.path) if self.stage_dir else \
+                os.path.relpath(r.path, self.out_dir).replace(os.sep, "/")
+
+    def keep_missing(self, key: str):
+        """A map whose file cannot be used: the statement as written (its options too)."""
+        self.used.add(key)
+        self.keep_text(f"{key}_missing", self.lines[key].text)
+
+    def read_back_as_written(self, key: str, channel: str) -> bool:
+        """Whether USD -> MTL gives this connected map's options back as they are written (the file
+        name aside): the same statement, and no option USD has no place for."""
+        tmap, text = self.values[key], self.lines[key].text
+        extra = []
+        if key == "norm" and tmap.option("bm") != 1.0:
+            extra = [f"-bm {number_word(tmap.option('bm'))}"]
+        elif key == "disp" and tuple(tmap.option("mm")) != (0.0, 1.0):
+            extra = ["-mm " + " ".join(number_word(x) for x in tmap.option("mm"))]
+        elif key == "map_d" and channel in ("a", "r"):
+            extra = [f"-imfchan {'m' if channel == 'a' else 'r'}"]
+        elif key in ("bump", "map_Ns"):
+            return False  # (read back as norm / baked)
+        words = text[: len(text) - len(tmap.path)].split()
+        want = " ".join(option_words(extra, tmap.option("s"), tmap.option("o"), bool(tmap.option("clamp"))))
+        return words == want.split() and text.endswith(tmap.path)
 
     # -- textures ---------------------------------------------------------------------------
     def asset(self, path: str) -> str:
@@ -210,8 +263,10 @@ class Author:
         hit = self.assets.get(path)
         if hit is None:
             staged = path
-            if self.stage_dir is not None and not _inside(path, self.out_dir):
-                folder = self.stage_dir
+            # a file name that is not UTF-8 (Latin-1 bytes) cannot be written as a USD asset path
+            foreign = display_text(path) != path
+            if foreign or (self.stage_dir is not None and not _inside(path, self.out_dir)):
+                folder = self.stage_dir or os.path.join(self.out_dir, f"{stem(self.out_name)}_textures")
                 os.makedirs(folder, exist_ok=True)
                 ext = os.path.splitext(path)[1].lower()
                 convert = ext not in USDZ_IMAGE_FORMATS
@@ -221,10 +276,14 @@ class Author:
                 staged = os.path.join(folder, name + ext)
                 if convert:
                     convert_to_png(path, staged)
-                    self.report.warnings.append(f"texture '{os.path.basename(path)}' converted to PNG "
+                    self.report.warnings.append(f"texture '{display_text(os.path.basename(path))}' converted to PNG "
                                                 f"({'for the usdz package' if self.usdz else 'USD readers take PNG'})")
                 else:
                     shutil.copyfile(path, staged)
+                if foreign and self.stage_dir is None:
+                    self.report.warnings.append(
+                        f"texture '{display_text(os.path.basename(path))}': its name is not UTF-8, which a USD "
+                        f"asset path must be; copied as {os.path.relpath(staged, self.out_dir)}")
             hit = self.assets[path] = os.path.relpath(staged, self.out_dir).replace(os.sep, "/")
         return hit
 
@@ -238,16 +297,23 @@ class Author:
             status = r.status if not r.found else "an empty file" if os.path.getsize(r.path) == 0 else None
             if status is not None:
                 self.warn(f"{key} '{display_text(tmap.path)}': {status}; not connected (kept in customData)")
-                self.kept[f"{key}_missing"] = display_text(tmap.path)
+                self.keep_missing(key)
                 return None
-            file_path = r.path
+            file_path, baked = r.path, False
+        else:
+            baked = True
         if factor_key is not None:
             scale, replaced = map_factor(scale)
             if replaced:
                 self.warn(f"{factor_key} is 0 0 0 next to {key}: texture scale 1")
         tex = self.prim(self.m, st.BY_KEYWORD[key].usd.prim, "Shader")
         self.attr(tex, "info:id", T.Token, "UsdUVTexture", uniform=True)
-        self.attr(tex, "inputs:file", T.Asset, Sdf.AssetPath(self.asset(file_path)))
+        asset = self.asset(file_path)
+        self.attr(tex, "inputs:file", T.Asset, Sdf.AssetPath(asset))
+        self.used.add(key)
+        if channel == "auto":
+            channel = "a" if channel_count(file_path) in (2, 4) else "r"
+        self.connected[key] = (asset, baked, channel)
         self.attr(tex, "inputs:sourceColorSpace", T.Token, colorspace)
         wrap = "clamp" if tmap.option("clamp") else "repeat"
         self.attr(tex, "inputs:wrapS", T.Token, wrap)
@@ -257,8 +323,6 @@ class Author:
         if bias is not None and tuple(bias) != (0.0, 0.0, 0.0):
             self.attr(tex, "inputs:bias", T.Float4, Gf.Vec4f(*bias, 0.0))
         self.texture_coordinates(tex, tmap)
-        if channel == "auto":
-            channel = "a" if channel_count(file_path) in (2, 4) else "r"
         if channel == "rgb":
             return self.attr(tex, "outputs:rgb", T.Float3).path
         return self.attr(tex, f"outputs:{channel}", T.Float).path
@@ -305,7 +369,7 @@ class Author:
             self.warn(f"{key} '{display_text(tmap.path)}': cannot read the texture "
                       f"({display_text(str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__)}); "
                       "not connected (kept in customData)")
-            self.kept[f"{key}_missing"] = display_text(tmap.path)
+            self.keep_missing(key)
             return None
 
     def normal(self):

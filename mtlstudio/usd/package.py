@@ -47,6 +47,15 @@ def package_usdz(usd_path: str, usdz_path: str) -> None:
 
     folder = os.path.dirname(os.path.abspath(usd_path))
     _, assets, unresolved = UsdUtils.ComputeAllDependencies(usd_path)
+    assets = list(assets)
+    # and what the exporter staged for customData only (maps USD has no input for, the files of
+    # baked maps): USD does not see those paths, but the MTL written back from the package names them
+    staged = os.path.join(folder, "textures")
+    seen = {os.path.realpath(a) for a in assets}
+    for name in sorted(os.listdir(staged)) if os.path.isdir(staged) else ():
+        path = os.path.join(staged, name)
+        if os.path.isfile(path) and os.path.realpath(path) not in seen:
+            assets.append(path)
     rel = [os.path.relpath(a, folder) for a in assets]
     with atomic_output(usdz_path, suffix=".usdz") as tmp:
         if unresolved or any(r.startswith("..") or os.path.isabs(r) for r in rel):

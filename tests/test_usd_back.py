@@ -1,0 +1,151 @@
+"""USD -> MTL brings back what went in: every statement mtlstudio wrote to USD comes back with the
+same value (float32 precision), the same options and a file that resolves to the same bytes, in
+usda and in usdz; names byte for byte in the file's own encoding."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import zlib
+
+import pytest
+
+from helpers import corpus_files
+from mtlstudio.batch.convert import Task, convert_one
+from mtlstudio.mtl import statements as st
+from mtlstudio.mtl.document import parse
+from mtlstudio.mtl.resolver import FileResolver
+from mtlstudio.usd.mapping import round7
+
+
+def _png(w=2, h=2, rgb=(200, 100, 50)) -> bytes:
+    import struct
+
+    raw = b"".join(b"\0" + bytes(rgb) * w for _ in range(h))
+
+    def chunk(t, d):
+        return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d))
+
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+
+
+QUIRKS = (b"# statements that did not come back before\n"
+          b"newmtl shader_ball\nKd 0.8 0.8 0.8\nKs 0.5 0.5 0.5\nNs 250\nPr 0.3\nPm 1\n"  # 3ds Max metallic
+          b"newmtl baked\nKd 1 1 1\nNs 250\nmap_Ns rough.png\nbump -bm 0.8 height.png\n"
+          b"newmtl options\nmap_Kd -colorspace sRGB -s 2 2 1 -bm 0.3 -cc on -blendu off colour.png\n"
+          b"map_Ka -o 0.5 0.5 0 ambient.png\nmap_Ks -o 0.5 0.5 -clamp on gone.png\nrefl -type sphere colour.png\n"
+          b"newmtl Terraind\xe6k\nKd 1 0 0\nmap_Kd Terr\xe6n.png\n"
+          b"newmtl plain\nKd 0.2 0.4 0.6\nKs 0.1 0.1 0.1\nNs 32\nd 0.5\nillum 2\nmap_Kd -s 2 2 colour.png\n"
+          b"norm -bm 0.5 normal.png\nmap_d -imfchan m alpha.png\n")
+
+
+def _library(folder) -> str:
+    os.makedirs(folder, exist_ok=True)
+    for name, rgb in ((b"rough.png", (90, 90, 90)), (b"height.png", (128, 128, 128)), (b"colour.png", (200, 100, 50)),
+                      (b"ambient.png", (10, 20, 30)), (b"Terr\xe6n.png", (1, 2, 3)), (b"normal.png", (128, 128, 255)),
+                      (b"alpha.png", (255, 255, 255))):
+        with open(os.path.join(os.fsencode(folder), name), "wb") as f:
+            f.write(_png(rgb=rgb))
+    path = os.path.join(folder, "quirks.mtl")
+    with open(path, "wb") as f:
+        f.write(QUIRKS)
+    return path
+
+
+def _digest(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def statements(path: str, allow_outside: bool = True) -> dict:
+    """{(material name, keyword): comparable value} of an MTL file; a map's file by its bytes
+    (found from the MTL's folder; ``allow_outside``: also in the folders above it)."""
+    with open(path, "rb") as f:
+        doc = parse(f.read())
+    res = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=allow_outside)
+    out = {}
+    for m in doc.materials:
+        for ln in m.lines:
+            if ln.key is None or ln.value is None or st.BY_KEYWORD[ln.key].form == st.NAME:
+                continue
+            v = ln.value
+            if hasattr(v, "options"):
+                r = res.resolve(v.path)
+                opts = {k: (round7(tuple(x)) if isinstance(x, tuple) else round7(x)) for k, x in v.options.items()}
+                v = (_digest(r.path) if r.found else v.path, tuple(sorted(opts.items())),
+                     ln.text[: len(ln.text) - len(v.path)].split())
+            else:
+                v = round7(tuple(v) if isinstance(v, (list, tuple)) else v)
+            out[(m.name, ln.key)] = v
+    return out
+
+
+def back(src: str, tmp, fmt: str) -> str:
+    usd = os.path.join(tmp, fmt, os.path.splitext(os.path.basename(src))[0] + "." + fmt)
+    os.makedirs(os.path.dirname(usd), exist_ok=True)
+    os.makedirs(os.path.join(tmp, fmt + "-back"), exist_ok=True)
+    r = convert_one(Task(src, usd, fmt, "beckmann", False, "reference", True))
+    assert r.ok or r.wrote, r.messages
+    mtl = os.path.join(tmp, fmt + "-back", os.path.splitext(os.path.basename(src))[0] + ".mtl")
+    r = convert_one(Task(usd, mtl, "mtl", "beckmann", False, "reference", True))
+    assert r.ok, r.messages
+    return mtl
+
+
+def _compare(src, mtl, inside=False):
+    """(statements of src, those that did not come back); ``inside``: the new MTL's files must
+    resolve from its own folder (a usdz's textures are copied out beside it)."""
+    want, got = statements(src), statements(mtl, allow_outside=not inside)
+    lost = {k: (v, got.get(k)) for k, v in want.items() if got.get(k) != v}
+    return len(want), lost
+
+
+@pytest.mark.parametrize("fmt", ["usda", "usdz"])
+def test_every_statement_comes_back(tmp_path, fmt):
+    src = _library(str(tmp_path / "in"))
+    n, lost = _compare(src, back(src, str(tmp_path), fmt), inside=fmt == "usdz")
+    assert n > 20 and not lost, lost
+
+
+def test_a_latin1_name_comes_back_byte_for_byte(tmp_path):
+    src = _library(str(tmp_path / "in"))
+    with open(back(src, str(tmp_path), "usda"), "rb") as f:
+        data = f.read()
+    assert b"\nnewmtl Terraind\xe6k\n" in data and b"Terraind\xc3\xa6k" not in data
+
+
+def test_a_texture_changed_in_usd_wins_over_the_statement_kept(tmp_path):
+    """The statement kept as written stands for the asset the export wrote; once a USD author
+    points the texture elsewhere, the MTL follows USD."""
+    src = _library(str(tmp_path / "in"))
+    usd = str(tmp_path / "q.usda")
+    assert convert_one(Task(src, usd, "usda", "beckmann", False, "reference", True)).ok is not None
+    with open(usd, encoding="utf-8") as f:
+        text = f.read()
+    assert "@../in/colour.png@" in text or "@in/colour.png@" in text
+    shutil.copy(os.path.join(tmp_path, "in", "ambient.png"), tmp_path / "other.png")
+    text = text.replace("asset inputs:file = @in/colour.png@", "asset inputs:file = @other.png@", 1)
+    with open(usd, "w", encoding="utf-8") as f:
+        f.write(text)
+    (tmp_path / "back").mkdir()
+    mtl = str(tmp_path / "back" / "q.mtl")
+    assert convert_one(Task(usd, mtl, "mtl", "beckmann", False, "reference", True)).ok
+    got = statements(mtl)
+    assert got[("options", "map_Kd")][0] == _digest(tmp_path / "other.png")
+
+
+CORPUS = corpus_files()
+
+
+@pytest.mark.skipif(not CORPUS, reason="the shared corpus (../shared/corpus) is not here")
+@pytest.mark.parametrize("fmt", ["usda", "usdz"])
+def test_corpus_statements_come_back(tmp_path, fmt):
+    total, lost_all = 0, {}
+    for k, src in enumerate(CORPUS):
+        n, lost = _compare(src, back(src, str(tmp_path / str(k)), fmt), inside=fmt == "usdz")
+        total += n
+        lost_all.update({(os.path.basename(src), *key): v for key, v in lost.items()})
+    print(f"{fmt}: {total - len(lost_all)} of {total} statements come back identical")
+    assert not lost_all, lost_all
