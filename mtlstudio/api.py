@@ -173,7 +173,7 @@ def render(path: PathLike, material: str | None = None, *, size: int = 512, mesh
            lights: Iterable = (), ambient=None, camera=(0.0, 0.0, 3.0), fov: float = 45.0,
            scale=(1.0, 1.0, 1.0), shading: str = "phong", model: str = "blinn-phong",
            energy_normalized: bool = False, msaa: int = 1, filter: str = "trilinear", reference: bool = False,
-           allow_outside: bool = False):
+           allow_outside: bool = False, convention: str = "auto"):
     """Render one material of an MTL file (the first without ``material``) with the Blinn-Phong
     preview, as ``mtlstudio render`` does.
 
@@ -208,7 +208,7 @@ def render(path: PathLike, material: str | None = None, *, size: int = 512, mesh
     settings = Settings(size=size, shading=shading, model=model, msaa=msaa, energy_normalized=energy_normalized,
                         scale=tuple(scale), filtering=filter)
     image, notes = render_material(mat, os.path.dirname(os.path.abspath(path)), get_mesh(os.fspath(mesh)), scene,
-                                   settings, reference=reference, allow_outside=allow_outside)
+                                   settings, reference=reference, allow_outside=allow_outside, convention=convention)
     for n in notes:
         _warn(f"{where}: material '{mat.display_name}': {n}")
     return np.ascontiguousarray(image, np.float32)
@@ -227,32 +227,38 @@ def _batch_report(messages: list[str], failures: list[str], written: list[str], 
 
 
 def to_usd(inputs, outdir: PathLike, *, format: str = "usda", jobs: int | None = None, force: bool = False,
-           roughness: str = "beckmann", allow_outside: bool = False, textures: str = "reference",
-           errors: str = "warn") -> list[str]:
+           roughness: str | None = None, allow_outside: bool = False, textures: str = "reference",
+           errors: str = "warn", convention: str = "auto") -> list[str]:
     """Convert MTL libraries and OBJ assets (files, folders, globs) to USD, as ``mtlstudio convert``
     does: ``outdir/<input stem>.<format>`` for each (usda, usdc or usdz).  USD inputs come back as
     MTL (see ``from_usd``); ``jobs``: processes (default: chosen from the batch).  Returns the paths
     written; inputs that failed are warnings, or one ``BatchError`` at the end with
     ``errors="raise"``.  ``textures="copy"`` copies the textures into ``outdir/<stem>_textures/``
-    so that ``outdir`` can be moved on its own (``"reference"``: named where they lie)."""
+    so that ``outdir`` can be moved on its own (``"reference"``: named where they lie).
+    ``convention``: how the maps are meant, ``"spec"``, ``"blender"`` or ``"auto"`` (the file's
+    header); ``roughness``: the Ns formula (None: beckmann, blender's for a Blender file)."""
     return _to_usd(inputs, outdir, format=format, jobs=jobs, force=force, roughness=roughness,
-                   allow_outside=allow_outside, textures=textures, errors=errors)
+                   allow_outside=allow_outside, textures=textures, errors=errors, convention=convention)
 
 
-def _to_usd(inputs, outdir, *, format="usda", jobs=None, force=False, roughness="beckmann", allow_outside=False,
-            textures="reference", errors="warn") -> list[str]:
+def _to_usd(inputs, outdir, *, format="usda", jobs=None, force=False, roughness=None, allow_outside=False,
+            textures="reference", errors="warn", convention="auto") -> list[str]:
     from mtlstudio.batch import convert
     from mtlstudio.batch.inputs import expand_inputs
 
     if format not in convert.FORMATS:
         raise MtlstudioError(f"format must be one of {', '.join(convert.FORMATS)}, got {format!r}")
+    from mtlstudio.mtl.semantics import CONVENTIONS
+
+    if convention not in CONVENTIONS:
+        raise MtlstudioError(f"convention must be one of {', '.join(CONVENTIONS)}, got {convention!r}")
     if textures not in convert.TEXTURE_MODES:
         raise MtlstudioError(f"textures must be one of {', '.join(convert.TEXTURE_MODES)}, got {textures!r}")
     outdir = os.fspath(outdir)
     files, missing = expand_inputs(_paths(inputs))
     os.makedirs(outdir, exist_ok=True)
     tasks, problems, notes = convert.plan(files, outdir, fmt=format, force=force, roughness=roughness,
-                                          allow_outside=allow_outside, textures=textures)
+                                          allow_outside=allow_outside, textures=textures, convention=convention)
     results = convert.run(tasks, jobs or convert.default_jobs([t.source for t in tasks]))
     messages = notes + [m for r in results if r.ok for m in r.messages]
     failures = [f"{display_text(m)}: error: no such file, folder or match" for m in missing] + problems + \

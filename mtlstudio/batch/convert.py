@@ -25,10 +25,11 @@ class Task:
     source: str
     out: str
     fmt: str = "usda"
-    roughness: str = "beckmann"
+    roughness: str | None = None  # None: beckmann (blender's formula for a Blender file)
     allow_outside: bool = False
     textures: str = "reference"
     force: bool = False
+    convention: str = "auto"  # how the maps are meant: auto, spec, blender
 
 
 @dataclass
@@ -43,8 +44,9 @@ def is_usd(path: str) -> bool:
     return path.lower().endswith(USD_EXTENSIONS)
 
 
-def plan(files: list[str], outdir: str, *, fmt: str = "usda", force: bool = False, roughness: str = "beckmann",
-         allow_outside: bool = False, textures: str = "reference") -> tuple[list[Task], list[str], list[str]]:
+def plan(files: list[str], outdir: str, *, fmt: str = "usda", force: bool = False, roughness: str | None = None,
+         allow_outside: bool = False, textures: str = "reference",
+         convention: str = "auto") -> tuple[list[Task], list[str], list[str]]:
     """``(tasks, errors, notes)``: a task per input; an existing output without ``force`` is an error."""
     tasks, errors, notes, taken = [], [], [], {}
     for f in files:
@@ -58,7 +60,7 @@ def plan(files: list[str], outdir: str, *, fmt: str = "usda", force: bool = Fals
         if os.path.exists(out) and not force:
             errors.append(f"{display_text(out)}: error: exists (use --force to overwrite)")
             continue
-        tasks.append(Task(f, out, fmt, roughness, allow_outside, textures, force))
+        tasks.append(Task(f, out, fmt, roughness, allow_outside, textures, force, convention))
     return tasks, errors, notes
 
 
@@ -73,7 +75,8 @@ def _from_usd(task: Task) -> Result:
 
     where = display_text(task.source)
     try:
-        warnings = usd_to_mtl(task.source, task.out, roughness=task.roughness, allow_outside=task.allow_outside)
+        warnings = usd_to_mtl(task.source, task.out, roughness=task.roughness or "beckmann",
+                              allow_outside=task.allow_outside)
     except Exception as e:  # a file USD cannot open
         return Result(task, False, [f"{where}: error: {_message(e)}"])
     return Result(task, True, [f"{where}: warning: {w}" for w in warnings])
@@ -90,7 +93,8 @@ def _writer(task: Task):
     path, usdz = task.source, task.fmt == "usdz"
     if path.lower().endswith(".obj"):
         return (lambda target: convert_obj(path, target, roughness=task.roughness, allow_outside=task.allow_outside,
-                                           usdz=usdz, textures=task.textures, force=task.force)), [], None
+                                           usdz=usdz, textures=task.textures, force=task.force,
+                                           convention=task.convention)), [], None
     where = display_text(path)
     try:
         doc, diags = check_file(path, allow_outside=task.allow_outside)
@@ -103,7 +107,8 @@ def _writer(task: Task):
         return None, [], Result(task, False, errors + [f"{where}: error: the file defines no material"])
     resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=task.allow_outside)
     return (lambda target: convert_document(doc, path, target, resolver=resolver, roughness=task.roughness,
-                                            usdz=usdz, textures=task.textures, force=task.force)), errors, None
+                                            usdz=usdz, textures=task.textures, force=task.force,
+                                            convention=task.convention)), errors, None
 
 
 def convert_one(task: Task) -> Result:

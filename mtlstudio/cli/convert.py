@@ -18,13 +18,25 @@ def add_parser(sub):
     c.add_argument("--force", action="store_true", help="overwrite existing outputs")
     from mtlstudio.mtl.statements import ROUGHNESS_MODES
 
-    c.add_argument("--roughness", choices=ROUGHNESS_MODES, default="beckmann",
-                   help="how Ns becomes roughness (default beckmann)")
+    c.add_argument("--roughness", choices=ROUGHNESS_MODES, default=None,
+                   help="how Ns becomes roughness (default beckmann; blender for a file Blender wrote)")
+    add_convention(c)
     c.add_argument("--allow-outside", action="store_true", help="use textures outside an MTL's folder")
     c.add_argument("--textures", choices=("reference", "copy"), default="reference",
                    help="reference: the layer names the textures where they lie (default); copy: they are copied "
                         "into OUTDIR/<stem>_textures/ so the output folder can be moved (usdz packs them anyway)")
     return c
+
+
+def add_convention(parser) -> None:
+    """``--convention``, shared by convert and render."""
+    from mtlstudio.mtl.semantics import CONVENTIONS
+
+    parser.add_argument("--convention", choices=CONVENTIONS, default="auto",
+                        help="how the maps are meant: spec (map_Ns multiplies Ns, refl is a reflection map), "
+                             "blender (Blender's OBJ exporter: map_Ns is roughness, refl is metallic, read from "
+                             "the -imfchan channel) or auto (default: blender when the file's header says "
+                             "Blender wrote it)")
 
 
 def run(args) -> int:
@@ -42,7 +54,7 @@ def run(args) -> int:
     os.makedirs(args.output, exist_ok=True)
     tasks, errors, notes = convert.plan(files, args.output, fmt=args.format, force=args.force,
                                         roughness=args.roughness, allow_outside=args.allow_outside,
-                                        textures=args.textures)
+                                        textures=args.textures, convention=args.convention)
     for e in errors:
         print(e, file=sys.stderr)
     for n in notes:

@@ -34,6 +34,9 @@ def add_parser(sub):
                    help="texture filtering (default trilinear, mipmapped)")
     r.add_argument("--reference", action="store_true", help="render with the float64 numpy reference")
     r.add_argument("--allow-outside", action="store_true", help="read textures outside the MTL's folder")
+    from mtlstudio.cli.convert import add_convention
+
+    add_convention(r)
     return r
 
 
@@ -86,7 +89,8 @@ def run(args) -> int:
     scene = Scene(lights, ambient, Camera(camera, (0.0, 0.0, 0.0), args.fov))
     try:
         image, warnings = render_material(mat, os.path.dirname(os.path.abspath(args.file)), mesh, scene, settings,
-                                          reference=args.reference, allow_outside=args.allow_outside)
+                                          reference=args.reference, allow_outside=args.allow_outside,
+                                          convention=args.convention)
     except ValueError as e:
         return fail(str(e))
     except RuntimeError as e:  # no GL context

@@ -14,6 +14,8 @@ The rules (also in ``docs/mtl-semantics.md``):
 
 from __future__ import annotations
 
+import re
+
 #: Rec. 709 luminance weights: the ``l`` channel of ``-imfchan``, the brightness of a colour
 LUMINANCE = (0.2126, 0.7152, 0.0722)
 
@@ -65,3 +67,28 @@ def effective_opacity(mat) -> tuple[float, list[tuple[str, str, object]]]:
         src = d_line if d is not None else tr_line
         notes.append(("invisible", f"material '{mat.display_name}' is fully transparent (opacity 0)", src))
     return opacity, notes
+
+
+# -- conventions --------------------------------------------------------------------------------
+#: how a file's maps are meant: ``spec`` (the MTL specification: ``map_Ns`` multiplies Ns, ``refl``
+#: is a reflection map) or ``blender`` (Blender's OBJ exporter: ``map_Ns`` is its roughness texture,
+#: ``refl`` its metallic texture, Ns = 1000 (1 - roughness)^2); ``auto`` picks from the header
+CONVENTIONS = ("auto", "spec", "blender")
+
+_BLENDER_HEADER = re.compile(r"#\s*Blender\b.*\bMTL\b", re.I)
+
+
+def written_by_blender(doc) -> bool:
+    """Whether the file's header says Blender wrote it (``# Blender 4.2.0 MTL File: 'x.blend'``,
+    ``# Blender MTL File: 'None'``): a comment among its first five lines."""
+    for ln in doc.lines[:5]:
+        if _BLENDER_HEADER.match(ln.raw.lstrip("\ufeff \t")):
+            return True
+    return False
+
+
+def convention(doc, requested: str = "auto") -> str:
+    """``spec`` or ``blender``: the one asked for, or for ``auto`` the one the header says."""
+    if requested != "auto":
+        return requested
+    return "blender" if doc is not None and written_by_blender(doc) else "spec"

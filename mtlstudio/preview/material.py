@@ -12,6 +12,7 @@ from dataclasses import dataclass, field, replace
 
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.semantics import LUMINANCE as RGB_LUMINANCE
+from mtlstudio.mtl.semantics import convention as convention_of
 from mtlstudio.mtl.semantics import effective_opacity, map_factor
 
 #: the maps the preview samples (the statement table's preview column), in table order
@@ -36,6 +37,9 @@ class MapSlot:
     clamp: bool = False  # -clamp on: clamp to edge, else repeat
     bm: float = 1.0  # -bm, for bump and norm
     channel: str | None = None  # -imfchan, for scalar maps (None: alpha if any, else r)
+    # how the texels are read before use: None as they are; "roughness": a roughness texture
+    # (Blender's map_Ns) turned into the Ns multiplier (1 - t)^2 of Blender's Ns = 1000 (1 - r)^2
+    remap: str | None = None
 
     def channel_weights(self, n_channels: int) -> tuple[float, float, float, float]:
         if self.channel is not None:
@@ -99,8 +103,13 @@ def _limited(x: float, what: str, notes: list) -> float:
     return float(x)
 
 
-def preview_material(mat) -> PreviewMaterial:
-    """Build the preview's view of a ``Material``."""
+#: Blender's specular exponent of roughness 0: Ns = BLENDER_NS_MAX (1 - roughness)^2
+BLENDER_NS_MAX = 1000.0
+
+
+def preview_material(mat, convention: str = "auto") -> PreviewMaterial:
+    """Build the preview's view of a ``Material``.  ``convention`` (``mtl.semantics.convention``):
+    under ``blender`` a ``map_Ns`` is a roughness texture, previewed as Blender's exponent of it."""
     notes: list[str] = []
     get = mat.get
     maps = {}
@@ -125,6 +134,9 @@ def preview_material(mat) -> PreviewMaterial:
         colours[key] = c
     ns = get("Ns")
     ns = st.BY_KEYWORD["Ns"].default if ns is None else ns
+    if "map_Ns" in maps and convention_of(getattr(mat, "doc", None), convention) == "blender":
+        maps["map_Ns"] = replace(maps["map_Ns"], remap="roughness")
+        ns = BLENDER_NS_MAX  # (Blender wrote Ns from the same roughness: the texture says it per texel)
     if not math.isfinite(ns) or ns < 0:
         notes.append(f"Ns {ns:g} clamped to 0")
         ns = 0.0

@@ -27,9 +27,10 @@ def shared_gpu_renderer():
     return _GPU
 
 
-def prepare_material(material) -> tuple[PreviewMaterial, list[str]]:
-    """``(PreviewMaterial, warnings)`` for a ``Material`` view or a ``PreviewMaterial``."""
-    pm = material if isinstance(material, PreviewMaterial) else preview_material(material)
+def prepare_material(material, convention: str = "auto") -> tuple[PreviewMaterial, list[str]]:
+    """``(PreviewMaterial, warnings)`` for a ``Material`` view or a ``PreviewMaterial``
+    (``convention``: how its maps are meant, see ``mtl.semantics.convention``)."""
+    pm = material if isinstance(material, PreviewMaterial) else preview_material(material, convention)
     pm, notes = sanitize_material(pm)
     return pm, list(pm.notes) + notes
 
@@ -48,7 +49,7 @@ def prepare_scene(scene: Scene) -> tuple[Scene, list[str]]:
 
 
 def render_material(material, folder: str, mesh, scene: Scene, settings, *, reference: bool = False,
-                    renderer=None, allow_outside: bool = False):
+                    renderer=None, allow_outside: bool = False, convention: str = "auto"):
     """Render a ``Material`` view (or a ``PreviewMaterial``).  ``folder`` is where its textures are
     looked up (and only there, unless ``allow_outside``).  Negative or non-finite values are clamped
     here, with a warning for each.
@@ -58,7 +59,7 @@ def render_material(material, folder: str, mesh, scene: Scene, settings, *, refe
     from mtlstudio.mtl.resolver import FileResolver
     from mtlstudio.preview.textures import TextureLoader
 
-    pm, warnings = prepare_material(material)
+    pm, warnings = prepare_material(material, convention)
     scene, notes = prepare_scene(scene)
     warnings += notes
     if renderer is None:

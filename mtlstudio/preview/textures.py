@@ -42,6 +42,20 @@ def fallback(key: str, srgb: bool) -> TextureImage:
     return TextureImage(px, True, 4, fallback=True)
 
 
+def remapped(image: TextureImage, how: str) -> TextureImage:
+    """The texels as the preview uses them: ``roughness`` gives (1 - t)^2 per colour channel (the
+    Ns multiplier of a roughness t under Blender's Ns = 1000 (1 - t)^2), as float32, alpha kept."""
+    if how != "roughness":
+        raise ValueError(f"unknown texture remap {how!r}")
+    px = image.pixels.astype(np.float32)
+    if not image.is_float:
+        px = px / 255.0
+    out = px.copy()
+    out[..., :3] = (1.0 - np.clip(px[..., :3], 0.0, 1.0)) ** 2
+    out.setflags(write=False)
+    return TextureImage(out, True, image.channels)
+
+
 class TextureLoader:
     """Loads each texture once, through a resolver (``resolver.FileResolver``)."""
 
@@ -81,6 +95,12 @@ class TextureLoader:
             hit = self._cache[slot.path] = fut.result() if fut is not None else self._load(slot.path)
         if isinstance(hit, str):
             return fallback(slot.key, slot.srgb), f"{slot.key} '{slot.path}': {hit}; using a fallback"
+        remap = getattr(slot, "remap", None)
+        if remap is not None:
+            key = (slot.path, remap)
+            if key not in self._cache:
+                self._cache[key] = remapped(hit, remap)
+            return self._cache[key], None
         return hit, None
 
     def _load(self, name: str):

@@ -29,14 +29,15 @@ class Report:
     errors: list[str] = field(default_factory=list)
 
 
-def begin(out_path: str, report: Report, resolver, roughness: str, usdz: bool = False, textures: str = "reference",
-          force: bool = True):
+def begin(out_path: str, report: Report, resolver, roughness: str | None, usdz: bool = False,
+          textures: str = "reference", force: bool = True, convention: str = "auto"):
     """A new layer with the root Xform and its Materials scope, and the author for materials."""
     from pxr import Sdf
 
     layer = Sdf.Layer.CreateAnonymous(os.path.splitext(out_path)[1])
     asset = identifier(stem(out_path), set()) or "Asset"
-    author = Author(layer, out_path, resolver, report, roughness, usdz=usdz, textures=textures, force=force)
+    author = Author(layer, out_path, resolver, report, roughness, usdz=usdz, textures=textures, force=force,
+                    convention=convention)
     layer.pseudoRoot.SetInfo("upAxis", "Y")
     layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
     root = Sdf.PrimSpec(layer, asset, Sdf.SpecifierDef, "Xform")
@@ -75,26 +76,30 @@ def save(layer, out_path: str) -> None:
             raise OSError(f"{out_path}: USD could not write the layer")
 
 
-def convert_document(doc, src_path: str, out_path: str, *, roughness: str = "beckmann", resolver=None,
-                     usdz: bool = False, textures: str = "reference", force: bool = True) -> Report:
+def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None = None, resolver=None,
+                     usdz: bool = False, textures: str = "reference", force: bool = True,
+                     convention: str = "auto") -> Report:
     """Write the MTL document's materials to a USD file (usda or usdc by extension), atomically.
     ``usdz``: the file will be packaged; textures in other formats than PNG / JPEG / EXR become PNG.
     ``textures``: ``reference`` names the texture files where they lie (relative to the output);
     ``copy`` copies them into ``<output stem>_textures/`` beside it (converted to PNG where USD
     needs it) and names the copies, so the output folder can be moved on its own.  ``force``: a
-    texture baked next to the output may replace an existing file of its name."""
+    texture baked next to the output may replace an existing file of its name.  ``convention``:
+    ``spec``, ``blender`` or ``auto`` (``mtl.semantics.convention``); ``roughness``: the Ns formula
+    (None: beckmann, blender's for a Blender file)."""
     from mtlstudio.mtl.resolver import FileResolver
 
     report = Report()
     resolver = resolver or FileResolver(os.path.dirname(os.path.abspath(src_path)))
-    layer, _, scope, author = begin(out_path, report, resolver, roughness, usdz, textures, force)
+    layer, _, scope, author = begin(out_path, report, resolver, roughness, usdz, textures, force, convention)
     write_materials(doc.materials, scope, author, report)
     save(layer, out_path)
     return report
 
 
-def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", allow_outside: bool = False,
-                usdz: bool = False, textures: str = "reference", force: bool = True) -> Report:
+def convert_obj(obj_path: str, out_path: str, *, roughness: str | None = None, allow_outside: bool = False,
+                usdz: bool = False, textures: str = "reference", force: bool = True,
+                convention: str = "auto") -> Report:
     """An OBJ asset: a Mesh per object / group (its polygons and shared points as in the file, normals
     and st face-varying), GeomSubsets per material with MaterialBindingAPI, and the materials of
     its mtllibs (``textures`` as for ``convert_document``).  Raises ``ObjError``."""
@@ -114,7 +119,7 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str = "beckmann", al
                  for _, lib in docs}
     resolvers = [by_folder[os.path.dirname(lib)] for doc, lib in docs for _ in doc.materials]
     layer, root, scope, author = begin(out_path, report, FileResolver(folder, allow_outside=allow_outside),
-                                       roughness, usdz, textures, force)
+                                       roughness, usdz, textures, force, convention)
     paths = write_materials(materials, scope, author, report, resolvers)
     write_meshes(model, root, paths, report)
     save(layer, out_path)

@@ -208,10 +208,14 @@ def _as_written(maps: dict, assets: dict, kept: dict, usd_path: str, out_dir: st
     baked roughness as ``map_Ns`` with its own file, a baked normal as ``bump -bm 0.8 h.png``."""
     for key in [k[: -len("_written")] for k in kept if k.endswith("_written")]:
         asset = kept.get(key + "_asset")
-        stands_for = next((k for k, a in assets.items() if a is not None and a == asset), None)
-        if stands_for is None or st.BY_KEYWORD.get(key) is None:
+        # the map read from a texture of that asset: of the same statement first (one packed image
+        # can feed roughness and metallic), each taken once
+        candidates = sorted((k for k, a in assets.items() if a is not None and a == asset), key=lambda k: k != key)
+        if not candidates or st.BY_KEYWORD.get(key) is None:
             continue  # the texture was changed in USD since: what USD says wins
-        del maps[stands_for]
+        stands_for = candidates[0]
+        del assets[stands_for]
+        maps.pop(stands_for, None)
         maps[key] = _rebased(key, kept[key + "_written"], kept.get(key + "_file"), usd_path, out_dir)
 
 
@@ -331,13 +335,16 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
     stage = Usd.Stage.Open(usd_path)
     usd_dir = os.path.dirname(os.path.abspath(usd_path))
     out_dir = os.path.dirname(os.path.abspath(out_path))
-    parts = [b"# converted from " + os.path.basename(usd_path).encode("utf-8", "surrogateescape") + b" by mtlstudio\n"]
+    source = os.path.basename(usd_path).encode("utf-8", "surrogateescape")
+    parts = [b"# converted from " + source + b" by mtlstudio\n"]
     warnings = []
+    blender = False
     for prim in stage.Traverse():
         if not prim.IsA(UsdShade.Material):
             continue
         surface = UsdShade.Material(prim).ComputeSurfaceSource()[0]
         kept = unkept_bytes(dict(prim.GetCustomData().get("mtlstudio", {})))
+        blender |= kept.pop("convention", None) == "blender"
         name = kept.pop("mtl_name", None) or prim.GetDisplayName() or prim.GetName()
         values, maps = {}, {}
         if not surface or surface.GetIdAttr().Get() != "UsdPreviewSurface":
@@ -351,5 +358,8 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
         material = _material_bytes(name, values, maps, kept, usd_path, out_dir, warnings)
         if material:
             parts.append(b"\n" + material)
+    if blender:  # maps written by Blender's conventions: a header that says so (and --convention auto reads)
+        parts[0] = b"# Blender MTL File conventions (map_Ns is roughness, refl is metallic): converted from " + \
+            source + b" by mtlstudio\n"
     write_atomic(out_path, b"".join(parts))
     return warnings

@@ -16,6 +16,7 @@ from mtlstudio.fileio import next_free
 from mtlstudio.images import channel_count, convert_to_png
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
+from mtlstudio.mtl.semantics import convention as convention_of
 from mtlstudio.mtl.semantics import effective_opacity, map_factor
 from mtlstudio.usd import bake
 from mtlstudio.usd.mapping import (FLT_MAX, USDZ_IMAGE_FORMATS, export_plan, f32, file_ident, keep_bytes,
@@ -31,14 +32,17 @@ def _inside(path: str, folder: str) -> bool:
 class Author:
     """Writes material networks into one Sdf layer (``report`` collects warnings and what was kept)."""
 
-    def __init__(self, layer, out_path: str, resolver, report, roughness: str, *, usdz: bool = False,
-                 textures: str = "reference", force: bool = True):
+    def __init__(self, layer, out_path: str, resolver, report, roughness: str | None, *, usdz: bool = False,
+                 textures: str = "reference", force: bool = True, convention: str = "auto"):
         from pxr import Gf, Sdf
 
         self.Sdf, self.Gf, self.T = Sdf, Gf, Sdf.ValueTypeNames
         self.layer, self.resolver, self.report = layer, resolver, report
         self.out_name, self.out_dir = out_path, os.path.dirname(os.path.abspath(out_path))
-        self.roughness, self.usdz, self.force = roughness, usdz, force
+        self.usdz, self.force = usdz, force
+        # the Ns -> roughness formula asked for (None: beckmann, or blender's for a Blender file)
+        self.asked_roughness, self.roughness = roughness, roughness or "beckmann"
+        self.convention, self.conventions = convention, {}  # id(doc) -> "spec" / "blender"
         # where texture files are copied to, named relative to the layer: a usdz package's
         # textures/, or with --textures copy <stem>_textures/ (the output folder moves on its own)
         self.stage_dir = os.path.join(self.out_dir, "textures") if usdz else \
@@ -88,7 +92,15 @@ class Author:
         self.values = {key: ln.value for key, ln in self.lines.items()}
         if any(abs(x) > FLT_MAX for v in self.values.values() for x in numbers(v)):
             self.warn(f"values beyond float32 are written as +-{FLT_MAX:.7g}")
-        self.workflow = "metallic" if metallic_workflow(self.values.get) else "specular"
+        doc = getattr(mat, "doc", None)
+        if id(doc) not in self.conventions:
+            self.conventions[id(doc)] = convention_of(doc, self.convention)
+        self.blender = self.conventions[id(doc)] == "blender"
+        self.roughness = self.asked_roughness or ("blender" if self.blender else "beckmann")
+        # Blender's metallic texture is its refl map
+        self.blender_metallic = self.blender and "refl" in self.values and not any(
+            k in self.values for k in ("Pm", "map_Pm"))
+        self.workflow = "metallic" if metallic_workflow(self.values.get) or self.blender_metallic else "specular"
         # illum 0 and 1 have no highlight: without Ks, UsdPreviewSurface's default (F0 0.04) would add one
         self.no_highlight = self.workflow == "specular" and self.values.get("illum") in (0, 1) and not any(
             r.keyword in self.values for r in workflow_rows("specular"))
@@ -100,6 +112,9 @@ class Author:
         for inp, value_row, tex_row, specials in export_plan(self.workflow):
             if inp == "metallic":
                 self.use_specular_workflow()
+                if self.blender_metallic:
+                    self.blender_texture("refl", "metallic")
+                    continue
             given = (value_row is not None and value_row.keyword in values) or (tex_row is not None and
                                                                                  tex_row.keyword in values)
             if inp == "specularColor" and self.no_highlight:
@@ -141,9 +156,23 @@ class Author:
             a.default = self.Gf.Vec3f(*value) if colour else f32(value)
         return True
 
+    def blender_texture(self, key: str, inp: str) -> bool:
+        """Blender's convention: ``map_Ns`` is a roughness texture, ``refl`` a metallic one, each
+        read from the channel ``-imfchan`` names (packed glTF-style images), else red."""
+        tmap = self.values.get(key)
+        if tmap is None:
+            return False
+        chan = {"g": "g", "b": "b", "m": "a"}.get(tmap.options.get("imfchan"), "r")
+        tex = self.texture(key, tmap, "raw", chan, prim=f"{inp}Texture")
+        if tex is not None:
+            self.connect(self.attr(self.shader, f"inputs:{inp}", self.T.Float), tex)
+        return tex is not None
+
     def roughness_from_ns(self):
         get = self.values.get
         ns, ks = get("Ns"), rgb(get("Ks"))
+        if self.blender and self.blender_texture("map_Ns", "roughness"):
+            return  # (Ns, which Blender wrote from the same roughness, is kept)
         rough_tex = self.baked_roughness(get("map_Ns"), ns, ks)
         if rough_tex is None and ns is not None:
             self.used.add("Ns")  # (baked into a texture, Ns is kept: it comes back beside its map_Ns)
@@ -154,7 +183,8 @@ class Author:
             else:
                 a.default = roughness_from_ns(ns, self.roughness, ks or (1.0, 1.0, 1.0))
                 back = ns_from_roughness(f32(a.default), self.roughness, ks or (1.0, 1.0, 1.0))
-                if round7(back) != round7(float(ns)):  # the formula's inverse in float32 does not give Ns back
+                # USD -> MTL inverts by its own --roughness: Ns as it was, where that may not give it back
+                if round7(back) != round7(float(ns)) or self.roughness != "beckmann":
                     self.kept.update(Ns_value=float(ns), roughness_value=f32(a.default))
 
     def opacity(self):
@@ -211,13 +241,15 @@ class Author:
                 self.keep_text(key + "_written", lines[key].text)
                 kept[key + "_asset"] = asset
                 self.keep_file(key)
+        if self.blender:
+            kept["convention"] = "blender"  # (USD -> MTL says so in the header, so the MTL reads the same)
         unknown = [display_text(ln.text and f"{ln.keyword} {ln.text}" or ln.keyword)
                    for ln in self.mat.unknown_statements()]
         if unknown:
             kept["unknown"] = unknown
         self.m.customData = {"mtlstudio": usd_values(kept)}
         self.report.kept[display_text(self.mat.name)] = sorted(
-            k for k in kept if k not in ("mtl_name", "no_highlight")
+            k for k in kept if k not in ("mtl_name", "no_highlight", "convention")
             and not k.endswith(("_file", "_bytes", "_written", "_asset", "_value")))
 
     def keep_text(self, key: str, text: str):
@@ -247,8 +279,8 @@ class Author:
             extra = ["-mm " + " ".join(number_word(x) for x in tmap.option("mm"))]
         elif key == "map_d" and channel in ("a", "r"):
             extra = [f"-imfchan {'m' if channel == 'a' else 'r'}"]
-        elif key in ("bump", "map_Ns"):
-            return False  # (read back as norm / baked)
+        elif key in ("bump", "map_Ns", "refl"):
+            return False  # (read back as norm / baked / Blender's roughness or metallic texture)
         words = text[: len(text) - len(tmap.path)].split()
         want = " ".join(option_words(extra, tmap.option("s"), tmap.option("o"), bool(tmap.option("clamp"))))
         return words == want.split() and text.endswith(tmap.path)
@@ -287,7 +319,8 @@ class Author:
             hit = self.assets[path] = os.path.relpath(staged, self.out_dir).replace(os.sep, "/")
         return hit
 
-    def texture(self, key, tmap, colorspace, channel, *, scale=None, bias=None, factor_key=None, file_path=None):
+    def texture(self, key, tmap, colorspace, channel, *, scale=None, bias=None, factor_key=None, file_path=None,
+                prim=None):
         """A UsdUVTexture for ``tmap`` (or an already baked ``file_path``); its output path, or None."""
         Gf, Sdf, T = self.Gf, self.Sdf, self.T
         if tmap is None:
@@ -306,7 +339,7 @@ class Author:
             scale, replaced = map_factor(scale)
             if replaced:
                 self.warn(f"{factor_key} is 0 0 0 next to {key}: texture scale 1")
-        tex = self.prim(self.m, st.BY_KEYWORD[key].usd.prim, "Shader")
+        tex = self.prim(self.m, prim or st.BY_KEYWORD[key].usd.prim, "Shader")
         self.attr(tex, "info:id", T.Token, "UsdUVTexture", uniform=True)
         asset = self.asset(file_path)
         self.attr(tex, "inputs:file", T.Asset, Sdf.AssetPath(asset))
