@@ -228,7 +228,7 @@ def _batch_report(messages: list[str], failures: list[str], written: list[str], 
 
 def to_usd(inputs, outdir: PathLike, *, format: str = "usda", jobs: int | None = None, force: bool = False,
            roughness: str | None = None, allow_outside: bool = False, textures: str = "reference",
-           errors: str = "warn", convention: str = "auto") -> list[str]:
+           errors: str = "warn", convention: str = "auto", scheduler: str | None = None) -> list[str]:
     """Convert MTL libraries and OBJ assets (files, folders, globs) to USD, as ``mtlstudio convert``
     does: ``outdir/<input stem>.<format>`` for each (usda, usdc or usdz).  USD inputs come back as
     MTL (see ``from_usd``); ``jobs``: processes (default: chosen from the batch).  Returns the paths
@@ -236,13 +236,16 @@ def to_usd(inputs, outdir: PathLike, *, format: str = "usda", jobs: int | None =
     ``errors="raise"``.  ``textures="copy"`` copies the textures into ``outdir/<stem>_textures/``
     so that ``outdir`` can be moved on its own (``"reference"``: named where they lie).
     ``convention``: how the maps are meant, ``"spec"``, ``"blender"`` or ``"auto"`` (the file's
-    header); ``roughness``: the Ns formula (None: beckmann, blender's for a Blender file)."""
+    header); ``roughness``: the Ns formula (None: beckmann, blender's for a Blender file).
+    ``scheduler``: run on a Dask cluster (``"tcp://host:8786"``, or ``"local:N"`` for N local
+    worker processes; needs ``mtlstudio[distributed]``), as ``--scheduler`` does."""
     return _to_usd(inputs, outdir, format=format, jobs=jobs, force=force, roughness=roughness,
-                   allow_outside=allow_outside, textures=textures, errors=errors, convention=convention)
+                   allow_outside=allow_outside, textures=textures, errors=errors, convention=convention,
+                   scheduler=scheduler)
 
 
 def _to_usd(inputs, outdir, *, format="usda", jobs=None, force=False, roughness=None, allow_outside=False,
-            textures="reference", errors="warn", convention="auto") -> list[str]:
+            textures="reference", errors="warn", convention="auto", scheduler=None) -> list[str]:
     from mtlstudio.batch import convert
     from mtlstudio.batch.inputs import expand_inputs
 
@@ -259,7 +262,12 @@ def _to_usd(inputs, outdir, *, format="usda", jobs=None, force=False, roughness=
     os.makedirs(outdir, exist_ok=True)
     tasks, problems, notes = convert.plan(files, outdir, fmt=format, force=force, roughness=roughness,
                                           allow_outside=allow_outside, textures=textures, convention=convention)
-    results = convert.run(tasks, jobs or convert.default_jobs([t.source for t in tasks]))
+    from mtlstudio.batch.cluster import ClusterError
+
+    try:
+        results = convert.run(tasks, jobs or convert.default_jobs([t.source for t in tasks]), scheduler=scheduler)
+    except ClusterError as e:
+        raise MtlstudioError(str(e)) from None
     messages = notes + [m for r in results if r.ok for m in r.messages]
     failures = [f"{display_text(m)}: error: no such file, folder or match" for m in missing] + problems + \
         [m for r in results if not r.ok for m in r.messages if ": error: " in m]
@@ -267,7 +275,7 @@ def _to_usd(inputs, outdir, *, format="usda", jobs=None, force=False, roughness=
 
 
 def from_usd(inputs, outdir: PathLike, *, roughness: str = "beckmann", force: bool = False, jobs: int | None = None,
-             errors: str = "warn") -> list[str]:
+             errors: str = "warn", scheduler: str | None = None) -> list[str]:
     """UsdPreviewSurface materials of USD files (usda, usdc, usdz) back to MTL libraries:
     ``outdir/<input stem>.mtl`` for each.  Returns the MTL paths written."""
     from mtlstudio.batch.convert import is_usd
@@ -276,15 +284,16 @@ def from_usd(inputs, outdir: PathLike, *, roughness: str = "beckmann", force: bo
     not_usd = [p for p in paths if not is_usd(p)]
     if not_usd:
         raise MtlstudioError(f"not a USD file: {', '.join(not_usd)} (to_usd converts MTL and OBJ)")
-    return _to_usd(paths, outdir, roughness=roughness, force=force, jobs=jobs, errors=errors)
+    return _to_usd(paths, outdir, roughness=roughness, force=force, jobs=jobs, errors=errors, scheduler=scheduler)
 
 
 def thumbnails(inputs, outdir: PathLike, *, size: int = 256, sheet: bool = False, mesh: str = "sphere",
                format: str = "png", lights: Iterable = (), ambient=None, msaa: int = 1, jobs: int | None = None,
-               allow_outside: bool = False, errors: str = "warn") -> list[str]:
+               allow_outside: bool = False, errors: str = "warn", scheduler: str | None = None) -> list[str]:
     """Thumbnails as ``mtlstudio thumbs`` makes them: ``outdir/<library>/<material>.<format>`` for
     each material of an MTL, ``outdir/<model>.<format>`` for each OBJ, and with ``sheet`` a contact
-    sheet ``outdir/<library>.<format>``.  Returns the paths written (images, then sheets)."""
+    sheet ``outdir/<library>.<format>``.  Returns the paths written (images, then sheets).
+    ``scheduler``: run on a Dask cluster, as for ``to_usd``."""
     import io
 
     from mtlstudio.batch.jobs import Options
@@ -302,7 +311,13 @@ def thumbnails(inputs, outdir: PathLike, *, size: int = 256, sheet: bool = False
                    allow_outside=allow_outside)
     written: list[str] = []
     err = io.StringIO()
-    run_batch(_paths(inputs), os.fspath(outdir), opts, jobs, out=io.StringIO(), err=err, written=written)
+    from mtlstudio.batch.cluster import ClusterError
+
+    try:
+        run_batch(_paths(inputs), os.fspath(outdir), opts, jobs, out=io.StringIO(), err=err, written=written,
+                  scheduler=scheduler)
+    except ClusterError as e:
+        raise MtlstudioError(str(e)) from None
     lines = [ln for ln in err.getvalue().splitlines() if ln.strip()]
     failures = [ln for ln in lines if ": error: " in ln]
     return _batch_report([ln for ln in lines if ln not in failures], failures, written, errors, 1)

@@ -76,6 +76,19 @@ def atomic_output(path: str, *, suffix: str | None = None) -> Iterator[str]:
             os.unlink(tmp)
 
 
+def remove_leftovers(outputs) -> None:
+    """The temporary files and staging folders that writes of these outputs left beside them
+    (``.<name>.*``: ``atomic_output`` and usdz staging), when a writer was stopped (Ctrl-C, a
+    killed worker) before its own clean-up ran.  Call it only once nothing writes them any more."""
+    import glob
+    import shutil
+
+    for out in outputs:
+        folder = os.path.dirname(os.path.abspath(out))
+        for left in glob.glob(os.path.join(glob.escape(folder), glob.escape("." + os.path.basename(out)) + ".*")):
+            shutil.rmtree(left, ignore_errors=True) if os.path.isdir(left) else os.unlink(left)
+
+
 def _keep_owner(path: str, tmp: str) -> None:
     """The new file gets the owner and group of the one it replaces, where this process may (root
     editing another user's file leaves it theirs)."""

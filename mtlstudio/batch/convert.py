@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from mtlstudio.fileio import next_free, safe_name
+from mtlstudio.fileio import next_free, remove_leftovers, safe_name
 from mtlstudio.mtl.document import display_text
 
 USD_EXTENSIONS = (".usd", ".usda", ".usdc", ".usdz")
@@ -165,26 +165,35 @@ def _scratch_prefix(out: str) -> str:
     return "." + os.path.basename(out) + ".staging-"
 
 
-def _remove_scratch(tasks: list[Task]) -> None:
-    """After an interrupted batch: the staging folders and temporary files its outputs left, if a
-    worker was stopped before its own clean-up ran."""
-    import glob
-    import shutil
-
-    for t in tasks:
-        folder = os.path.dirname(os.path.abspath(t.out))
-        for left in glob.glob(os.path.join(glob.escape(folder), glob.escape("." + os.path.basename(t.out)) + ".*")):
-            shutil.rmtree(left, ignore_errors=True) if os.path.isdir(left) else os.unlink(left)
-
-
-def run(tasks: list[Task], jobs: int = 1, progress=None) -> list[Result]:
-    """Every task, in order: here, or in ``jobs`` worker processes (never more than the tasks).
-    Interrupted (Ctrl-C), it stops the workers and removes what they left half-written."""
+def run(tasks: list[Task], jobs: int = 1, progress=None, *, scheduler: str | None = None) -> list[Result]:
+    """Every task, in order: here, in ``jobs`` worker processes (never more than the tasks), or on
+    the Dask cluster at ``scheduler`` (``batch.cluster``; raises ``ClusterError``).  Interrupted
+    (Ctrl-C), it stops the workers and removes what they left half-written."""
     try:
+        if scheduler is not None:
+            return _run_on_cluster(tasks, scheduler, progress)
         return _run(tasks, jobs, progress)
     except BaseException:
-        _remove_scratch(tasks)
+        remove_leftovers(t.out for t in tasks)
         raise
+
+
+def _failed(task: Task, message: str) -> Result:
+    return Result(task, False, [f"{display_text(task.source)}: error: {message}"])
+
+
+def _run_on_cluster(tasks: list[Task], scheduler: str, progress) -> list[Result]:
+    from mtlstudio.batch import cluster
+
+    if not tasks:
+        return []
+    with cluster.connect(scheduler) as client:
+        cluster.check_shared(client, [t.source for t in tasks], os.path.dirname(os.path.abspath(tasks[0].out)))
+        results = cluster.run_tasks(client, convert_one, tasks, failed=_failed,
+                                    on_result=None if progress is None else
+                                    lambda r: progress.step(os.path.basename(r.task.out)))
+    remove_leftovers(t.out for t in tasks)  # (what a worker that died mid-write left)
+    return results
 
 
 def _run(tasks: list[Task], jobs: int, progress) -> list[Result]:

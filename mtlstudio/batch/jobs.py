@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -233,6 +234,19 @@ def _finish(job: Job, img, warnings, renderer) -> Result:
 
         remember(job.out, img)
     return Result(job, True, warnings)
+
+
+_CLUSTER_LOCK = threading.Lock()  # one GL context per worker process: its tasks render one at a time
+
+
+def render_asset(item) -> list:
+    """A cluster task (``batch.cluster``): every thumbnail of one input, ``item = (opts, jobs)``,
+    in order; the worker process is set up for ``opts`` on its first such task."""
+    opts, jobs = item
+    with _CLUSTER_LOCK:
+        if _STATE.get("opts") != opts:
+            worker_init(opts)
+        return [run_job(job) for job in jobs]
 
 
 def run_job(job: Job) -> Result:

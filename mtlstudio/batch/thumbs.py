@@ -12,11 +12,12 @@ from __future__ import annotations
 
 import os
 import sys
+from dataclasses import replace
 
 from mtlstudio.batch.inputs import Progress, become_worker, expand_inputs
-from mtlstudio.batch.jobs import Job, Options, Result, run_job, worker_init
+from mtlstudio.batch.jobs import Job, Options, Result, render_asset, run_job, worker_init
 from mtlstudio.batch.sheet import forget_tiles, write_sheet
-from mtlstudio.fileio import next_free, safe_name, unique_names
+from mtlstudio.fileio import next_free, remove_leftovers, safe_name, unique_names
 from mtlstudio.mtl.document import display_text
 
 FORMATS = ("png", "jpg", "exr", "tif")
@@ -177,6 +178,35 @@ def _print_warnings(results: list, err) -> None:
             print(f"{display_text(source)}: warning: {outs[0]}{more}: {w}", file=err)
 
 
+def run_on_cluster(jobs: list, opts: Options, scheduler: str, outdir: str, progress) -> list:
+    """The jobs on a Dask cluster, one task per input file; the results in the jobs' order."""
+    from mtlstudio.batch import cluster
+
+    by_source: dict = {}
+    for i, job in enumerate(jobs):
+        by_source.setdefault(job.source, []).append(i)
+    groups = list(by_source.values())
+    remote = replace(opts, workers=2)  # (several workers per machine: one rasteriser thread each)
+
+    def failed(item, message):
+        return [Result(job, False, error=f"its cluster task failed ({message})") for job in item[1]]
+
+    def arrived(rs):
+        for r in rs:
+            progress.step(os.path.basename(r.job.out))
+
+    with cluster.connect(scheduler) as client:
+        cluster.check_shared(client, list(by_source), outdir)
+        done = cluster.run_tasks(client, render_asset, [(remote, [jobs[i] for i in g]) for g in groups],
+                                 failed=failed, on_result=arrived)
+    remove_leftovers(job.out for job in jobs)  # (what a worker that died mid-write left)
+    results: list = [None] * len(jobs)
+    for g, rs in zip(groups, done):
+        for i, r in zip(g, rs):
+            results[i] = r
+    return results
+
+
 def default_jobs(jobs: list, opts: Options, cores: int | None = None) -> int:
     """The processes for these thumbnails when ``--jobs`` is not given: this process renders while
     the workers start, so a worker pays for itself once its share of the work is about its start
@@ -199,9 +229,10 @@ def default_jobs(jobs: list, opts: Options, cores: int | None = None) -> int:
 
 
 def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *, out=None, err=None,
-              written: list | None = None) -> int:
+              written: list | None = None, scheduler: str | None = None) -> int:
     """Thumbnails of every input; messages go to ``err``, the summary to ``out``; the exit status
-    (1 when an input failed).  ``written``: a list the paths of the written images are added to."""
+    (1 when an input failed).  ``written``: a list the paths of the written images are added to.
+    ``scheduler``: run on that Dask cluster (``batch.cluster``; raises ``ClusterError``)."""
     written = [] if written is None else written
     out = out or sys.stdout
     err = err or sys.stderr
@@ -226,11 +257,14 @@ def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *,
         jobs_n = default_jobs(jobs, opts)
     opts.workers = max(1, min(jobs_n, len(jobs)))  # never more processes than jobs
     interval = sys.getswitchinterval()
-    worker_init(opts)  # this process renders too (and sets what the workers inherit)
-    try:
-        results = run_jobs(jobs, opts, progress)
-    finally:
-        sys.setswitchinterval(interval)  # this process may be the editor's
+    if scheduler is not None and jobs:
+        results = run_on_cluster(jobs, opts, scheduler, outdir, progress)
+    else:
+        worker_init(opts)  # this process renders too (and sets what the workers inherit)
+        try:
+            results = run_jobs(jobs, opts, progress)
+        finally:
+            sys.setswitchinterval(interval)  # this process may be the editor's
     progress.close()
     bad_sources = set()
     _print_warnings(results, err)

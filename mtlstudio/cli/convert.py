@@ -21,6 +21,9 @@ def add_parser(sub):
     c.add_argument("--roughness", choices=ROUGHNESS_MODES, default=None,
                    help="how Ns becomes roughness (default beckmann; blender for a file Blender wrote)")
     add_convention(c)
+    from mtlstudio.batch.cluster import add_option
+
+    add_option(c)
     c.add_argument("--allow-outside", action="store_true", help="use textures outside an MTL's folder")
     c.add_argument("--textures", choices=("reference", "copy"), default="reference",
                    help="reference: the layer names the textures where they lie (default); copy: they are copied "
@@ -63,9 +66,16 @@ def run(args) -> int:
     if args.jobs is not None and args.jobs < 1:
         print(f"mtlstudio convert: error: --jobs must be 1 or more, got {args.jobs}", file=sys.stderr)
         return 2
+    from mtlstudio.batch.cluster import ClusterError, scheduler_address
+
     jobs = args.jobs or convert.default_jobs([t.source for t in tasks])
     progress = Progress(len(tasks))
-    results = convert.run(tasks, jobs, progress)
+    try:
+        results = convert.run(tasks, jobs, progress, scheduler=scheduler_address(args.scheduler))
+    except ClusterError as e:
+        progress.close()
+        print(f"mtlstudio convert: error: {e}", file=sys.stderr)
+        return 1
     progress.close()
     ok = 0
     for res in results:

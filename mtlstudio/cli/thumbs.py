@@ -24,6 +24,9 @@ def add_parser(sub):
     t.add_argument("--msaa", type=int, choices=(1, 2, 4, 8), default=1,
                    help="samples per pixel (default 1; 4 gives smoother edges at about 2.5x the time)")
     t.add_argument("--allow-outside", action="store_true", help="read textures outside an MTL's folder")
+    from mtlstudio.batch.cluster import add_option
+
+    add_option(t)
     return t
 
 
@@ -55,4 +58,11 @@ def run(args) -> int:
     opts = Options(size=args.size, mesh=args.mesh if args.mesh in ("sphere", "cube", "plane")
                    else os.path.abspath(args.mesh), fmt=args.format, sheet=args.sheet, lights=lights,
                    ambient=ambient, msaa=args.msaa, allow_outside=args.allow_outside)
-    return run_batch(args.inputs, args.output, opts, args.jobs)
+    from mtlstudio.batch.cluster import ClusterError, scheduler_address
+
+    scheduler = scheduler_address(args.scheduler)
+    try:
+        return run_batch(args.inputs, args.output, opts, args.jobs, scheduler=scheduler)
+    except ClusterError as e:
+        print(f"mtlstudio thumbs: error: {e}", file=sys.stderr)
+        return 1

@@ -194,7 +194,9 @@ class Author:
         opacity = effective_opacity(self.mat)[0]
         self.used.update(k for k in ("d", "Tr") if k in self.values)
         if get("Tr") is not None:  # USD -> MTL writes d from opacity: Tr as it was, while opacity is unchanged
-            self.kept.update({f"{k}_value": float(plain(get(k))) for k in ("d", "Tr") if get(k) is not None})
+            if get("d") is not None:
+                self.kept["d_value"] = float(get("d").factor)
+            self.kept["Tr_value"] = float(get("Tr"))
             self.kept["opacity_value"] = f32(opacity)
         dmap = get("map_d")
         chan = None

@@ -1,0 +1,133 @@
+"""Batches on a Dask distributed cluster: ``--scheduler ADDRESS`` (or ``MTLSTUDIO_SCHEDULER``).
+
+One Dask task per asset (an input file); results stream back as they finish.  ``local:N`` starts a
+local cluster of N worker processes; any other address is a running scheduler
+(``tcp://host:8786``).  Workers read the inputs and write the outputs themselves, through a file
+system every worker shares: ``check_shared`` asks each worker before the batch starts.  Dask runs a
+dead worker's tasks again elsewhere; every output is written atomically, so none is left half
+written.  Only this module imports dask (from the ``distributed`` extra)."""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+
+INSTALL_HINT = 'pip install "mtlstudio[distributed]"'
+ENVIRONMENT = "MTLSTUDIO_SCHEDULER"
+#: how often a task whose worker raised runs again (a worker that dies is Dask's own business:
+#: its tasks are run elsewhere, up to distributed.scheduler.allowed-failures times)
+RETRIES = 2
+
+
+def _connect_timeout() -> str:
+    """How long to wait for a scheduler (``MTLSTUDIO_SCHEDULER_TIMEOUT`` seconds, default 20)."""
+    try:
+        return f"{max(0.1, float(os.environ.get('MTLSTUDIO_SCHEDULER_TIMEOUT', '20')))}s"
+    except ValueError:
+        return "20s"
+
+
+def add_option(parser) -> None:
+    """``--scheduler``, shared by convert and thumbs."""
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                        help="run the batch on a Dask cluster: a scheduler's address (tcp://host:8786) or "
+                             f"local:N for a local cluster of N worker processes (default: ${ENVIRONMENT}, else "
+                             f"local processes; needs {INSTALL_HINT}); inputs and outputs must be on a file "
+                             "system every worker shares")
+
+
+class ClusterError(Exception):
+    """The cluster cannot run the batch (no dask, no scheduler, a worker without the files)."""
+
+
+def scheduler_address(arg: str | None) -> str | None:
+    """The scheduler to use: the option, else ``MTLSTUDIO_SCHEDULER``, else None (local processes)."""
+    value = arg if arg is not None else os.environ.get(ENVIRONMENT, "")
+    return value.strip() or None
+
+
+def _local_workers(address: str) -> int | None:
+    if not address.startswith("local:"):
+        return None
+    try:
+        n = int(address[len("local:"):])
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise ClusterError(f"--scheduler {address}: local:N needs a number of workers of 1 or more")
+    return n
+
+
+@contextlib.contextmanager
+def connect(address: str):
+    """A ``distributed.Client`` for the address (``local:N`` starts the cluster and stops it after)."""
+    n = _local_workers(address)
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise ClusterError(f"--scheduler needs Dask, which is not installed: {INSTALL_HINT}") from None
+    cluster = None
+    try:
+        if n is not None:
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                   silence_logs=logging.ERROR)
+            client = Client(cluster)
+        else:
+            client = Client(address, timeout=_connect_timeout())
+    except (OSError, TimeoutError, ValueError) as e:
+        if cluster is not None:
+            cluster.close()
+        raise ClusterError(f"--scheduler {address}: cannot reach the scheduler ({e})") from None
+    try:
+        yield client
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _probe(inputs: list[str], outdir: str) -> tuple[list[str], bool]:
+    """On a worker: the inputs it cannot see, and whether it can write the output folder."""
+    return [p for p in inputs if not os.path.exists(p)], os.path.isdir(outdir) and os.access(outdir, os.W_OK)
+
+
+def check_shared(client, inputs: list[str], outdir: str) -> None:
+    """Every worker sees the inputs and can write ``outdir`` (a shared file system), or
+    ``ClusterError`` naming the first worker that does not."""
+    paths = [os.path.abspath(p) for p in inputs]
+    out = os.path.abspath(outdir)
+    if not client.scheduler_info().get("workers"):
+        raise ClusterError("the scheduler has no workers (start some: dask worker ADDRESS)")
+    for worker, (missing, writable) in sorted(client.run(_probe, paths, out).items()):
+        if missing:
+            raise ClusterError(f"worker {worker} does not see {missing[0]}"
+                               + (f" (and {len(missing) - 1} more inputs)" if len(missing) > 1 else "")
+                               + ": inputs and outputs must be on a file system every worker shares "
+                               "(see docs/distributed.md)")
+        if not writable:
+            raise ClusterError(f"worker {worker} cannot write {out}: the output folder must be on a file "
+                               "system every worker shares (see docs/distributed.md)")
+
+
+def run_tasks(client, fn, items: list, *, failed, on_result=None) -> list:
+    """``fn(item)`` for every item on the cluster, one task each; the results in the items' order.
+    A task that raises (after its retries) gives ``failed(item, message)``; ``on_result(result)``
+    is called as each one arrives (a progress bar)."""
+    from distributed import as_completed
+
+    if not items:
+        return []
+    futures = client.map(fn, items, pure=False, retries=RETRIES)
+    where = {f.key: i for i, f in enumerate(futures)}
+    results: list = [None] * len(items)
+    for fut in as_completed(futures):
+        i = where[fut.key]
+        try:
+            res = fut.result()
+        except Exception as e:  # the task raised on every try, or its workers kept dying
+            res = failed(items[i], f"{type(e).__name__}: {e}".strip() if str(e) else type(e).__name__)
+        results[i] = res
+        if on_result is not None:
+            on_result(res)
+    return results
