@@ -115,8 +115,12 @@ def convert_one(task: Task) -> Result:
     """Convert one input (here or in a worker process)."""
     if is_usd(task.source):
         return _from_usd(task)
-    from mtlstudio.geometry.obj import ObjError
     from mtlstudio.usd.package import package_usdz, validate
+
+    if task.source.lower().endswith(".obj"):
+        from mtlstudio.geometry.obj_model import ObjError  # (numpy: not for a library alone)
+    else:
+        ObjError = ()  # noqa: N806 - an except clause that catches nothing
 
     where = display_text(task.source)
     write, errors, failed = _writer(task)

@@ -13,8 +13,6 @@ import math
 import os
 import re
 
-import numpy as np
-
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
 from mtlstudio.mtl.semantics import luminance
@@ -114,7 +112,9 @@ def _roughness(ns, mode, lum, sqrt, minimum, clip01):
 def roughness_from_ns(ns, mode: str = "beckmann", ks=(1.0, 1.0, 1.0)):
     """UsdPreviewSurface roughness for a Phong exponent (a number, or a numpy array of them):
     ``beckmann`` (2/(Ns+2))^(1/4), ``blender`` 1 - sqrt(Ns/1000), ``adobe`` sqrt(2/(Ns lum(Ks)+2))."""
-    if isinstance(ns, np.ndarray):
+    if hasattr(ns, "shape"):  # a numpy array (numpy is imported only where arrays are used)
+        import numpy as np
+
         return _roughness(np.maximum(ns, 0.0), mode, luminance(ks), np.sqrt, np.minimum,
                           lambda r: np.clip(r, 0.0, 1.0))
     return float(_roughness(max(float(ns), 0.0), mode, luminance(ks), math.sqrt, min,

@@ -13,12 +13,10 @@ import os
 import shutil
 
 from mtlstudio.fileio import next_free
-from mtlstudio.images import channel_count, convert_to_png
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
 from mtlstudio.mtl.semantics import convention as convention_of
 from mtlstudio.mtl.semantics import effective_opacity, map_factor
-from mtlstudio.usd import bake
 from mtlstudio.usd.mapping import (FLT_MAX, USDZ_IMAGE_FORMATS, export_plan, f32, file_ident, keep_bytes,
                                    metallic_workflow, ns_from_roughness, number_word, numbers, option_words,
                                    plain, rgb, round7, roughness_from_ns, stem, usd_values, workflow_rows)
@@ -309,6 +307,8 @@ class Author:
                 self.staged_stems.add(name.lower())
                 staged = os.path.join(folder, name + ext)
                 if convert:
+                    from mtlstudio.images import convert_to_png
+
                     convert_to_png(path, staged)
                     self.report.warnings.append(f"texture '{display_text(os.path.basename(path))}' converted to PNG "
                                                 f"({'for the usdz package' if self.usdz else 'USD readers take PNG'})")
@@ -347,6 +347,8 @@ class Author:
         self.attr(tex, "inputs:file", T.Asset, Sdf.AssetPath(asset))
         self.used.add(key)
         if channel == "auto":
+            from mtlstudio.images import channel_count
+
             channel = "a" if channel_count(file_path) in (2, 4) else "r"
         self.connected[key] = (asset, baked, channel)
         self.attr(tex, "inputs:sourceColorSpace", T.Token, colorspace)
@@ -386,6 +388,8 @@ class Author:
         r = self.resolver.resolve(tmap.path)
         if not r.found:
             return self.texture("map_Ns", tmap, "raw", "r")  # reports the missing file
+        from mtlstudio.usd import bake
+
         out = self.bake("map_Ns", tmap, "roughness", lambda target: bake.bake_roughness(
             r.path, target, ns, ks, self.roughness, tmap.options.get("imfchan")))
         return None if out is None else self.texture("map_Ns", tmap, "raw", "r", file_path=out)
@@ -394,6 +398,8 @@ class Author:
         """A texture baked next to the output (``OUTDIR/<stem>_<material>_<what>.png``): written by
         ``write(target)``; an existing one is replaced only with ``force``; a texture that cannot be
         read is a warning, and the map is kept in customData."""
+        from mtlstudio.usd import bake
+
         target = bake.baked_name(self.out_name, self.mat.name, what)
         if os.path.exists(target) and not self.force:
             raise FileExistsError(17, f"{target} exists (a texture baked for another conversion; use --force "
@@ -420,6 +426,8 @@ class Author:
         path = None
         if r.found and key == "bump" and os.path.getsize(r.path) > 0:
             try:
+                from mtlstudio.usd import bake
+
                 kind, note = bake.bump_kind(r.path)
             except OSError:
                 kind, note = "height", None  # (bake says it cannot read the file, and keeps the map)
