@@ -1,23 +1,27 @@
-"""MTL/OBJ -> USD speed, against Blender 5 as a Python module, in the same run.
+"""MTL/OBJ -> USD speed against Blender 5.0.1 (``bpy``), in the same run, alternating (ABAB) with the
+same best-of-N for both.  Three ratios (issue "batches at studio scale"):
 
-* Every corpus OBJ (geometry and its materials) and a generated 10,000-material library.
-* mtlstudio: ``usd.export.convert_obj`` / ``convert_document`` in-process.
-* Blender: ``bpy.ops.wm.obj_import`` then ``bpy.ops.wm.usd_export``, in-process in a Python that has
-  ``bpy`` (``pip install bpy``; it pins its own numpy, so give it a venv of its own and pass
-  ``--blender-python PATH/bin/python``).  The library goes to Blender as an OBJ with one triangle
-  per material (Blender imports materials only with geometry).
-Goal (issue 4): at least 3x faster than Blender per asset.  The "USD write" column is how long
-usd-core alone takes to write our finished layer (already in memory) to disk: a floor under any
-converter that writes through usd-core; where it exceeds a third of Blender's time, 3x cannot be had.
+1. **Whole process, one asset**: ``mtlstudio convert X.obj`` against a Python that imports bpy and
+   converts X, each timed from outside; beside it the time of ``python -c "from pxr import Usd,
+   UsdShade, Sdf"`` (goal: a small conversion within 1.5x of that import).
+2. **In-process, per asset**: ``batch.convert.convert_one`` (parse, author, write, validate)
+   against Blender's ``wm.obj_import`` + ``wm.usd_export`` in a Blender process kept running
+   (``blender_convert.py serve``), one of ours then one of theirs (goal: >= 1.5x on every asset).
+3. **A batch, whole process, default flags**: ``mtlstudio convert`` of ``--copies`` copies of every
+   corpus asset against Blender converting the same assets in one process (goal: >= 4x).
+   Also the default ``--jobs`` against ``--jobs 1`` (issue 10: the default is never slower).
 
-Run: ``python benchmarks/bench_convert.py --blender-python /tmp/bpyvenv/bin/python [--materials 10000]``
+Blender needs a venv of its own (it pins its own numpy): ``python -m venv /tmp/bpy && /tmp/bpy/bin/pip
+install bpy==5.0.1``; pass ``--blender-python /tmp/bpy/bin/python``.  Without it only our side runs.
+The corpus is ``../shared/corpus`` (or ``--corpus`` / ``$MTLSTUDIO_CORPUS``); without it this fails.
+
+Run: ``python benchmarks/bench_convert.py --blender-python /tmp/bpy/bin/python [--repeat 3]``
 """
 
 from __future__ import annotations
 
 import argparse
 import glob
-import json
 import os
 import shutil
 import subprocess
@@ -28,128 +32,169 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-from mtlstudio import parse  # noqa: E402
-from mtlstudio.usd.export import convert_document, convert_obj  # noqa: E402
+from mtlstudio.batch.convert import Task, convert_one  # noqa: E402
+
+BLENDER_SCRIPT = os.path.join(ROOT, "benchmarks", "blender_convert.py")
 
 
-def library(n: int, folder: str) -> tuple[str, str]:
-    mtl = os.path.join(folder, "lib.mtl")
-    obj = os.path.join(folder, "lib.obj")
-    with open(mtl, "w") as f:
+def library_obj(n: int, folder: str) -> str:
+    """A generated asset: n materials, one triangle each."""
+    with open(os.path.join(folder, "lib.mtl"), "w") as f:
         for i in range(n):
-            f.write(f"newmtl m{i:05d}\nKa 0.1 0.1 0.1\nKd {i % 7 / 7:.3f} 0.5 0.2\nKs 0.5 0.5 0.5\nNs {10 + i % 500}\n"
-                    f"d 1\nillum 2\n\n")
+            f.write(f"newmtl m{i:05d}\nKa 0.1 0.1 0.1\nKd {i % 7 / 7:.3f} 0.5 0.2\nKs 0.5 0.5 0.5\n"
+                    f"Ns {10 + i % 500}\nd 1\nillum 2\n\n")
+    obj = os.path.join(folder, "lib.obj")
     with open(obj, "w") as f:
         f.write("mtllib lib.mtl\n")
         for i in range(n):
             f.write(f"v {i} 0 0\nv {i} 1 0\nv {i} 0 1\nusemtl m{i:05d}\nf -3 -2 -1\n")
-    return mtl, obj
+    return obj
 
 
-def usd_write_time(done: str, tmp: str, fmt: str, repeat: int) -> float:
-    """How long USD alone takes to write the finished layer (already in memory) to a file of this
-    format: a floor under any converter that writes through usd-core, whatever it does before."""
-    from pxr import Sdf
+def timed(cmd: list[str]) -> float:
+    t = time.perf_counter()
+    subprocess.run(cmd, capture_output=True, check=True)
+    return time.perf_counter() - t
 
-    layer = Sdf.Layer.FindOrOpen(done)
-    ts = []
+
+class Blender:
+    """A Blender process kept running, converting one asset per request."""
+
+    def __init__(self, python: str):
+        self.p = subprocess.Popen([python, BLENDER_SCRIPT, "serve"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                  stderr=subprocess.DEVNULL, text=True)
+        while self.p.stdout.readline().strip() != "ready":
+            if self.p.poll() is not None:
+                sys.exit("bench_convert: error: the Blender process did not start (is bpy installed there?)")
+
+    def convert(self, obj: str, out: str) -> float:
+        self.p.stdin.write(f"{obj}\t{out}\n")
+        self.p.stdin.flush()
+        while True:  # (Blender prints warnings of its own on standard output)
+            line = self.p.stdout.readline()
+            if not line:
+                sys.exit("bench_convert: error: the Blender process stopped")
+            if line.startswith("seconds "):
+                return float(line.split()[1])
+
+    def close(self):
+        self.p.stdin.close()
+        self.p.wait()
+
+
+def ours_in_process(obj: str, out: str, fmt: str) -> float:
+    t = time.perf_counter()
+    r = convert_one(Task(obj, out, fmt, force=True))
+    dt = time.perf_counter() - t
+    assert r.ok, r.messages
+    return dt
+
+
+def in_process(objs: list[str], blender: Blender | None, tmp: str, fmt: str, repeat: int) -> None:
+    best = {o: [float("inf"), float("inf")] for o in objs}
     for _ in range(repeat):
-        t = time.perf_counter()
-        layer.Export(os.path.join(tmp, f"floor.{fmt}"))
-        ts.append(time.perf_counter() - t)
-    return min(ts)
+        for o in objs:  # ABAB: one of ours, one of Blender's, asset by asset
+            best[o][0] = min(best[o][0], ours_in_process(o, os.path.join(tmp, f"ours.{fmt}"), fmt))
+            if blender is not None:
+                best[o][1] = min(best[o][1], blender.convert(o, os.path.join(tmp, f"theirs.{fmt}")))
+    print(f"\n2. in-process, per asset, to {fmt}, best of {repeat} (alternating; ours includes validation):")
+    print(f"{'asset':34s} {'mtlstudio ms':>12s} {'Blender ms':>11s} {'speed-up':>9s}")
+    worst = None
+    for o in objs:
+        a, b = best[o][0] * 1e3, best[o][1] * 1e3
+        name = os.path.basename(o) if not o.endswith("lib.obj") else "generated library (one OBJ)"
+        if blender is not None:
+            worst = min(worst or 1e9, b / a)
+            print(f"{name:34s} {a:12.1f} {b:11.1f} {b / a:8.2f}x")
+        else:
+            print(f"{name:34s} {a:12.1f}")
+    if worst is not None:
+        print(f"worst in-process speed-up {worst:.2f}x (goal >= 1.5x: {'met' if worst >= 1.5 else 'NOT met'})")
 
 
-def batch_default_vs_one(corpus: str, copies: int, repeat: int, fmt: str) -> None:
-    """A batch of the corpus assets (``copies`` of each), whole process, ``mtlstudio convert`` with
-    the default ``--jobs`` against ``--jobs 1`` and ``--jobs 2``, alternating, best of ``repeat``:
-    the default must never be slower than one process."""
-    objs = sorted(glob.glob(os.path.join(corpus, "**", "*.obj"), recursive=True))
-    with tempfile.TemporaryDirectory() as tmp:
-        inputs = []
-        for k in range(copies):
-            for path in objs:
-                folder = os.path.join(tmp, f"copy{k}", os.path.basename(os.path.dirname(path)))
-                if not os.path.isdir(folder):
-                    shutil.copytree(os.path.dirname(path), folder)
-                inputs.append(os.path.join(folder, os.path.basename(path)))
-        variants = {"default": [], "--jobs 1": ["--jobs", "1"], "--jobs 2": ["--jobs", "2"]}
-        best = {v: float("inf") for v in variants}
+def whole_process(objs: list[str], blender_py: str | None, tmp: str, fmt: str, repeat: int) -> None:
+    me = [sys.executable, "-m", "mtlstudio", "convert"]
+    imp = min(timed([sys.executable, "-c", "from pxr import Usd, UsdShade, Sdf"]) for _ in range(repeat))
+    print(f"\n1. whole process, one asset, to {fmt}, best of {repeat} (alternating); "
+          f"`from pxr import Usd, UsdShade, Sdf` alone: {imp * 1e3:.0f} ms")
+    print(f"{'asset':34s} {'mtlstudio ms':>12s} {'Blender ms':>11s} {'speed-up':>9s} {'/ pxr import':>12s}")
+    worst, small = None, None
+    for o in objs:
+        a = b = float("inf")
         for _ in range(repeat):
-            for name, flags in variants.items():
-                out = os.path.join(tmp, "out")
-                shutil.rmtree(out, ignore_errors=True)
-                t = time.perf_counter()
-                subprocess.run([sys.executable, "-m", "mtlstudio", "convert", *inputs, "-o", out, "--format", fmt,
-                                *flags], capture_output=True, check=True)
-                best[name] = min(best[name], time.perf_counter() - t)
-    print(f"batch of {len(inputs)} assets to {fmt}, whole process, best of {repeat} (alternating): " +
-          ", ".join(f"{k} {v:.2f} s" for k, v in best.items()))
+            out = os.path.join(tmp, "whole")
+            shutil.rmtree(out, ignore_errors=True)
+            a = min(a, timed(me + [o, "-o", out, "--format", fmt, "--force"]))
+            if blender_py:
+                os.makedirs(out, exist_ok=True)
+                b = min(b, timed([blender_py, BLENDER_SCRIPT, "batch", out, fmt, o]))
+        small = a if small is None else min(small, a)
+        line = f"{os.path.basename(o):34s} {a * 1e3:12.0f}"
+        if blender_py:
+            worst = min(worst or 1e9, b / a)
+            line += f" {b * 1e3:11.0f} {b / a:8.2f}x"
+        else:
+            line += " " * 21
+        print(line + f" {a / imp:11.2f}x")
+    print(f"smallest conversion / pxr import: {small / imp:.2f}x (goal <= 1.5x: "
+          f"{'met' if small / imp <= 1.5 else 'NOT met'})"
+          + (f"; worst whole-process speed-up {worst:.2f}x" if worst is not None else ""))
+
+
+def batch(objs: list[str], blender_py: str | None, tmp: str, fmt: str, repeat: int, copies: int) -> None:
+    inputs = []
+    for k in range(copies):
+        for path in objs:
+            folder = os.path.join(tmp, f"copy{k}", os.path.basename(os.path.dirname(path)))
+            if not os.path.isdir(folder):
+                shutil.copytree(os.path.dirname(path), folder)
+            inputs.append(os.path.join(folder, os.path.basename(path)))
+    me = [sys.executable, "-m", "mtlstudio", "convert", *inputs, "--format", fmt]
+    variants = {"default": [], "--jobs 1": ["--jobs", "1"]}
+    best = {v: float("inf") for v in [*variants, "Blender"]}
+    out = os.path.join(tmp, "batch")
+    for _ in range(repeat):
+        for name, flags in variants.items():
+            shutil.rmtree(out, ignore_errors=True)
+            best[name] = min(best[name], timed(me + ["-o", out, *flags]))
+        if blender_py:
+            shutil.rmtree(out, ignore_errors=True)
+            os.makedirs(out)
+            best["Blender"] = min(best["Blender"], timed([blender_py, BLENDER_SCRIPT, "batch", out, fmt, *inputs]))
+    print(f"\n3. a batch of {len(inputs)} assets to {fmt}, whole process, best of {repeat} (alternating): "
+          + ", ".join(f"{k} {v:.2f} s" for k, v in best.items() if v < float("inf")))
     ratio = best["default"] / best["--jobs 1"]
     print(f"default / --jobs 1: {ratio:.2f}x (goal <= 1: {'met' if ratio <= 1.05 else 'NOT met'}, 5% noise allowed)")
+    if blender_py:
+        r = best["Blender"] / best["default"]
+        print(f"Blender / mtlstudio (default flags): {r:.2f}x (goal >= 4x: {'met' if r >= 4 else 'NOT met'})")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--corpus", default=os.path.join(os.path.dirname(ROOT), "shared", "corpus"))
-    ap.add_argument("--materials", type=int, default=10_000)
-    ap.add_argument("--blender-python", default=None, help="a python with bpy (default: skip Blender)")
-    ap.add_argument("--repeat", type=int, default=3, help="runs per asset, both tools: the best is kept")
+    ap.add_argument("--corpus", default=os.environ.get("MTLSTUDIO_CORPUS",
+                                                       os.path.join(os.path.dirname(ROOT), "shared", "corpus")))
+    ap.add_argument("--materials", type=int, default=2000, help="materials of the generated asset (default 2000)")
+    ap.add_argument("--blender-python", default=None, help="a python with bpy (default: only our side runs)")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per measurement, both tools: the best is kept")
     ap.add_argument("--format", choices=("usdc", "usda"), default="usdc", help="the output of both tools")
-    ap.add_argument("--copies", type=int, default=4, help="copies of each corpus asset in the batch measurement")
+    ap.add_argument("--copies", type=int, default=5, help="copies of each corpus asset in the batch (default 5)")
     args = ap.parse_args()
     objs = sorted(glob.glob(os.path.join(args.corpus, "**", "*.obj"), recursive=True))
     if not objs:
-        sys.exit(f"no OBJ files under {args.corpus}: give --corpus (the shared corpus is ../shared/corpus)")
-    batch_default_vs_one(args.corpus, args.copies, args.repeat, args.format)
+        sys.exit(f"bench_convert: error: no OBJ files under {args.corpus}: give --corpus (the shared corpus is "
+                 "../shared/corpus)")
+    if args.blender_python and not os.path.exists(args.blender_python):
+        sys.exit(f"bench_convert: error: --blender-python {args.blender_python} does not exist")
     with tempfile.TemporaryDirectory() as tmp:
-        mtl, lib_obj = library(args.materials, tmp)
-        ours, floor = {}, {}
-        for path in objs:
-            ts = []
-            for _ in range(args.repeat):
-                t = time.perf_counter()
-                convert_obj(path, os.path.join(tmp, f"ours.{args.format}"))
-                ts.append(time.perf_counter() - t)
-            ours[path] = min(ts)
-            floor[path] = usd_write_time(os.path.join(tmp, f"ours.{args.format}"), tmp, args.format, args.repeat)
-        t = time.perf_counter()
-        convert_document(parse(open(mtl, "rb").read()), mtl, os.path.join(tmp, f"lib.{args.format}"))
-        ours["library"] = time.perf_counter() - t
-        t = time.perf_counter()
-        convert_obj(lib_obj, os.path.join(tmp, f"libobj.{args.format}"))
-        ours["library as OBJ"] = time.perf_counter() - t
-        theirs = None
-        if args.blender_python:
-            out = subprocess.run([args.blender_python, os.path.join(ROOT, "benchmarks", "blender_convert.py"), tmp,
-                                  args.format, str(args.repeat), *objs, lib_obj], capture_output=True, text=True)
-            line = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
-            if out.returncode != 0 or not line:
-                print("Blender run failed:", out.stderr[-2000:])
-            else:
-                theirs = json.loads(line[-1])
-                theirs["library as OBJ"] = theirs.pop(lib_obj)
-    print(f"to {args.format}, best of {args.repeat}, in-process:")
-    print(f"{'asset':32s} {'mtlstudio ms':>12s} {'Blender ms':>11s} {'speed-up':>9s} {'USD write ms':>13s} "
-          f"{'Blender / 3':>11s}")
-    worst, impossible = None, []
-    for key in objs + ["library as OBJ", "library"]:
-        o = ours[key] * 1e3
-        name = os.path.basename(key) if key in objs else f"{key} ({args.materials} materials)"
-        w = f"{floor[key] * 1e3:13.2f}" if key in floor else " " * 13
-        if theirs and key in theirs:
-            b = theirs[key] * 1e3
-            worst = min(worst or 1e9, b / o)
-            if key in floor and floor[key] * 1e3 > b / 3:
-                impossible.append(name)
-            print(f"{name:32s} {o:12.1f} {b:11.1f} {b / o:8.1f}x {w} {b / 3:11.2f}")
-        else:
-            print(f"{name:32s} {o:12.1f} {'':11s} {'':9s} {w}")
-    if worst is not None:
-        print(f"worst speed-up {worst:.1f}x (goal >= 3x: {'met' if worst >= 3 else 'NOT met'})")
-    if impossible:
-        print("USD's own write of the finished layer takes longer than a third of Blender's whole conversion "
-              f"for: {', '.join(impossible)} (3x is out of reach there for any converter writing through usd-core)")
+        whole_process(objs, args.blender_python, tmp, args.format, args.repeat)
+        blender = Blender(args.blender_python) if args.blender_python else None
+        try:
+            in_process(objs + [library_obj(args.materials, tmp)], blender, tmp, args.format, args.repeat)
+        finally:
+            if blender is not None:
+                blender.close()
+        batch(objs, args.blender_python, tmp, args.format, args.repeat, args.copies)
 
 
 if __name__ == "__main__":

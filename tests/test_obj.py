@@ -25,7 +25,7 @@ NEEDS_NATIVE = pytest.mark.skipif(not obj.NATIVE, reason="the native OBJ scanner
 
 def same(a, b):
     assert [p.material for p in a.parts] == [p.material for p in b.parts]
-    assert a.mtllibs == b.mtllibs and a.objects == b.objects
+    assert a.mtllibs == b.mtllibs and a.objects == b.objects and a.kinds == b.kinds
     for pa, pb in zip(a.parts, b.parts):
         assert np.array_equal(pa.positions, pb.positions)
         assert (pa.uvs is None) == (pb.uvs is None) and (pa.uvs is None or np.array_equal(pa.uvs, pb.uvs))

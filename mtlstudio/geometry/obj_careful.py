@@ -33,6 +33,7 @@ def parse_careful(data: bytes) -> ObjModel:
     mtllibs: list[str] = []
     warnings: list[tuple[int, str]] = []
     objects: list[str] = []
+    kinds: list[str] = []
     # material -> (pos idx, uv idx, normal idx) corner lists
     corners: dict = {}
     groups: dict = {}
@@ -92,13 +93,14 @@ def parse_careful(data: bytes) -> ObjModel:
             group = rest or None
             if group:
                 objects.append(group)
+                kinds.append(kw)
     vertices = np.asarray(v, np.float64).reshape(-1, 3)
     parts = _parts(order, corners, groups, tri_groups, starts, vertices, vt, vn)
     for part, mat in zip(parts, order):
         part.smoothing = np.asarray(smoothing[mat], np.int64) if s_names else None
     if not parts:
         warnings.append((0, "the OBJ has no faces"))
-    return ObjModel(mtllibs, parts, vertices, warnings, objects)
+    return ObjModel(mtllibs, parts, vertices, warnings, objects, kinds)
 
 
 def _face(rest: str, lineno: int, nv: int, nt: int, nn: int) -> list[list[int]]:

@@ -47,6 +47,7 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
     groups: list = []
     mtllibs: list[str] = []
     objects: list[str] = []
+    kinds: list[str] = []
     mat_rows, mat_ids, grp_rows, grp_ids, s_rows, s_ids = [], [], [], [], [], []
     s_names: dict = {}
     for r, text in state_lines:
@@ -66,6 +67,7 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
         elif kw in ("o", "g"):
             if rest:
                 objects.append(rest)
+                kinds.append(kw)
                 groups.append(rest)
             grp_rows.append(r)
             grp_ids.append(len(groups) - 1 if rest else -1)
@@ -103,4 +105,4 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
                              list(dict.fromkeys(groups[g] for g in gids)), fgrp[sel_t], (kk == 1)[sel_t],
                              None if fsmooth is None else fsmooth[sel_t]))
     warnings = [] if parts else [(0, "the OBJ has no faces")]
-    return ObjModel(mtllibs, parts, v, warnings, objects)
+    return ObjModel(mtllibs, parts, v, warnings, objects, kinds)

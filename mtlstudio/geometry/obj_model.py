@@ -39,6 +39,16 @@ class ObjModel:
     vertices: np.ndarray  # (n, 3): every v of the file
     warnings: list[tuple[int, str]]  # (line, message)
     objects: list[str] = field(default_factory=list)  # o / g names in order
+    kinds: list[str] = field(default_factory=list)  # "o" or "g" for each of ``objects``
+
+    def object_of_group(self) -> list[int]:
+        """For each of ``objects``, the ``o`` it belongs to: itself for an ``o``, the last ``o``
+        above it for a ``g`` (-1: none), so that ``triangle_group`` also says each triangle's object."""
+        out, last = [], -1
+        for i, kind in enumerate(self.kinds):
+            last = i if kind == "o" else last
+            out.append(last)
+        return out
 
 
 class Irregular(Exception):

@@ -1,8 +1,10 @@
-"""OBJ geometry as USD meshes: one Mesh per object / group, its faces in file order per material.
+"""OBJ geometry as USD meshes: one Mesh per OBJ object (``o``), its faces in file order per material.
 
 The polygons and shared points are the file's (quads stay quads, each vertex once per mesh),
 normals and ``st`` face-varying; a mesh with several materials gets a ``GeomSubset`` per material
-(``materialBind`` family), each bound with ``MaterialBindingAPI``.  Every mesh's arrays are
+(``materialBind`` family), each bound with ``MaterialBindingAPI``; a mesh whose faces lie in
+several ``g`` groups gets a ``GeomSubset`` per group (``group`` family), named after it.  Faces
+before any ``o`` make one mesh, ``mesh``.  Every mesh's arrays are
 computed at once with numpy (slices per mesh) and authored through Sdf in one change block (the
 Usd API would notify the stage at every attribute).
 """
@@ -21,7 +23,7 @@ from mtlstudio.usd.mapping import FLT_MAX, identifier
 class MeshArrays:
     """Every mesh's data, concatenated; mesh ``k`` owns the slices its ``*_at`` bounds give."""
 
-    groups: list  # the object / group index of each mesh (-1: none)
+    groups: list  # the object index (into model.objects, an ``o``) of each mesh (-1: none)
     corner_at: np.ndarray  # first corner of each sorted triangle
     face_at: np.ndarray  # first face of each sorted triangle
     starts: list  # first sorted triangle of each mesh
@@ -30,6 +32,7 @@ class MeshArrays:
     counts: np.ndarray  # corners of each face
     indices: np.ndarray  # face-vertex indices (per mesh: into its own points)
     face_part: np.ndarray  # the part (material) of each face
+    face_group: np.ndarray  # the o / g index (into model.objects) of each face, -1: none
     points: np.ndarray  # float32
     normals: np.ndarray  # float32, face-varying
     uvs: np.ndarray  # float32, face-varying
@@ -49,8 +52,10 @@ def mesh_arrays(model, report) -> MeshArrays:
     uv_parts = [p.uvs is not None for p in parts]
     all_uv = np.vstack([p.uvs if p.uvs is not None else np.zeros((len(p.positions), 2)) for p in parts]) \
         if parts else np.zeros((0, 2))
-    order = np.argsort(tri_group, kind="stable")
-    groups, starts = np.unique(tri_group[order], return_index=True)
+    owner = np.asarray(model.object_of_group() + [-1], np.int64)  # (index -1 -> the -1 at the end)
+    tri_obj = owner[tri_group]
+    order = np.argsort(tri_obj, kind="stable")
+    groups, starts = np.unique(tri_obj[order], return_index=True)
     stops = np.r_[starts[1:], len(order)]
     # the OBJ's polygons again, for every mesh at once: a face's fan (0 1 2) (0 2 3) ... gives its
     # first triangle's three corners, then the last corner of each further triangle (a face's
@@ -63,6 +68,7 @@ def mesh_arrays(model, report) -> MeshArrays:
     face_at = np.r_[0, np.cumsum(start)]
     counts_all = (np.bincount(np.cumsum(start) - 1, minlength=int(start.sum())) + 2).astype(np.int32)
     face_part = tri_part[order][start]
+    face_group = tri_group[order][start]
     # shared points per mesh, as in the file: the vertices its faces use, each once, in file order
     nv = max(len(model.vertices), 1)
     mesh_of_corner = np.repeat(np.arange(len(groups)), np.diff(corner_at[np.r_[starts, len(order)]]))
@@ -81,7 +87,7 @@ def mesh_arrays(model, report) -> MeshArrays:
         P, N, UV = (np.clip(a, -FLT_MAX, FLT_MAX) for a in (P, N, UV))
     P32, N32, UV32 = (np.ascontiguousarray(a, np.float32) for a in (P, N, UV))
     return MeshArrays(groups.tolist(), corner_at, face_at, starts.tolist(), stops.tolist(), point_at, counts_all,
-                      fvi_all, face_part, P32, N32, UV32, uv_parts)
+                      fvi_all, face_part, face_group, P32, N32, UV32, uv_parts)
 
 
 class _MeshWriter:
@@ -136,11 +142,21 @@ class _MeshWriter:
         if has_uv:
             self.attr(mesh, "primvars:st", T.TexCoord2fArray, Vt.Vec2fArray.FromNumpy(arr.uvs[c0:c1]),
                       interpolation="faceVarying")
-        self.bind_materials(mesh, M)
+        names: set = set()  # (the subsets' names, both families)
+        self.bind_materials(mesh, M, names)
+        self.group_subsets(mesh, arr.face_group[f0:f1], names)
 
-    def bind_materials(self, mesh, M):
+    def subset(self, mesh, name: str, family: str, faces, names: set):
+        T, Sdf = self.T, self.Sdf
+        sub = Sdf.PrimSpec(mesh, identifier(name, names), Sdf.SpecifierDef, "GeomSubset")
+        self.attr(sub, "elementType", T.Token, "face", uniform=True)
+        self.attr(sub, "familyName", T.Token, family, uniform=True)
+        self.attr(sub, "indices", T.IntArray, self.Vt.IntArray.FromNumpy(np.flatnonzero(faces).astype(np.int32)))
+        return sub
+
+    def bind_materials(self, mesh, M, names: set):
         """One material: bound on the mesh; several: a GeomSubset of its faces for each."""
-        T, Vt, Sdf = self.T, self.Vt, self.Sdf
+        T, Sdf = self.T, self.Sdf
         kinds = list(dict.fromkeys(M.tolist()))
         if len(kinds) == 1:
             m = self.material_of(kinds[0])
@@ -149,16 +165,21 @@ class _MeshWriter:
             return
         self.attr(mesh, "subsetFamily:materialBind:familyType", T.Token, "nonOverlapping", uniform=True)
         mesh.SetInfo("apiSchemas", Sdf.TokenListOp.Create(prependedItems=["MaterialBindingAPI"]))
-        sub_names: set = set()
         for k in kinds:
-            sub = Sdf.PrimSpec(mesh, identifier(self.model.parts[k].material or "unbound", sub_names),
-                               Sdf.SpecifierDef, "GeomSubset")
-            self.attr(sub, "elementType", T.Token, "face", uniform=True)
-            self.attr(sub, "familyName", T.Token, "materialBind", uniform=True)
-            self.attr(sub, "indices", T.IntArray, Vt.IntArray.FromNumpy(np.flatnonzero(M == k).astype(np.int32)))
+            sub = self.subset(mesh, self.model.parts[k].material or "unbound", "materialBind", M == k, names)
             m = self.material_of(k)
             if m is not None:
                 self.bind(sub, m)
+
+    def group_subsets(self, mesh, G, names: set):
+        """The mesh's ``g`` groups, a GeomSubset each (``group`` family), when it has two or more."""
+        objects, kinds = self.model.objects, self.model.kinds
+        groups = [g for g in dict.fromkeys(G.tolist()) if g >= 0 and kinds[g] == "g"]
+        if not groups or (len(groups) == 1 and bool((G == groups[0]).all())):
+            return
+        self.attr(mesh, "subsetFamily:group:familyType", self.T.Token, "nonOverlapping", uniform=True)
+        for g in groups:
+            self.subset(mesh, objects[g], "group", G == g, names)
 
 
 def write_meshes(model, root, paths: dict, report) -> None:

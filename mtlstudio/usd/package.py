@@ -22,14 +22,35 @@ def usd_message(e: Exception) -> str:
     return lines[-1] if lines else type(e).__name__
 
 
+#: validators that look at what mtlstudio writes (no physics, skeletons, lights or media); the
+#: usdz-package ones only for a package
+_PACKAGE_ONLY = ("usdUtilsValidators:UsdzPackageValidator", "usdUtilsValidators:RootPackageValidator",
+                 "usdUtilsValidators:PackageEncapsulationValidator", "usdUtilsValidators:FileExtensionValidator")
+_APPLY = ("usdValidation", "usdGeomValidators", "usdShadeValidators", "usdUtilsValidators")
+_CONTEXTS: dict = {}
+
+
+def _context(package: bool):
+    """The validation context for a layer or a package, made once per process."""
+    ctx = _CONTEXTS.get(package)
+    if ctx is None:
+        from pxr import UsdValidation
+
+        chosen = [v for v in UsdValidation.ValidationRegistry().GetOrLoadAllValidators()
+                  if v.GetMetadata().name.split(":")[0] in _APPLY
+                  and (package or v.GetMetadata().name not in _PACKAGE_ONLY)]
+        ctx = _CONTEXTS[package] = UsdValidation.ValidationContext(chosen)
+    return ctx
+
+
 def validate(path: str) -> list[str]:
-    """usd-core's validators on a USD file: the error messages (none when it is valid)."""
+    """usd-core's validators that apply to what mtlstudio writes (core, geometry, shading, and for
+    a usdz the package rules) on a USD file: the error messages (none when it is valid)."""
     from pxr import Usd, UsdValidation
 
     stage = Usd.Stage.Open(path)
-    ctx = UsdValidation.ValidationContext(UsdValidation.ValidationRegistry().GetOrLoadAllValidators())
     out = []
-    for e in ctx.Validate(stage):
+    for e in _context(path.lower().endswith(".usdz")).Validate(stage):
         if e.GetType() == UsdValidation.ValidationErrorType.Error:
             out.append(e.GetMessage())
     return out
