@@ -4,7 +4,11 @@ Goal (issue 6): 30 fps or more with the sample library.  Runs the real window fo
 (the first 10 are warm-up) and prints the median frame time and fps, once with the sample
 library's first material and once with the split Blinn-Phong | Phong comparison.
 
-Run: ``xvfb-run -a -s "-screen 0 1400x900x24" python benchmarks/bench_editor.py [--frames 120]``
+Idle (issue "the editor, as an artist uses it"): the window left alone for --idle seconds, the CPU
+time of the whole process (llvmpipe's threads included) over the wall time after the first four
+seconds; goal < 15 % of a core.
+
+Run: ``xvfb-run -a -s "-screen 0 1400x900x24" python benchmarks/bench_editor.py [--frames 120] [--idle 10]``
 """
 
 from __future__ import annotations
@@ -41,17 +45,44 @@ def measure(frames: int, split: bool, selected: int, editing: bool) -> float:
 
     app.Editor.after_frame = after
     try:
-        ed = app.run(None, frames=frames)
+        ed = app.run(state.SAMPLE, frames=frames)
     finally:
         app.AppState.open = opened
         app.Editor.after_frame = original_after
     return statistics.median(ed.frame_times[10:])
 
 
+def measure_idle(seconds: float) -> float:
+    """The share of a core the editor uses with nothing happening (after four seconds: the window
+    runs at full rate for three seconds after its last event, the opening)."""
+    import time
+
+    original_after = app.Editor.after_frame
+    marks = {}
+
+    def after(self):
+        now = time.perf_counter(), time.process_time()
+        marks.setdefault("start", now) if now[0] - marks.setdefault("open", now)[0] >= 4.0 else None
+        marks["end"] = now
+        original_after(self)
+
+    app.Editor.after_frame = after
+    try:
+        app.run(state.SAMPLE, seconds=seconds)
+    finally:
+        app.Editor.after_frame = original_after
+    (w0, c0), (w1, c1) = marks["start"], marks["end"]
+    return (c1 - c0) / max(w1 - w0, 1e-9)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=120)
+    ap.add_argument("--idle", type=float, default=14.0, help="seconds left alone for the idle measurement")
     args = ap.parse_args()
+    share = measure_idle(args.idle)
+    print(f"{'idle, ' + str(args.idle) + ' s':38s} {share * 100:6.1f} % of a core "
+          f"(goal < 15 %: {'met' if share < 0.15 else 'NOT met'})")
     for label, split, sel, editing in (("glossy_plastic, idle", False, 1, False),
                                        ("glossy_plastic, dragging Kd", False, 1, True),
                                        ("checker_wood (texture), dragging Kd", False, 3, True),

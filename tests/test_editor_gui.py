@@ -37,7 +37,10 @@ def driven(tmp_path_factory):
 def test_dragging_changes_the_model_and_the_preview_and_compiles_nothing(driven):
     assert driven["selected"] == "glossy_plastic"
     assert driven["ns_after"] > driven["ns_before"]
-    assert driven["kd_after"][0] == pytest.approx(0.9)
+    from mtlstudio.app.colours import from_display
+
+    # 0.9 typed in the picker is what the swatch shows (sRGB): stored linear
+    assert driven["kd_after"][0] == pytest.approx(from_display([0.9])[0]) == pytest.approx(0.78741)
     assert driven["preview_changed"] > 0
     assert driven["compiled_during_edits"] == 0
 
@@ -50,7 +53,7 @@ def test_save_writes_the_minimal_diff(driven):
     from mtlstudio.mtl.values import format_number
 
     ns = format_number(float(str(__import__("numpy").float32(driven["ns_after"]))))
-    assert sorted(changed) == sorted(["-Kd 0.1 0.3 0.8", "+Kd 0.9 0.3 0.8", "-Ns 96", f"+Ns {ns}"]), changed
+    assert sorted(changed) == sorted(["-Kd 0.1 0.3 0.8", "+Kd 0.78741 0.3 0.8", "-Ns 96", f"+Ns {ns}"]), changed
 
 
 def test_the_texture_picker_sets_the_map(driven):
@@ -79,3 +82,16 @@ def test_screenshot_mode_of_the_sample_library(tmp_path):
 
     spec = oiio.ImageInput.open(str(shot)).spec()
     assert (spec.width, spec.height) == (1280, 800)
+
+
+@pytest.mark.parametrize("name, data", [("new.mtl", None), ("bare.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl wood\nf 1 2 3\n")])
+def test_a_new_library_and_a_bare_obj_open(tmp_path, name, data):
+    """`edit new.mtl` (not there yet) and an OBJ without mtllib open in the real window."""
+    path = tmp_path / name
+    if data is not None:
+        path.write_bytes(data)
+    shot = tmp_path / "shot.png"
+    r = run_under_xvfb(["-m", "mtlstudio", "edit", str(path), "--screenshot", str(shot), "--frames", "3"])
+    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr[-2000:]
+    assert shot.stat().st_size > 10_000
+    assert not (tmp_path / "new.mtl").exists()  # nothing is written before Save

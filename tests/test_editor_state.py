@@ -135,11 +135,81 @@ def test_the_model_is_drawn_with_each_part_s_own_material(tmp_path):
     assert st.model_parts(parts)[2][0] == default
 
 
-def test_open_an_obj_without_library(tmp_path):
+@pytest.mark.parametrize("head", [b"mtllib nothere.mtl\n", b""])
+def test_an_obj_without_a_library_opens_with_an_untitled_one_of_its_materials(tmp_path, head):
+    from mtlstudio.app.state import NeedsPath
+
     p = tmp_path / "x.obj"
-    p.write_bytes(b"mtllib nothere.mtl\nv 0 0 0\n")
-    with pytest.raises(FileNotFoundError):
-        AppState.open(str(p))
+    p.write_bytes(head + b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl wood\nf 1 2 3\nusemtl steel\nf 1 3 2\n")
+    st = AppState.open(str(p))
+    assert st.path is None and st.model == str(p) and st.mesh == str(p)
+    assert [m.name for m in st.materials] == ["wood", "steel"] and not st.dirty
+    assert st.suggested_path() == str(tmp_path / "x.mtl") and st.folder == str(tmp_path)
+    with pytest.raises(NeedsPath):
+        st.save()
+    st.set_value("Kd", (0.5, 0.25, 0.0))
+    st.save(st.suggested_path())
+    assert st.path == str(tmp_path / "x.mtl") and not st.dirty
+    assert b"newmtl wood\nKd 0.5 0.25 0\n" in (tmp_path / "x.mtl").read_bytes()
+
+
+def test_edit_without_a_file_is_an_untitled_library(tmp_path, monkeypatch):
+    from mtlstudio.app.state import NeedsPath
+
+    monkeypatch.chdir(tmp_path)
+    st = AppState.open(None)
+    assert st.path is None and st.title == "untitled.mtl" and [m.name for m in st.materials] == ["material"]
+    assert not st.dirty and st.suggested_path() == str(tmp_path / "untitled.mtl")
+    with pytest.raises(NeedsPath):  # (never the bundled sample: Ctrl+S must not overwrite it)
+        st.save()
+
+
+def test_a_library_that_does_not_exist_is_created_by_save(tmp_path):
+    path = tmp_path / "new.mtl"
+    st = AppState.open(str(path))
+    assert st.materials == [] and not path.exists() and not st.changed_on_disk()
+    st.add_material("first")
+    st.save()
+    assert path.read_bytes() == b"newmtl first\n" and not st.dirty
+
+
+def test_one_drag_is_one_undo_step(lib):
+    st = AppState.open(str(lib))
+    before = st.doc.write()
+    st.snapshot()  # the widget activates
+    for v in (0.2, 0.4, 0.6):
+        st.set_value("Ns", v * 100, snapshot=False)
+    st.snapshot()  # ... and snapshots again as it lets go (the colour picker did)
+    st.do_undo()
+    assert st.doc.write() == before
+    st.do_redo()
+    assert st.material.get("Ns") == 60
+
+
+@pytest.mark.parametrize("mesh", ["sphere", "cube", "plane"])
+def test_framing_puts_the_whole_mesh_in_view(lib, mesh):
+    import math
+
+    from mtlstudio.app.state import MESH_RADIUS
+
+    st = AppState.open(str(lib))
+    st.mesh, st.yaw, st.pitch, st.distance = mesh, 40.0, 30.0, 1.5
+    st.frame()
+    assert (st.yaw, st.pitch) == (0.0, 0.0)
+    half = math.radians(45.0 / 2)
+    assert MESH_RADIUS[mesh] / st.distance <= math.sin(half)  # its bounding sphere inside the cone of view
+
+
+def test_render_thumbnails_never_saves_the_library(lib):
+    from mtlstudio.app.main import Editor
+
+    shutil.copytree(os.path.join(os.path.dirname(STUDIO), "textures"), lib.parent / "textures", dirs_exist_ok=True)
+    st = AppState.open(str(lib))
+    on_disk = lib.read_bytes()
+    st.set_value("Kd", (1.0, 0.0, 0.0))
+    Editor(st).thumbnails()
+    assert lib.read_bytes() == on_disk and st.dirty  # only Save writes the file
+    assert len(os.listdir(lib.parent / "thumbs" / "studio")) == 12
 
 
 def test_light_edits_undo_too(lib):
@@ -172,3 +242,24 @@ def test_edit_without_a_display_says_so(monkeypatch, capsys):
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     assert main(["edit", STUDIO]) == 1
     assert "no display" in capsys.readouterr().err
+
+
+def test_swatches_show_colours_as_they_look_and_store_them_linear():
+    from mtlstudio.app.colours import from_display, to_display
+    from mtlstudio.images import linear_to_srgb
+
+    shown = to_display((0.5, 0.0, 1.0))
+    assert shown[0] == pytest.approx(float(linear_to_srgb(0.5)))  # Kd 0.5 is #BCBCBC, as the preview shows it
+    assert round(shown[0] * 255) == 0xBC and shown[1:] == pytest.approx([0.0, 1.0])
+    assert from_display([128 / 255] * 3) == (0.21586,) * 3  # a typed #808080 is stored as Kd 0.21586
+    assert from_display(to_display((0.778761, 0.6009798, 0.39971805))) == (0.77876, 0.60098, 0.39972)
+    assert to_display((5.0, 2.0, 0.0))[:2] == [5.0, 2.0] and from_display([5.0, 2.0, 0.0]) == (5.0, 2.0, 0.0)
+    assert from_display([-0.1, 0.0, 0.0]) == (0.0, 0.0, 0.0)
+
+
+def test_statements_the_preview_does_not_show_are_labelled_usd_only():
+    from mtlstudio.app.panels import inspector_rows, widget_label
+
+    labels = {r.keyword: widget_label(r) for r in inspector_rows()}
+    assert labels["Pr"].endswith("(USD only)") and labels["Pm"].endswith("(USD only)")
+    assert labels["Kd"] == "Kd  Diffuse" and not labels["Ns"].endswith("(USD only)")

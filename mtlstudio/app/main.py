@@ -18,9 +18,11 @@ from mtlstudio.app.state import AppState
 class Editor:
     """The running editor: its state, the window's viewport and the frame counter."""
 
-    def __init__(self, state: AppState, *, frames: int | None = None, screenshot: str | None = None):
+    def __init__(self, state: AppState, *, frames: int | None = None, screenshot: str | None = None,
+                 seconds: float | None = None):
         self.state = state
         self.frames = frames
+        self.stop_at = None if seconds is None else __import__("time").perf_counter() + seconds
         self.screenshot = screenshot
         self.frame = 0
         self.frame_times: list[float] = []  # seconds between swaps (benchmarks/bench_editor.py)
@@ -30,6 +32,9 @@ class Editor:
         self.picking = None  # the map slot whose file is being chosen
         self.asking_exit = False  # the unsaved-changes prompt is open
         self.asking_reload = False  # the file changed on disk while we have edits
+        self.asking_path = False  # Save As: where to write (an untitled library)
+        self.save_as_path = ""
+        self.then_quit = False  # quit once the Save As is done
 
     @property
     def renderer(self):
@@ -89,12 +94,55 @@ class Editor:
         def keep():
             self.asking_reload = False
 
-        _modal("Unsaved changes", self.asking_exit, f"{os.path.basename(st.path)} has unsaved changes.",
-               [("Save and quit", lambda: (st.save(), quit_app()), False), ("Quit without saving", quit_app, False),
+        def save_and_quit():
+            self.then_quit = True
+            if self.save():
+                quit_app()
+
+        _modal("Unsaved changes", self.asking_exit, f"{st.title} has unsaved changes.",
+               [("Save and quit", save_and_quit, True), ("Quit without saving", quit_app, False),
                 ("Cancel", stop_asking_exit, True)])
         _modal("Changed on disk", self.asking_reload,
-               f"{os.path.basename(st.path)} changed on disk, and you have edits.",
+               f"{st.title} changed on disk, and you have edits.",
                [("Reload (drop my edits)", reload, True), ("Keep my edits", keep, True)])
+        self.save_as_prompt()
+
+    def save(self, path: str | None = None) -> bool:
+        """Save; an untitled library asks where first (False: not saved yet)."""
+        from mtlstudio.app.state import NeedsPath
+
+        try:
+            self.state.save(path)
+        except NeedsPath:
+            self.save_as_path = self.state.suggested_path()
+            self.asking_path = True
+            return False
+        except OSError as e:
+            self.state.message = f"not saved: {e}"
+            return False
+        return True
+
+    def save_as_prompt(self):
+        """The Save As question: a path to write the library to."""
+        from imgui_bundle import hello_imgui, imgui
+
+        if self.asking_path:
+            imgui.open_popup("Save as")
+            self.asking_path = False
+        if imgui.begin_popup_modal("Save as", None, imgui.WindowFlags_.always_auto_resize)[0]:
+            imgui.text("Save the library as:")
+            imgui.set_next_item_width(520)
+            _, self.save_as_path = imgui.input_text("##path", self.save_as_path)
+            if imgui.button("Save") and self.save_as_path.strip():
+                if self.save(os.path.abspath(os.path.expanduser(self.save_as_path.strip()))):
+                    imgui.close_current_popup()
+                    if self.then_quit:
+                        hello_imgui.get_runner_params().app_shall_exit = True
+            imgui.same_line()
+            if imgui.button("Cancel"):
+                self.then_quit = False
+                imgui.close_current_popup()
+            imgui.end_popup()
 
     # -- the panels ---------------------------------------------------------------------
     def draw_viewport(self):
@@ -134,8 +182,11 @@ class Editor:
         st = self.state
         if imgui.begin_menu("File"):
             if imgui.menu_item("Save", "Ctrl+S", False)[0]:
-                st.save()
-            if imgui.menu_item("Reload", "", False)[0]:
+                self.save()
+            if imgui.menu_item("Save as...", "", False)[0]:
+                self.save_as_path = st.suggested_path()
+                self.asking_path = True
+            if imgui.menu_item("Reload", "", False, st.path is not None)[0]:
                 if st.dirty:
                     self.asking_reload = True  # the same question as a change on disk
                 else:
@@ -152,39 +203,48 @@ class Editor:
         if imgui.begin_menu("Edit"):
             if imgui.menu_item("Undo", "Ctrl+Z", False, bool(st.undo))[0]:
                 st.do_undo()
-            if imgui.menu_item("Redo", "Ctrl+Y", False, bool(st.redo))[0]:
+            if imgui.menu_item("Redo", "Ctrl+Shift+Z", False, bool(st.redo))[0]:
                 st.do_redo()
             imgui.end_menu()
 
     def export_usd(self):
+        from mtlstudio.mtl.resolver import FileResolver
         from mtlstudio.usd.export import convert_document
 
         st = self.state
-        out = os.path.splitext(st.path)[0] + ".usda"
-        convert_document(st.doc, st.path, out)
+        out = os.path.splitext(st.suggested_path())[0] + ".usda"
+        convert_document(st.doc, out, out, resolver=FileResolver(st.folder))
         st.message = f"exported {os.path.basename(out)}"
 
     def thumbnails(self):
-        from mtlstudio.batch.thumbs import Options, run_batch
+        """Thumbnails of the library as edited (the file is not saved: only Save writes it), in
+        ``thumbs/<library>/`` next to it."""
+        from mtlstudio.app.thumbnails import write_thumbnails
 
         st = self.state
-        if st.dirty:
-            st.save()
-        out = os.path.join(os.path.dirname(os.path.abspath(st.path)), "thumbs")
-        run_batch([st.path], out, Options(), 1, out=open(os.devnull, "w"), err=open(os.devnull, "w"))
-        st.message = f"thumbnails in {out}"
+        out = os.path.join(st.folder, "thumbs", os.path.splitext(st.title)[0])
+        from mtlstudio.preview.pipeline import shared_gpu_renderer
+
+        # the window's renderer (its GL context), or without a window a headless one
+        n = write_thumbnails(st.doc, st.folder, out, self.renderer or shared_gpu_renderer())
+        if self.viewport is not None:
+            self.viewport.invalidate()  # (the renderer drew elsewhere: the viewport draws again)
+        st.message = f"{n} thumbnail(s) in {out} (the library itself is not saved)"
 
     def shortcuts(self):
         from imgui_bundle import imgui
 
         st = self.state
         ctrl = imgui.Key.mod_ctrl
+        shift = imgui.Key.mod_shift
         if imgui.is_key_chord_pressed(ctrl | imgui.Key.s):
-            st.save()
+            self.save()
         if imgui.is_key_chord_pressed(ctrl | imgui.Key.z):
             st.do_undo()
-        if imgui.is_key_chord_pressed(ctrl | imgui.Key.y):
+        if imgui.is_key_chord_pressed(ctrl | imgui.Key.y) or imgui.is_key_chord_pressed(ctrl | shift | imgui.Key.z):
             st.do_redo()
+        if not imgui.get_io().want_text_input and imgui.is_key_pressed(imgui.Key.f, False):
+            st.frame()
 
     def after_frame(self):
         from imgui_bundle import hello_imgui
@@ -200,11 +260,12 @@ class Editor:
         if st.changed_on_disk():
             if st.dirty:
                 self.asking_reload = True
-                st.mtime = os.stat(st.path).st_mtime
+                st.mtime = os.stat(st.path).st_mtime if os.path.exists(st.path) else 0.0
             else:
                 st.load()
                 st.message = "reloaded: the file changed on disk"
-        if self.frames is not None and self.frame >= self.frames:
+        if (self.frames is not None and self.frame >= self.frames) or (self.stop_at is not None and
+                                                                       now >= self.stop_at):
             hello_imgui.get_runner_params().app_shall_exit = True
 
 
@@ -227,19 +288,25 @@ def _modal(title: str, asking: bool, text: str, buttons) -> None:
 
 
 def run(path: str | None = None, *, screenshot: str | None = None, frames: int | None = None,
-        size=(1280, 800), register_tests=None) -> Editor:
+        size=(1280, 800), register_tests=None, seconds: float | None = None) -> Editor:
+    """The editor window; ``frames`` / ``seconds``: close after that many frames / that long
+    (benchmarks, screenshots; with ``seconds`` the window idles as an artist's would)."""
     from imgui_bundle import hello_imgui, imgui
 
     state = AppState.open(path)
-    ed = Editor(state, frames=frames if frames is not None else (3 if screenshot else None), screenshot=screenshot)
+    ed = Editor(state, frames=frames if frames is not None else (3 if screenshot else None), screenshot=screenshot,
+                seconds=seconds)
     rp = hello_imgui.RunnerParams()
-    rp.app_window_params.window_title = f"mtlstudio - {os.path.basename(state.path)}"
+    rp.app_window_params.window_title = f"mtlstudio - {state.title}"
     rp.app_window_params.window_geometry.size = size
     rp.imgui_window_params.default_imgui_window_type = \
         hello_imgui.DefaultImGuiWindowType.provide_full_screen_dock_space
     rp.imgui_window_params.show_menu_bar = True
     rp.ini_disable = True
-    rp.fps_idling.enable_idling = False
+    # idle: with no input the window redraws once a second (a frame costs ~60 ms of CPU on llvmpipe) (the viewport only re-renders
+    # when something it shows changed); any input, a drag included, wakes it at full rate
+    rp.fps_idling.enable_idling = ed.frames is None and register_tests is None
+    rp.fps_idling.fps_idle = 1.0
     rp.callbacks.post_init = ed.post_init
     rp.callbacks.setup_imgui_style = ed.setup_style
     rp.callbacks.before_exit = ed.before_exit

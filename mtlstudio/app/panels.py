@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import os
 
+from mtlstudio.app.colours import TOOLTIP as COLOUR_TOOLTIP
+from mtlstudio.app.colours import from_display, to_display
 from mtlstudio.app.state import AppState
 from mtlstudio.mtl import statements as st
 from mtlstudio.preview.scene import replace_settings
@@ -39,7 +41,10 @@ def images_under(folder: str, limit: int = 500) -> list[str]:
 
 
 def widget_label(row: st.Statement) -> str:
-    return f"{row.keyword}  {row.label}"
+    """``Kd  Diffuse``; a statement the Blinn-Phong preview does not show says so (``Pr  Roughness
+    (USD only)``): dragging it changes the USD export, not the picture."""
+    usd_only = row.widget is not None and not row.widget.preview
+    return f"{row.keyword}  {row.label}" + (" (USD only)" if usd_only else "")
 
 
 def inspector_rows(kind: str | None = None) -> list[st.Statement]:
@@ -70,7 +75,10 @@ def _tooltip(row: st.Statement) -> None:
     from imgui_bundle import imgui
 
     if imgui.is_item_hovered():
-        imgui.set_tooltip(row.tooltip)
+        kind = row.widget.kind if row.widget is not None else None
+        extra = f"\n{COLOUR_TOOLTIP}" if kind == "colour" else \
+            "\nCtrl+click (or double-click) to type an exact value." if kind in ("slider", "log-slider") else ""
+        imgui.set_tooltip(row.tooltip + extra)
 
 
 def _value_widget(state: AppState, row: st.Statement) -> None:
@@ -81,8 +89,8 @@ def _value_widget(state: AppState, row: st.Statement) -> None:
     v = mat.get(key)
     if w.kind == "colour":
         rgb = list(v.rgb) if v is not None else list(row.default)
-        changed, rgb = imgui.color_edit3(widget_label(row), rgb, imgui.ColorEditFlags_.float)
-        value = tuple(f32(c) for c in rgb)
+        changed, shown = imgui.color_edit3(widget_label(row), to_display(rgb), imgui.ColorEditFlags_.float)
+        value = from_display(shown)
     elif w.kind in ("slider", "log-slider"):
         x = v.factor if hasattr(v, "factor") else (v if v is not None else row.default)
         flags = imgui.SliderFlags_.logarithmic if w.kind == "log-slider" else 0
@@ -180,8 +188,7 @@ def file_picker(state: AppState, ui) -> None:
     if ui.picking:
         imgui.open_popup("Choose a texture")
     if imgui.begin_popup_modal("Choose a texture", None, imgui.WindowFlags_.always_auto_resize)[0]:
-        folder = os.path.dirname(os.path.abspath(state.path))
-        for rel in images_under(folder):
+        for rel in images_under(state.folder):
             if imgui.selectable(rel, False)[0]:
                 tm = state.material.get(ui.picking)
                 if tm is not None:
@@ -276,6 +283,9 @@ def draw_settings(state: AppState, ui=None) -> None:
     c, i = imgui.combo("mesh", meshes.index(state.mesh) if state.mesh in meshes else 0, labels)
     if c:
         state.mesh = meshes[i]
+        state.frame()  # (each mesh framed from the front: zoom and pitch do not carry over)
+    if imgui.button("frame (F)"):
+        state.frame()
     if state.model and state.mesh == state.model:
         _, state.own_materials = imgui.checkbox("each part with its own material", state.own_materials)
 

@@ -17,11 +17,18 @@ from mtlstudio.resources import sample_path
 from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, MAX_LIGHTS_PER_TYPE, Camera, Light, Settings
 
 SAMPLE = sample_path("studio.mtl")
+UNTITLED = "untitled.mtl"
+#: the radius of each built-in mesh (a model is fitted into the unit sphere), for framing it
+MESH_RADIUS = {"sphere": 1.0, "cube": 3.0 ** 0.5, "plane": 2.0 ** 0.5}
+
+
+class NeedsPath(Exception):
+    """An untitled library has no file yet: Save must ask where."""
 
 
 @dataclass
 class AppState:
-    path: str
+    path: str | None  # None: an untitled library, not saved yet
     doc: object = None
     selected: int = 0
     search: str = ""
@@ -46,22 +53,69 @@ class AppState:
 
     @classmethod
     def open(cls, path: str | None) -> "AppState":
-        """Open an MTL library, or an OBJ: then its first mtllib, with the model in the viewport."""
-        model = None
+        """Open an MTL library (one that does not exist yet: empty, and Save creates it), an OBJ
+        (its first mtllib, with the model in the viewport; without one, an untitled library of its
+        ``usemtl`` names), or, without a path, an untitled library of one material."""
         if path and path.lower().endswith(".obj"):
             from mtlstudio.geometry.obj import parse_obj
             from mtlstudio.mtl.library import library_paths
 
-            libs = parse_obj(read_input(path)).mtllibs
-            found = [p for _, p, _ in library_paths(path, libs) if p is not None]
-            if not found:
-                raise FileNotFoundError(f"{path}: it names no material library that exists")
-            model, path = os.path.abspath(path), found[0]
-        st = cls(path or SAMPLE)
-        if model:
-            st.model = st.mesh = model
-        st.load()
+            obj = parse_obj(read_input(path))
+            found = [p for _, p, _ in library_paths(path, obj.mtllibs) if p is not None]
+            st = cls(found[0] if found else None)
+            st.model = st.mesh = os.path.abspath(path)
+            if found:
+                st.load()
+            else:
+                st.new_library([p.material for p in obj.parts if p.material is not None])
+                st.message = f"{os.path.basename(path)} names no material library: an untitled one of its materials"
+            st.frame()
+            return st
+        st = cls(path)
+        if path is None:
+            st.new_library(["material"])
+        else:
+            st.load()
         return st
+
+    def new_library(self, names) -> None:
+        """An untitled document with these materials (grey, as the preview's default)."""
+        self.doc = parse(b"")
+        for name in dict.fromkeys(names):
+            try:
+                self.doc.add_material(name).set("Kd", (0.8, 0.8, 0.8))
+            except EditError:
+                continue
+        self.saved = self.doc.write()  # (nothing to save until something changes)
+        self.undo.clear()
+        self.redo.clear()
+        self.selected = 0
+
+    @property
+    def title(self) -> str:
+        return os.path.basename(self.path) if self.path else UNTITLED
+
+    @property
+    def folder(self) -> str:
+        """Where texture names are looked up: the library's folder (an untitled one: the model's, or here)."""
+        if self.path:
+            return os.path.dirname(os.path.abspath(self.path))
+        return os.path.dirname(self.model) if self.model else os.getcwd()
+
+    def suggested_path(self) -> str:
+        """Where Save As proposes to write an untitled library."""
+        if self.path:
+            return self.path
+        stem = os.path.splitext(os.path.basename(self.model))[0] if self.model else "untitled"
+        return os.path.join(self.folder, stem + ".mtl")
+
+    def frame(self) -> None:
+        """Look at the mesh from the front, far enough that all of it is in view."""
+        import math
+
+        radius = MESH_RADIUS.get(self.mesh, 1.0)  # (a model is fitted into the unit sphere)
+        self.yaw, self.pitch = 0.0, 0.0
+        self.distance = max(1.2, 1.1 * radius / math.sin(math.radians(45.0 / 2)))
 
     def model_parts(self, parts) -> list:
         """The viewport's ``(PreviewMaterial, Mesh)`` list for an OBJ read as ``[(usemtl name, Mesh)]``:
@@ -90,6 +144,12 @@ class AppState:
         return out
 
     def load(self):
+        if not os.path.exists(self.path):  # a new library: Save creates it
+            self.doc, self.saved, self.mtime = parse(b""), b"", 0.0
+            self.message = f"{os.path.basename(self.path)} is new: Save creates it"
+            self.undo.clear()
+            self.redo.clear()
+            return
         data = read_input(self.path)
         self.doc = parse(data)
         self.saved = data
@@ -103,14 +163,22 @@ class AppState:
         return self.doc.write() != self.saved
 
     def save(self, path: str | None = None):
+        """Write the library (atomically); an untitled one needs ``path`` (else ``NeedsPath``), and
+        becomes that file."""
+        if path is None and self.path is None:
+            raise NeedsPath
         data = self.doc.write()
         write_atomic(path or self.path, data)
+        if self.path is None:
+            self.path = path
         if path is None or path == self.path:
             self.saved = data
             self.mtime = os.stat(self.path).st_mtime
         self.message = f"saved {os.path.basename(path or self.path)}"
 
     def changed_on_disk(self) -> bool:
+        if self.path is None or not self.mtime:
+            return False
         try:
             return os.stat(self.path).st_mtime != self.mtime
         except OSError:
@@ -150,8 +218,13 @@ class AppState:
         self.selected = min(self.selected, max(0, len(self.doc.materials) - 1))
 
     def do_undo(self):
+        """Back one edit: snapshots equal to what is shown are skipped, so one drag or one typed
+        value is one step (a widget may snapshot again when it lets go)."""
+        now = self._state()
+        while self.undo and self.undo[-1] == now:
+            self.undo.pop()
         if self.undo:
-            self.redo.append(self._state())
+            self.redo.append(now)
             self._restore(self.undo.pop())
 
     def do_redo(self):

@@ -43,14 +43,14 @@ class Viewport:
         self.captured, self.capture = None, True
         self.invalidate()
 
-    def textures_for(self, path: str):
+    def textures_for(self, folder: str):
         """The texture loader of the library's folder (texture names are relative to it)."""
         from mtlstudio.mtl.resolver import FileResolver
         from mtlstudio.preview.textures import TextureLoader
 
-        if self.loader_path != path:
-            self.loader = TextureLoader(FileResolver(os.path.dirname(os.path.abspath(path))))
-            self.loader_path = path
+        if self.loader_path != folder:
+            self.loader = TextureLoader(FileResolver(folder))
+            self.loader_path = folder
         return self.loader
 
     def draw(self, state: AppState) -> None:
@@ -66,7 +66,7 @@ class Viewport:
         models = ("blinn-phong", "phong") if state.split else (state.settings.model,)
         per_row = 2 if state.split else 1  # the same material under both specular models, side by side
         size = int(max(64, min(avail.x / per_row - (8 if state.split else 0), avail.y - 30, 1024)))
-        loader = self.textures_for(state.path)
+        loader = self.textures_for(state.folder)
         pm = prepare_material(state.material)[0]
         scene = prepare_scene(Scene(tuple(state.lights), state.ambient, state.camera()))[0]
         settings = replace_settings(state.settings, size=size)
@@ -171,7 +171,7 @@ class Viewport:
         from mtlstudio.preview.material import MapSlot
 
         slot = MapSlot(key, tm.path, BY_KEYWORD[key].colorspace == "srgb")
-        image, warning = self.textures_for(state.path).load(slot)
+        image, warning = self.textures_for(state.folder).load(slot)
         if warning:
             imgui.text_colored(imgui.ImVec4(1, 0.6, 0.3, 1), warning)
             return

@@ -10,7 +10,9 @@ from mtlstudio.mtl.document import display_text
 
 def add_parser(sub):
     e = sub.add_parser("edit", help="the material editor (a window; Dear ImGui)",
-                       description="Open an MTL library (default: the bundled sample library) in the editor.")
+                       description="Open an MTL library in the editor: a file that does not exist yet opens empty "
+                                   "(Save creates it); an OBJ opens with its library (or an untitled one of its "
+                                   "materials); without FILE, an untitled library (Save asks where).")
     e.add_argument("file", nargs="?", metavar="FILE.mtl|FILE.obj")
     e.add_argument("--screenshot", metavar="OUT.png", help="run --frames frames, save the window, exit")
     e.add_argument("--frames", type=int, default=None, help="frames to run before exiting (with --screenshot: 3)")
@@ -21,8 +23,11 @@ def run(args) -> int:
     from mtlstudio.app.main import run as run_editor
 
     if args.file and not os.path.isfile(args.file):
-        print(f"mtlstudio edit: error: {display_text(args.file)}: no such file", file=sys.stderr)
-        return 1
+        folder = os.path.dirname(os.path.abspath(args.file))
+        new_library = not os.path.exists(args.file) and args.file.lower().endswith(".mtl") and os.path.isdir(folder)
+        if not new_library:  # (a new .mtl opens empty; a missing OBJ, a folder or a missing folder is an error)
+            print(f"mtlstudio edit: error: {display_text(args.file)}: no such file", file=sys.stderr)
+            return 1
     if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         print("mtlstudio edit: error: no display to open a window on (DISPLAY is not set); on a server "
               "run it under Xvfb: xvfb-run -a mtlstudio edit ...", file=sys.stderr)
