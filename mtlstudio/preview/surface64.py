@@ -1,0 +1,73 @@
+"""Float64 twins of ``shaders/usdpreviewsurface.glsl`` (the UsdPreviewSurface BRDF), vectorised
+with numpy: each follows the GLSL line by line, clamps included, so that tests run both over the
+same tables.  Surface parameters broadcast against the vectors' leading axes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mtlstudio.preview.lighting64 import dot, safe_normalize
+
+ROUGHNESS_MIN = 0.02
+CLEARCOAT_F0 = 0.04
+
+
+def schlick(EdotH):
+    m = np.clip(1.0 - np.asarray(EdotH, np.float64), 0.0, 1.0)
+    return m ** 5
+
+
+def ggx(roughness, NdotH):
+    r = np.clip(np.asarray(roughness, np.float64), ROUGHNESS_MIN, 1.0)
+    a2 = r ** 4
+    c = np.clip(np.asarray(NdotH, np.float64), 0.0, 1.0)
+    s2 = (1.0 - c) * (1.0 + c)
+    d = s2 + a2 * c * c
+    return a2 / (math.pi * d * d)
+
+
+def visibility(roughness, NdotL, NdotE):
+    r = np.clip(np.asarray(roughness, np.float64), ROUGHNESS_MIN, 1.0)
+    k = r * r * 0.5
+    l = np.clip(NdotL, 0.0, 1.0) * (1.0 - k) + k
+    e = np.clip(NdotE, 0.0, 1.0) * (1.0 - k) + k
+    return 1.0 / (4.0 * l * e)
+
+
+def fresnel_colors(diffuse, specular, metallic, ior, specular_workflow):
+    """(F0, F90) of the first lobe; arrays (..., 3)."""
+    diffuse = np.asarray(diffuse, np.float64)
+    ior = np.asarray(ior, np.float64)[..., None]
+    metallic = np.asarray(metallic, np.float64)[..., None]
+    R = (1.0 - ior) / (1.0 + ior)
+    tint = 1.0 + (diffuse - 1.0) * metallic
+    sw = np.asarray(specular_workflow, bool)[..., None]
+    F0 = np.where(sw, np.asarray(specular, np.float64), R * R * tint)
+    F90 = np.where(sw, 1.0, tint)
+    return F0, F90
+
+
+def light(N, L, E, *, diffuse, specular=(0.0, 0.0, 0.0), metallic=0.0, roughness=0.5, clearcoat=0.0,
+          clearcoat_roughness=0.01, ior=1.5, occlusion=1.0, specular_workflow=False):
+    """``usd_light``: what one light of colour 1 along L gives toward E, (..., 3)."""
+    N, L, E = (np.asarray(v, np.float64) for v in (N, L, E))
+    NdotL = dot(N, L)
+    NdotE = np.maximum(dot(N, E), 0.0)
+    H = safe_normalize(L + E)
+    NdotH = np.maximum(dot(N, H), 0.0)
+    EdotH = np.maximum(dot(E, H), 0.0)
+    fr = schlick(EdotH)[..., None]
+    F0, F90 = fresnel_colors(diffuse, specular, metallic, ior, specular_workflow)
+    F = F0 + (F90 - F0) * fr
+    sw = np.asarray(specular_workflow, bool)[..., None]
+    keep = np.where(sw, 1.0, 1.0 - np.asarray(metallic, np.float64)[..., None])
+    d = np.asarray(diffuse, np.float64) * keep * (1.0 - F)
+    spec = F * (ggx(roughness, NdotH) * visibility(roughness, NdotL, NdotE) * math.pi)[..., None]
+    cc = np.asarray(clearcoat, np.float64)
+    Fc = CLEARCOAT_F0 + (1.0 - CLEARCOAT_F0) * fr[..., 0]
+    coat = np.where(cc > 0.0, cc * Fc * ggx(clearcoat_roughness, NdotH)
+                    * visibility(clearcoat_roughness, NdotL, NdotE) * math.pi, 0.0)[..., None]
+    out = np.asarray(occlusion, np.float64)[..., None] * NdotL[..., None] * (d + spec + coat)
+    return np.where((NdotL > 0.0)[..., None], out, 0.0)
