@@ -261,5 +261,16 @@ def test_statements_the_preview_does_not_show_are_labelled_usd_only():
     from mtlstudio.app.panels import inspector_rows, widget_label
 
     labels = {r.keyword: widget_label(r) for r in inspector_rows()}
-    assert labels["Pr"].endswith("(USD only)") and labels["Pm"].endswith("(USD only)")
-    assert labels["Kd"] == "Kd  Diffuse" and not labels["Ns"].endswith("(USD only)")
+    assert labels["Pr"] == "Pr  Roughness (USD)" and labels["Pm"].endswith("(USD)")
+    assert labels["Kd"] == "Kd  Diffuse" and not labels["Ns"].endswith("(USD)")
+
+
+def test_the_status_line_shows_the_file_unsaved_edits_and_the_last_message(lib):
+    from mtlstudio.app.main import status_line
+
+    st = AppState.open(str(lib))
+    assert status_line(st) == "studio.mtl"
+    st.set_value("Kd", (1.0, 0.0, 0.0))
+    assert status_line(st) == "studio.mtl *"
+    st.save()
+    assert status_line(st) == "studio.mtl  |  saved studio.mtl"

@@ -175,6 +175,12 @@ class Editor:
     def draw_diagnostics(self):
         panels.draw_diagnostics(self.state)
 
+    def status(self):
+        from imgui_bundle import imgui
+
+        st = self.state
+        imgui.text(status_line(st))
+
     # -- menus and keys -------------------------------------------------------------------
     def menus(self):
         from imgui_bundle import imgui
@@ -269,6 +275,11 @@ class Editor:
             hello_imgui.get_runner_params().app_shall_exit = True
 
 
+def status_line(st) -> str:
+    """``studio.mtl *  |  saved studio.mtl``: the file, a star while it has unsaved edits, the last message."""
+    return f"{st.title}{' *' if st.dirty else ''}" + (f"  |  {st.message}" if st.message else "")
+
+
 def _modal(title: str, asking: bool, text: str, buttons) -> None:
     """A modal question: ``text`` and a row of ``(label, action, closes)`` buttons."""
     from imgui_bundle import imgui
@@ -302,6 +313,11 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
     rp.imgui_window_params.default_imgui_window_type = \
         hello_imgui.DefaultImGuiWindowType.provide_full_screen_dock_space
     rp.imgui_window_params.show_menu_bar = True
+    # a status bar: the file (with * while it has unsaved edits) and the last save / export /
+    # reload message (they went to the Diagnostics tab, usually hidden)
+    rp.imgui_window_params.show_status_bar = True
+    rp.imgui_window_params.show_status_fps = False
+    rp.callbacks.show_status = ed.status
     rp.ini_disable = True
     # idle: with no input the window redraws once a second (a frame costs ~60 ms of CPU on llvmpipe) (the viewport only re-renders
     # when something it shows changed); any input, a drag included, wakes it at full rate
@@ -319,6 +335,7 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
         s = []
         for node, new, d, ratio in (("MainDockSpace", "Left", imgui.Dir.left, 0.22),
                                     ("MainDockSpace", "Right", imgui.Dir.right, 0.34),
+                                    ("Right", "RightBottom", imgui.Dir.down, 0.30),
                                     ("MainDockSpace", "Bottom", imgui.Dir.down, 0.25)):
             sp = hello_imgui.DockingSplit()
             sp.initial_dock, sp.new_dock, sp.direction, sp.ratio = node, new, d, ratio
@@ -341,7 +358,7 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
         window("Lights", "Left", ed.draw_lights),
         window("Viewport", "MainDockSpace", viewport),
         window("Inspector", "Right", ed.draw_inspector),
-        window("Render settings", "Right", ed.draw_settings),
+        window("Render settings", "RightBottom", ed.draw_settings),  # (beside the inspector, not a tab of it)
         window("MTL text", "Bottom", ed.draw_text),
         window("Diagnostics", "Bottom", ed.draw_diagnostics),
     ]

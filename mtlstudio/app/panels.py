@@ -42,9 +42,9 @@ def images_under(folder: str, limit: int = 500) -> list[str]:
 
 def widget_label(row: st.Statement) -> str:
     """``Kd  Diffuse``; a statement the Blinn-Phong preview does not show says so (``Pr  Roughness
-    (USD only)``): dragging it changes the USD export, not the picture."""
+    (USD)``, "USD only" in its tooltip): dragging it changes the USD export, not the picture."""
     usd_only = row.widget is not None and not row.widget.preview
-    return f"{row.keyword}  {row.label}" + (" (USD only)" if usd_only else "")
+    return f"{row.keyword}  {row.label}" + (" (USD)" if usd_only else "")
 
 
 def inspector_rows(kind: str | None = None) -> list[st.Statement]:
@@ -118,9 +118,15 @@ def draw_inspector(state: AppState, ui) -> None:
     if mat is None:
         return
     imgui.text(mat.display_name)
+    # the widgets leave room for the longest label ("Tf  Transmission filter", "Pcr  Clearcoat
+    # roughness (USD only)"): at 1280 px they were cut off
+    avail = imgui.get_content_region_avail().x
+    longest = max(imgui.calc_text_size(widget_label(r)).x for r in inspector_rows() if r.widget.kind != "map")
+    imgui.push_item_width(max(avail * 0.48, avail - longest - 12.0))
     for row in inspector_rows():
         if row.widget.kind != "map":
             _value_widget(state, row)
+    imgui.pop_item_width()
     imgui.separator()
     for row in inspector_rows("map"):
         texture_slot(state, ui, row)
@@ -219,8 +225,8 @@ def _light_widgets(lt) -> tuple[dict, bool]:
     edit("vector", imgui.slider_float3("direction" if lt.type == "directional" else "position", list(lt.vector),
                                        -5.0, 5.0))
     edit("color", imgui.color_edit3("colour", list(lt.color), imgui.ColorEditFlags_.float))
-    edit("diffuse", imgui.slider_float("Id", lt.diffuse, 0.0, 4.0))
-    edit("specular", imgui.slider_float("Is", lt.specular, 0.0, 4.0))
+    edit("diffuse", imgui.slider_float("diffuse intensity (Id)", lt.diffuse, 0.0, 4.0))
+    edit("specular", imgui.slider_float("specular intensity (Is)", lt.specular, 0.0, 4.0))
     if lt.type != "directional":
         edit("attenuation", imgui.slider_float3("kc kl kq", list(lt.attenuation), 0.0, 2.0))
     if lt.type == "spot":
@@ -266,11 +272,14 @@ def draw_settings(state: AppState, ui=None) -> None:
     from imgui_bundle import imgui
 
     models = ["blinn-phong", "phong"]
-    c, i = imgui.combo("specular model", models.index(state.settings.model), models)
+    model_labels = ["Blinn-Phong specular (N.H)", "Phong specular (R.V)"]
+    c, i = imgui.combo("specular model", models.index(state.settings.model), model_labels)
     if c:
         state.settings = replace_settings(state.settings, model=models[i])
     shadings = ["phong", "gouraud", "flat"]
-    c, i = imgui.combo("shading", shadings.index(state.settings.shading), shadings)
+    # ("Phong" is a specular model and a shading mode: the labels say which is which)
+    shading_labels = ["Phong (per-pixel)", "Gouraud (per-vertex)", "flat (per-face)"]
+    c, i = imgui.combo("shading", shadings.index(state.settings.shading), shading_labels)
     if c:
         state.settings = replace_settings(state.settings, shading=shadings[i])
     samples = [1, 2, 4, 8]
