@@ -65,6 +65,12 @@ def main():
         img = gpu.render(preview_material(m), Scene(DEFAULT_LIGHTS), meshes["sphere"], Settings(size=SIZE, msaa=4),
                          loader)
         write_image(os.path.join(OUT, f"sample_{m.name}.png"), img)
+        # and what its exported USD looks like (the UsdPreviewSurface preview, through the export)
+        from mtlstudio.usd.look import render_surface_of
+
+        usd, _ = render_surface_of(m, os.path.join(ROOT, "samples"), meshes["sphere"], Scene(DEFAULT_LIGHTS),
+                                   Settings(size=SIZE, msaa=4, model="usdpreviewsurface"), renderer=gpu)
+        write_image(os.path.join(OUT, f"sample_usd_{m.name}.png"), usd)
     for key, (_, mat, lights, mesh, extra) in HARD.items():
         s = Settings(size=SIZE, **extra)
         cam_scene = Scene(lights, (0.1, 0.1, 0.1))

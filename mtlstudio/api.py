@@ -289,7 +289,8 @@ def from_usd(inputs, outdir: PathLike, *, roughness: str = "beckmann", force: bo
 
 def thumbnails(inputs, outdir: PathLike, *, size: int = 256, sheet: bool = False, mesh: str = "sphere",
                format: str = "png", lights: Iterable = (), ambient=None, msaa: int = 1, jobs: int | None = None,
-               allow_outside: bool = False, errors: str = "warn", scheduler: str | None = None) -> list[str]:
+               allow_outside: bool = False, errors: str = "warn", scheduler: str | None = None,
+               model: str = "blinn-phong") -> list[str]:
     """Thumbnails as ``mtlstudio thumbs`` makes them: ``outdir/<library>/<material>.<format>`` for
     each material of an MTL, ``outdir/<model>.<format>`` for each OBJ, and with ``sheet`` a contact
     sheet ``outdir/<library>.<format>``.  Returns the paths written (images, then sheets).
@@ -308,7 +309,7 @@ def thumbnails(inputs, outdir: PathLike, *, size: int = 256, sheet: bool = False
     opts = Options(size=size, mesh=mesh if mesh in ("sphere", "cube", "plane") else os.path.abspath(mesh),
                    fmt=format, sheet=sheet, lights=_lights(user_lights) if user_lights else (),
                    ambient=tuple(ambient) if ambient is not None else DEFAULT_AMBIENT, msaa=msaa,
-                   allow_outside=allow_outside)
+                   allow_outside=allow_outside, model=model)
     written: list[str] = []
     err = io.StringIO()
     from mtlstudio.batch.cluster import ClusterError

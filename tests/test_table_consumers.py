@@ -47,7 +47,7 @@ def test_after_the_swap_the_rows_are_gone():
 def test_the_inspector_shows_them(table):
     rows = panels.inspector_rows()
     assert SPARKLE in rows and CLEARCOAT_MAP in panels.inspector_rows("map")
-    assert panels.widget_label(SPARKLE) == "Psp  Sparkle"
+    assert panels.widget_label(SPARKLE) == "Psp  Sparkle (USD)"  # (the Blinn-Phong preview does not show it)
     assert "USD: kept in customData" in SPARKLE.tooltip and "USD only" in SPARKLE.tooltip
     assert "USD: inputs:clearcoat" in CLEARCOAT_MAP.tooltip
 

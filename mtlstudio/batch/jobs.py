@@ -33,6 +33,7 @@ class Options:
     msaa: int = 1
     allow_outside: bool = False
     workers: int = 1
+    model: str = "blinn-phong"  # or "usdpreviewsurface": material thumbnails as the exported USD looks
 
 
 @dataclass
@@ -128,11 +129,36 @@ def _material_job(job: Job) -> Result:
     if mesh is None:
         mesh = _STATE["meshes"][opts.mesh] = thumbnail_sphere(opts.size) if opts.mesh == "sphere" else \
             get_mesh(opts.mesh)
-    pm, warnings = prepare_material(mat)
     r = shared_gpu_renderer()
+    folder = os.path.dirname(os.path.abspath(job.source))
+    if opts.model == "usdpreviewsurface":
+        img, warnings = _surface_image(mat, folder, mesh, r)
+        return _finish(job, img, warnings + r.warnings, r)
+    pm, warnings = prepare_material(mat)
     img = r.render(pm, _scene((0.0, 0.0, 3.0)), mesh, Settings(size=opts.size, msaa=opts.msaa),
-                   _loader(os.path.dirname(os.path.abspath(job.source))), read=opts.fmt == "exr")
+                   _loader(folder), read=opts.fmt == "exr")
     return _finish(job, img, warnings + r.warnings, r)
+
+
+def _surface_image(mat, folder: str, mesh, renderer):
+    """A material thumbnail under the UsdPreviewSurface preview (``usd.look``): the image (when
+    EXR is asked for; else the renderer holds it) and the warnings."""
+    import tempfile
+
+    from mtlstudio.mtl.resolver import FileResolver
+    from mtlstudio.preview.scene import Settings
+    from mtlstudio.preview.textures import TextureLoader
+    from mtlstudio.usd.look import surface_of_material
+
+    opts = _STATE["opts"]
+    with tempfile.TemporaryDirectory(prefix="mtlstudio-thumb-") as scratch:  # (what the export bakes)
+        surf = surface_of_material(mat, folder, scratch, allow_outside=opts.allow_outside)
+        # (the export kept the textures inside the folder unless allowed; the baked ones are in scratch)
+        loader = TextureLoader(FileResolver(folder, allow_outside=True), max_size=max(256, 2 * opts.size))
+        img = renderer.render(surf, _scene((0.0, 0.0, 3.0)), mesh,
+                              Settings(size=opts.size, msaa=opts.msaa, model="usdpreviewsurface"), loader,
+                              read=opts.fmt == "exr")
+    return img, list(surf.notes)
 
 
 def _pool():

@@ -27,7 +27,9 @@ def add_parser(sub):
                         "repeatable (default: the studio rig)")
     r.add_argument("--ambient", default=None, metavar="R,G,B", help="ambient light Ia (default 0.1,0.1,0.1)")
     r.add_argument("--shading", choices=("phong", "gouraud", "flat"), default="phong")
-    r.add_argument("--model", choices=("blinn-phong", "phong"), default="blinn-phong")
+    r.add_argument("--model", choices=("blinn-phong", "phong", "usdpreviewsurface"), default=None,
+                   help="the shading model: blinn-phong (default for an MTL), phong, or usdpreviewsurface (what "
+                        "the exported USD looks like; the default, and the only one, for a USD file)")
     r.add_argument("--energy-normalized", action="store_true", help="multiply specular by (Ns+8)/(8 pi)")
     r.add_argument("--msaa", type=int, choices=(1, 2, 4, 8), default=1, help="samples per pixel (default 1)")
     r.add_argument("--filter", choices=("nearest", "bilinear", "trilinear"), default="trilinear",
@@ -41,10 +43,7 @@ def add_parser(sub):
 
 
 def run(args) -> int:
-    from mtlstudio.api import MtlstudioError, find_material
-    from mtlstudio.preview import Camera, Scene, Settings, render_material
-    from mtlstudio.images import image_format, write_image
-    from mtlstudio.geometry.model import get_mesh
+    from mtlstudio.images import image_format
     from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, SpecError, parse_light, parse_vec3
 
     where = display_text(args.file)
@@ -65,38 +64,58 @@ def run(args) -> int:
         return fail(f"--fov must be between 0 and 180 degrees, got {args.fov:g}")
     if not 1 <= args.size <= 16384:
         return fail(f"--size must be 1..16384, got {args.size}")
+    usd = args.file.lower().endswith((".usd", ".usda", ".usdc", ".usdz"))
+    model = args.model or ("usdpreviewsurface" if usd else "blinn-phong")
+    if usd and model != "usdpreviewsurface":
+        return fail(f"{where}: a USD material renders with --model usdpreviewsurface, not {model}")
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="mtlstudio-render-") as scratch:  # (a usdz's textures, taken out)
+        return _render(args, where, usd, model, scratch, fail, lights, ambient, camera, scale)
+
+
+def _render(args, where, usd, model, scratch, fail, lights, ambient, camera, scale) -> int:
+    from mtlstudio.api import MtlstudioError
+    from mtlstudio.geometry.model import get_mesh
+    from mtlstudio.images import write_image
+    from mtlstudio.preview import Camera, Scene, Settings, render_material
+
     try:
-        doc, diags = check_file(args.file, allow_outside=args.allow_outside)
-    except OSError as e:
-        return fail(f"{where}: cannot read the file: {e.strerror or e}")
-    errors = [d for d in diags if d.is_error]
-    for d in errors:  # (the statements they are about are skipped; the rest of the material is used)
-        print(d.format(where), file=sys.stderr)
-    if doc.binary_at is not None:
-        return 1
-    try:
-        mat = find_material(doc, args.material, where)
-    except MtlstudioError as e:
+        source, errors = _usd_material(args, where, scratch) if usd else _mtl_material(args, where)
+    except (MtlstudioError, OSError) as e:
         return fail(str(e))
+    if source is None:
+        return 1
     try:
         mesh = get_mesh(args.mesh)
     except (OSError, ValueError) as e:
         return fail(f"--mesh {args.mesh}: {e}")
     except Exception as e:  # trimesh raises many kinds on a broken OBJ
         return fail(f"--mesh {args.mesh}: cannot read the mesh ({type(e).__name__}: {e})")
-    settings = Settings(size=args.size, shading=args.shading, model=args.model, msaa=args.msaa,
+    settings = Settings(size=args.size, shading=args.shading, model=model, msaa=args.msaa,
                         energy_normalized=args.energy_normalized, scale=scale, filtering=args.filter)
     scene = Scene(lights, ambient, Camera(camera, (0.0, 0.0, 0.0), args.fov))
+    folder = os.path.dirname(os.path.abspath(args.file))
     try:
-        image, warnings = render_material(mat, os.path.dirname(os.path.abspath(args.file)), mesh, scene, settings,
-                                          reference=args.reference, allow_outside=args.allow_outside,
-                                          convention=args.convention)
+        if usd:
+            from mtlstudio.preview.pipeline import render_surface
+
+            image, warnings = render_surface(source, folder, mesh, scene, settings, reference=args.reference)
+            warnings = list(errors) + warnings
+        else:
+            from mtlstudio.usd.look import render_surface_of
+
+            draw = render_surface_of if model == "usdpreviewsurface" else render_material
+            image, warnings = draw(source, folder, mesh, scene, settings, reference=args.reference,
+                                   allow_outside=args.allow_outside, convention=args.convention)
     except ValueError as e:
         return fail(str(e))
     except RuntimeError as e:  # no GL context
         return fail(f"{e}; --reference renders without OpenGL")
+    name = source.name if usd else source.display_name
     for w in warnings:
-        print(f"{where}: warning: material '{mat.display_name}': {w}", file=sys.stderr)
+        print(f"{where}: warning: material '{display_text(name)}': {w}", file=sys.stderr)
+    errors = [] if usd else errors
     try:
         write_image(args.output, image)
     except OSError as e:
@@ -105,3 +124,62 @@ def run(args) -> int:
 
 
 
+
+
+def _mtl_material(args, where):
+    """``(Material, errors)`` of an MTL file (the errors printed: their statements are skipped and
+    the rest of the material is used), or ``(None, errors)`` for a binary file."""
+    from mtlstudio.api import find_material
+
+    try:
+        doc, diags = check_file(args.file, allow_outside=args.allow_outside)
+    except OSError as e:
+        raise OSError(f"{where}: cannot read the file: {e.strerror or e}") from None
+    errors = [d for d in diags if d.is_error]
+    for d in errors:
+        print(d.format(where), file=sys.stderr)
+    if doc.binary_at is not None:
+        return None, errors
+    return find_material(doc, args.material, where), errors
+
+
+def _usd_material(args, where, scratch: str):
+    """``(SurfaceInputs, warnings)`` of a USD file's UsdPreviewSurface material (``-m`` NAME, else
+    the first); layers and textures from outside the file's folder are not read unless allowed."""
+    from mtlstudio.api import MtlstudioError
+    from mtlstudio.mtl.resolver import read_input
+    from mtlstudio.preview.surface import SurfaceInputs
+    from mtlstudio.usd.look import usd_surfaces
+    from mtlstudio.usd.importer import CompositionError, check_composition
+
+    read_input(args.file)  # (a regular file within the size limit, or a clear OSError)
+    try:
+        check_composition(args.file, allow_outside=args.allow_outside)
+        found = usd_surfaces(args.file)
+    except CompositionError as e:
+        raise MtlstudioError(str(e)) from None
+    except Exception as e:  # USD raises Tf errors of many kinds
+        from mtlstudio.usd.package import usd_message
+
+        raise MtlstudioError(f"{where}: cannot read the USD file ({usd_message(e)})") from None
+    if not found:
+        raise MtlstudioError(f"{where}: no UsdPreviewSurface material in the file")
+    names = [n for n, _ in found]
+    if args.material is not None and args.material not in names:
+        raise MtlstudioError(f"{where}: no material '{args.material}' (it has: {', '.join(names[:20])})")
+    surf = dict(found)[args.material] if args.material is not None else found[0][1]
+    root = os.path.realpath(os.path.dirname(os.path.abspath(args.file)))
+    kept, notes = {}, []
+    for key, t in surf.textures.items():
+        if ".usdz[" in t.path:  # inside the package: taken out into the scratch folder
+            from dataclasses import replace
+
+            from mtlstudio.usd.importer import unpacked
+
+            kept[key] = replace(t, path=unpacked(t.path, scratch))
+        elif os.path.realpath(t.path).startswith(root + os.sep) or args.allow_outside:
+            kept[key] = t
+        else:
+            notes.append(f"{key} texture '{display_text(t.path)}' leaves the file's folder; it is not read "
+                         "(use --allow-outside to read it)")
+    return SurfaceInputs(surf.name, surf.values, kept), notes

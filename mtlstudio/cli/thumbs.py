@@ -24,6 +24,9 @@ def add_parser(sub):
     t.add_argument("--msaa", type=int, choices=(1, 2, 4, 8), default=1,
                    help="samples per pixel (default 1; 4 gives smoother edges at about 2.5x the time)")
     t.add_argument("--allow-outside", action="store_true", help="read textures outside an MTL's folder")
+    t.add_argument("--model", choices=("blinn-phong", "usdpreviewsurface"), default="blinn-phong",
+                   help="material thumbnails with the Blinn-Phong preview (default) or as the exported USD "
+                        "looks (usdpreviewsurface); model thumbnails use Blinn-Phong")
     from mtlstudio.batch.cluster import add_option
 
     add_option(t)
@@ -57,7 +60,7 @@ def run(args) -> int:
         return fail(f"--mesh {args.mesh}: {e}")
     opts = Options(size=args.size, mesh=args.mesh if args.mesh in ("sphere", "cube", "plane")
                    else os.path.abspath(args.mesh), fmt=args.format, sheet=args.sheet, lights=lights,
-                   ambient=ambient, msaa=args.msaa, allow_outside=args.allow_outside)
+                   ambient=ambient, msaa=args.msaa, allow_outside=args.allow_outside, model=args.model)
     from mtlstudio.batch.cluster import ClusterError, scheduler_address
 
     scheduler = scheduler_address(args.scheduler)

@@ -15,6 +15,8 @@ from mtlstudio.mtl import statements as st
 from mtlstudio.preview import features as ft
 from mtlstudio.preview.programs import ProgramCache
 from mtlstudio.preview.scene import DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
+from mtlstudio.preview.surface import DEFAULTS as SURFACE_DEFAULTS
+from mtlstudio.preview.surface import SurfaceInputs, surface_features
 from mtlstudio.preview.textures import TextureImage, TextureLoader, fallback, neutral_texel
 from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, safe_unit, scale_matrix
 
@@ -173,6 +175,8 @@ class GLRenderer:
 
     # -- rendering ----------------------------------------------------------
     def features_for(self, mat, scene, settings) -> frozenset:
+        if isinstance(mat, SurfaceInputs):
+            return surface_features(mat, scene.lights, settings)
         return ft.scene_features(mat, scene.lights, scene.ambient, settings)
 
     def render(self, mat, scene, mesh, settings, textures: TextureLoader | None = None, *,
@@ -228,9 +232,9 @@ class GLRenderer:
         return u
 
     def _draw(self, mat, mesh, frame, settings, textures, scene_feats, all_features):
-        import moderngl
-
-        ctx = self.ctx
+        if isinstance(mat, SurfaceInputs):
+            self._draw_surface(mat, mesh, frame, settings, textures, scene_feats)
+            return
         feats = ft.all_features(settings) if all_features else scene_feats
         prog = self.programs.get("preview", feats)
         vao = self._vao(prog, self._flat_cache(mesh) if settings.shading == "flat" else mesh)
@@ -242,7 +246,38 @@ class GLRenderer:
         for name, value in u.items():
             self._set(members, name, value)
         self._bind_maps(members, mat, textures, settings.filtering)
-        if "HAS_ALPHA" in feats:
+        self._submit(vao, "HAS_ALPHA" in feats)
+
+    def _draw_surface(self, surf, mesh, frame, settings, textures, feats):
+        """One UsdPreviewSurface (``surface.SurfaceInputs``): its values and textures as uniforms."""
+        prog = self.programs.get("usdsurface", feats)
+        vao = self._vao(prog, self._flat_cache(mesh) if settings.shading == "flat" else mesh)
+        members = self._members(prog)
+        for name, value in frame.items():
+            self._set(members, name, value)
+        for key in SURFACE_DEFAULTS:
+            self._set(members, f"u_{key}", surf.value(key))
+        for unit, (key, tin) in enumerate(sorted(surf.textures.items())):
+            image, warning = textures.load(tin) if textures is not None else (None, f"{key}: no texture loader")
+            if warning:
+                self._warn(warning)
+            if image is None:
+                image = fallback(key, tin.srgb)
+            self.texture(image, tin.srgb and not image.is_float, tin.clamp, settings.filtering).use(unit)
+            if f"u_tex_{key}" in members:
+                members[f"u_tex_{key}"].value = unit
+            self._set(members, f"u_st_{key}", (*tin.st_scale, *tin.st_offset))
+            self._set(members, f"u_scale_{key}", tin.scale)
+            self._set(members, f"u_bias_{key}", tin.bias)
+            self._set(members, f"u_ch_{key}", tin.channel_weights())
+        self._submit(vao, "HAS_ALPHA" in feats)
+
+    def _submit(self, vao, alpha: bool):
+        """Draw: opaque as it is; translucent blended (premultiplied), back faces then front faces."""
+        import moderngl
+
+        ctx = self.ctx
+        if alpha:
             ctx.enable(ctx.BLEND)
             ctx.blend_func = (moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
             # back faces first, then front faces: right for convex shapes

@@ -85,6 +85,20 @@ def specular_term(N, L, V, Ns, model="blinn-phong", energy=False):
     return s
 
 
+def light_ray(P, lt, shape):
+    """``(L, att)`` of one light at points P: the unit direction toward it, (..., 3), and its
+    attenuation (with the spot falloff), 1 or (..., 1): as lights.glsl's loops compute them."""
+    if lt.type == "directional":
+        return np.broadcast_to(safe_unit(lt.vector), shape), 1.0
+    to_light = np.asarray(lt.vector, np.float64) - P
+    L = safe_normalize(to_light)
+    att = attenuation(lt.attenuation, np.linalg.norm(to_light, axis=-1))
+    if lt.type == "spot":
+        att = att * spot_factor(L, safe_unit(lt.spot_dir), math.cos(math.radians(lt.inner_deg)),
+                                math.cos(math.radians(lt.outer_deg)))
+    return L, np.asarray(att)[..., None]
+
+
 def accumulate_lights(P, N, V, Ns, lights, *, specular=True, model="blinn-phong", energy=False):
     """``(diffuse, specular)`` light sums, each (..., 3): the twin of ``accumulate_lights`` in lights.glsl."""
     shape = np.broadcast_shapes(np.shape(P), np.shape(N))
@@ -93,17 +107,7 @@ def accumulate_lights(P, N, V, Ns, lights, *, specular=True, model="blinn-phong"
     for lt in lights:
         Id = np.asarray(lt.Id, np.float64)
         Is = np.asarray(lt.Is, np.float64)
-        if lt.type == "directional":
-            L = np.broadcast_to(safe_unit(lt.vector), shape)
-            att = 1.0
-        else:
-            to_light = np.asarray(lt.vector, np.float64) - P
-            L = safe_normalize(to_light)
-            att = attenuation(lt.attenuation, np.linalg.norm(to_light, axis=-1))
-            if lt.type == "spot":
-                att = att * spot_factor(L, safe_unit(lt.spot_dir), math.cos(math.radians(lt.inner_deg)),
-                                        math.cos(math.radians(lt.outer_deg)))
-            att = np.asarray(att)[..., None]
+        L, att = light_ray(P, lt, shape)
         with np.errstate(under="ignore"):  # tiny highlights (Ns = 1e5) flush to 0, as in float32
             diffuse = diffuse + att * Id * lambert(N, L)[..., None]
             if specular:

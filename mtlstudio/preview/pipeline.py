@@ -59,9 +59,23 @@ def render_material(material, folder: str, mesh, scene: Scene, settings, *, refe
     from mtlstudio.mtl.resolver import FileResolver
     from mtlstudio.preview.textures import TextureLoader
 
+    if settings.model == USD_MODEL:
+        raise ValueError("the UsdPreviewSurface preview of an MTL material goes through the USD export: "
+                         "usd.look.render_surface_of")
     pm, warnings = prepare_material(material, convention)
     scene, notes = prepare_scene(scene)
-    warnings += notes
+    renderer, loader = _renderer_and_loader(folder, settings, reference, renderer, allow_outside)
+    image = renderer.render(pm, scene, mesh, settings, loader)
+    return image, warnings + notes + renderer.warnings
+
+
+def _renderer_and_loader(folder, settings, reference, renderer, allow_outside):
+    """The renderer (the float64 reference, or the shared GPU one unless given) and a texture
+    loader of ``folder`` reading textures reduced to what a frame of this size can show (a
+    12000 x 12000 map is not needed whole, and JPEGs decode straight at the smaller size)."""
+    from mtlstudio.mtl.resolver import FileResolver
+    from mtlstudio.preview.textures import TextureLoader
+
     if renderer is None:
         if reference:
             from mtlstudio.preview.reference import ReferenceRenderer
@@ -69,10 +83,20 @@ def render_material(material, folder: str, mesh, scene: Scene, settings, *, refe
             renderer = ReferenceRenderer()
         else:
             renderer = shared_gpu_renderer()
-    # textures read reduced to what a frame of this size can show (a 12000 x 12000 map is not needed
-    # whole, and JPEGs decode straight at the smaller size)
     loader = TextureLoader(FileResolver(os.path.abspath(folder), allow_outside=allow_outside),
                            max_size=max(4096, 4 * settings.size))
-    image = renderer.render(pm, scene, mesh, settings, loader)
-    warnings += renderer.warnings
-    return image, warnings
+    return renderer, loader
+
+
+#: the ``Settings.model`` of the UsdPreviewSurface preview (``preview/surface.py``)
+USD_MODEL = "usdpreviewsurface"
+
+
+def render_surface(surf, folder: str, mesh, scene: Scene, settings, *, reference: bool = False, renderer=None,
+                   allow_outside: bool = True):
+    """Render a ``surface.SurfaceInputs`` (its texture paths are absolute: ``folder`` is where the
+    loader looks, ``allow_outside`` whether it may look elsewhere); ``(image, warnings)``."""
+    scene, warnings = prepare_scene(scene)
+    renderer, loader = _renderer_and_loader(folder, settings, reference, renderer, allow_outside)
+    image = renderer.render(surf, scene, mesh, settings, loader)
+    return image, list(surf.notes) + warnings + renderer.warnings

@@ -18,6 +18,8 @@ import numpy as np
 
 from mtlstudio.images import srgb_to_linear
 from mtlstudio.preview import lighting64 as lg
+from mtlstudio.preview import surface64 as s64
+from mtlstudio.preview.surface import COLOUR_INPUTS, SurfaceInputs, surface_features
 from mtlstudio.preview.textures import TextureImage, fallback
 from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, scale_matrix
 
@@ -141,7 +143,9 @@ class ReferenceRenderer:
     def _render(self, mat, scene, mesh, settings, textures, size):
         from mtlstudio.preview.features import scene_features
 
-        feats = scene_features(mat, scene.lights, scene.ambient, settings)
+        surface = isinstance(mat, SurfaceInputs)
+        feats = surface_features(mat, scene.lights, settings) if surface else \
+            scene_features(mat, scene.lights, scene.ambient, settings)
         if settings.shading == "flat":
             mesh = mesh.flat()
         cam = scene.camera
@@ -168,7 +172,7 @@ class ReferenceRenderer:
 
         gouraud = None
         eye = np.asarray(cam.position, np.float64)
-        if settings.shading == "gouraud" and mat.lighting > 0:
+        if settings.shading == "gouraud" and not surface and mat.lighting > 0:
             Nn = lg.safe_normalize(Nv)
             Vn = lg.safe_normalize(eye - P)
             gouraud = lg.accumulate_lights(P, Nn, Vn, mat.Ns, scene.lights, specular="HAS_SPECULAR" in feats,
@@ -219,7 +223,56 @@ class ReferenceRenderer:
         uvx = uv * np.asarray(slot.scale) + np.asarray(slot.offset)
         return sampler(uvx), slot, channels
 
+    def _surface_input(self, ctx, key, uv, n):
+        """A UsdPreviewSurface input at each pixel: its value, or its texture (texel * scale + bias)."""
+        surf = ctx["mat"]
+        t = surf.textures.get(key)
+        if t is None:
+            v = np.asarray(surf.value(key), np.float64)
+            return np.broadcast_to(v, (n,) + v.shape).copy()
+        sampler, _ = self._sampler(key, t, ctx["textures"])
+        texel = sampler(uv * np.asarray(t.st_scale) + np.asarray(t.st_offset)) * np.asarray(t.scale) + \
+            np.asarray(t.bias)
+        return texel[:, :3] if key in COLOUR_INPUTS else texel @ np.asarray(t.channel_weights())
+
+    def _shade_surface(self, ctx, pix, tri, bary, front):
+        """usdsurface.frag in float64."""
+        surf, feats, scene = ctx["mat"], ctx["feats"], ctx["scene"]
+        n = len(pix)
+        uv = self._interp(ctx, ctx["uv"], tri, bary)
+
+        def value(key):
+            return self._surface_input(ctx, key, uv, n)
+
+        diffuse = value("diffuseColor")
+        alpha = np.ones(n)
+        if "HAS_ALPHA" in feats:
+            alpha = value("opacity")
+            if "HAS_THRESHOLD" in feats:
+                keep = alpha >= surf.value("opacityThreshold")
+                alpha = np.where(keep, 1.0, 0.0)  # (discarded: nothing drawn, over anything)
+            alpha = np.clip(alpha, 0.0, 1.0)
+        N = lg.safe_normalize(self._interp(ctx, ctx["Nv"], tri, bary))
+        N = np.where(front[:, None], N, -N)
+        if "TEX_NORMAL" in feats:
+            N = self._tangent_normal(ctx, tri, bary, N, value("normal"))
+        P = self._interp(ctx, ctx["P"], tri, bary)
+        V = lg.safe_normalize(np.asarray(scene.camera.position, np.float64) - P)
+        sw = np.full(n, surf.value("useSpecularWorkflow") == 1)
+        metallic = np.clip(value("metallic"), 0.0, 1.0)
+        occlusion = np.clip(value("occlusion"), 0.0, 1.0)
+        d, s = s64.accumulate(P, N, V, scene.lights, diffuse=diffuse, specular=value("specularColor"),
+                              metallic=metallic, roughness=value("roughness"), clearcoat=value("clearcoat"),
+                              clearcoat_roughness=value("clearcoatRoughness"), ior=np.full(n, surf.value("ior")),
+                              occlusion=occlusion, specular_workflow=sw)
+        keep = np.where(sw, 1.0, 1.0 - metallic)[:, None]
+        color = value("emissiveColor") + np.asarray(scene.ambient, np.float64) * diffuse * keep * occlusion[:, None]
+        color = np.maximum(color + d + s, 0.0)
+        return np.concatenate([color * alpha[:, None], alpha[:, None]], axis=1)
+
     def _shade(self, ctx, pix, tri, bary, front):
+        if isinstance(ctx["mat"], SurfaceInputs):
+            return self._shade_surface(ctx, pix, tri, bary, front)
         mat, feats, scene, settings = ctx["mat"], ctx["feats"], ctx["scene"], ctx["settings"]
         n = len(pix)
         uv = self._interp(ctx, ctx["uv"], tri, bary)
@@ -270,20 +323,25 @@ class ReferenceRenderer:
         color = np.maximum(color, 0.0)
         return np.concatenate([color * alpha[:, None], alpha[:, None]], axis=1)
 
+    def _tangent_normal(self, ctx, tri, bary, N, tn):
+        """A tangent-space normal ``tn`` in the world, through the pixel's tangent frame (N kept
+        where the result has no length)."""
+        T0 = self._interp(ctx, ctx["Tv"], tri, bary)
+        wsign = np.where(self._interp(ctx, ctx["tan_w"], tri, bary) < 0, -1.0, 1.0)
+        T = lg.safe_normalize(T0 - N * lg.dot(N, T0)[:, None])
+        B = np.cross(N, T) * wsign[:, None]
+        n2 = lg.safe_normalize(T * tn[:, 0:1] + B * tn[:, 1:2] + N * tn[:, 2:3])
+        return np.where((lg.dot(n2, n2) > 0)[:, None], n2, N)
+
     def _normal(self, ctx, pix, tri, bary, front, P, uv):
         feats = ctx["feats"]
         N = lg.safe_normalize(self._interp(ctx, ctx["Nv"], tri, bary))
         N = np.where(front[:, None], N, -N)
         if "HAS_NORM" in feats:
-            T0 = self._interp(ctx, ctx["Tv"], tri, bary)
-            wsign = np.where(self._interp(ctx, ctx["tan_w"], tri, bary) < 0, -1.0, 1.0)
-            T = lg.safe_normalize(T0 - N * lg.dot(N, T0)[:, None])
-            B = np.cross(N, T) * wsign[:, None]
             t, slot, _ = self._map(ctx, "norm", uv)
             tn = t[:, :3] * 2.0 - 1.0
             tn[:, :2] *= slot.bm
-            n2 = lg.safe_normalize(T * tn[:, 0:1] + B * tn[:, 1:2] + N * tn[:, 2:3])
-            N = np.where((lg.dot(n2, n2) > 0)[:, None], n2, N)
+            N = self._tangent_normal(ctx, tri, bary, N, tn)
         elif "HAS_BUMP" in feats:
             slot = ctx["mat"].maps["bump"]
 

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from mtlstudio.preview.lighting64 import dot, safe_normalize
+from mtlstudio.preview.lighting64 import dot, light_ray, safe_normalize
 
 ROUGHNESS_MIN = 0.02
 CLEARCOAT_F0 = 0.04
@@ -42,16 +42,15 @@ def fresnel_colors(diffuse, specular, metallic, ior, specular_workflow):
     ior = np.asarray(ior, np.float64)[..., None]
     metallic = np.asarray(metallic, np.float64)[..., None]
     R = (1.0 - ior) / (1.0 + ior)
-    tint = 1.0 + (diffuse - 1.0) * metallic
     sw = np.asarray(specular_workflow, bool)[..., None]
-    F0 = np.where(sw, np.asarray(specular, np.float64), R * R * tint)
-    F90 = np.where(sw, 1.0, tint)
+    F0 = np.where(sw, np.asarray(specular, np.float64), R * R + (diffuse - R * R) * metallic)
+    F90 = np.ones_like(F0)
     return F0, F90
 
 
-def light(N, L, E, *, diffuse, specular=(0.0, 0.0, 0.0), metallic=0.0, roughness=0.5, clearcoat=0.0,
-          clearcoat_roughness=0.01, ior=1.5, occlusion=1.0, specular_workflow=False):
-    """``usd_light``: what one light of colour 1 along L gives toward E, (..., 3)."""
+def light_parts(N, L, E, *, diffuse, specular=(0.0, 0.0, 0.0), metallic=0.0, roughness=0.5, clearcoat=0.0,
+                clearcoat_roughness=0.01, ior=1.5, occlusion=1.0, specular_workflow=False):
+    """``usd_light_parts``: (diffuse part, specular part) of one light of colour 1, each (..., 3)."""
     N, L, E = (np.asarray(v, np.float64) for v in (N, L, E))
     NdotL = dot(N, L)
     NdotE = np.maximum(dot(N, E), 0.0)
@@ -67,7 +66,27 @@ def light(N, L, E, *, diffuse, specular=(0.0, 0.0, 0.0), metallic=0.0, roughness
     spec = F * (ggx(roughness, NdotH) * visibility(roughness, NdotL, NdotE) * math.pi)[..., None]
     cc = np.asarray(clearcoat, np.float64)
     Fc = CLEARCOAT_F0 + (1.0 - CLEARCOAT_F0) * fr[..., 0]
-    coat = np.where(cc > 0.0, cc * Fc * ggx(clearcoat_roughness, NdotH)
-                    * visibility(clearcoat_roughness, NdotL, NdotE) * math.pi, 0.0)[..., None]
-    out = np.asarray(occlusion, np.float64)[..., None] * NdotL[..., None] * (d + spec + coat)
-    return np.where((NdotL > 0.0)[..., None], out, 0.0)
+    spec = spec + np.where(cc > 0.0, cc * Fc * ggx(clearcoat_roughness, NdotH)
+                           * visibility(clearcoat_roughness, NdotL, NdotE) * math.pi, 0.0)[..., None]
+    lit = (NdotL > 0.0)[..., None]
+    w = np.asarray(occlusion, np.float64)[..., None] * NdotL[..., None]
+    return np.where(lit, w * d, 0.0), np.where(lit, w * spec, 0.0)
+
+
+def light(N, L, E, **surface):
+    """``usd_light``: what one light of colour 1 along L gives toward E, (..., 3)."""
+    d, s = light_parts(N, L, E, **surface)
+    return d + s
+
+
+def accumulate(P, N, E, lights, **surface):
+    """``(diffuse, specular)`` sums over the scene's lights (``accumulate_lights`` in lights.glsl
+    with usdsurface.frag's add_light), each (..., 3)."""
+    shape = np.broadcast_shapes(np.shape(P), np.shape(N))
+    diffuse, spec = np.zeros(shape), np.zeros(shape)
+    for lt in lights:
+        L, att = light_ray(P, lt, shape)
+        d, s = light_parts(N, L, E, **surface)
+        diffuse = diffuse + att * np.asarray(lt.Id, np.float64) * d
+        spec = spec + att * np.asarray(lt.Is, np.float64) * s
+    return diffuse, spec

@@ -58,6 +58,8 @@ uniform int u_lighting;  // 0: unlit (illum 0), 1: no specular (illum 1), 2: ful
 #endif
 
 // One light's share: att * Id * max(N.L, 0) into diffuse, att * Is * spec into specular.
+// (A shader with a BRDF of its own defines CUSTOM_ADD_LIGHT and its add_light before including this.)
+#if !defined(CUSTOM_ADD_LIGHT)
 void add_light(vec3 N, vec3 L, vec3 V, float Ns, float att, vec3 Id, vec3 Is,
                inout vec3 diffuse, inout vec3 specular) {
     diffuse += att * Id * lambert(N, L);
@@ -65,6 +67,7 @@ void add_light(vec3 N, vec3 L, vec3 V, float Ns, float att, vec3 Id, vec3 Is,
     if (SPECULAR_ON) specular += att * Is * specular_term(N, L, V, Ns);
 #endif
 }
+#endif
 
 // 1 / (kc + kl d + kq d^2), or exactly 1 when no light in the scene attenuates.
 float light_attenuation(vec3 k, float d) {

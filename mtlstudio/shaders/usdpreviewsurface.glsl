@@ -10,10 +10,9 @@
 //  [2] Hydra Storm, usdImaging/.../previewSurface.glslfx (evaluateLight): the reference
 //      implementation these functions follow: Schlick Fresnel on E.H, GGX with alpha =
 //      roughness^2, Schlick-Smith geometry with k = alpha / 2; in the specular workflow F0 =
-//      specularColor, F90 = 1; in the metallic workflow R = (1 - ior) / (1 + ior),
-//      F0 = R^2 mix(1, diffuseColor, metallic), F90 = mix(1, diffuseColor, metallic) and the
-//      diffuse is scaled by 1 - metallic; the diffuse is then scaled by 1 - F (light that the
-//      specular lobe reflects is not also diffused); occlusion scales every term.
+//      specularColor, F90 = 1; in the metallic workflow the diffuse is scaled by 1 - metallic;
+//      the diffuse is then scaled by 1 - F (light that the specular lobe reflects is not also
+//      diffused); occlusion scales every term.
 //  [3] B. Walter et al., "Microfacet models for refraction through rough surfaces", EGSR 2007 (GGX).
 //  [4] C. Schlick, "An inexpensive BRDF model for physically-based rendering", 1994.
 //
@@ -32,6 +31,10 @@
 //    (1 - N.H)(1 + N.H);
 //  * G / (4 N.L N.E) is evaluated as one visibility term 1 / (4 (N.L (1 - k) + k)(N.E (1 - k) + k))
 //    (Storm adds 0.001 to 4 N.L N.E): finite at grazing angles, exactly Storm's otherwise;
+//  * the metallic workflow's F0 is mix(R^2, diffuseColor, metallic) with R = (1 - ior) / (1 + ior),
+//    F90 = 1: the specification says "when metallic is 1.0, the specular color is the diffuseColor"
+//    (Storm scales a metal's F0 by R^2 as well, F0 = R^2 mix(1, diffuseColor, metallic), so that a
+//    copper of ior 1.5 reflects 4 % of its colour head-on and looks nearly black);
 //  * the clearcoat lobe has F0 = 0.04 (ior 1.5) and F90 = 1, as the specification describes it
 //    (Storm uses a white F0 = F90, a mirror at full strength).
 
@@ -82,16 +85,19 @@ void usd_fresnel_colors(UsdSurface s, out vec3 F0, out vec3 F90) {
         F90 = vec3(1.0);
     } else {
         float R = (1.0 - s.ior) / (1.0 + s.ior);
-        vec3 tint = mix(vec3(1.0), s.diffuse, s.metallic);
-        F0 = R * R * tint;
-        F90 = tint;
+        F0 = mix(vec3(R * R), s.diffuse, s.metallic);
+        F90 = vec3(1.0);
     }
 }
 
-// What one light of colour 1 along L gives toward E (times pi: see "Light units").
-vec3 usd_light(vec3 N, vec3 L, vec3 E, UsdSurface s) {
+// What one light of colour 1 along L gives toward E (times pi: see "Light units"), as its
+// diffuse part and its specular part (first lobe and clearcoat): Storm scales them by the light's
+// diffuse and specular colours.
+void usd_light_parts(vec3 N, vec3 L, vec3 E, UsdSurface s, out vec3 diffuse, out vec3 specular) {
+    diffuse = vec3(0.0);
+    specular = vec3(0.0);
     float NdotL = dot(N, L);
-    if (NdotL <= 0.0) return vec3(0.0);
+    if (NdotL <= 0.0) return;
     float NdotE = max(dot(N, E), 0.0);
     vec3 H = safe_normalize(L + E);
     float NdotH = max(dot(N, H), 0.0);
@@ -103,11 +109,18 @@ vec3 usd_light(vec3 N, vec3 L, vec3 E, UsdSurface s) {
     vec3 F = mix(F0, F90, fresnel);
     vec3 d = s.diffuse * (s.specular_workflow ? 1.0 : 1.0 - s.metallic) * (vec3(1.0) - F);
     vec3 spec = F * (usd_ggx(s.roughness, NdotH) * usd_visibility(s.roughness, NdotL, NdotE) * PI);
-    vec3 coat = vec3(0.0);
     if (s.clearcoat > 0.0) {
         float Fc = mix(CLEARCOAT_F0, 1.0, fresnel);
-        coat = vec3(s.clearcoat * Fc * usd_ggx(s.clearcoat_roughness, NdotH)
-                    * usd_visibility(s.clearcoat_roughness, NdotL, NdotE) * PI);
+        spec += vec3(s.clearcoat * Fc * usd_ggx(s.clearcoat_roughness, NdotH)
+                     * usd_visibility(s.clearcoat_roughness, NdotL, NdotE) * PI);
     }
-    return s.occlusion * NdotL * (d + spec + coat);
+    diffuse = s.occlusion * NdotL * d;
+    specular = s.occlusion * NdotL * spec;
+}
+
+vec3 usd_light(vec3 N, vec3 L, vec3 E, UsdSurface s) {
+    vec3 d;
+    vec3 sp;
+    usd_light_parts(N, L, E, s, d, sp);
+    return d + sp;
 }

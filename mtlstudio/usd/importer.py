@@ -45,7 +45,7 @@ def _map_text(tex, out_dir, usd_dir, *, extra=()):
     opts = option_words(extra, s, t, _get(tex, "wrapS") == "clamp")
     asset = _get(tex, "file")
     path = asset.resolvedPath or os.path.join(usd_dir, asset.path) if asset is not None else ""
-    path = _unpacked(path, out_dir)
+    path = unpacked(path, out_dir)
     rel = os.path.relpath(path, out_dir) if os.path.isabs(path) else asset.path
     return " ".join(opts + [rel.replace(os.sep, "/")])
 
@@ -76,7 +76,7 @@ def _package_entry(zf, inner: str) -> bytes | None:
     return zf.read(info)
 
 
-def _unpacked(path: str, out_dir: str) -> str:
+def unpacked(path: str, out_dir: str) -> str:
     """A texture inside a usdz package (``/x/scene.usdz[textures/a.png]``) copied out to
     ``out_dir/scene_textures/textures/a.png`` (an MTL cannot point into a package); other paths as
     they are."""
@@ -114,7 +114,7 @@ def _rebased(key: str, text: str, file: str | None, usd_path: str, out_dir: str)
     usd_dir = os.path.dirname(os.path.abspath(usd_path))
     where = os.path.join(usd_dir, file)
     if usd_path.lower().endswith(".usdz"):
-        where = _unpacked(f"{os.path.abspath(usd_path)}[{file}]", out_dir)
+        where = unpacked(f"{os.path.abspath(usd_path)}[{file}]", out_dir)
         if where.endswith("]"):
             return text  # (not in the package)
     new = os.path.relpath(where, out_dir).replace(os.sep, "/")

@@ -1,0 +1,145 @@
+"""The UsdPreviewSurface preview: what the exported USD will look like, from the USD mapping itself.
+
+render(MTL, --model usdpreviewsurface) is render(the exported USD), usda and usdz; the GPU
+program matches its float64 reference; hard cases stay finite; the light units match the
+Blinn-Phong preview's diffuse term."""
+
+from __future__ import annotations
+
+import os
+import shutil
+
+import numpy as np
+import OpenImageIO as oiio
+import pytest
+
+from helpers import SAMPLES, STUDIO
+from mtlstudio.cli import main
+from mtlstudio.geometry.model import get_mesh
+from mtlstudio.mtl.document import parse
+from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Light, Scene, Settings
+
+pytest.importorskip("moderngl")
+
+NAMES = [m.name for m in parse(open(STUDIO, "rb").read()).materials]
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("usdprev")
+    shutil.copytree(SAMPLES, tmp / "s", ignore=shutil.ignore_patterns("*.py", "__pycache__"))
+    lib = tmp / "s" / "studio.mtl"
+    assert main(["convert", str(lib), "-o", str(tmp / "s"), "--force"]) == 0  # usda beside the library
+    assert main(["convert", str(lib), "-o", str(tmp / "z"), "--format", "usdz"]) == 0
+    return tmp, lib
+
+
+def _pixels(path):
+    return oiio.ImageBuf(str(path)).get_pixels(oiio.UINT8)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_mtl_preview_is_the_exported_usd_preview(exported, name):
+    tmp, lib = exported
+    args = ["-m", name, "--size", "48"]
+    assert main(["render", str(lib), "--model", "usdpreviewsurface", *args, "-o", str(tmp / f"{name}-mtl.png")]) == 0
+    assert main(["render", str(tmp / "s" / "studio.usda"), *args, "-o", str(tmp / f"{name}-usda.png")]) == 0
+    assert main(["render", str(tmp / "z" / "studio.usdz"), *args, "-o", str(tmp / f"{name}-usdz.png")]) == 0
+    a = _pixels(tmp / f"{name}-mtl.png")
+    assert np.array_equal(a, _pixels(tmp / f"{name}-usda.png"))
+    assert np.array_equal(a, _pixels(tmp / f"{name}-usdz.png"))
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_gpu_matches_the_float64_reference(name):
+    from mtlstudio.usd.look import render_surface_of
+
+    mat = next(m for m in parse(open(STUDIO, "rb").read()).materials if m.name == name)
+    scene = Scene(DEFAULT_LIGHTS, DEFAULT_AMBIENT, Camera((0.0, 0.0, 3.0)))
+    s = Settings(size=48, model="usdpreviewsurface", filtering="bilinear")  # (the reference samples bilinearly)
+    gpu, _ = render_surface_of(mat, SAMPLES, get_mesh("sphere"), scene, s)
+    ref, _ = render_surface_of(mat, SAMPLES, get_mesh("sphere"), scene, s, reference=True)
+    assert np.all(np.isfinite(gpu)) and np.all(np.isfinite(ref))
+    d = np.abs(gpu - ref)
+    assert d.mean() < 3e-3 and np.percentile(d, 99) < 0.06, (d.mean(), np.percentile(d, 99))
+
+
+@pytest.mark.parametrize("text", [
+    "Kd 1 1 1\nKs 1 1 1\nNs 1e9",  # roughness -> 0: the sharpest highlight
+    "Kd 50 20 0\nKe 1e4 0 0\nPm 1\nPr 0",  # HDR, metallic, mirror
+    "Kd 0.5 0.5 0.5\nNi 1\nPm 1\nPr 1",  # ior 1: F0 = 0
+    "Kd 0.5 0.5 0.5\nd 0\nPc 1\nPcr 0",  # invisible, clearcoat mirror
+])
+def test_hard_cases_stay_finite(tmp_path, text):
+    from mtlstudio.usd.look import render_surface_of
+
+    mat = parse(f"newmtl m\n{text}\n".encode()).materials[0]
+    lights = DEFAULT_LIGHTS + (Light("point", (0.0, 0.0, 1.0), attenuation=(0.0, 0.0, 1.0)),)  # a light on the surface
+    scene = Scene(lights, (1e4, 0.0, 0.0), Camera((0.0, 0.0, 3.0)))
+    for reference in (False, True):
+        img, _ = render_surface_of(mat, str(tmp_path), get_mesh("sphere"), scene,
+                                   Settings(size=32, model="usdpreviewsurface"), reference=reference)
+        assert np.all(np.isfinite(img)), (text, reference)
+
+
+def test_light_units_match_the_blinn_phong_diffuse_term(tmp_path):
+    """A matte material under one white light along the view: the centre pixel is Kd in both models."""
+    from mtlstudio.preview.pipeline import render_material
+    from mtlstudio.usd.look import render_surface_of
+
+    mat = parse(b"newmtl m\nKd 0.5 0.25 0.75\nKs 0 0 0\nillum 1\n").materials[0]
+    scene = Scene((Light("directional", (0.0, 0.0, 1.0)),), (0.0, 0.0, 0.0), Camera((0.0, 0.0, 3.0)))
+    bp, _ = render_material(mat, str(tmp_path), get_mesh("sphere"), scene, Settings(size=33))
+    usd, _ = render_surface_of(mat, str(tmp_path), get_mesh("sphere"), scene,
+                               Settings(size=33, model="usdpreviewsurface"))
+    assert np.allclose(bp[16, 16, :3], (0.5, 0.25, 0.75), atol=2e-3)
+    assert np.allclose(usd[16, 16, :3], bp[16, 16, :3], atol=2e-3)
+
+
+USDA = """#usda 1.0
+def Material "Painted"
+{
+    token outputs:surface.connect = </Painted/Surface.outputs:surface>
+    def Shader "Surface"
+    {
+        uniform token info:id = "UsdPreviewSurface"
+        color3f inputs:diffuseColor = (0.8, 0.1, 0.1)
+        float inputs:roughness = 0.3
+        float inputs:metallic = 0.0
+        color3f inputs:diffuseColor.connect = </Painted/Tex.outputs:rgb>
+        token outputs:surface
+    }
+    def Shader "Tex"
+    {
+        uniform token info:id = "UsdUVTexture"
+        asset inputs:file = @%s@
+        float3 outputs:rgb
+    }
+}
+"""
+
+
+def test_any_usd_preview_surface_renders_and_outside_textures_are_not_read(tmp_path, capsys):
+    shutil.copy(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), tmp_path / "mine.png")
+    (tmp_path / "a.usda").write_text(USDA % "mine.png")
+    assert main(["render", str(tmp_path / "a.usda"), "--size", "32", "-o", str(tmp_path / "a.png")]) == 0
+    outside = tmp_path / "sub"
+    outside.mkdir()
+    (outside / "b.usda").write_text(USDA % "../mine.png")
+    assert main(["render", str(outside / "b.usda"), "-m", "Painted", "--size", "32", "-o", str(tmp_path / "b.png")]) == 0
+    assert "leaves the file's folder" in capsys.readouterr().err
+    assert main(["render", str(outside / "b.usda"), "-m", "Nope", "-o", str(tmp_path / "c.png")]) == 1
+    assert main(["render", str(outside / "b.usda"), "--model", "phong", "-o", str(tmp_path / "c.png")]) == 1
+
+
+def test_thumbs_with_the_usd_model_are_the_usd_preview(exported, tmp_path):
+    tmp, lib = exported
+    assert main(["thumbs", str(lib), "-o", str(tmp_path / "t"), "--size", "48", "--model", "usdpreviewsurface",
+                 "--jobs", "1"]) == 0
+    assert main(["render", str(lib), "-m", "glossy_plastic", "--model", "usdpreviewsurface", "--size", "48",
+                 "--light", "directional:1,1,1", "-o", str(tmp_path / "r.png")]) == 0
+    thumb = _pixels(tmp_path / "t" / "studio" / "glossy_plastic.png")
+    plain = tmp_path / "b"
+    assert main(["thumbs", str(lib), "-o", str(plain), "--size", "48", "--jobs", "1"]) == 0
+    assert not np.array_equal(thumb, _pixels(plain / "studio" / "glossy_plastic.png"))  # another model
+    assert len(os.listdir(tmp_path / "t" / "studio")) == len(NAMES)
