@@ -101,6 +101,32 @@ def main():
           f"({len(r.programs)} in the cache)")
     a_fps = 1 / time_frames(r, kd_only, cases["(a) 1 directional, Kd only"][1], mesh, s, loader, args.frames)
     print(f"goal (a) >= 60 fps: {'met' if a_fps >= 60 else 'NOT met'} ({a_fps:.0f} fps)")
+    usd_frame_times(r, mesh, args, samples)
+
+
+def usd_frame_times(r, mesh, args, samples):
+    """The UsdPreviewSurface program next to Blinn-Phong, on the same scenes, alternating (ABAB)."""
+    import tempfile
+
+    from mtlstudio.preview.surface import SurfaceInputs
+    from mtlstudio.usd.look import surface_of_material
+
+    lib = parse(open(os.path.join(samples, "studio.mtl"), "rb").read())
+    loader = TextureLoader(FileResolver(samples, allow_outside=True))
+    s_bp, s_usd = Settings(size=args.size), Settings(size=args.size, model="usdpreviewsurface")
+    print(f"\nUsdPreviewSurface against Blinn-Phong, {args.size}x{args.size}, studio rig, median of {args.frames}:")
+    print(f"{'material':34s} {'Blinn-Phong ms':>14s} {'UsdPreviewSurface ms':>21s} {'ratio':>6s}")
+    with tempfile.TemporaryDirectory() as scratch:
+        for name in ("matte_clay", "glossy_plastic", "checker_wood", "normal_tiles", "pbr_copper"):
+            mat = lib.material(name)
+            surf = surface_of_material(mat, samples, scratch)
+            assert isinstance(surf, SurfaceInputs)
+            pm = preview_material(mat)
+            bp = usd = float("inf")
+            for _ in range(2):  # ABAB
+                bp = min(bp, time_frames(r, pm, Scene(DEFAULT_LIGHTS), mesh, s_bp, loader, args.frames))
+                usd = min(usd, time_frames(r, surf, Scene(DEFAULT_LIGHTS), mesh, s_usd, loader, args.frames))
+            print(f"{name:34s} {bp * 1e3:14.2f} {usd * 1e3:21.2f} {usd / bp:6.2f}")
 
 
 if __name__ == "__main__":

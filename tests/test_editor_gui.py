@@ -95,3 +95,32 @@ def test_a_new_library_and_a_bare_obj_open(tmp_path, name, data):
     assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr[-2000:]
     assert shot.stat().st_size > 10_000
     assert not (tmp_path / "new.mtl").exists()  # nothing is written before Save
+
+
+SPLIT_USD = """
+import sys
+from mtlstudio.app import main as app, state
+opened = state.AppState.open
+def open_split(path):
+    st = opened(path)
+    st.split, st.compare_with, st.selected = True, "usdpreviewsurface", 10  # pbr_copper
+    return st
+state.AppState.open = open_split
+app.AppState.open = open_split
+app.run(sys.argv[1], screenshot=sys.argv[2], frames=4)
+"""
+
+
+def test_the_split_view_shows_blinn_phong_and_the_usd_preview(tmp_path):
+    """Blinn-Phong | UsdPreviewSurface, labelled: the right half is what the exported USD shows."""
+    script = tmp_path / "split.py"
+    script.write_text(SPLIT_USD)
+    shutil.copyfile(STUDIO, tmp_path / "studio.mtl")
+    shutil.copytree(os.path.join(SAMPLES, "textures"), tmp_path / "textures")
+    shot = tmp_path / "split.png"
+    r = run_under_xvfb([str(script), str(tmp_path / "studio.mtl"), str(shot)])
+    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr[-3000:]
+    import OpenImageIO as oiio
+
+    px = oiio.ImageBuf(str(shot)).get_pixels(oiio.UINT8)
+    assert px.shape[:2] == (800, 1280)

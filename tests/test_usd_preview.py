@@ -143,3 +143,26 @@ def test_thumbs_with_the_usd_model_are_the_usd_preview(exported, tmp_path):
     assert main(["thumbs", str(lib), "-o", str(plain), "--size", "48", "--jobs", "1"]) == 0
     assert not np.array_equal(thumb, _pixels(plain / "studio" / "glossy_plastic.png"))  # another model
     assert len(os.listdir(tmp_path / "t" / "studio")) == len(NAMES)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_each_variant_matches_the_all_features_program(name):
+    """Only the inputs a material textures (and the lights the scene has) are compiled in; the
+    program with every input through a texture gives the same picture within 1e-5."""
+    from mtlstudio.mtl.resolver import FileResolver
+    from mtlstudio.preview.pipeline import shared_gpu_renderer
+    from mtlstudio.preview.textures import TextureLoader
+    from mtlstudio.usd.look import surface_of_material
+
+    mat = next(m for m in parse(open(STUDIO, "rb").read()).materials if m.name == name)
+    r = shared_gpu_renderer()
+    scene = Scene(DEFAULT_LIGHTS, DEFAULT_AMBIENT, Camera((0.0, 0.0, 3.0)))
+    s = Settings(size=40, model="usdpreviewsurface", filtering="nearest")
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as scratch:
+        surf = surface_of_material(mat, SAMPLES, scratch)
+        loader = TextureLoader(FileResolver(SAMPLES, allow_outside=True))
+        variant = r.render(surf, scene, get_mesh("sphere"), s, loader)
+        every = r.render(surf, scene, get_mesh("sphere"), s, loader, all_features=True)
+    assert np.abs(variant - every).max() < 1e-5

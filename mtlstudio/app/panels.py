@@ -271,8 +271,8 @@ def draw_lights(state: AppState, ui=None) -> None:
 def draw_settings(state: AppState, ui=None) -> None:
     from imgui_bundle import imgui
 
-    models = ["blinn-phong", "phong"]
-    model_labels = ["Blinn-Phong specular (N.H)", "Phong specular (R.V)"]
+    models = ["blinn-phong", "phong", "usdpreviewsurface"]
+    model_labels = ["Blinn-Phong specular (N.H)", "Phong specular (R.V)", "UsdPreviewSurface (the exported USD)"]
     c, i = imgui.combo("specular model", models.index(state.settings.model), model_labels)
     if c:
         state.settings = replace_settings(state.settings, model=models[i])
@@ -286,7 +286,14 @@ def draw_settings(state: AppState, ui=None) -> None:
     c, i = imgui.combo("MSAA", samples.index(state.settings.msaa), [str(s) for s in samples])
     if c:
         state.settings = replace_settings(state.settings, msaa=samples[i])
-    _, state.split = imgui.checkbox("compare Blinn-Phong | Phong", state.split)
+    _, state.split = imgui.checkbox("compare side by side", state.split)
+    if state.split:
+        imgui.same_line()
+        others = ["phong", "usdpreviewsurface"]
+        c, i = imgui.combo("##with", others.index(state.compare_with), ["Blinn-Phong | Phong",
+                                                                       "Blinn-Phong | UsdPreviewSurface"])
+        if c:
+            state.compare_with = others[i]
     meshes = ["sphere", "cube", "plane"] + ([state.model] if state.model else [])
     labels = meshes[:3] + ([os.path.basename(state.model)] if state.model else [])
     c, i = imgui.combo("mesh", meshes.index(state.mesh) if state.mesh in meshes else 0, labels)

@@ -43,7 +43,8 @@ class AppState:
     yaw: float = 0.0  # orbit camera, degrees
     pitch: float = 0.0
     distance: float = 3.0
-    split: bool = False  # Blinn-Phong | Phong split-screen comparison
+    split: bool = False  # a split-screen comparison: Blinn-Phong | compare_with
+    compare_with: str = "phong"  # "phong", or "usdpreviewsurface" (what the exported USD looks like)
     message: str = ""
     reload_pending: bool = False
 

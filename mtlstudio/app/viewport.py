@@ -12,6 +12,9 @@ from __future__ import annotations
 import os
 
 from mtlstudio.app.state import AppState
+
+USD_MODEL = "usdpreviewsurface"
+MODEL_LABELS = {"blinn-phong": "Blinn-Phong", "phong": "Phong", USD_MODEL: "UsdPreviewSurface (the USD)"}
 from mtlstudio.preview.scene import replace_settings
 
 
@@ -33,6 +36,10 @@ class Viewport:
         self.panels: dict = {}  # panel -> (texture, framebuffer) of its own copy
         self.capture = False  # read the preview's pixels at the next redraw
         self.captured = None
+        self.surface_key = None  # the material lines the UsdPreviewSurface inputs were made from
+        self.surface = None
+        self.scratch = None  # where the USD export bakes textures for the UsdPreviewSurface view
+        self.surface_loader = None
 
     def invalidate(self) -> None:
         """Draw again at the next frame."""
@@ -63,8 +70,8 @@ class Viewport:
             imgui.text("no material")
             return
         avail = imgui.get_content_region_avail()
-        models = ("blinn-phong", "phong") if state.split else (state.settings.model,)
-        per_row = 2 if state.split else 1  # the same material under both specular models, side by side
+        models = ("blinn-phong", state.compare_with) if state.split else (state.settings.model,)
+        per_row = 2 if state.split else 1  # the same material under both models, side by side
         size = int(max(64, min(avail.x / per_row - (8 if state.split else 0), avail.y - 30, 1024)))
         loader = self.textures_for(state.folder)
         pm = prepare_material(state.material)[0]
@@ -79,7 +86,11 @@ class Viewport:
                 imgui.same_line()
             if redraw:
                 s = replace_settings(settings, model=model)
-                if model_parts is not None:
+                if model == USD_MODEL:  # (an OBJ model too: the selected material on its mesh)
+                    surf, surf_loader = self.surface_of(state)
+                    self.renderer.render(surf, scene, mesh or self.mesh("sphere", settings.size), s, surf_loader,
+                                         read=False)
+                elif model_parts is not None:
                     self.renderer.render_parts(model_parts, scene, s, loader, read=False)
                 else:
                     self.renderer.render(pm, scene, mesh, s, loader, read=False)
@@ -90,13 +101,38 @@ class Viewport:
                 self.captured = self.renderer.read_display() if redraw else self.captured
                 self.capture = self.captured is None
             self.ctx.screen.use()  # give the window's framebuffer back to ImGui
+            pos = imgui.get_cursor_screen_pos()
             imgui.image(imgui.ImTextureRef(self.shown[k].glo), imgui.ImVec2(size, size), imgui.ImVec2(0, 1),
                         imgui.ImVec2(1, 0))
+            if len(models) > 1:  # each half says which model it shows
+                imgui.get_window_draw_list().add_text(imgui.ImVec2(pos.x + 6, pos.y + 4), 0xFFFFFFFF,
+                                                      MODEL_LABELS[model])
         self._orbit(state)
         imgui.text(f"{pm.name}  |  features: {len(self.renderer.features_for(pm, scene, settings))}  |  "
                    f"programs compiled: {self.renderer.programs.compiles}")
         for note in pm.notes:  # what would make this picture mislead (Ns 0, an invisible material...)
             imgui.text_colored(imgui.ImVec4(1.0, 0.75, 0.3, 1.0), note)
+
+    def surface_of(self, state):
+        """The selected material's UsdPreviewSurface inputs, through the USD export (made again
+        only when its lines change; each export in a folder of its own, so a texture baked again
+        is read again), and the loader for their textures."""
+        import tempfile
+
+        from mtlstudio.mtl.resolver import FileResolver
+        from mtlstudio.preview.textures import TextureLoader
+        from mtlstudio.usd.look import surface_of_material
+
+        key = (state.folder, tuple(ln.raw for ln in state.material.lines), state.material.head.raw)
+        if key != self.surface_key:
+            if self.scratch is None:
+                self.scratch = tempfile.TemporaryDirectory(prefix="mtlstudio-editor-")
+            out = tempfile.mkdtemp(dir=self.scratch.name)
+            self.surface = surface_of_material(state.material, state.folder, out)
+            self.surface_key = key
+            if self.surface_loader is None or self.surface_loader.resolver.root != state.folder:
+                self.surface_loader = TextureLoader(FileResolver(state.folder, allow_outside=True))
+        return self.surface, self.surface_loader
 
     def _redraw(self, state, model_parts, settings, scene, models):
         """``(draw again?, settings)``: the settings at half size while something is being dragged."""

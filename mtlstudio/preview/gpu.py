@@ -16,7 +16,8 @@ from mtlstudio.preview import features as ft
 from mtlstudio.preview.programs import ProgramCache
 from mtlstudio.preview.scene import DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
 from mtlstudio.preview.surface import DEFAULTS as SURFACE_DEFAULTS
-from mtlstudio.preview.surface import SurfaceInputs, surface_features
+from mtlstudio.preview.surface import TEXTURED as SURFACE_TEXTURED
+from mtlstudio.preview.surface import SurfaceInputs, neutral_input, surface_features
 from mtlstudio.preview.textures import TextureImage, TextureLoader, fallback, neutral_texel
 from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, safe_unit, scale_matrix
 
@@ -233,7 +234,7 @@ class GLRenderer:
 
     def _draw(self, mat, mesh, frame, settings, textures, scene_feats, all_features):
         if isinstance(mat, SurfaceInputs):
-            self._draw_surface(mat, mesh, frame, settings, textures, scene_feats)
+            self._draw_surface(mat, mesh, frame, settings, textures, scene_feats, all_features)
             return
         feats = ft.all_features(settings) if all_features else scene_feats
         prog = self.programs.get("preview", feats)
@@ -248,8 +249,14 @@ class GLRenderer:
         self._bind_maps(members, mat, textures, settings.filtering)
         self._submit(vao, "HAS_ALPHA" in feats)
 
-    def _draw_surface(self, surf, mesh, frame, settings, textures, feats):
-        """One UsdPreviewSurface (``surface.SurfaceInputs``): its values and textures as uniforms."""
+    def _draw_surface(self, surf, mesh, frame, settings, textures, feats, all_features=False):
+        """One UsdPreviewSurface (``surface.SurfaceInputs``): its values and textures as uniforms.
+        ``all_features``: every input through a texture (an untextured one reads a neutral texel
+        scaled by 0 with its value as the bias): tests check the variants against it."""
+        inputs = dict(surf.textures)
+        if all_features:
+            feats = feats | {"ALL_INPUTS"} | {f"TEX_{k.upper()}" for k in SURFACE_TEXTURED}
+            inputs.update({k: neutral_input(surf, k) for k in SURFACE_TEXTURED if k not in inputs})
         prog = self.programs.get("usdsurface", feats)
         vao = self._vao(prog, self._flat_cache(mesh) if settings.shading == "flat" else mesh)
         members = self._members(prog)
@@ -257,8 +264,12 @@ class GLRenderer:
             self._set(members, name, value)
         for key in SURFACE_DEFAULTS:
             self._set(members, f"u_{key}", surf.value(key))
-        for unit, (key, tin) in enumerate(sorted(surf.textures.items())):
-            image, warning = textures.load(tin) if textures is not None else (None, f"{key}: no texture loader")
+        self._set(members, "u_use_normal", int("normal" in surf.textures))
+        for unit, (key, tin) in enumerate(sorted(inputs.items())):
+            if tin.path:
+                image, warning = textures.load(tin) if textures is not None else (None, f"{key}: no texture loader")
+            else:
+                image, warning = fallback("", False), None  # (white: the neutral texel of all_features)
             if warning:
                 self._warn(warning)
             if image is None:

@@ -58,6 +58,14 @@ class SurfaceInputs:
         return self.value("opacity") < 1.0 or "opacity" in self.textures
 
 
+def neutral_input(surf: SurfaceInputs, key: str) -> TextureInput:
+    """An untextured input as a texture that gives its value: no file (a white texel), scale 0, the
+    value as the bias (the all-features program reads every input through a texture)."""
+    v = surf.value(key)
+    bias = (*v, 0.0) if isinstance(v, tuple) else (float(v), 0.0, 0.0, 0.0)
+    return TextureInput(key, "", "rgb" if key in COLOUR_INPUTS else "r", False, (0.0, 0.0, 0.0, 0.0), bias)
+
+
 def _get(shader, name):
     i = shader.GetInput(name)
     return i.Get() if i and i.Get() is not None else None

@@ -82,10 +82,22 @@ TEXTURED(normal)
 
 out vec4 f_color;
 
+// In the program that reads every input through a texture (ALL_INPUTS, which tests compare the
+// variants with) the normal texture is switched by a uniform: a material without one keeps its
+// exact interpolated normal (renormalising it would move it by an ulp, which a sharp highlight
+// turns into a visible difference).
+#if defined(ALL_INPUTS)
+uniform bool u_use_normal;
+#define USE_NORMAL u_use_normal
+#else
+#define USE_NORMAL true
+#endif
+
 vec3 shaded_normal() {
     vec3 N = safe_normalize(v_normal);
     if (!gl_FrontFacing) N = -N;
 #if defined(TEX_NORMAL)
+    if (!USE_NORMAL) return N;
     vec3 T = safe_normalize(v_tangent.xyz - N * dot(N, v_tangent.xyz));
     vec3 B = cross(N, T) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
     vec3 tn = TEXEL(normal).xyz;  // (the tangent-space normal, after the texture's scale and bias)
