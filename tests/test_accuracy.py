@@ -66,7 +66,8 @@ def test_cli_report(tmp_path):
         table = list(csv.reader(f))
     assert table[0][:6] == ["knob", "setting", "ms_per_frame", "rmse", "max_err", "psnr_db"]
     knobs = [r[0] for r in table[1:]]
-    assert list(dict.fromkeys(knobs)) == ["shading", "tessellation", "msaa", "precision", "specular", "filtering"]
+    assert list(dict.fromkeys(knobs)) == ["shading", "tessellation", "msaa", "precision", "specular", "filtering",
+                                          "usd tessellation", "usd precision"]
     assert [r[1] for r in table[1:] if r[0] == "shading"] == ["flat", "gouraud", "phong"]
     for r in table[1:]:
         assert float(r[2]) > 0 and float(r[3]) >= 0
@@ -77,3 +78,15 @@ def test_cli_report(tmp_path):
 
 def test_cli_refuses_too_few_samples(tmp_path):
     assert main(["bench", "accuracy", "--out", str(tmp_path), "--samples", "4"]) == 2
+
+
+def test_the_usd_preview_knobs_against_the_ground_truth_of_its_brdf():
+    gpu()
+    rows, truths = accuracy.run(96, quick=True, ss=8, frames=1, knobs=("usd tessellation", "usd precision"))
+    errs = [r.rmse_interior for r in by(rows, "usd tessellation")]
+    for coarse, fine in zip(errs, errs[1:]):
+        assert fine <= coarse * 1.05 + 1e-4
+    assert errs[-1] < errs[0] / 5
+    highp, ref = (r for r in by(rows, "usd precision") if "mediump" not in r.setting)
+    assert abs(highp.rmse - ref.rmse) < 2e-3  # float32 is as close to the truth as float64 (rasterisation aside)
+    assert np.all(np.isfinite(truths["usd"]))

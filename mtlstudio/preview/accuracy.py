@@ -23,6 +23,7 @@ from mtlstudio.resources import sample_path
 
 from mtlstudio.preview import lighting64 as lg
 from mtlstudio.preview.material import MapSlot, PreviewMaterial
+from mtlstudio.preview.surface import DEFAULTS, SurfaceInputs
 from mtlstudio.geometry.meshes import sphere
 from mtlstudio.preview.scene import Camera, Scene, Settings, parse_light
 from mtlstudio.images import linear_to_srgb, read_image, srgb_to_linear
@@ -53,7 +54,27 @@ def _bilinear(px, uv):
     return (px[y0, x0] * (1 - fx) + px[y0, x1] * fx) * (1 - fy) + (px[y1, x0] * (1 - fx) + px[y1, x1] * fx) * fy
 
 
-def ground_truth(mat: PreviewMaterial, scene: Scene, size: int, ss: int = 8, *, texture=None,
+#: the UsdPreviewSurface knobs' material: a glossy dielectric with a clearcoat
+GLOSSY_SURFACE = SurfaceInputs("glossy (UsdPreviewSurface)", {**DEFAULTS, "diffuseColor": (0.7, 0.35, 0.2),
+                                                              "roughness": 0.35, "clearcoat": 0.5,
+                                                              "clearcoatRoughness": 0.1})
+
+
+def _surface_color(surf: SurfaceInputs, P, N, V, scene: Scene):
+    """usdsurface.frag's colour in float64 (``surface64``), for the ground truth."""
+    from mtlstudio.preview import surface64 as s64
+
+    v = surf.value
+    kw = dict(diffuse=np.asarray(v("diffuseColor")), specular=np.asarray(v("specularColor")),
+              metallic=v("metallic"), roughness=v("roughness"), clearcoat=v("clearcoat"),
+              clearcoat_roughness=v("clearcoatRoughness"), ior=v("ior"), occlusion=v("occlusion"),
+              specular_workflow=v("useSpecularWorkflow") == 1)
+    d, s = s64.accumulate(P, N, V, scene.lights, **kw)
+    keep = 1.0 if v("useSpecularWorkflow") == 1 else 1.0 - v("metallic")
+    return np.asarray(v("emissiveColor")) + np.asarray(scene.ambient) * kw["diffuse"] * keep * v("occlusion") + d + s
+
+
+def ground_truth(mat, scene: Scene, size: int, ss: int = 8, *, texture=None,
                  model: str = "blinn-phong") -> np.ndarray:
     """Premultiplied linear RGBA of the exact unit sphere, ``ss`` x ``ss`` samples per pixel.
 
@@ -87,6 +108,11 @@ def ground_truth(mat: PreviewMaterial, scene: Scene, size: int, ss: int = 8, *, 
         P = eye + tt[..., None] * d
         N = P / np.linalg.norm(P, axis=-1, keepdims=True)
         V = -d
+        if isinstance(mat, SurfaceInputs):  # the UsdPreviewSurface BRDF
+            col = np.where(hit[..., None], _surface_color(mat, P, N, V, scene), 0.0)
+            out[rows, :, :3] = col.mean(axis=(2, 3))
+            out[rows, :, 3] = hit.mean(axis=(2, 3))
+            continue
         Kd = np.broadcast_to(np.asarray(mat.Kd, np.float64), P.shape).copy()
         if texture is not None:
             slot = mat.maps["map_Kd"]
@@ -196,7 +222,8 @@ def run(size: int = 256, *, quick: bool = False, ss: int = 8, frames: int | None
     truth = ground_truth(GLOSSY, scene, size, ss)
     truths = {"default": truth}
     rows: list[Row] = []
-    wanted = set(knobs or ("shading", "tessellation", "msaa", "precision", "specular", "filtering"))
+    wanted = set(knobs or ("shading", "tessellation", "msaa", "precision", "specular", "filtering",
+                           "usd tessellation", "usd precision"))
 
     band = silhouette_band(truth)
     interior = (truth[..., 3] == 1.0) & ~band
@@ -241,7 +268,29 @@ def run(size: int = 256, *, quick: bool = False, ss: int = 8, frames: int | None
             add("filtering", filtering, lambda fl=filtering: gpu.render(TEXTURED, scene, base_mesh,
                                                                         replace(base, filtering=fl), textures),
                 gt=tex_truth)
+    if wanted & {"usd tessellation", "usd precision"}:
+        _usd_knobs(gpu, scene, base, meshes, wanted, truths, size, ss, add)
     return rows, truths
+
+
+def _usd_knobs(gpu, scene, base, meshes, wanted, truths, size, ss, add):
+    """The UsdPreviewSurface program's knobs, against a float64 ground truth of the same BRDF."""
+    from mtlstudio.preview.reference import ReferenceRenderer
+
+    usd = replace(base, model="usdpreviewsurface")
+    gt = truths["usd"] = ground_truth(GLOSSY_SURFACE, scene, size, ss)
+    if "usd tessellation" in wanted:
+        for n in TESSELLATION:
+            add("usd tessellation", f"{n}x{n // 2}", lambda m=meshes[n]: gpu.render(GLOSSY_SURFACE, scene, m, usd),
+                gt=gt)
+    if "usd precision" in wanted:
+        mesh = meshes[BASE_TESSELLATION]
+        add("usd precision", "mediump (not honoured here)",
+            lambda: gpu.render(GLOSSY_SURFACE, scene, mesh, replace(usd, precision="mediump")), gt=gt)
+        add("usd precision", "highp (float32)", lambda: gpu.render(GLOSSY_SURFACE, scene, mesh, usd), gt=gt)
+        ref = ReferenceRenderer()
+        add("usd precision", "float64 reference (numpy)", lambda: ref.render(GLOSSY_SURFACE, scene, mesh, usd),
+            gt=gt)
 
 
 # -- the report ---------------------------------------------------------------------------------

@@ -128,6 +128,8 @@ def surface_features(surf: SurfaceInputs, lights, settings) -> frozenset:
     from mtlstudio.preview.scene import DIRECTIONAL, POINT, SPOT
 
     f = {"SHADING_FLAT" if settings.shading == "flat" else "SHADING_PHONG"}
+    if getattr(settings, "precision", "highp") == "mediump":
+        f.add("PRECISION_MEDIUMP")
     counts = {t: sum(1 for lt in lights if lt.type == t) for t in (DIRECTIONAL, POINT, SPOT)}
     f |= {f"NUM_DIR={counts[DIRECTIONAL]}", f"NUM_POINT={counts[POINT]}", f"NUM_SPOT={counts[SPOT]}"}
     if any(not lt.trivial_attenuation for lt in lights):

@@ -6,6 +6,10 @@
 // Output is premultiplied: (C * alpha, alpha); alpha = opacity, or with opacityThreshold > 0,
 // 1 where opacity >= threshold and nothing drawn where it is below (a cut-out).
 
+#if defined(PRECISION_MEDIUMP)
+precision mediump float;  // honoured by GLES drivers; desktop GL (and llvmpipe) computes in float32 anyway
+#endif
+
 #include "lighting.glsl"
 #include "usdpreviewsurface.glsl"
 
