@@ -175,7 +175,8 @@ def render(path: PathLike, material: str | None = None, *, size: int = 512, mesh
            energy_normalized: bool = False, msaa: int = 1, filter: str = "trilinear", reference: bool = False,
            allow_outside: bool = False, convention: str = "auto"):
     """Render one material of an MTL file (the first without ``material``) with the Blinn-Phong
-    preview, as ``mtlstudio render`` does.
+    preview, as ``mtlstudio render`` does; ``model="usdpreviewsurface"``: as the exported USD
+    looks (the UsdPreviewSurface preview, through the USD export's mapping).
 
     Returns a float32 (size, size, 4) numpy array: linear, premultiplied RGBA, row 0 at the top.
     ``lights``: ``--light`` specs (``"point:2,2,2:1,1,1"``) or ``Light`` objects (default: the
@@ -207,8 +208,11 @@ def render(path: PathLike, material: str | None = None, *, size: int = 512, mesh
     mat = find_material(doc, material, where)
     settings = Settings(size=size, shading=shading, model=model, msaa=msaa, energy_normalized=energy_normalized,
                         scale=tuple(scale), filtering=filter)
-    image, notes = render_material(mat, os.path.dirname(os.path.abspath(path)), get_mesh(os.fspath(mesh)), scene,
-                                   settings, reference=reference, allow_outside=allow_outside, convention=convention)
+    from mtlstudio.usd.look import render_surface_of
+
+    draw = render_surface_of if model == "usdpreviewsurface" else render_material
+    image, notes = draw(mat, os.path.dirname(os.path.abspath(path)), get_mesh(os.fspath(mesh)), scene, settings,
+                        reference=reference, allow_outside=allow_outside, convention=convention)
     for n in notes:
         _warn(f"{where}: material '{mat.display_name}': {n}")
     return np.ascontiguousarray(image, np.float32)

@@ -166,3 +166,11 @@ def test_each_variant_matches_the_all_features_program(name):
         variant = r.render(surf, scene, get_mesh("sphere"), s, loader)
         every = r.render(surf, scene, get_mesh("sphere"), s, loader, all_features=True)
     assert np.abs(variant - every).max() < 1e-5
+
+
+def test_the_api_renders_the_usd_preview():
+    import mtlstudio
+
+    usd = mtlstudio.render(STUDIO, "pbr_copper", size=32, model="usdpreviewsurface")
+    bp = mtlstudio.render(STUDIO, "pbr_copper", size=32)
+    assert usd.shape == (32, 32, 4) and np.all(np.isfinite(usd)) and np.abs(usd - bp).max() > 0.01
