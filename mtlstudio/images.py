@@ -111,9 +111,10 @@ def write_image(path: str, rgba: np.ndarray) -> None:
         if out is None or not out.open(tmp, spec):
             raise OSError(f"{path}: cannot write: {oiio.geterror()}")
         ok = out.write_image(pixels)
+        error = "" if ok else (out.geterror() or oiio.geterror())
         out.close()
         if not ok:
-            raise OSError(f"{path}: cannot write: {oiio.geterror()}")
+            raise OSError(f"{path}: cannot write: {error}")
 
 
 @dataclass(frozen=True)
@@ -256,9 +257,13 @@ def write_png8(path: str, px: np.ndarray) -> None:
     h, w, c = px.shape
     with atomic_output(path, suffix=".png") as tmp:
         out = oiio.ImageOutput.create(tmp)
-        out.open(tmp, oiio.ImageSpec(w, h, c, oiio.UINT8))
-        out.write_image(np.ascontiguousarray(px))
+        if out is None or not out.open(tmp, oiio.ImageSpec(w, h, c, oiio.UINT8)):
+            raise OSError(f"{path}: cannot write: {oiio.geterror() if out is None else out.geterror()}")
+        ok = out.write_image(np.ascontiguousarray(px))
+        error = "" if ok else out.geterror()
         out.close()
+        if not ok:
+            raise OSError(f"{path}: cannot write: {error}")
 
 
 def convert_to_png(src: str, dst: str) -> None:
@@ -266,8 +271,11 @@ def convert_to_png(src: str, dst: str) -> None:
     import OpenImageIO as oiio
 
     buf = oiio.ImageBuf(src)
-    if buf.has_error:
-        raise OSError(f"{src}: cannot read the texture: {buf.geterror()}")
+    # read the pixels now (ImageBuf reads lazily: a broken file would fail inside write, and its
+    # message would be printed by OpenImageIO as a "pending error" instead of reaching the user)
+    if buf.has_error or not buf.read(0, 0, True):
+        msg = " ".join((buf.geterror() or oiio.geterror() or "cannot read the pixels").split())
+        raise OSError(f"cannot read the texture: {msg.replace(src, os.path.basename(src))}")
     spec = buf.spec()
     if spec.format not in (oiio.UINT8, oiio.UINT16):
         buf = oiio.ImageBufAlgo.copy(buf, oiio.UINT16)  # float data: 16-bit PNG keeps most of it
@@ -277,12 +285,15 @@ def convert_to_png(src: str, dst: str) -> None:
 
 
 def channel_count(path: str) -> int:
-    """How many channels an image file holds (3 when OpenImageIO cannot open it)."""
+    """How many channels an image file holds.  Raises ``OSError`` with OpenImageIO's message when
+    it cannot open the file (the message is taken, so OpenImageIO does not print it at exit as a
+    "pending error message")."""
     import OpenImageIO as oiio
 
     inp = oiio.ImageInput.open(path)
     if inp is None:
-        return 3
+        msg = oiio.geterror() or "not an image OpenImageIO can read"
+        raise OSError(" ".join(msg.split()).replace(path, os.path.basename(path)))
     try:
         return int(inp.spec().nchannels)
     finally:

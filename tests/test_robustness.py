@@ -177,3 +177,30 @@ def test_huge_coordinates_and_lights_give_warnings_not_numpy_noise(tmp_path):
         r = subprocess.run([sys.executable, "-m", "mtlstudio", *argv], capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
         assert "RuntimeWarning" not in r.stderr and ".py:" not in r.stderr, r.stderr
+
+
+BROKEN_IMAGES = {
+    "bad.tga": b"\x00\x00\x02" + b"\x00" * 9 + b"\x10\x00\x10\x00\x18\x00" + b"\x01" * 20,
+    "bad.exr": b"\x76\x2f\x31\x01" + b"\x02" * 60,
+    "bad.hdr": b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 4\n" + b"\x02\x02" * 5,
+}
+
+
+@pytest.mark.parametrize("name", sorted(BROKEN_IMAGES))
+@pytest.mark.parametrize("fmt", ["usda", "usdz"])
+def test_a_broken_texture_is_one_warning_never_an_openimageio_pending_error(tmp_path, name, fmt):
+    """OpenImageIO prints errors nobody retrieved when the process exits ("exited with a pending
+    error message", "An ImageBuf was destroyed with a pending error"): every failure is taken and
+    said once, naming the texture and the material, and the map is kept in customData."""
+    import subprocess
+    import sys
+
+    (tmp_path / name).write_bytes(BROKEN_IMAGES[name])
+    (tmp_path / "m.mtl").write_text(f"newmtl m\nKd 1 1 1\nmap_d {name}\nmap_Kd {name}\nmap_Ka {name}\n")
+    r = subprocess.run([sys.executable, "-m", "mtlstudio", "convert", str(tmp_path / "m.mtl"), "-o",
+                        str(tmp_path / "out"), "--format", fmt], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "pending" not in r.stderr and "Traceback" not in r.stderr, r.stderr
+    if name != "bad.hdr" or fmt == "usdz":  # (the HDR's header is whole: only its pixels are broken,
+        # and only the usdz package, which converts it, reads them)
+        assert f"map_d '{name}': cannot read the texture" in r.stderr

@@ -259,9 +259,14 @@ class Author:
     def keep_file(self, key: str):
         """Where a kept map's file is, relative to the output (in a usdz: packed with it)."""
         r = self.resolver.resolve(self.values[key].path)
-        if r.found:
+        if not r.found:
+            return
+        try:
             self.kept[key + "_file"] = self.asset(r.path) if self.stage_dir else \
                 os.path.relpath(r.path, self.out_dir).replace(os.sep, "/")
+        except OSError as e:  # (a file that cannot be copied or converted for the package)
+            self.warn(f"{key} '{display_text(self.values[key].path)}': {display_text(str(e))}; its file is not "
+                      "packed")
 
     def keep_missing(self, key: str):
         """A map whose file cannot be used: the statement as written (its options too)."""
@@ -337,19 +342,30 @@ class Author:
             file_path, baked = r.path, False
         else:
             baked = True
+        if channel == "auto":  # (alpha when the image has it, else red: the file must be read)
+            from mtlstudio.images import channel_count
+
+            try:
+                channel = "a" if channel_count(file_path) in (2, 4) else "r"
+            except OSError as e:
+                self.warn(f"{key} '{display_text(tmap.path)}': cannot read the texture ({display_text(str(e))}); "
+                          "not connected (kept in customData)")
+                self.keep_missing(key)
+                return None
         if factor_key is not None:
             scale, replaced = map_factor(scale)
             if replaced:
                 self.warn(f"{factor_key} is 0 0 0 next to {key}: texture scale 1")
+        try:
+            asset = self.asset(file_path)  # (a copy, or a PNG made of it, where the output needs one)
+        except OSError as e:
+            self.warn(f"{key} '{display_text(tmap.path)}': {display_text(str(e))}; not connected (kept in customData)")
+            self.keep_missing(key)
+            return None
         tex = self.prim(self.m, prim or st.BY_KEYWORD[key].usd.prim, "Shader")
         self.attr(tex, "info:id", T.Token, "UsdUVTexture", uniform=True)
-        asset = self.asset(file_path)
         self.attr(tex, "inputs:file", T.Asset, Sdf.AssetPath(asset))
         self.used.add(key)
-        if channel == "auto":
-            from mtlstudio.images import channel_count
-
-            channel = "a" if channel_count(file_path) in (2, 4) else "r"
         self.connected[key] = (asset, baked, channel)
         self.attr(tex, "inputs:sourceColorSpace", T.Token, colorspace)
         wrap = "clamp" if tmap.option("clamp") else "repeat"
