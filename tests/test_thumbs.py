@@ -268,3 +268,21 @@ def test_sheet_adds_little_and_keeps_no_tiles(tmp_path):
     lib.write_bytes(b"".join(b"newmtl m%d\nKd 0.5 0.5 0.2\n" % i for i in range(6)))
     assert run(str(lib), "-o", str(tmp_path / "out"), "--size", "16", "--sheet") == 0
     assert (tmp_path / "out" / "lib.png").is_file() and sheet.kept_bytes() == 0
+
+
+def test_a_large_batch_with_workers_and_a_sheet_ends_cleanly_under_faulthandler(tmp_path):
+    """Issue 18 reported one libc segfault at the end of a 3000-material --jobs 2 --sheet batch
+    (not reproduced since: 8 runs of 3000); this batch runs with faulthandler on, so a crash in
+    any process prints its stack and fails here (the same size as the report)."""
+    import subprocess
+    import sys
+
+    lib = tmp_path / "big.mtl"
+    lib.write_text("".join(f"newmtl m{i}\nKd {i % 10 / 10} 0.5 0.5\nKs 0.5 0.5 0.5\nNs {i % 300 + 1}\n"
+                           for i in range(3000)))
+    r = subprocess.run([sys.executable, "-X", "faulthandler", "-m", "mtlstudio", "thumbs", str(lib), "-o",
+                        str(tmp_path / "out"), "--size", "8", "--jobs", "2", "--sheet"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and "Fatal Python error" not in r.stderr and "Segmentation" not in r.stderr, \
+        r.stderr[-3000:]
+    assert len(os.listdir(tmp_path / "out" / "big")) == 3000 and (tmp_path / "out" / "big.png").stat().st_size > 0
