@@ -274,3 +274,42 @@ def test_the_status_line_shows_the_file_unsaved_edits_and_the_last_message(lib):
     assert status_line(st) == "studio.mtl *"
     st.save()
     assert status_line(st) == "studio.mtl  |  saved studio.mtl"
+
+
+def test_materials_with_errors_or_warnings_are_marked(tmp_path):
+    path = tmp_path / "m.mtl"
+    path.write_bytes(b"newmtl ok\nKd 1 1 1\nnewmtl bad\nKd 1 1\nnewmtl odd\nd 0.5\nTr 0.2\n")
+    st = AppState.open(str(path))
+    assert st.flags() == {1: "error", 2: "warning"}
+    st.selected = 1
+    st.set_text("Kd", "0.5 0.5 0.5")
+    assert st.flags() == {2: "warning"}
+
+
+def test_the_file_menu_new_open_recent_and_exports(lib, tmp_path, monkeypatch):
+    from mtlstudio.app import recent
+    from mtlstudio.app.main import Editor
+
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    assert recent.load() == []
+    other = tmp_path / "other.mtl"
+    other.write_bytes(b"newmtl x\nKd 0 1 0\n")
+    ed = Editor(AppState.open(str(lib)))
+    assert ed.open_file(str(other)) and ed.state.path == str(other) and recent.load() == [str(other)]
+    assert not ed.open_file(str(tmp_path / "missing.obj")) and "cannot open" in ed.state.message
+    ed.state.set_value("Kd", (1.0, 0.0, 0.0))
+    ran = []
+    ed.discard_then(lambda: ran.append(1))  # unsaved edits: ask first
+    assert ed.asking_discard and not ran
+    ed.after_discard()
+    assert ran == [1]
+    ed.new_library()
+    assert ed.state.path is None and [m.name for m in ed.state.materials] == ["material"]
+    assert ed.open_file(str(lib))
+    assert recent.load() == [str(lib), str(other)]
+    assert ed.export_usd_to(str(tmp_path / "x.usda")) and (tmp_path / "x.usda").stat().st_size > 0
+    assert not ed.export_usd_to(str(tmp_path / "x.obj"))
+    shutil.copytree(os.path.join(os.path.dirname(STUDIO), "textures"), lib.parent / "textures", dirs_exist_ok=True)
+    assert ed.thumbnails_to(str(tmp_path / "t")) and len(os.listdir(tmp_path / "t")) == 12
+    (tmp_path / "config" / "mtlstudio" / "recent.json").write_text("{not json")
+    assert recent.load() == []

@@ -32,9 +32,12 @@ class Editor:
         self.picking = None  # the map slot whose file is being chosen
         self.asking_exit = False  # the unsaved-changes prompt is open
         self.asking_reload = False  # the file changed on disk while we have edits
-        self.asking_path = False  # Save As: where to write (an untitled library)
-        self.save_as_path = ""
+        self.asking_path = False  # a path prompt is to open (Save As, Open, Export...)
+        self.save_as_path = ""  # the path being typed
+        self.path_action = None  # (title, label, what to do with the path: True when done)
         self.then_quit = False  # quit once the Save As is done
+        self.asking_discard = False  # New / Open with unsaved edits: discard them first?
+        self.after_discard = None
 
     @property
     def renderer(self):
@@ -98,6 +101,7 @@ class Editor:
             self.then_quit = True
             if self.save():
                 quit_app()
+            self.asking_exit = False
 
         _modal("Unsaved changes", self.asking_exit, f"{st.title} has unsaved changes.",
                [("Save and quit", save_and_quit, True), ("Quit without saving", quit_app, False),
@@ -105,44 +109,111 @@ class Editor:
         _modal("Changed on disk", self.asking_reload,
                f"{st.title} changed on disk, and you have edits.",
                [("Reload (drop my edits)", reload, True), ("Keep my edits", keep, True)])
-        self.save_as_prompt()
+
+        def discard():
+            self.asking_discard = False
+            self.after_discard()
+
+        def keep_editing():
+            self.asking_discard = False
+
+        _modal("Discard changes?", self.asking_discard, f"{st.title} has unsaved changes.",
+               [("Discard them", discard, True), ("Cancel", keep_editing, True)])
+        self.path_prompt()
 
     def save(self, path: str | None = None) -> bool:
         """Save; an untitled library asks where first (False: not saved yet)."""
+        from mtlstudio.app import recent
         from mtlstudio.app.state import NeedsPath
 
         try:
             self.state.save(path)
         except NeedsPath:
-            self.save_as_path = self.state.suggested_path()
-            self.asking_path = True
+            self.ask_path("Save as", "Save the library as:", self.state.suggested_path(), self.save_as)
             return False
         except OSError as e:
             self.state.message = f"not saved: {e}"
             return False
+        recent.add(self.state.path)
         return True
 
-    def save_as_prompt(self):
-        """The Save As question: a path to write the library to."""
-        from imgui_bundle import hello_imgui, imgui
+    def save_as(self, path: str) -> bool:
+        from imgui_bundle import hello_imgui
 
+        if not self.save(path):
+            return False
+        if self.then_quit:
+            hello_imgui.get_runner_params().app_shall_exit = True
+        return True
+
+    def ask_path(self, title: str, label: str, default: str, action) -> None:
+        """Ask for a path in a modal; ``action(path)`` runs on OK (True: done, the modal closes)."""
+        self.save_as_path, self.path_action, self.asking_path = default, (title, label, action), True
+
+    def path_prompt(self):
+        from imgui_bundle import imgui
+
+        if self.path_action is None:
+            return
+        title, label, action = self.path_action
         if self.asking_path:
-            imgui.open_popup("Save as")
+            imgui.open_popup(title)
             self.asking_path = False
-        if imgui.begin_popup_modal("Save as", None, imgui.WindowFlags_.always_auto_resize)[0]:
-            imgui.text("Save the library as:")
+        if imgui.begin_popup_modal(title, None, imgui.WindowFlags_.always_auto_resize)[0]:
+            imgui.text(label)
             imgui.set_next_item_width(520)
             _, self.save_as_path = imgui.input_text("##path", self.save_as_path)
-            if imgui.button("Save") and self.save_as_path.strip():
-                if self.save(os.path.abspath(os.path.expanduser(self.save_as_path.strip()))):
+            if imgui.button("OK") and self.save_as_path.strip():
+                if action(os.path.abspath(os.path.expanduser(self.save_as_path.strip()))):
                     imgui.close_current_popup()
-                    if self.then_quit:
-                        hello_imgui.get_runner_params().app_shall_exit = True
+                    self.path_action = None
             imgui.same_line()
             if imgui.button("Cancel"):
                 self.then_quit = False
+                self.path_action = None
                 imgui.close_current_popup()
             imgui.end_popup()
+
+    def discard_then(self, action) -> None:
+        """Run ``action`` now, or after asking when the library has unsaved edits."""
+        if self.state.dirty:
+            self.after_discard, self.asking_discard = action, True
+        else:
+            action()
+
+    def open_file(self, path: str) -> bool:
+        """Open a library or an OBJ in place of the current one (False, with a message, if it cannot)."""
+        from mtlstudio.app import recent
+
+        try:
+            new = AppState.open(path)
+        except (OSError, ValueError) as e:
+            self.state.message = f"cannot open {os.path.basename(path)}: {e}"
+            return False
+        new.lights, new.ambient, new.settings = self.state.lights, self.state.ambient, self.state.settings
+        self.state = new
+        recent.add(path)
+        if self.viewport is not None:
+            self.viewport.invalidate()
+        return True
+
+    def new_library(self) -> None:
+        new = AppState.open(None)
+        new.lights, new.ambient, new.settings = self.state.lights, self.state.ambient, self.state.settings
+        self.state = new
+        if self.viewport is not None:
+            self.viewport.invalidate()
+
+    def export_usd_to(self, path: str) -> bool:
+        if not path.lower().endswith((".usda", ".usdc")):
+            self.state.message = "a USD export ends in .usda or .usdc (convert makes usdz packages)"
+            return False
+        self.export_usd(path)
+        return True
+
+    def thumbnails_to(self, folder: str) -> bool:
+        self.thumbnails(folder)
+        return True
 
     # -- the panels ---------------------------------------------------------------------
     def draw_viewport(self):
@@ -187,20 +258,39 @@ class Editor:
 
         st = self.state
         if imgui.begin_menu("File"):
+            if imgui.menu_item("New", "Ctrl+N", False)[0]:
+                self.discard_then(self.new_library)
+            if imgui.menu_item("Open...", "Ctrl+O", False)[0]:
+                self.discard_then(lambda: self.ask_path("Open", "Open a library (.mtl) or a model (.obj):",
+                                                        st.folder + os.sep, self.open_file))
+            if imgui.begin_menu("Open Recent"):
+                from mtlstudio.app import recent
+
+                items = recent.load()
+                if not items:
+                    imgui.menu_item("(none yet)", "", False, False)
+                for p in items:
+                    if imgui.menu_item(p, "", False)[0]:
+                        self.discard_then(lambda p=p: self.open_file(p))
+                imgui.end_menu()
+            imgui.separator()
             if imgui.menu_item("Save", "Ctrl+S", False)[0]:
                 self.save()
             if imgui.menu_item("Save as...", "", False)[0]:
-                self.save_as_path = st.suggested_path()
-                self.asking_path = True
+                self.ask_path("Save as", "Save the library as:", st.suggested_path(), self.save_as)
             if imgui.menu_item("Reload", "", False, st.path is not None)[0]:
                 if st.dirty:
                     self.asking_reload = True  # the same question as a change on disk
                 else:
                     st.load()
-            if imgui.menu_item("Export USD (usda next to the file)", "", False)[0]:
-                self.export_usd()
-            if imgui.menu_item("Render thumbnails (next to the file)", "", False)[0]:
-                self.thumbnails()
+            imgui.separator()
+            if imgui.menu_item("Export USD...", "", False)[0]:
+                self.ask_path("Export USD", "Write the USD file (.usda or .usdc):",
+                              os.path.splitext(st.suggested_path())[0] + ".usda", self.export_usd_to)
+            if imgui.menu_item("Export thumbnails...", "", False)[0]:
+                self.ask_path("Export thumbnails", "Write a thumbnail per material into the folder:",
+                              os.path.join(st.folder, "thumbs", os.path.splitext(st.title)[0]), self.thumbnails_to)
+            imgui.separator()
             if imgui.menu_item("Quit", "", False)[0] and self.confirm_exit():
                 from imgui_bundle import hello_imgui
 
@@ -213,22 +303,22 @@ class Editor:
                 st.do_redo()
             imgui.end_menu()
 
-    def export_usd(self):
+    def export_usd(self, out: str | None = None):
         from mtlstudio.mtl.resolver import FileResolver
         from mtlstudio.usd.export import convert_document
 
         st = self.state
-        out = os.path.splitext(st.suggested_path())[0] + ".usda"
+        out = out or os.path.splitext(st.suggested_path())[0] + ".usda"
         convert_document(st.doc, out, out, resolver=FileResolver(st.folder))
         st.message = f"exported {os.path.basename(out)}"
 
-    def thumbnails(self):
+    def thumbnails(self, out: str | None = None):
         """Thumbnails of the library as edited (the file is not saved: only Save writes it), in
-        ``thumbs/<library>/`` next to it."""
+        ``out`` (default ``thumbs/<library>/`` next to it)."""
         from mtlstudio.app.thumbnails import write_thumbnails
 
         st = self.state
-        out = os.path.join(st.folder, "thumbs", os.path.splitext(st.title)[0])
+        out = out or os.path.join(st.folder, "thumbs", os.path.splitext(st.title)[0])
         from mtlstudio.preview.pipeline import shared_gpu_renderer
 
         # the window's renderer (its GL context), or without a window a headless one
@@ -245,6 +335,11 @@ class Editor:
         shift = imgui.Key.mod_shift
         if imgui.is_key_chord_pressed(ctrl | imgui.Key.s):
             self.save()
+        if imgui.is_key_chord_pressed(ctrl | imgui.Key.n):
+            self.discard_then(self.new_library)
+        if imgui.is_key_chord_pressed(ctrl | imgui.Key.o):
+            self.discard_then(lambda: self.ask_path("Open", "Open a library (.mtl) or a model (.obj):",
+                                                    self.state.folder + os.sep, self.open_file))
         if imgui.is_key_chord_pressed(ctrl | imgui.Key.z):
             st.do_undo()
         if imgui.is_key_chord_pressed(ctrl | imgui.Key.y) or imgui.is_key_chord_pressed(ctrl | shift | imgui.Key.z):

@@ -56,10 +56,20 @@ def draw_materials(state: AppState, ui) -> None:
     from imgui_bundle import imgui
 
     _, state.search = imgui.input_text("search", state.search)
+    flags = state.flags()
+    colours = {"error": imgui.ImVec4(1.0, 0.35, 0.3, 1.0), "warning": imgui.ImVec4(1.0, 0.8, 0.3, 1.0)}
     for i in state.visible():
         m = state.materials[i]
-        if imgui.selectable(f"{m.display_name}##{i}", i == state.selected)[0]:
+        flag = flags.get(i)
+        if flag:  # a marker on the materials the check has something to say about (see Diagnostics)
+            imgui.push_style_color(imgui.Col_.text, colours[flag])
+        if imgui.selectable(f"{'! ' if flag == 'error' else '? ' if flag else ''}{m.display_name}##{i}",
+                            i == state.selected)[0]:
             state.selected = i
+        if flag:
+            imgui.pop_style_color()
+            if imgui.is_item_hovered():
+                imgui.set_tooltip(f"this material has {flag}s: see the Diagnostics tab")
     imgui.separator()
     _, ui.new_name = imgui.input_text("name", ui.new_name)
     name = ui.new_name.strip()

@@ -47,6 +47,7 @@ class AppState:
     compare_with: str = "phong"  # "phong", or "usdpreviewsurface" (what the exported USD looks like)
     message: str = ""
     reload_pending: bool = False
+    flags_for: tuple = (None, {})  # (the document bytes, flags()) last worked out
 
     # -- files ------------------------------------------------------------------------
     model: str | None = None  # the OBJ opened with its library, shown in the viewport
@@ -299,6 +300,22 @@ class AppState:
     # -- what the panels show ----------------------------------------------------------------
     def diagnostics(self):
         return check_document(self.doc)
+
+    def flags(self) -> dict:
+        """Material index -> "error" or "warning" for the materials the check has something to say
+        about (worked out again only when the document changes), for the list's markers."""
+        import bisect
+
+        data = self.doc.write()
+        if self.flags_for[0] != data:
+            heads = [m.head.lineno for m in self.doc.materials]
+            found: dict = {}
+            for d in check_document(self.doc):
+                i = bisect.bisect_right(heads, d.line) - 1
+                if i >= 0:
+                    found[i] = "error" if d.is_error or found.get(i) == "error" else "warning"
+            self.flags_for = (data, found)
+        return self.flags_for[1]
 
     def material_text(self) -> str:
         """The raw MTL text of the selected material's block."""
