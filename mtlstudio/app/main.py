@@ -302,6 +302,15 @@ class Editor:
             if imgui.menu_item("Redo", "Ctrl+Shift+Z", False, bool(st.redo))[0]:
                 st.do_redo()
             imgui.end_menu()
+        if imgui.begin_menu("View"):  # the panels, to show again one that was closed
+            from imgui_bundle import hello_imgui
+
+            for w in hello_imgui.get_runner_params().docking_params.dockable_windows:
+                if imgui.menu_item(w.label, "", w.is_visible)[0]:
+                    w.is_visible = not w.is_visible
+            if imgui.menu_item("Frame the mesh", "F", False)[0]:
+                st.frame()
+            imgui.end_menu()
 
     def export_usd(self, out: str | None = None):
         from mtlstudio.mtl.resolver import FileResolver
@@ -408,6 +417,9 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
     rp.imgui_window_params.default_imgui_window_type = \
         hello_imgui.DefaultImGuiWindowType.provide_full_screen_dock_space
     rp.imgui_window_params.show_menu_bar = True
+    # our menus, File first (hello_imgui's app and View menus would come before it); View is ours
+    rp.imgui_window_params.show_menu_app = False
+    rp.imgui_window_params.show_menu_view = False
     # a status bar: the file (with * while it has unsaved edits) and the last save / export /
     # reload message (they went to the Diagnostics tab, usually hidden)
     rp.imgui_window_params.show_status_bar = True
