@@ -36,7 +36,7 @@ def driven(tmp_path_factory):
 
 def test_dragging_changes_the_model_and_the_preview_and_compiles_nothing(driven):
     assert driven["selected"] == "glossy_plastic"
-    assert driven["ns_after"] > driven["ns_before"]
+    assert driven["ns_before"] < driven["ns_after"] < 2 * driven["ns_before"]  # 60 px: sane, not tenfold
     from mtlstudio.app.colours import from_display
 
     # 0.9 typed in the picker is what the swatch shows (sRGB): stored linear

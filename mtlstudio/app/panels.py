@@ -88,6 +88,8 @@ def _tooltip(row: st.Statement) -> None:
         kind = row.widget.kind if row.widget is not None else None
         extra = f"\n{COLOUR_TOOLTIP}" if kind == "colour" else \
             "\nCtrl+click (or double-click) to type an exact value." if kind in ("slider", "log-slider") else ""
+        if kind == "log-slider":
+            extra += " Dragging moves it by 1 % of its value per pixel."
         imgui.set_tooltip(row.tooltip + extra)
 
 
@@ -97,14 +99,22 @@ def _value_widget(state: AppState, row: st.Statement) -> None:
 
     mat, key, w = state.material, row.keyword, row.widget
     v = mat.get(key)
+    unset = key not in mat
+    if unset:  # not in the file: its default, dimmed (editing it adds the statement; "+" adds it as it is)
+        imgui.push_style_var(imgui.StyleVar_.alpha, 0.55)
     if w.kind == "colour":
         rgb = list(v.rgb) if v is not None else list(row.default)
         changed, shown = imgui.color_edit3(widget_label(row), to_display(rgb), imgui.ColorEditFlags_.float)
         value = from_display(shown)
-    elif w.kind in ("slider", "log-slider"):
+    elif w.kind == "log-slider":  # (Ns: a drag that moves by 1 % of the value per pixel, so 30 px is
+        # about a third more, not the tenfold jump a logarithmic slider over 0..10000 made)
+        x = float(v if v is not None else row.default)
+        changed, x = imgui.drag_float(widget_label(row), x, max(0.05, abs(x) * 0.01), w.range[0], w.range[1],
+                                      "%.4g", imgui.SliderFlags_.always_clamp)
+        value = f32(x)
+    elif w.kind == "slider":
         x = v.factor if hasattr(v, "factor") else (v if v is not None else row.default)
-        flags = imgui.SliderFlags_.logarithmic if w.kind == "log-slider" else 0
-        changed, x = imgui.slider_float(widget_label(row), float(x), w.range[0], w.range[1], "%.4g", flags)
+        changed, x = imgui.slider_float(widget_label(row), float(x), w.range[0], w.range[1], "%.4g")
         value = f32(x)
     elif w.kind == "combo":
         current = row.default if v is None else v
@@ -116,8 +126,28 @@ def _value_widget(state: AppState, row: st.Statement) -> None:
     if dragged and imgui.is_item_activated():
         state.snapshot()  # one undo step for a whole drag
     _tooltip(row)
+    if unset:
+        imgui.pop_style_var()
     if changed:
         state.set_value(key, value, snapshot=not dragged)
+    _set_or_unset(state, row, unset)
+
+
+def _set_or_unset(state: AppState, row: st.Statement, unset: bool) -> None:
+    """A small "+" (add the statement with its default) or "x" (remove it from the material)."""
+    from imgui_bundle import imgui
+
+    imgui.same_line()
+    if unset:
+        if imgui.small_button(f"+##{row.keyword}"):
+            state.set_value(row.keyword, row.default if row.form != st.COLOR else tuple(row.default))
+        if imgui.is_item_hovered():
+            imgui.set_tooltip(f"not in the file (shown: its default); add {row.keyword} to the material")
+    else:
+        if imgui.small_button(f"x##{row.keyword}"):
+            state.remove(row.keyword)
+        if imgui.is_item_hovered():
+            imgui.set_tooltip(f"remove {row.keyword} from the material")
 
 
 def draw_inspector(state: AppState, ui) -> None:
@@ -132,7 +162,7 @@ def draw_inspector(state: AppState, ui) -> None:
     # roughness (USD only)"): at 1280 px they were cut off
     avail = imgui.get_content_region_avail().x
     longest = max(imgui.calc_text_size(widget_label(r)).x for r in inspector_rows() if r.widget.kind != "map")
-    imgui.push_item_width(max(avail * 0.48, avail - longest - 12.0))
+    imgui.push_item_width(max(avail * 0.45, avail - longest - 40.0))  # (and the +/x button)
     for row in inspector_rows():
         if row.widget.kind != "map":
             _value_widget(state, row)

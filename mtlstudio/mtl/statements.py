@@ -261,7 +261,7 @@ STATEMENTS: tuple[Statement, ...] = (
     # scalars
     Statement("Ns", SCALAR, "Shininess", default=0.0, valid=(0.0, INF), group="scalar",
               doc="Specular exponent (0..1000 in the spec; higher values are accepted).",
-              widget=Widget("log-slider", (0.0, 10000.0)), preview=_value("Ns"),
+              widget=Widget("log-slider", (0.0, 100000.0)), preview=_value("Ns"),
               usd=Usd("ns", "roughness", how="(2/(Ns+2))^(1/4) (--roughness beckmann); 1-sqrt(Ns/1000) (blender); "
                                              "sqrt(2/(Ns lum(Ks)+2)) (adobe); not when Pr is given")),
     Statement("Ni", SCALAR, "Index of refraction", default=1.0, valid=(0.001, 10.0), group="scalar",
