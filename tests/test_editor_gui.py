@@ -124,3 +124,20 @@ def test_the_split_view_shows_blinn_phong_and_the_usd_preview(tmp_path):
 
     px = oiio.ImageBuf(str(shot)).get_pixels(oiio.UINT8)
     assert px.shape[:2] == (800, 1280)
+
+
+CHECKER = SPLIT_USD.replace('st.split, st.compare_with, st.selected = True, "usdpreviewsurface", 10  # pbr_copper',
+                            'st.background, st.selected = "checker", 8  # tinted_glass')
+
+
+def test_a_checker_background_shows_transparency(tmp_path):
+    script = tmp_path / "checker.py"
+    script.write_text(CHECKER)
+    shutil.copyfile(STUDIO, tmp_path / "studio.mtl")
+    shot = tmp_path / "checker.png"
+    r = run_under_xvfb([str(script), str(tmp_path / "studio.mtl"), str(shot)])
+    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr[-3000:]
+    import OpenImageIO as oiio
+
+    px = oiio.ImageBuf(str(shot)).get_pixels(oiio.UINT8)[60:120, 300:360, 0].astype(int)
+    assert px.max() - px.min() > 40  # the checker's light and dark squares, behind the picture

@@ -334,6 +334,11 @@ def draw_settings(state: AppState, ui=None) -> None:
                                                                        "Blinn-Phong | UsdPreviewSurface"])
         if c:
             state.compare_with = others[i]
+    backgrounds = ["grey", "checker", "black"]
+    c, i = imgui.combo("background", backgrounds.index(state.background) if state.background in backgrounds else 0,
+                       ["grey", "checker (shows transparency)", "black"])
+    if c:
+        state.background = backgrounds[i]
     meshes = ["sphere", "cube", "plane"] + ([state.model] if state.model else [])
     labels = meshes[:3] + ([os.path.basename(state.model)] if state.model else [])
     c, i = imgui.combo("mesh", meshes.index(state.mesh) if state.mesh in meshes else 0, labels)

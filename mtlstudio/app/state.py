@@ -45,6 +45,7 @@ class AppState:
     distance: float = 3.0
     split: bool = False  # a split-screen comparison: Blinn-Phong | compare_with
     compare_with: str = "phong"  # "phong", or "usdpreviewsurface" (what the exported USD looks like)
+    background: str = "grey"  # behind the preview: grey, checker (shows transparency), black
     message: str = ""
     reload_pending: bool = False
     flags_for: tuple = (None, {})  # (the document bytes, flags()) last worked out

@@ -102,6 +102,7 @@ class Viewport:
                 self.capture = self.captured is None
             self.ctx.screen.use()  # give the window's framebuffer back to ImGui
             pos = imgui.get_cursor_screen_pos()
+            draw_background(imgui.get_window_draw_list(), pos, size, state.background)
             imgui.image(imgui.ImTextureRef(self.shown[k].glo), imgui.ImVec2(size, size), imgui.ImVec2(0, 1),
                         imgui.ImVec2(1, 0))
             if len(models) > 1:  # each half says which model it shows
@@ -214,3 +215,22 @@ class Viewport:
         tex = self.renderer.texture(image, False, False, "bilinear")  # raw texels, as the file holds them
         self.ctx.screen.use()
         imgui.image(imgui.ImTextureRef(tex.glo), imgui.ImVec2(64, 64), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+
+
+#: the backgrounds behind the preview (ImGui colours, 0xAABBGGRR)
+BACKGROUNDS = {"grey": (0xFF595959, 0xFF595959), "checker": (0xFF9A9A9A, 0xFF5C5C5C), "black": (0xFF000000, 0xFF000000)}
+
+
+def draw_background(dl, pos, size: int, kind: str, squares: int = 16) -> None:
+    """Fill the picture's square before it is drawn: one colour, or a checker (transparency shows)."""
+    from imgui_bundle import imgui
+
+    a, b = BACKGROUNDS.get(kind, BACKGROUNDS["grey"])
+    dl.add_rect_filled(pos, imgui.ImVec2(pos.x + size, pos.y + size), a)
+    if a == b:
+        return
+    step = size / squares
+    for i in range(squares):
+        for j in range(i % 2, squares, 2):
+            x, y = pos.x + j * step, pos.y + i * step
+            dl.add_rect_filled(imgui.ImVec2(x, y), imgui.ImVec2(x + step, y + step), b)
