@@ -313,3 +313,24 @@ def test_the_file_menu_new_open_recent_and_exports(lib, tmp_path, monkeypatch):
     assert ed.thumbnails_to(str(tmp_path / "t")) and len(os.listdir(tmp_path / "t")) == 12
     (tmp_path / "config" / "mtlstudio" / "recent.json").write_text("{not json")
     assert recent.load() == []
+
+
+def test_dropping_files_on_the_window(lib, tmp_path, monkeypatch):
+    from mtlstudio.app import window
+    from mtlstudio.app.main import Editor
+
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    other = tmp_path / "other.mtl"
+    other.write_bytes(b"newmtl x\nKd 0 1 0\n")
+    ed = Editor(AppState.open(str(lib)))
+    ed.dropped([str(other)])  # a library opens
+    assert ed.state.path == str(other)
+    tex = tmp_path / "wood.png"
+    tex.write_bytes(b"")
+    ed.hovered_slot = "map_Kd"
+    ed.dropped([str(tex)])  # an image on a slot is assigned to it, relative to the library
+    assert ed.state.material.get("map_Kd").path == "wood.png"
+    ed.hovered_slot = None
+    ed.dropped([str(tex)])
+    assert "drop a .mtl or .obj" in ed.state.message
+    assert window.set_title("x") is False and window.on_drop(print) is False  # (no window here: nothing done)

@@ -12,10 +12,11 @@ from __future__ import annotations
 import os
 
 from mtlstudio.app import panels
+from mtlstudio.app.actions import FileActions
 from mtlstudio.app.state import AppState
 
 
-class Editor:
+class Editor(FileActions):
     """The running editor: its state, the window's viewport and the frame counter."""
 
     def __init__(self, state: AppState, *, frames: int | None = None, screenshot: str | None = None,
@@ -38,6 +39,8 @@ class Editor:
         self.then_quit = False  # quit once the Save As is done
         self.asking_discard = False  # New / Open with unsaved edits: discard them first?
         self.after_discard = None
+        self.hovered_slot = None  # the texture slot under the mouse (where a dropped image goes)
+        self.title = None  # the window title shown (with * while there are unsaved edits)
 
     @property
     def renderer(self):
@@ -51,6 +54,9 @@ class Editor:
         from mtlstudio.app.viewport import Viewport
 
         self.viewport = Viewport(moderngl.create_context())  # the window's context
+        from mtlstudio.app import window
+
+        window.on_drop(self.dropped)
 
     @staticmethod
     def setup_style():
@@ -181,40 +187,6 @@ class Editor:
         else:
             action()
 
-    def open_file(self, path: str) -> bool:
-        """Open a library or an OBJ in place of the current one (False, with a message, if it cannot)."""
-        from mtlstudio.app import recent
-
-        try:
-            new = AppState.open(path)
-        except (OSError, ValueError) as e:
-            self.state.message = f"cannot open {os.path.basename(path)}: {e}"
-            return False
-        new.lights, new.ambient, new.settings = self.state.lights, self.state.ambient, self.state.settings
-        self.state = new
-        recent.add(path)
-        if self.viewport is not None:
-            self.viewport.invalidate()
-        return True
-
-    def new_library(self) -> None:
-        new = AppState.open(None)
-        new.lights, new.ambient, new.settings = self.state.lights, self.state.ambient, self.state.settings
-        self.state = new
-        if self.viewport is not None:
-            self.viewport.invalidate()
-
-    def export_usd_to(self, path: str) -> bool:
-        if not path.lower().endswith((".usda", ".usdc")):
-            self.state.message = "a USD export ends in .usda or .usdc (convert makes usdz packages)"
-            return False
-        self.export_usd(path)
-        return True
-
-    def thumbnails_to(self, folder: str) -> bool:
-        self.thumbnails(folder)
-        return True
-
     # -- the panels ---------------------------------------------------------------------
     def draw_viewport(self):
         from imgui_bundle import imgui
@@ -249,8 +221,14 @@ class Editor:
     def status(self):
         from imgui_bundle import imgui
 
+        from mtlstudio.app import window
+
         st = self.state
         imgui.text(status_line(st))
+        title = f"mtlstudio - {st.title}{' *' if st.dirty else ''}"
+        if title != self.title and self.viewport is not None:
+            window.set_title(title)
+            self.title = title
 
     # -- menus and keys -------------------------------------------------------------------
     def menus(self):
@@ -311,30 +289,6 @@ class Editor:
             if imgui.menu_item("Frame the mesh", "F", False)[0]:
                 st.frame()
             imgui.end_menu()
-
-    def export_usd(self, out: str | None = None):
-        from mtlstudio.mtl.resolver import FileResolver
-        from mtlstudio.usd.export import convert_document
-
-        st = self.state
-        out = out or os.path.splitext(st.suggested_path())[0] + ".usda"
-        convert_document(st.doc, out, out, resolver=FileResolver(st.folder))
-        st.message = f"exported {os.path.basename(out)}"
-
-    def thumbnails(self, out: str | None = None):
-        """Thumbnails of the library as edited (the file is not saved: only Save writes it), in
-        ``out`` (default ``thumbs/<library>/`` next to it)."""
-        from mtlstudio.app.thumbnails import write_thumbnails
-
-        st = self.state
-        out = out or os.path.join(st.folder, "thumbs", os.path.splitext(st.title)[0])
-        from mtlstudio.preview.pipeline import shared_gpu_renderer
-
-        # the window's renderer (its GL context), or without a window a headless one
-        n = write_thumbnails(st.doc, st.folder, out, self.renderer or shared_gpu_renderer())
-        if self.viewport is not None:
-            self.viewport.invalidate()  # (the renderer drew elsewhere: the viewport draws again)
-        st.message = f"{n} thumbnail(s) in {out} (the library itself is not saved)"
 
     def shortcuts(self):
         from imgui_bundle import imgui

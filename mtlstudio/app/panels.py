@@ -185,6 +185,10 @@ def texture_slot(state: AppState, ui, row: st.Statement) -> None:
     imgui.push_id(key)
     text = "" if tm is None else render_value(row, tm)
     changed, text = imgui.input_text("##text", text, imgui.InputTextFlags_.enter_returns_true)
+    if imgui.is_item_hovered():
+        ui.hovered_slot = key  # (an image dropped on the window now goes here)
+    elif getattr(ui, "hovered_slot", None) == key and not imgui.is_window_hovered():
+        ui.hovered_slot = None
     if changed:
         if text.strip():
             state.set_text(key, text.strip())

@@ -1,0 +1,89 @@
+"""The editor's file actions (``Editor`` takes them from ``FileActions``): open, new, drop,
+export USD and thumbnails.  They act on ``self.state`` and tell the user through its message."""
+
+from __future__ import annotations
+
+import os
+
+from mtlstudio.app.state import AppState
+
+
+class FileActions:
+    def dropped(self, paths: list[str]) -> None:
+        """Files dropped on the window: a library or an OBJ opens (asking first if there are unsaved
+        edits); an image dropped on a texture slot is assigned to it (relative to the library)."""
+        from mtlstudio.images import FORMATS
+
+        for path in paths:
+            ext = os.path.splitext(path)[1].lower()
+            if ext in (".mtl", ".obj"):
+                self.discard_then(lambda p=path: self.open_file(p))
+                return
+            if self.hovered_slot and (ext in FORMATS or ext in (".tga", ".bmp", ".hdr", ".jpeg")):
+                rel = os.path.relpath(path, self.state.folder).replace(os.sep, "/")
+                tm = self.state.material.get(self.hovered_slot) if self.state.material is not None else None
+                if tm is not None:
+                    self.state.set_value(self.hovered_slot, type(tm)(rel, tm.options))
+                else:
+                    self.state.set_text(self.hovered_slot, rel)
+                self.state.message = f"{self.hovered_slot} {rel}"
+                return
+        self.state.message = "drop a .mtl or .obj on the window to open it, or an image on a texture slot"
+
+    def open_file(self, path: str) -> bool:
+        """Open a library or an OBJ in place of the current one (False, with a message, if it cannot)."""
+        from mtlstudio.app import recent
+
+        try:
+            new = AppState.open(path)
+        except (OSError, ValueError) as e:
+            self.state.message = f"cannot open {os.path.basename(path)}: {e}"
+            return False
+        new.lights, new.ambient, new.settings = self.state.lights, self.state.ambient, self.state.settings
+        self.state = new
+        recent.add(path)
+        if self.viewport is not None:
+            self.viewport.invalidate()
+        return True
+
+    def new_library(self) -> None:
+        new = AppState.open(None)
+        new.lights, new.ambient, new.settings = self.state.lights, self.state.ambient, self.state.settings
+        self.state = new
+        if self.viewport is not None:
+            self.viewport.invalidate()
+
+    def export_usd_to(self, path: str) -> bool:
+        if not path.lower().endswith((".usda", ".usdc")):
+            self.state.message = "a USD export ends in .usda or .usdc (convert makes usdz packages)"
+            return False
+        self.export_usd(path)
+        return True
+
+    def thumbnails_to(self, folder: str) -> bool:
+        self.thumbnails(folder)
+        return True
+
+    def export_usd(self, out: str | None = None):
+        from mtlstudio.mtl.resolver import FileResolver
+        from mtlstudio.usd.export import convert_document
+
+        st = self.state
+        out = out or os.path.splitext(st.suggested_path())[0] + ".usda"
+        convert_document(st.doc, out, out, resolver=FileResolver(st.folder))
+        st.message = f"exported {os.path.basename(out)}"
+
+    def thumbnails(self, out: str | None = None):
+        """Thumbnails of the library as edited (the file is not saved: only Save writes it), in
+        ``out`` (default ``thumbs/<library>/`` next to it)."""
+        from mtlstudio.app.thumbnails import write_thumbnails
+
+        st = self.state
+        out = out or os.path.join(st.folder, "thumbs", os.path.splitext(st.title)[0])
+        from mtlstudio.preview.pipeline import shared_gpu_renderer
+
+        # the window's renderer (its GL context), or without a window a headless one
+        n = write_thumbnails(st.doc, st.folder, out, self.renderer or shared_gpu_renderer())
+        if self.viewport is not None:
+            self.viewport.invalidate()  # (the renderer drew elsewhere: the viewport draws again)
+        st.message = f"{n} thumbnail(s) in {out} (the library itself is not saved)"
