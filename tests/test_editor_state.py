@@ -334,3 +334,18 @@ def test_dropping_files_on_the_window(lib, tmp_path, monkeypatch):
     ed.dropped([str(tex)])
     assert "drop a .mtl or .obj" in ed.state.message
     assert window.set_title("x") is False and window.on_drop(print) is False  # (no window here: nothing done)
+
+
+def test_a_z_up_model_is_turned_upright():
+    import numpy as np
+
+    from mtlstudio.app.viewport import z_up_to_y_up
+    from mtlstudio.geometry.meshes import Mesh
+
+    m = Mesh(np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]), np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]),
+             np.zeros((2, 2)), None, np.array([[0, 1, 1]]))
+    t = z_up_to_y_up(m)
+    assert np.allclose(t.positions, [[0, 1, 0], [1, 0, 0]])  # +Z (up in the file) is +Y (up on screen)
+    assert np.allclose(t.normals, [[0, 1, 0], [0, 0, -1]])
+    det = np.linalg.det(np.array([[1, 0, 0], [0, 0, 1], [0, -1, 0]]))
+    assert det == pytest.approx(1.0)  # a rotation: winding and handedness kept

@@ -353,6 +353,11 @@ def draw_settings(state: AppState, ui=None) -> None:
         state.frame()
     if state.model and state.mesh == state.model:
         _, state.own_materials = imgui.checkbox("each part with its own material", state.own_materials)
+        axes = ["Y", "Z"]
+        c, i = imgui.combo("up axis", axes.index(state.up_axis), ["Y up (OBJ's usual)", "Z up (CAD, 3ds Max)"])
+        if c:
+            state.up_axis = axes[i]
+            state.frame()
 
 
 def draw_text(state: AppState, ui=None) -> None:

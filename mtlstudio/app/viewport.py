@@ -78,7 +78,7 @@ class Viewport:
         scene = prepare_scene(Scene(tuple(state.lights), state.ambient, state.camera()))[0]
         settings = replace_settings(state.settings, size=size)
         on_model = state.model is not None and state.mesh == state.model
-        model_parts = state.model_parts(self.model(state.model)) if on_model else None
+        model_parts = state.model_parts(self.model(state.model, state.up_axis)) if on_model else None
         redraw, settings = self._redraw(state, model_parts, settings, scene, models)
         mesh = None if model_parts is not None else self.mesh(state.mesh, settings.size)
         for k, model in enumerate(models):
@@ -141,7 +141,7 @@ class Viewport:
         if model_parts is not None and state.own_materials:  # every part's material can change (undo, reload)
             shown_lines = tuple(ln.raw for m in state.materials for ln in m.lines)
         key = (shown_lines, tuple(state.lights), state.ambient, settings, scene.camera, state.mesh,
-               state.own_materials, models)
+               state.own_materials, models, state.up_axis)
         changed = key != self.last_key
         self.last_key = key
         dragging = changed and self.changed_last_frame
@@ -181,13 +181,15 @@ class Viewport:
             self.meshes[name] = get_mesh(name)
         return self.meshes[name]
 
-    def model(self, path: str):
-        """The OBJ's parts ``[(usemtl name, Mesh)]``, fitted to the unit sphere (read once)."""
+    def model(self, path: str, up: str = "Y"):
+        """The OBJ's parts ``[(usemtl name, Mesh)]``, fitted to the unit sphere (read once); a Z-up
+        asset (``up="Z"``) turned so that its +Z points up the screen."""
         from mtlstudio.geometry.model import load_model
 
-        key = ("model", path)
+        key = ("model", path, up)
         if key not in self.meshes:
-            self.meshes[key] = load_model(path).parts
+            parts = load_model(path).parts
+            self.meshes[key] = [(name, z_up_to_y_up(mesh)) for name, mesh in parts] if up == "Z" else parts
         return self.meshes[key]
 
     def panel_texture(self, k, tex):
@@ -234,3 +236,16 @@ def draw_background(dl, pos, size: int, kind: str, squares: int = 16) -> None:
         for j in range(i % 2, squares, 2):
             x, y = pos.x + j * step, pos.y + i * step
             dl.add_rect_filled(imgui.ImVec2(x, y), imgui.ImVec2(x + step, y + step), b)
+
+
+def z_up_to_y_up(mesh):
+    """A Z-up mesh turned -90 degrees about X (z -> y, y -> -z): positions, normals, tangents."""
+    import numpy as np
+
+    from mtlstudio.geometry.meshes import Mesh
+
+    def turn(v):
+        return None if v is None else np.stack([v[:, 0], v[:, 2], -v[:, 1]], axis=1)
+
+    tangents = None if mesh.tangents is None else np.hstack([turn(mesh.tangents[:, :3]), mesh.tangents[:, 3:]])
+    return Mesh(turn(mesh.positions), turn(mesh.normals), mesh.uvs, tangents, mesh.indices, mesh.name)
