@@ -349,3 +349,17 @@ def test_a_z_up_model_is_turned_upright():
     assert np.allclose(t.normals, [[0, 1, 0], [0, 0, -1]])
     det = np.linalg.det(np.array([[1, 0, 0], [0, 0, 1], [0, -1, 0]]))
     assert det == pytest.approx(1.0)  # a rotation: winding and handedness kept
+
+
+def test_light_marks_show_where_the_lights_are():
+    from mtlstudio.app.viewport import light_marks
+    from mtlstudio.preview.scene import Camera, Light, Scene
+
+    scene = Scene((Light("directional", (1.0, 0.0, 0.0)), Light("directional", (0.0, 1.0, 0.0)),
+                   Light("point", (0.0, 0.0, 0.0)), Light("point", (0.0, 0.0, 10.0))), (0.1, 0.1, 0.1),
+                  Camera((0.0, 0.0, 3.0)))
+    (k1, x1, y1), (k2, x2, y2), (k3, x3, y3), (k4, x4, y4) = light_marks(scene, 100)
+    assert x1 > 90 and abs(y1 - 50) < 1e-6  # from the right
+    assert abs(x2 - 50) < 1e-6 and y2 < 10  # from above (y down on screen)
+    assert (x3, y3) == pytest.approx((50, 50))  # a point light at the centre of the view
+    assert x4 is None  # behind the camera

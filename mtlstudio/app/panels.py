@@ -338,6 +338,7 @@ def draw_settings(state: AppState, ui=None) -> None:
                                                                        "Blinn-Phong | UsdPreviewSurface"])
         if c:
             state.compare_with = others[i]
+    _, state.show_lights = imgui.checkbox("show the lights", state.show_lights)
     backgrounds = ["grey", "checker", "black"]
     c, i = imgui.combo("background", backgrounds.index(state.background) if state.background in backgrounds else 0,
                        ["grey", "checker (shows transparency)", "black"])

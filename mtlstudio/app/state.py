@@ -46,6 +46,7 @@ class AppState:
     split: bool = False  # a split-screen comparison: Blinn-Phong | compare_with
     compare_with: str = "phong"  # "phong", or "usdpreviewsurface" (what the exported USD looks like)
     background: str = "grey"  # behind the preview: grey, checker (shows transparency), black
+    show_lights: bool = True  # the lights drawn over the preview
     up_axis: str = "Y"  # a model's up: Y (OBJ's usual), or Z (CAD, 3ds Max, Blender with Z up)
     message: str = ""
     reload_pending: bool = False

@@ -105,6 +105,8 @@ class Viewport:
             draw_background(imgui.get_window_draw_list(), pos, size, state.background)
             imgui.image(imgui.ImTextureRef(self.shown[k].glo), imgui.ImVec2(size, size), imgui.ImVec2(0, 1),
                         imgui.ImVec2(1, 0))
+            if state.show_lights:
+                draw_lights(imgui.get_window_draw_list(), pos, size, scene)
             if len(models) > 1:  # each half says which model it shows
                 imgui.get_window_draw_list().add_text(imgui.ImVec2(pos.x + 6, pos.y + 4), 0xFFFFFFFF,
                                                       MODEL_LABELS[model])
@@ -249,3 +251,46 @@ def z_up_to_y_up(mesh):
 
     tangents = None if mesh.tangents is None else np.hstack([turn(mesh.tangents[:, :3]), mesh.tangents[:, 3:]])
     return Mesh(turn(mesh.positions), turn(mesh.normals), mesh.uvs, tangents, mesh.indices, mesh.name)
+
+
+def light_marks(scene, size: int) -> list:
+    """Where each light is seen from the camera, for the overlay: ``(kind, x, y)`` in the picture's
+    pixels (y down), a directional light's direction from the picture's centre at 45 % of its
+    size, a point or spot light's position projected (None where it is behind the camera)."""
+    import numpy as np
+
+    from mtlstudio.preview.transforms import look_at, perspective, safe_unit
+
+    cam = scene.camera
+    vp = perspective(cam.fov_deg) @ look_at(cam.position, cam.target)
+    view = look_at(cam.position, cam.target)
+    marks = []
+    for lt in scene.lights:
+        if lt.type == "directional":
+            d = view[:3, :3] @ np.asarray(safe_unit(lt.vector), np.float64)
+            marks.append((lt.type, size / 2 * (1 + 0.9 * d[0]), size / 2 * (1 - 0.9 * d[1])))
+            continue
+        clip = vp @ np.append(np.asarray(lt.vector, np.float64), 1.0)
+        if clip[3] <= 1e-9:
+            marks.append((lt.type, None, None))
+            continue
+        ndc = clip[:2] / clip[3]
+        marks.append((lt.type, size / 2 * (1 + ndc[0]), size / 2 * (1 - ndc[1])))
+    return marks
+
+
+def draw_lights(dl, pos, size: int, scene) -> None:
+    """The lights over the picture: a line from the centre toward a directional light, a dot where
+    a point or spot light is (yellow; off the picture: clamped to its edge)."""
+    from imgui_bundle import imgui
+
+    colour = 0xFF40D0FF
+    centre = imgui.ImVec2(pos.x + size / 2, pos.y + size / 2)
+    for kind, x, y in light_marks(scene, size):
+        if x is None:
+            continue
+        x, y = min(max(x, 4.0), size - 4.0), min(max(y, 4.0), size - 4.0)
+        p = imgui.ImVec2(pos.x + x, pos.y + y)
+        if kind == "directional":
+            dl.add_line(centre, p, colour, 2.0)
+        dl.add_circle_filled(p, 5.0, colour)
