@@ -201,7 +201,16 @@ class Editor(FileActions):
             self.viewport.texture_thumbnail(key, tm, self.state)
 
     def draw_materials(self):
+        if self.viewport is not None:
+            self.viewport.thumb_budget = 2  # (the list's previews fill in, two a frame)
         panels.draw_materials(self.state, self)
+
+    def material_thumbnail(self, index: int):
+        """The list's preview of material ``index`` (an ImGui texture), or None (not drawn yet)."""
+        if self.viewport is None:
+            return None
+        tex = self.viewport.material_thumbnail(self.state, index)
+        return None if tex is None else tex.glo
 
     def draw_inspector(self):
         panels.draw_inspector(self.state, self)

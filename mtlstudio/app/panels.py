@@ -61,6 +61,12 @@ def draw_materials(state: AppState, ui) -> None:
     for i in state.visible():
         m = state.materials[i]
         flag = flags.get(i)
+        glo = ui.material_thumbnail(i) if hasattr(ui, "material_thumbnail") else None
+        if glo is not None:  # a small preview (the list fills them in over frames)
+            imgui.image(imgui.ImTextureRef(glo), imgui.ImVec2(20, 20), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+        else:
+            imgui.dummy(imgui.ImVec2(20, 20))
+        imgui.same_line()
         if flag:  # a marker on the materials the check has something to say about (see Diagnostics)
             imgui.push_style_color(imgui.Col_.text, colours[flag])
         if imgui.selectable(f"{'! ' if flag == 'error' else '? ' if flag else ''}{m.display_name}##{i}",

@@ -14,6 +14,7 @@ import os
 from mtlstudio.app.state import AppState
 
 USD_MODEL = "usdpreviewsurface"
+THUMB_SIZE = 40  # the material list's previews, in pixels (drawn at 20)
 MODEL_LABELS = {"blinn-phong": "Blinn-Phong", "phong": "Phong", USD_MODEL: "UsdPreviewSurface (the USD)"}
 from mtlstudio.preview.scene import replace_settings
 
@@ -40,6 +41,8 @@ class Viewport:
         self.surface = None
         self.scratch = None  # where the USD export bakes textures for the UsdPreviewSurface view
         self.surface_loader = None
+        self.thumbs: dict = {}  # material index -> (what it was drawn from, texture, framebuffer)
+        self.thumb_budget = 0  # thumbnails this frame may still render (the list fills in over frames)
 
     def invalidate(self) -> None:
         """Draw again at the next frame."""
@@ -203,6 +206,33 @@ class Viewport:
         self.ctx.copy_framebuffer(hit[1], self.renderer.encoded_framebuffer(tex.size))
         self.ctx.screen.use()
         return hit[0]
+
+    def material_thumbnail(self, state: AppState, index: int):
+        """A small preview of material ``index`` for the list, or None while it is not drawn yet:
+        made again when the material changes, at most ``thumb_budget`` a frame (a library of
+        thousands fills in over frames instead of stalling one)."""
+        from mtlstudio.geometry.meshes import thumbnail_sphere
+        from mtlstudio.preview.pipeline import prepare_material, prepare_scene
+        from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene, Settings
+
+        m = state.materials[index]
+        key = (state.folder, m.head.raw, tuple(ln.raw for ln in m.lines))
+        hit = self.thumbs.get(index)
+        if (hit is not None and hit[0] == key) or self.thumb_budget <= 0:
+            return None if hit is None else hit[1]
+        self.thumb_budget -= 1
+        scene = prepare_scene(Scene(DEFAULT_LIGHTS, DEFAULT_AMBIENT, Camera((0.0, 0.0, 3.0))))[0]
+        size = THUMB_SIZE
+        self.renderer.render(prepare_material(m)[0], scene, thumbnail_sphere(size), Settings(size=size),
+                             self.textures_for(state.folder), read=False)
+        src = self.renderer.display_texture()
+        if hit is None:
+            tex = self.ctx.texture((size, size), 4)
+            hit = (key, tex, self.ctx.framebuffer(tex))
+        self.ctx.copy_framebuffer(hit[2], self.renderer.encoded_framebuffer(src.size))
+        self.thumbs[index] = (key, hit[1], hit[2])
+        self.ctx.screen.use()
+        return hit[1]
 
     def texture_thumbnail(self, key: str, tm, state: AppState) -> None:
         """A 64-pixel picture of a map's file (its raw texels), or the warning it gives."""
