@@ -78,9 +78,9 @@ def measure_idle(seconds: float) -> float:
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=120)
-    ap.add_argument("--idle", type=float, default=14.0, help="seconds left alone for the idle measurement")
+    ap.add_argument("--idle", type=float, default=14.0, help="seconds left alone for the idle measurement (0: skip it)")
     args = ap.parse_args()
-    share = measure_idle(args.idle)
+    share = measure_idle(args.idle) if args.idle > 0 else float("nan")
     print(f"{'idle, ' + str(args.idle) + ' s':38s} {share * 100:6.1f} % of a core "
           f"(goal < 15 %: {'met' if share < 0.15 else 'NOT met'})")
     for label, split, sel, editing in (("glossy_plastic, idle", False, 1, False),
