@@ -363,3 +363,16 @@ def test_light_marks_show_where_the_lights_are():
     assert abs(x2 - 50) < 1e-6 and y2 < 10  # from above (y down on screen)
     assert (x3, y3) == pytest.approx((50, 50))  # a point light at the centre of the view
     assert x4 is None  # behind the camera
+
+
+def test_the_selected_materials_parts_can_stand_out(tmp_path):
+    obj = tmp_path / "m.obj"
+    (tmp_path / "m.mtl").write_bytes(b"newmtl a\nKd 0.9 0.9 0.9\nnewmtl b\nKd 0.6 0.6 0.6\n")
+    obj.write_bytes(b"mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\nusemtl b\nf 1 3 2\n")
+    st = AppState.open(str(obj))
+    parts = [("a", None), ("b", None)]
+    plain = st.model_parts(parts)
+    st.highlight, st.selected = True, 0
+    lit = st.model_parts(parts)
+    assert lit[0][0].Kd == plain[0][0].Kd  # the selected material as it is
+    assert lit[1][0].Kd == pytest.approx(tuple(k / 3 for k in plain[1][0].Kd))  # the others dimmed

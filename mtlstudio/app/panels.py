@@ -360,6 +360,8 @@ def draw_settings(state: AppState, ui=None) -> None:
         state.frame()
     if state.model and state.mesh == state.model:
         _, state.own_materials = imgui.checkbox("each part with its own material", state.own_materials)
+        if state.own_materials:
+            _, state.highlight = imgui.checkbox("highlight the selected material's parts", state.highlight)
         axes = ["Y", "Z"]
         c, i = imgui.combo("up axis", axes.index(state.up_axis), ["Y up (OBJ's usual)", "Z up (CAD, 3ds Max)"])
         if c:

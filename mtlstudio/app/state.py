@@ -22,6 +22,16 @@ UNTITLED = "untitled.mtl"
 MESH_RADIUS = {"sphere": 1.0, "cube": 3.0 ** 0.5, "plane": 2.0 ** 0.5}
 
 
+def dimmed(pm):
+    """A ``PreviewMaterial`` at a third of its brightness, unlit colours included (for highlighting)."""
+    from dataclasses import replace
+
+    def third(c):
+        return tuple(x / 3.0 for x in c)
+
+    return replace(pm, Ka=third(pm.Ka), Kd=third(pm.Kd), Ks=third(pm.Ks), Ke=third(pm.Ke))
+
+
 class NeedsPath(Exception):
     """An untitled library has no file yet: Save must ask where."""
 
@@ -47,6 +57,7 @@ class AppState:
     compare_with: str = "phong"  # "phong", or "usdpreviewsurface" (what the exported USD looks like)
     background: str = "grey"  # behind the preview: grey, checker (shows transparency), black
     show_lights: bool = True  # the lights drawn over the preview
+    highlight: bool = False  # an OBJ's parts of other materials than the selected one drawn dimmed
     up_axis: str = "Y"  # a model's up: Y (OBJ's usual), or Z (CAD, 3ds Max, Blender with Z up)
     message: str = ""
     reload_pending: bool = False
@@ -138,14 +149,15 @@ class AppState:
             by_name.setdefault(m.name, m)
         previews: dict = {}
         out = []
+        selected = self.material.name if self.material is not None else None
         for name, mesh in parts:
             m = by_name.get(name)
-            if m is None:
-                out.append((PreviewMaterial(), mesh))
-                continue
-            if name not in previews:
-                previews[name] = prepare_material(m)[0]
-            out.append((previews[name], mesh))
+            pm = PreviewMaterial() if m is None else previews.get(name)
+            if pm is None:
+                pm = previews[name] = prepare_material(m)[0]
+            if self.highlight and name != selected:
+                pm = dimmed(pm)  # (the selected material's parts stand out)
+            out.append((pm, mesh))
         return out
 
     def load(self):

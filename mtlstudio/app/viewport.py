@@ -146,7 +146,7 @@ class Viewport:
         if model_parts is not None and state.own_materials:  # every part's material can change (undo, reload)
             shown_lines = tuple(ln.raw for m in state.materials for ln in m.lines)
         key = (shown_lines, tuple(state.lights), state.ambient, settings, scene.camera, state.mesh,
-               state.own_materials, models, state.up_axis)
+               state.own_materials, models, state.up_axis, state.highlight, state.selected)
         changed = key != self.last_key
         self.last_key = key
         dragging = changed and self.changed_last_frame
