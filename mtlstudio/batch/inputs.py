@@ -93,5 +93,11 @@ def become_worker() -> None:
             libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
         except (OSError, AttributeError):
             pass
-    if os.getppid() == 1:  # the parent died before we got here
+    # the parent died before the line above (a worker still starting when it was killed): its
+    # orphans are re-parented, to init or to whatever subreaper a container runs, so compare with
+    # the parent that started us rather than with pid 1
+    import multiprocessing
+
+    parent = multiprocessing.parent_process()
+    if os.getppid() == 1 or (parent is not None and parent.pid is not None and os.getppid() != parent.pid):
         sys.exit(143)
