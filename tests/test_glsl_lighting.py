@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as hs
 
-from gl_helpers import gpu
+from gl_helpers import run_table
 from mtlstudio.preview import lighting64 as lg
 
 FIELDS = [("in_N", 3), ("in_L", 3), ("in_V", 3), ("in_Ns", 1), ("in_att", 3), ("in_d", 1), ("in_D", 3),
@@ -20,34 +20,7 @@ OUTS = [("out_normalized", 3), ("out_lambert", 1), ("out_blinn", 1), ("out_phong
 
 
 def run_gpu(table: dict) -> dict:
-    r = gpu()
-    with r.ctx:  # make the renderer's context current
-        return _run_gpu(r, table)
-
-
-def _run_gpu(r, table: dict) -> dict:
-    prog = r.programs.get("lighting_test", frozenset(), varyings=[n for n, _ in OUTS])
-    n = len(table["in_N"])
-    cols = [np.asarray(table[name], np.float32).reshape(n, k) for name, k in FIELDS]
-    data = np.hstack(cols).astype(np.float32)
-    vbo = r.ctx.buffer(data.tobytes())
-    fmt = " ".join(f"{k}f" for _, k in FIELDS)
-    vao = r.ctx.vertex_array(prog, [(vbo, fmt, *[name for name, _ in FIELDS])], skip_errors=True)
-    width = sum(k for _, k in OUTS)
-    out = r.ctx.buffer(reserve=n * width * 4)
-    fbo = r.ctx.simple_framebuffer((1, 1))  # a surfaceless EGL context has no default framebuffer
-    fbo.use()
-    vao.transform(out, vertices=n)
-    fbo.release()
-    res = np.frombuffer(out.read(), np.float32).reshape(n, width).astype(np.float64)
-    vao.release()
-    vbo.release()
-    out.release()
-    result, i = {}, 0
-    for name, k in OUTS:
-        result[name] = res[:, i:i + k] if k > 1 else res[:, i]
-        i += k
-    return result
+    return run_table("lighting_test", FIELDS, OUTS, table)
 
 
 def run_cpu(t: dict) -> dict:

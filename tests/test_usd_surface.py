@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as hs
 
-from gl_helpers import gpu
+from gl_helpers import run_table
 from mtlstudio.preview import surface64 as s64
 
 FIELDS = [("in_N", 3), ("in_L", 3), ("in_E", 3), ("in_diffuse", 3), ("in_specular", 3), ("in_params", 4),
@@ -20,28 +20,7 @@ OUTS = [("out_light", 3), ("out_ggx", 1), ("out_vis", 1), ("out_schlick", 1)]
 
 
 def run_gpu(table: dict) -> dict:
-    r = gpu()
-    with r.ctx:
-        prog = r.programs.get("usd_surface_test", frozenset(), varyings=[n for n, _ in OUTS])
-        n = len(table["in_N"])
-        data = np.hstack([np.asarray(table[name], np.float32).reshape(n, k) for name, k in FIELDS])
-        vbo = r.ctx.buffer(np.ascontiguousarray(data, np.float32).tobytes())
-        vao = r.ctx.vertex_array(prog, [(vbo, " ".join(f"{k}f" for _, k in FIELDS), *[f for f, _ in FIELDS])],
-                                 skip_errors=True)
-        width = sum(k for _, k in OUTS)
-        out = r.ctx.buffer(reserve=n * width * 4)
-        fbo = r.ctx.simple_framebuffer((1, 1))
-        fbo.use()
-        vao.transform(out, vertices=n)
-        fbo.release()
-        res = np.frombuffer(out.read(), np.float32).reshape(n, width).astype(np.float64)
-        for o in (vao, vbo, out):
-            o.release()
-    result, i = {}, 0
-    for name, k in OUTS:
-        result[name] = res[:, i:i + k] if k > 1 else res[:, i]
-        i += k
-    return result
+    return run_table("usd_surface_test", FIELDS, OUTS, table)
 
 
 def run_cpu(t: dict) -> dict:

@@ -233,8 +233,9 @@ class Editor(FileActions):
         from mtlstudio.app import window
 
         st = self.state
-        imgui.text(status_line(st))
-        title = f"mtlstudio - {st.title}{' *' if st.dirty else ''}"
+        dirty = st.dirty  # (one comparison of the whole document a frame, not two)
+        imgui.text(status_line(st, dirty))
+        title = f"mtlstudio - {st.title}{' *' if dirty else ''}"
         if title != self.title and self.viewport is not None:
             window.set_title(title)
             self.title = title
@@ -342,9 +343,10 @@ class Editor(FileActions):
             hello_imgui.get_runner_params().app_shall_exit = True
 
 
-def status_line(st) -> str:
+def status_line(st, dirty: bool | None = None) -> str:
     """``studio.mtl *  |  saved studio.mtl``: the file, a star while it has unsaved edits, the last message."""
-    return f"{st.title}{' *' if st.dirty else ''}" + (f"  |  {st.message}" if st.message else "")
+    dirty = st.dirty if dirty is None else dirty
+    return f"{st.title}{' *' if dirty else ''}" + (f"  |  {st.message}" if st.message else "")
 
 
 def _modal(title: str, asking: bool, text: str, buttons) -> None:

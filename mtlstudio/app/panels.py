@@ -61,7 +61,7 @@ def draw_materials(state: AppState, ui) -> None:
     for i in state.visible():
         m = state.materials[i]
         flag = flags.get(i)
-        glo = ui.material_thumbnail(i) if hasattr(ui, "material_thumbnail") else None
+        glo = ui.material_thumbnail(i)
         if glo is not None:  # a small preview (the list fills them in over frames)
             imgui.image(imgui.ImTextureRef(glo), imgui.ImVec2(20, 20), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
         else:

@@ -12,11 +12,11 @@ from __future__ import annotations
 import os
 
 from mtlstudio.app.state import AppState
+from mtlstudio.preview.pipeline import USD_MODEL
+from mtlstudio.preview.scene import replace_settings
 
-USD_MODEL = "usdpreviewsurface"
 THUMB_SIZE = 40  # the material list's previews, in pixels (drawn at 20)
 MODEL_LABELS = {"blinn-phong": "Blinn-Phong", "phong": "Phong", USD_MODEL: "UsdPreviewSurface (the USD)"}
-from mtlstudio.preview.scene import replace_settings
 
 
 class Viewport:
@@ -292,8 +292,8 @@ def light_marks(scene, size: int) -> list:
     from mtlstudio.preview.transforms import look_at, perspective, safe_unit
 
     cam = scene.camera
-    vp = perspective(cam.fov_deg) @ look_at(cam.position, cam.target)
     view = look_at(cam.position, cam.target)
+    vp = perspective(cam.fov_deg) @ view
     marks = []
     for lt in scene.lights:
         if lt.type == "directional":

@@ -131,3 +131,19 @@ def run_tasks(client, fn, items: list, *, failed, on_result=None) -> list:
         if on_result is not None:
             on_result(res)
     return results
+
+
+def run_batch(address: str, fn, items: list, *, inputs: list[str], outdir: str, outputs, failed,
+              on_result=None) -> list:
+    """A whole batch on the cluster at ``address``: connect, check that every worker sees the
+    ``inputs`` and can write ``outdir``, run ``fn`` on every item (``run_tasks``), then remove what
+    a worker that died mid-write left beside the ``outputs``."""
+    from mtlstudio.fileio import remove_leftovers
+
+    if not items:
+        return []
+    with connect(address) as client:
+        check_shared(client, inputs, outdir)
+        results = run_tasks(client, fn, items, failed=failed, on_result=on_result)
+    remove_leftovers(outputs)
+    return results

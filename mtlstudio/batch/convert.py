@@ -137,7 +137,7 @@ def convert_one(task: Task) -> Result:
                 package_usdz(staged, task.out)
         else:
             report = write(task.out)
-        problems = validate(task.out)
+        problems = validate(task.out, ours=True)
     except ObjError as e:
         return Result(task, False, [f"{where}:{e.line}:{e.col}: error: {e.message}"])
     except OSError as e:
@@ -189,15 +189,11 @@ def _failed(task: Task, message: str) -> Result:
 def _run_on_cluster(tasks: list[Task], scheduler: str, progress) -> list[Result]:
     from mtlstudio.batch import cluster
 
-    if not tasks:
-        return []
-    with cluster.connect(scheduler) as client:
-        cluster.check_shared(client, [t.source for t in tasks], os.path.dirname(os.path.abspath(tasks[0].out)))
-        results = cluster.run_tasks(client, convert_one, tasks, failed=_failed,
-                                    on_result=None if progress is None else
-                                    lambda r: progress.step(os.path.basename(r.task.out)))
-    remove_leftovers(t.out for t in tasks)  # (what a worker that died mid-write left)
-    return results
+    return cluster.run_batch(scheduler, convert_one, tasks, inputs=[t.source for t in tasks],
+                             outdir=os.path.dirname(os.path.abspath(tasks[0].out)) if tasks else ".",
+                             outputs=[t.out for t in tasks], failed=_failed,
+                             on_result=None if progress is None else
+                             lambda r: progress.step(os.path.basename(r.task.out)))
 
 
 def _run(tasks: list[Task], jobs: int, progress) -> list[Result]:

@@ -17,7 +17,7 @@ from dataclasses import replace
 from mtlstudio.batch.inputs import Progress, become_worker, expand_inputs
 from mtlstudio.batch.jobs import Job, Options, Result, render_asset, run_job, worker_init
 from mtlstudio.batch.sheet import forget_tiles, write_sheet
-from mtlstudio.fileio import next_free, remove_leftovers, safe_name, unique_names
+from mtlstudio.fileio import next_free, safe_name, unique_names
 from mtlstudio.mtl.document import display_text
 
 FORMATS = ("png", "jpg", "exr", "tif")
@@ -195,11 +195,9 @@ def run_on_cluster(jobs: list, opts: Options, scheduler: str, outdir: str, progr
         for r in rs:
             progress.step(os.path.basename(r.job.out))
 
-    with cluster.connect(scheduler) as client:
-        cluster.check_shared(client, list(by_source), outdir)
-        done = cluster.run_tasks(client, render_asset, [(remote, [jobs[i] for i in g]) for g in groups],
-                                 failed=failed, on_result=arrived)
-    remove_leftovers(job.out for job in jobs)  # (what a worker that died mid-write left)
+    done = cluster.run_batch(scheduler, render_asset, [(remote, [jobs[i] for i in g]) for g in groups],
+                             inputs=list(by_source), outdir=outdir, outputs=[job.out for job in jobs],
+                             failed=failed, on_result=arrived)
     results: list = [None] * len(jobs)
     for g, rs in zip(groups, done):
         for i, r in zip(g, rs):

@@ -61,17 +61,15 @@ GLOSSY_SURFACE = SurfaceInputs("glossy (UsdPreviewSurface)", {**DEFAULTS, "diffu
 
 
 def _surface_color(surf: SurfaceInputs, P, N, V, scene: Scene):
-    """usdsurface.frag's colour in float64 (``surface64``), for the ground truth."""
+    """usdsurface.frag's colour in float64 (``surface64.shade``), for the ground truth."""
     from mtlstudio.preview import surface64 as s64
 
     v = surf.value
-    kw = dict(diffuse=np.asarray(v("diffuseColor")), specular=np.asarray(v("specularColor")),
-              metallic=v("metallic"), roughness=v("roughness"), clearcoat=v("clearcoat"),
-              clearcoat_roughness=v("clearcoatRoughness"), ior=v("ior"), occlusion=v("occlusion"),
-              specular_workflow=v("useSpecularWorkflow") == 1)
-    d, s = s64.accumulate(P, N, V, scene.lights, **kw)
-    keep = 1.0 if v("useSpecularWorkflow") == 1 else 1.0 - v("metallic")
-    return np.asarray(v("emissiveColor")) + np.asarray(scene.ambient) * kw["diffuse"] * keep * v("occlusion") + d + s
+    return s64.shade(P, N, V, scene.lights, scene.ambient, emissive=v("emissiveColor"),
+                     diffuse=np.asarray(v("diffuseColor")), specular=np.asarray(v("specularColor")),
+                     metallic=v("metallic"), roughness=v("roughness"), clearcoat=v("clearcoat"),
+                     clearcoat_roughness=v("clearcoatRoughness"), ior=v("ior"), occlusion=v("occlusion"),
+                     specular_workflow=v("useSpecularWorkflow") == 1)
 
 
 def ground_truth(mat, scene: Scene, size: int, ss: int = 8, *, texture=None,

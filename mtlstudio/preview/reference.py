@@ -258,16 +258,13 @@ class ReferenceRenderer:
             N = self._tangent_normal(ctx, tri, bary, N, value("normal"))
         P = self._interp(ctx, ctx["P"], tri, bary)
         V = lg.safe_normalize(np.asarray(scene.camera.position, np.float64) - P)
-        sw = np.full(n, surf.value("useSpecularWorkflow") == 1)
-        metallic = np.clip(value("metallic"), 0.0, 1.0)
-        occlusion = np.clip(value("occlusion"), 0.0, 1.0)
-        d, s = s64.accumulate(P, N, V, scene.lights, diffuse=diffuse, specular=value("specularColor"),
-                              metallic=metallic, roughness=value("roughness"), clearcoat=value("clearcoat"),
-                              clearcoat_roughness=value("clearcoatRoughness"), ior=np.full(n, surf.value("ior")),
-                              occlusion=occlusion, specular_workflow=sw)
-        keep = np.where(sw, 1.0, 1.0 - metallic)[:, None]
-        color = value("emissiveColor") + np.asarray(scene.ambient, np.float64) * diffuse * keep * occlusion[:, None]
-        color = np.maximum(color + d + s, 0.0)
+        color = s64.shade(P, N, V, scene.lights, scene.ambient, emissive=value("emissiveColor"), diffuse=diffuse,
+                          specular=value("specularColor"), metallic=np.clip(value("metallic"), 0.0, 1.0),
+                          roughness=value("roughness"), clearcoat=value("clearcoat"),
+                          clearcoat_roughness=value("clearcoatRoughness"), ior=np.full(n, surf.value("ior")),
+                          occlusion=np.clip(value("occlusion"), 0.0, 1.0),
+                          specular_workflow=np.full(n, surf.value("useSpecularWorkflow") == 1))
+        color = np.maximum(color, 0.0)
         return np.concatenate([color * alpha[:, None], alpha[:, None]], axis=1)
 
     def _shade(self, ctx, pix, tri, bary, front):

@@ -90,3 +90,13 @@ def accumulate(P, N, E, lights, **surface):
         diffuse = diffuse + att * np.asarray(lt.Id, np.float64) * d
         spec = spec + att * np.asarray(lt.Is, np.float64) * s
     return diffuse, spec
+
+
+def shade(P, N, E, lights, ambient, *, emissive, diffuse, metallic, occlusion, specular_workflow, **surface):
+    """usdsurface.frag's colour before alpha, (..., 3): emissiveColor + Ia diffuseColor
+    (1 - metallic) occlusion + the lights' diffuse and specular sums (``accumulate``)."""
+    d, s = accumulate(P, N, E, lights, diffuse=diffuse, metallic=metallic, occlusion=occlusion,
+                      specular_workflow=specular_workflow, **surface)
+    keep = np.where(np.asarray(specular_workflow, bool), 1.0, 1.0 - np.asarray(metallic, np.float64))[..., None]
+    occ = np.asarray(occlusion, np.float64)[..., None]
+    return np.asarray(emissive, np.float64) + np.asarray(ambient, np.float64) * diffuse * keep * occ + d + s

@@ -47,11 +47,10 @@ def remapped(image: TextureImage, how: str) -> TextureImage:
     Ns multiplier of a roughness t under Blender's Ns = 1000 (1 - t)^2), as float32, alpha kept."""
     if how != "roughness":
         raise ValueError(f"unknown texture remap {how!r}")
-    px = image.pixels.astype(np.float32)
+    out = image.pixels.astype(np.float32)  # (a copy)
     if not image.is_float:
-        px = px / 255.0
-    out = px.copy()
-    out[..., :3] = (1.0 - np.clip(px[..., :3], 0.0, 1.0)) ** 2
+        out /= 255.0
+    out[..., :3] = (1.0 - np.clip(out[..., :3], 0.0, 1.0)) ** 2
     out.setflags(write=False)
     return TextureImage(out, True, image.channels)
 

@@ -268,8 +268,10 @@ class Author:
             self.warn(f"{key} '{display_text(self.values[key].path)}': {display_text(str(e))}; its file is not "
                       "packed")
 
-    def keep_missing(self, key: str):
-        """A map whose file cannot be used: the statement as written (its options too)."""
+    def not_connected(self, key: str, why: str) -> None:
+        """A map whose file cannot be used: a warning saying why, and the statement as written (its
+        options too) kept in customData.  Returns None (no texture)."""
+        self.warn(f"{key} '{display_text(self.values[key].path)}': {why}; not connected (kept in customData)")
         self.used.add(key)
         self.keep_text(f"{key}_missing", self.lines[key].text)
 
@@ -336,9 +338,7 @@ class Author:
             r = self.resolver.resolve(tmap.path)
             status = r.status if not r.found else "an empty file" if os.path.getsize(r.path) == 0 else None
             if status is not None:
-                self.warn(f"{key} '{display_text(tmap.path)}': {status}; not connected (kept in customData)")
-                self.keep_missing(key)
-                return None
+                return self.not_connected(key, status)
             file_path, baked = r.path, False
         else:
             baked = True
@@ -348,10 +348,7 @@ class Author:
             try:
                 channel = "a" if channel_count(file_path) in (2, 4) else "r"
             except OSError as e:
-                self.warn(f"{key} '{display_text(tmap.path)}': cannot read the texture ({display_text(str(e))}); "
-                          "not connected (kept in customData)")
-                self.keep_missing(key)
-                return None
+                return self.not_connected(key, f"cannot read the texture ({display_text(str(e))})")
         if factor_key is not None:
             scale, replaced = map_factor(scale)
             if replaced:
@@ -359,9 +356,7 @@ class Author:
         try:
             asset = self.asset(file_path)  # (a copy, or a PNG made of it, where the output needs one)
         except OSError as e:
-            self.warn(f"{key} '{display_text(tmap.path)}': {display_text(str(e))}; not connected (kept in customData)")
-            self.keep_missing(key)
-            return None
+            return self.not_connected(key, display_text(str(e)))
         tex = self.prim(self.m, prim or st.BY_KEYWORD[key].usd.prim, "Shader")
         self.attr(tex, "info:id", T.Token, "UsdUVTexture", uniform=True)
         self.attr(tex, "inputs:file", T.Asset, Sdf.AssetPath(asset))
@@ -423,11 +418,8 @@ class Author:
         try:
             return write(target)
         except OSError as e:
-            self.warn(f"{key} '{display_text(tmap.path)}': cannot read the texture "
-                      f"({display_text(str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__)}); "
-                      "not connected (kept in customData)")
-            self.keep_missing(key)
-            return None
+            why = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+            return self.not_connected(key, f"cannot read the texture ({display_text(why)})")
 
     def normal(self):
         from pxr import Gf, Sdf

@@ -30,27 +30,30 @@ _APPLY = ("usdValidation", "usdGeomValidators", "usdShadeValidators", "usdUtilsV
 _CONTEXTS: dict = {}
 
 
-def _context(package: bool):
-    """The validation context for a layer or a package, made once per process."""
-    ctx = _CONTEXTS.get(package)
+def _context(ours: bool, package: bool):
+    """The validation context, made once per process: every validator, or for a file mtlstudio
+    just wrote (``ours``) those that look at what it writes (a usdz's package rules only for one)."""
+    key = (ours, package)
+    ctx = _CONTEXTS.get(key)
     if ctx is None:
         from pxr import UsdValidation
 
         chosen = [v for v in UsdValidation.ValidationRegistry().GetOrLoadAllValidators()
-                  if v.GetMetadata().name.split(":")[0] in _APPLY
-                  and (package or v.GetMetadata().name not in _PACKAGE_ONLY)]
-        ctx = _CONTEXTS[package] = UsdValidation.ValidationContext(chosen)
+                  if not ours or (v.GetMetadata().name.split(":")[0] in _APPLY
+                                  and (package or v.GetMetadata().name not in _PACKAGE_ONLY))]
+        ctx = _CONTEXTS[key] = UsdValidation.ValidationContext(chosen)
     return ctx
 
 
-def validate(path: str) -> list[str]:
-    """usd-core's validators that apply to what mtlstudio writes (core, geometry, shading, and for
-    a usdz the package rules) on a USD file: the error messages (none when it is valid)."""
+def validate(path: str, *, ours: bool = False) -> list[str]:
+    """usd-core's validators on a USD file: the error messages (none when it is valid).  ``ours``:
+    a file mtlstudio just wrote, checked by the validators that apply to what it writes (core,
+    geometry, shading, and for a usdz the package rules); ``check`` runs them all on any file."""
     from pxr import Usd, UsdValidation
 
     stage = Usd.Stage.Open(path)
     out = []
-    for e in _context(path.lower().endswith(".usdz")).Validate(stage):
+    for e in _context(ours, path.lower().endswith(".usdz")).Validate(stage):
         if e.GetType() == UsdValidation.ValidationErrorType.Error:
             out.append(e.GetMessage())
     return out
