@@ -609,3 +609,30 @@ def test_a_bump_map_is_a_height_map_unless_it_really_is_a_normal_map(tmp_path, c
     else:
         assert baked and "m_m_normal.png" in text
         assert ("luminance is used as the height" in err) == (kind == "colour")
+
+
+def test_convert_validates_the_layer_it_wrote_in_memory(tmp_path, monkeypatch, capsys):
+    """convert checks the layer as saved (under the temporary name, in memory, not read back): the
+    same answer as the validators on the file, and a problem names the output, not the temporary."""
+    from mtlstudio.usd import export
+
+    out = tmp_path / "studio.usda"
+    report = export.convert_document(parse(open(STUDIO, "rb").read()), STUDIO, str(out), check=True)
+    assert report.problems == [] == validate(str(out), ours=True)
+    scene = tmp_path / "scene.usdc"
+    assert export.convert_obj(os.path.join(SAMPLES, "studio_scene.obj"), str(scene), check=True).problems == [] \
+        == validate(str(scene), ours=True)
+    begin = export.begin
+
+    def no_metadata(*a, **k):  # a layer without upAxis: StageMetadataChecker's error
+        layer, *rest = begin(*a, **k)
+        layer.pseudoRoot.ClearInfo("upAxis")
+        return (layer, *rest)
+
+    monkeypatch.setattr(export, "begin", no_metadata)
+    report = export.convert_document(parse(open(STUDIO, "rb").read()), STUDIO, str(out), check=True)
+    assert report.problems == validate(str(out), ours=True) and any("upAxis" in p for p in report.problems)
+    assert main(["convert", STUDIO, "-o", str(tmp_path / "cli")]) == 1
+    err = capsys.readouterr().err
+    assert f"{tmp_path / 'cli' / 'studio.usda'}: error: " in err and "upAxis" in err and "[usd-validation]" in err
+    assert ".studio.usda." not in err  # (the temporary file's name)

@@ -91,10 +91,12 @@ def _writer(task: Task):
     from mtlstudio.usd.export import convert_document, convert_obj
 
     path, usdz = task.source, task.fmt == "usdz"
+    # validated as written, in memory; a usdz once packaged (its package rules)
+    check = not usdz
     if path.lower().endswith(".obj"):
         return (lambda target: convert_obj(path, target, roughness=task.roughness, allow_outside=task.allow_outside,
                                            usdz=usdz, textures=task.textures, force=task.force,
-                                           convention=task.convention)), [], None
+                                           convention=task.convention, check=check)), [], None
     where = display_text(path)
     try:
         doc, diags = check_file(path, allow_outside=task.allow_outside)
@@ -108,7 +110,7 @@ def _writer(task: Task):
     resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=task.allow_outside)
     return (lambda target: convert_document(doc, path, target, resolver=resolver, roughness=task.roughness,
                                             usdz=usdz, textures=task.textures, force=task.force,
-                                            convention=task.convention)), errors, None
+                                            convention=task.convention, check=check)), errors, None
 
 
 def convert_one(task: Task) -> Result:
@@ -137,7 +139,7 @@ def convert_one(task: Task) -> Result:
                 package_usdz(staged, task.out)
         else:
             report = write(task.out)
-        problems = validate(task.out, ours=True)
+        problems = report.problems if report.problems is not None else validate(task.out, ours=True)
     except ObjError as e:
         return Result(task, False, [f"{where}:{e.line}:{e.col}: error: {e.message}"])
     except OSError as e:

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from mtlstudio.fileio import atomic_output
 from mtlstudio.usd.mapping import identifier, ns_from_roughness, roughness_from_ns, stem
 from mtlstudio.usd.network import Author
-from mtlstudio.usd.package import package_usdz, validate
+from mtlstudio.usd.package import package_usdz, validate, validate_layer
 
 __all__ = ["Report", "convert_document", "convert_obj", "package_usdz", "roughness_from_ns", "ns_from_roughness",
            "validate"]
@@ -27,6 +27,8 @@ class Report:
     warnings: list[str] = field(default_factory=list)
     kept: dict = field(default_factory=dict)  # material -> [statements kept in customData]
     errors: list[str] = field(default_factory=list)
+    #: usd-core's validation errors of the file written (``check=True``), else None
+    problems: list[str] | None = None
 
 
 def begin(out_path: str, report: Report, resolver, roughness: str | None, usdz: bool = False,
@@ -69,16 +71,28 @@ def write_materials(materials, scope, author, report, resolvers=None) -> dict:
     return paths
 
 
-def save(layer, out_path: str) -> None:
-    """Export the layer to ``out_path`` atomically (the format follows the extension)."""
+def save(layer, out_path: str, report: Report | None = None) -> None:
+    """Export the layer to ``out_path`` atomically (the format follows the extension).  With a
+    ``report``, the layer is saved under the temporary file's name and validated there, in memory
+    (``package.validate_layer``): ``report.problems``."""
+    from pxr import Sdf
+
     with atomic_output(out_path) as tmp:
-        if not layer.Export(tmp):
+        if report is None:
+            written = layer.Export(tmp)
+        else:
+            final = Sdf.Layer.New(layer.GetFileFormat(), tmp)
+            final.TransferContent(layer)
+            written = final.Save()
+            report.problems = [p.replace(tmp, out_path) for p in validate_layer(final)] if written else None
+            del final
+        if not written:
             raise OSError(f"{out_path}: USD could not write the layer")
 
 
 def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None = None, resolver=None,
                      usdz: bool = False, textures: str = "reference", force: bool = True,
-                     convention: str = "auto") -> Report:
+                     convention: str = "auto", check: bool = False) -> Report:
     """Write the MTL document's materials to a USD file (usda or usdc by extension), atomically.
     ``usdz``: the file will be packaged; textures in other formats than PNG / JPEG / EXR become PNG.
     ``textures``: ``reference`` names the texture files where they lie (relative to the output);
@@ -86,20 +100,21 @@ def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None
     needs it) and names the copies, so the output folder can be moved on its own.  ``force``: a
     texture baked next to the output may replace an existing file of its name.  ``convention``:
     ``spec``, ``blender`` or ``auto`` (``mtl.semantics.convention``); ``roughness``: the Ns formula
-    (None: beckmann, blender's for a Blender file)."""
+    (None: beckmann, blender's for a Blender file).  ``check``: validate what was written
+    (``report.problems``)."""
     from mtlstudio.mtl.resolver import FileResolver
 
     report = Report()
     resolver = resolver or FileResolver(os.path.dirname(os.path.abspath(src_path)))
     layer, _, scope, author = begin(out_path, report, resolver, roughness, usdz, textures, force, convention)
     write_materials(doc.materials, scope, author, report)
-    save(layer, out_path)
+    save(layer, out_path, report if check else None)
     return report
 
 
 def convert_obj(obj_path: str, out_path: str, *, roughness: str | None = None, allow_outside: bool = False,
                 usdz: bool = False, textures: str = "reference", force: bool = True,
-                convention: str = "auto") -> Report:
+                convention: str = "auto", check: bool = False) -> Report:
     """An OBJ asset: a Mesh per object / group (its polygons and shared points as in the file, normals
     and st face-varying), GeomSubsets per material with MaterialBindingAPI, and the materials of
     its mtllibs (``textures`` as for ``convert_document``).  Raises ``ObjError``."""
@@ -122,5 +137,5 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str | None = None, a
                                        roughness, usdz, textures, force, convention)
     paths = write_materials(materials, scope, author, report, resolvers)
     write_meshes(model, root, paths, report)
-    save(layer, out_path)
+    save(layer, out_path, report if check else None)
     return report

@@ -49,14 +49,26 @@ def validate(path: str, *, ours: bool = False) -> list[str]:
     """usd-core's validators on a USD file: the error messages (none when it is valid).  ``ours``:
     a file mtlstudio just wrote, checked by the validators that apply to what it writes (core,
     geometry, shading, and for a usdz the package rules); ``check`` runs them all on any file."""
-    from pxr import Usd, UsdValidation
+    from pxr import Usd
 
-    stage = Usd.Stage.Open(path)
-    out = []
-    for e in _context(ours, path.lower().endswith(".usdz")).Validate(stage):
-        if e.GetType() == UsdValidation.ValidationErrorType.Error:
-            out.append(e.GetMessage())
-    return out
+    return _errors(Usd.Stage.Open(path), _context(ours, path.lower().endswith(".usdz")))
+
+
+def validate_layer(layer) -> list[str]:
+    """The validators of ``validate(..., ours=True)`` on a layer in memory (a usda or usdc layer
+    just saved to its own identifier, so that relative asset paths resolve where the file lies):
+    the same answer without reading the file back (a usda's text parse costs more than the rest
+    of a conversion)."""
+    from pxr import Usd
+
+    return _errors(Usd.Stage.Open(layer), _context(True, False))
+
+
+def _errors(stage, context) -> list[str]:
+    from pxr import UsdValidation
+
+    error = UsdValidation.ValidationErrorType.Error
+    return [e.GetMessage() for e in context.Validate(stage) if e.GetType() == error]
 
 
 def package_usdz(usd_path: str, usdz_path: str) -> None:
