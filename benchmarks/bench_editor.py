@@ -8,7 +8,9 @@ Idle (issue "the editor, as an artist uses it"): the window left alone for --idl
 time of the whole process (llvmpipe's threads included) over the wall time after the first four
 seconds; goal < 15 % of a core.
 
-Run: ``xvfb-run -a -s "-screen 0 1400x900x24" python benchmarks/bench_editor.py [--frames 120] [--idle 10]``
+Run: ``xvfb-run -a -s "-screen 0 1400x900x24 -noreset" python benchmarks/bench_editor.py [--frames 120] [--idle 10]``
+(``-noreset``: this opens one window after another, and an Xvfb left without clients resets, so a
+window opened just then finds no display.)
 """
 
 from __future__ import annotations
@@ -80,16 +82,17 @@ def main():
     ap.add_argument("--frames", type=int, default=120)
     ap.add_argument("--idle", type=float, default=14.0, help="seconds left alone for the idle measurement (0: skip it)")
     args = ap.parse_args()
-    share = measure_idle(args.idle) if args.idle > 0 else float("nan")
-    print(f"{'idle, ' + str(args.idle) + ' s':38s} {share * 100:6.1f} % of a core "
-          f"(goal < 15 %: {'met' if share < 0.15 else 'NOT met'})")
+    if args.idle > 0:
+        share = measure_idle(args.idle)
+        print(f"{'idle, ' + str(args.idle) + ' s':38s} {share * 100:6.1f} % of a core "
+              f"(goal < 15 %: {'met' if share < 0.15 else 'NOT met'})")
     for label, split, sel, editing in (("glossy_plastic, idle", False, 1, False),
                                        ("glossy_plastic, dragging Kd", False, 1, True),
                                        ("checker_wood (texture), dragging Kd", False, 3, True),
                                        ("split comparison, dragging Kd", True, 1, True)):
         t = measure(args.frames, split, sel, editing)
         print(f"{label:38s} {t * 1e3:6.1f} ms per frame, {1 / t:5.1f} fps"
-              + ("" if split else f" (goal >= 30 fps: {'met' if 1 / t >= 30 else 'NOT met'})"))
+              f" (goal >= 30 fps: {'met' if 1 / t >= 30 else 'NOT met'})")
 
 
 if __name__ == "__main__":

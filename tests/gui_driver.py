@@ -1,11 +1,15 @@
 """Drives the real editor window with the ImGui test engine (run under Xvfb by test_editor_gui.py).
 
 Usage: python gui_driver.py LIB.mtl RESULT.json.  It opens the editor on LIB.mtl, drags the Ns
-slider and edits Kd through the inspector, saves (Ctrl+S), undoes (Ctrl+Z) and saves again,
-recording what the model, the preview and the program cache did into RESULT.json.
+slider and edits Kd through the inspector, saves (Ctrl+S), undoes (Ctrl+Z) and saves again, picks
+a texture, types a colour and undoes / redoes it, opens the colour picker and closes it with
+Escape, and drops another library on the window (through GLFW's drop callback), recording what
+the model, the preview and the program cache did into RESULT.json.
 """
 
+import ctypes
 import json
+import os
 import sys
 
 import numpy as np
@@ -15,6 +19,27 @@ from mtlstudio.app import main as app
 
 lib, result_path = sys.argv[1], sys.argv[2]
 result = {}
+
+
+def any_popup_open() -> bool:
+    return imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id | imgui.PopupFlags_.any_popup_level)
+
+
+def drop_through_glfw(paths):
+    """What GLFW does when files are dropped on the window: call the window's drop callback (the
+    one the editor registered, fetched back from GLFW itself) with their paths."""
+    import imgui_bundle
+
+    glfw = ctypes.CDLL(os.path.join(os.path.dirname(imgui_bundle.__file__), "libglfw.so.3"))
+    win = ctypes.c_void_p(hello_imgui.get_glfw_window_address())
+    callback_type = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int, ctypes.POINTER(ctypes.c_char_p))
+    glfw.glfwSetDropCallback.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
+    glfw.glfwSetDropCallback.restype = ctypes.c_void_p
+    current = glfw.glfwSetDropCallback(win, None)
+    glfw.glfwSetDropCallback(win, current)
+    assert current, "the editor registered no drop callback"
+    names = (ctypes.c_char_p * len(paths))(*[os.fsencode(p) for p in paths])
+    callback_type(current)(win, len(paths), names)
 
 
 def register(ed):
@@ -34,6 +59,9 @@ def register(ed):
         ctx.item_click("**/glossy_plastic##1")
         ctx.yield_(2)
         result["selected"] = st.material.name
+        # every inspector row (label and +/x button) fits the panel at 1280 px: nothing is cut off
+        win = imgui.internal.find_window_by_name("Inspector")
+        result["inspector_fits"] = [win.content_size_ideal.x, win.work_rect.max.x - win.work_rect.min.x]
         before_px = preview(ctx)
         compiles = ed.renderer.programs.compiles
         result["ns_before"] = st.material.get("Ns")
@@ -68,6 +96,45 @@ def register(ed):
         ctx.yield_(2)
         tm = st.material.get("map_Ks")
         result["picked"] = None if tm is None else tm.path
+        # one typed colour is one undo step; Ctrl+Shift+Z gives it back
+        ctx.set_ref("Inspector")
+        result["kd_before_typing"] = list(st.material.get("Kd").rgb)
+        ctx.item_input_value("**/Kd  Diffuse/##Y", 0.5)
+        ctx.yield_(2)
+        result["kd_typed"] = list(st.material.get("Kd").rgb)
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)
+        ctx.yield_(2)
+        result["kd_after_one_undo"] = list(st.material.get("Kd").rgb)
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.mod_shift | imgui.Key.z)
+        ctx.yield_(2)
+        result["kd_after_redo"] = list(st.material.get("Kd").rgb)
+        # the colour picker opens from the swatch and Escape closes it
+        # (the swatch right of the three fields; the test engine does not list it by name)
+        z = ctx.item_info("**/Kd  Diffuse/##Z").rect_full
+        spacing = imgui.get_style().item_inner_spacing.x
+        ctx.mouse_move_to_pos(imgui.ImVec2(z.max.x + spacing + (z.max.y - z.min.y) / 2, (z.min.y + z.max.y) / 2))
+        ctx.mouse_click(0)
+        ctx.yield_(2)
+        result["picker_open"] = any_popup_open()
+        ctx.key_press(imgui.Key.escape)
+        ctx.yield_(2)
+        result["picker_open_after_escape"] = any_popup_open()
+        # the list's preview of the edited material catches up once the edit settles
+        ctx.sleep_no_skip(0.4, 0.05)
+        index = st.selected
+        key = (st.folder, st.material.head.raw, tuple(ln.raw for ln in st.material.lines))
+        result["thumbnail_current"] = ed.viewport.thumbs.get(index, (None,))[0] == key
+        # a library dropped on the window opens (saved first: unsaved edits would ask)
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.s)
+        ctx.yield_(2)
+        other = os.path.join(os.path.dirname(lib), "dropped.mtl")
+        with open(other, "w") as f:
+            f.write("newmtl dropped_red\nKd 1 0 0\n")
+        drop_through_glfw([other])
+        ctx.yield_(3)
+        result["after_drop"] = {"path": st.path if ed.state is st else ed.state.path,
+                                "materials": [m.name for m in ed.state.materials]}
+        result["completed"] = True
         hello_imgui.get_runner_params().app_shall_exit = True
 
     test.test_func = run

@@ -18,8 +18,14 @@ pytestmark = pytest.mark.skipif(XVFB is None, reason="xvfb-run is not installed 
 
 
 def run_under_xvfb(args, timeout=180):
-    cmd = [XVFB, "-a", "-s", "-screen 0 1400x900x24", sys.executable, *args]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+    """``args`` in a Python under Xvfb (``-noreset``: a server left without clients would reset,
+    and a window opened just then finds no display); the editor's recent-files list in a folder
+    of its own, not the user's."""
+    import tempfile
+
+    cmd = [XVFB, "-a", "-s", "-screen 0 1400x900x24 -noreset", sys.executable, *args]
+    env = dict(os.environ, XDG_CONFIG_HOME=tempfile.mkdtemp(prefix="mtlstudio-config-"))
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=ROOT, env=env)
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +37,9 @@ def driven(tmp_path_factory):
     out = tmp / "result.json"
     r = run_under_xvfb([os.path.join(ROOT, "tests", "gui_driver.py"), str(lib), str(out)])
     assert r.returncode == 0, r.stderr[-3000:]
-    return json.loads(out.read_text())
+    result = json.loads(out.read_text())
+    assert result.get("completed"), r.stderr[-3000:]  # (the driver stopped part-way: its exception)
+    return result
 
 
 def test_dragging_changes_the_model_and_the_preview_and_compiles_nothing(driven):
@@ -43,6 +51,11 @@ def test_dragging_changes_the_model_and_the_preview_and_compiles_nothing(driven)
     assert driven["kd_after"][0] == pytest.approx(from_display([0.9])[0]) == pytest.approx(0.78741)
     assert driven["preview_changed"] > 0
     assert driven["compiled_during_edits"] == 0
+
+
+def test_inspector_labels_are_not_cut_off_at_1280_px(driven):
+    needed, room = driven["inspector_fits"]
+    assert 0 < needed <= room + 1, driven["inspector_fits"]
 
 
 def test_save_writes_the_minimal_diff(driven):
@@ -141,3 +154,26 @@ def test_a_checker_background_shows_transparency(tmp_path):
 
     px = oiio.ImageBuf(str(shot)).get_pixels(oiio.UINT8)[60:120, 300:360, 0].astype(int)
     assert px.max() - px.min() > 40  # the checker's light and dark squares, behind the picture
+
+
+def test_one_typed_colour_is_one_undo_step_and_redo_gives_it_back(driven):
+    from mtlstudio.app.colours import from_display
+
+    before, typed = driven["kd_before_typing"], driven["kd_typed"]
+    assert typed[1] == pytest.approx(from_display([0.5])[0]) and typed != before
+    assert driven["kd_after_one_undo"] == before  # the first Ctrl+Z, not the second
+    assert driven["kd_after_redo"] == typed  # Ctrl+Shift+Z
+
+
+def test_escape_closes_the_colour_picker(driven):
+    assert driven["picker_open"] is True
+    assert driven["picker_open_after_escape"] is False
+
+
+def test_the_list_preview_of_an_edited_material_catches_up(driven):
+    assert driven["thumbnail_current"] is True
+
+
+def test_a_library_dropped_on_the_window_opens(driven):
+    assert os.path.basename(driven["after_drop"]["path"]) == "dropped.mtl"
+    assert driven["after_drop"]["materials"] == ["dropped_red"]

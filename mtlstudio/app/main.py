@@ -54,8 +54,13 @@ class Editor(FileActions):
         from mtlstudio.app.viewport import Viewport
 
         self.viewport = Viewport(moderngl.create_context())  # the window's context
+        from imgui_bundle import imgui
+
         from mtlstudio.app import window
 
+        # keyboard navigation: Tab / arrows between fields, and Escape closes a colour picker (or
+        # any popup that is not a question)
+        imgui.get_io().config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
         window.on_drop(self.dropped)
 
     @staticmethod
@@ -405,8 +410,8 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
 
     def splits():
         s = []
-        for node, new, d, ratio in (("MainDockSpace", "Left", imgui.Dir.left, 0.22),
-                                    ("MainDockSpace", "Right", imgui.Dir.right, 0.34),
+        for node, new, d, ratio in (("MainDockSpace", "Left", imgui.Dir.left, 0.18),
+                                    ("MainDockSpace", "Right", imgui.Dir.right, 0.42),
                                     ("Right", "RightBottom", imgui.Dir.down, 0.30),
                                     ("MainDockSpace", "Bottom", imgui.Dir.down, 0.25)):
             sp = hello_imgui.DockingSplit()

@@ -168,7 +168,7 @@ def draw_inspector(state: AppState, ui) -> None:
     # roughness (USD only)"): at 1280 px they were cut off
     avail = imgui.get_content_region_avail().x
     longest = max(imgui.calc_text_size(widget_label(r)).x for r in inspector_rows() if r.widget.kind != "map")
-    imgui.push_item_width(max(avail * 0.45, avail - longest - 40.0))  # (and the +/x button)
+    imgui.push_item_width(max(avail * 0.36, avail - longest - 40.0))  # (and the +/x button)
     for row in inspector_rows():
         if row.widget.kind != "map":
             _value_widget(state, row)

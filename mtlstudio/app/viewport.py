@@ -16,6 +16,9 @@ from mtlstudio.preview.pipeline import USD_MODEL
 from mtlstudio.preview.scene import replace_settings
 
 THUMB_SIZE = 40  # the material list's previews, in pixels (drawn at 20)
+#: a material being edited (a slider dragged) has its list preview drawn again at most this often,
+#: in seconds: the big preview follows every frame, the small one catches up once the edit settles
+THUMB_EVERY = 0.25
 MODEL_LABELS = {"blinn-phong": "Blinn-Phong", "phong": "Phong", USD_MODEL: "UsdPreviewSurface (the USD)"}
 
 
@@ -41,7 +44,7 @@ class Viewport:
         self.surface = None
         self.scratch = None  # where the USD export bakes textures for the UsdPreviewSurface view
         self.surface_loader = None
-        self.thumbs: dict = {}  # material index -> (what it was drawn from, texture, framebuffer)
+        self.thumbs: dict = {}  # material index -> (what it was drawn from, texture, framebuffer, when)
         self.thumb_budget = 0  # thumbnails this frame may still render (the list fills in over frames)
 
     def invalidate(self) -> None:
@@ -210,7 +213,10 @@ class Viewport:
     def material_thumbnail(self, state: AppState, index: int):
         """A small preview of material ``index`` for the list, or None while it is not drawn yet:
         made again when the material changes, at most ``thumb_budget`` a frame (a library of
-        thousands fills in over frames instead of stalling one)."""
+        thousands fills in over frames instead of stalling one) and, while it keeps changing, every
+        ``THUMB_EVERY`` seconds."""
+        import time
+
         from mtlstudio.geometry.meshes import thumbnail_sphere
         from mtlstudio.preview.pipeline import prepare_material, prepare_scene
         from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene, Settings
@@ -218,7 +224,8 @@ class Viewport:
         m = state.materials[index]
         key = (state.folder, m.head.raw, tuple(ln.raw for ln in m.lines))
         hit = self.thumbs.get(index)
-        if (hit is not None and hit[0] == key) or self.thumb_budget <= 0:
+        now = time.monotonic()
+        if (hit is not None and (hit[0] == key or now - hit[3] < THUMB_EVERY)) or self.thumb_budget <= 0:
             return None if hit is None else hit[1]
         self.thumb_budget -= 1
         scene = prepare_scene(Scene(DEFAULT_LIGHTS, DEFAULT_AMBIENT, Camera((0.0, 0.0, 3.0))))[0]
@@ -230,7 +237,7 @@ class Viewport:
             tex = self.ctx.texture((size, size), 4)
             hit = (key, tex, self.ctx.framebuffer(tex))
         self.ctx.copy_framebuffer(hit[2], self.renderer.encoded_framebuffer(src.size))
-        self.thumbs[index] = (key, hit[1], hit[2])
+        self.thumbs[index] = (key, hit[1], hit[2], now)
         self.ctx.screen.use()
         return hit[1]
 
