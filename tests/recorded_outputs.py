@@ -33,13 +33,31 @@ def _digest(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()[:32]
 
 
+def _crate_text(data: bytes) -> bytes:
+    """A usdc's scene description as usda text: what it says, not how usd-core laid the crate out
+    (its bytes follow the order in which fields were authored, which says nothing about the scene)."""
+    from pxr import Sdf
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "layer.usdc")
+        with open(path, "wb") as f:
+            f.write(data)
+        return Sdf.Layer.OpenAsAnonymous(path).ExportToString().encode("utf-8")
+
+
+def _content(name: str, data: bytes) -> bytes:
+    return _crate_text(data) if name.endswith(".usdc") else data
+
+
 def _file_digest(path: str) -> str:
-    """A file's digest; a usdz by its members' names and bytes (the zip stamps the time)."""
+    """A file's digest; a usdz by its members' names and contents (the zip stamps the time); a
+    usdc (alone or in a usdz) by its scene description (``_crate_text``)."""
     if path.endswith(".usdz"):
         with zipfile.ZipFile(path) as z:
-            return _digest(b"".join(i.filename.encode() + b"\0" + z.read(i) for i in z.infolist()))
+            return _digest(b"".join(i.filename.encode() + b"\0" + _content(i.filename, z.read(i))
+                                    for i in z.infolist()))
     with open(path, "rb") as f:
-        return _digest(f.read())
+        return _digest(_content(path, f.read()))
 
 
 def commands(samples: str, corpus: str | None) -> list[tuple[str, list[str]]]:

@@ -10,7 +10,6 @@ written.  Only this module imports dask (from the ``distributed`` extra)."""
 from __future__ import annotations
 
 import contextlib
-import logging
 import os
 
 INSTALL_HINT = 'pip install "mtlstudio[distributed]"'
@@ -67,6 +66,8 @@ def connect(address: str):
         from distributed import Client, LocalCluster
     except ImportError:
         raise ClusterError(f"--scheduler needs Dask, which is not installed: {INSTALL_HINT}") from None
+    import logging  # (not at start-up: convert without --scheduler never needs it)
+
     cluster = None
     try:
         if n is not None:
