@@ -625,9 +625,9 @@ def test_convert_validates_the_layer_it_wrote_in_memory(tmp_path, monkeypatch, c
     begin = export.begin
 
     def no_metadata(*a, **k):  # a layer without upAxis: StageMetadataChecker's error
-        layer, *rest = begin(*a, **k)
-        layer.pseudoRoot.ClearInfo("upAxis")
-        return (layer, *rest)
+        draft, *rest = begin(*a, **k)
+        del draft.metadata["upAxis"]
+        return (draft, *rest)
 
     monkeypatch.setattr(export, "begin", no_metadata)
     report = export.convert_document(parse(open(STUDIO, "rb").read()), STUDIO, str(out), check=True)

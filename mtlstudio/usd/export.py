@@ -1,4 +1,4 @@
-"""MTL -> USD: UsdPreviewSurface materials, authored through the Sdf layer API.
+"""MTL -> USD: UsdPreviewSurface materials, drafted (``draft.py``) and committed to an Sdf layer.
 
 Layout (the usdzconvert convention): ``/<Asset>`` an Xform, the default prim, of kind
 ``component``; ``upAxis`` Y and ``metersPerUnit`` 1 authored; materials under
@@ -13,6 +13,7 @@ import os
 from dataclasses import dataclass, field
 
 from mtlstudio.fileio import atomic_output
+from mtlstudio.usd.draft import Draft
 from mtlstudio.usd.mapping import identifier, ns_from_roughness, roughness_from_ns, stem
 from mtlstudio.usd.network import Author
 from mtlstudio.usd.package import package_usdz, validate, validate_layer
@@ -33,61 +34,51 @@ class Report:
 
 def begin(out_path: str, report: Report, resolver, roughness: str | None, usdz: bool = False,
           textures: str = "reference", force: bool = True, convention: str = "auto"):
-    """A new layer with the root Xform and its Materials scope, and the author for materials."""
-    from pxr import Sdf
-
-    layer = Sdf.Layer.CreateAnonymous(os.path.splitext(out_path)[1])
+    """A new draft with the root Xform and its Materials scope, and the author for materials."""
+    draft = Draft()
     asset = identifier(stem(out_path), set()) or "Asset"
-    author = Author(layer, out_path, resolver, report, roughness, usdz=usdz, textures=textures, force=force,
+    author = Author(draft, out_path, resolver, report, roughness, usdz=usdz, textures=textures, force=force,
                     convention=convention)
-    layer.pseudoRoot.SetInfo("upAxis", "Y")
-    layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
-    root = Sdf.PrimSpec(layer, asset, Sdf.SpecifierDef, "Xform")
-    root.SetInfo("kind", "component")
-    layer.defaultPrim = asset
-    scope = Sdf.PrimSpec(root, "Materials", Sdf.SpecifierDef, "Scope")
-    return layer, root, scope, author
+    draft.metadata.update(defaultPrim=asset, metersPerUnit=1.0, upAxis="Y")
+    root = draft.prim(None, asset, "Xform")
+    root.info["kind"] = "component"
+    scope = draft.prim(root, "Materials", "Scope")
+    return draft, root, scope, author
 
 
 def write_materials(materials, scope, author, report, resolvers=None) -> dict:
     """Author every material; returns MTL name (first definition wins) -> material prim path.
     ``resolvers``: one per material (its library's folder), else the author's own for all."""
-    from pxr import Sdf
-
     used: set = set()
     paths: dict = {}
     first: dict = {}
-    with Sdf.ChangeBlock():
-        for k, mat in enumerate(materials):
-            if resolvers is not None:
-                author.resolver = resolvers[k]
-            if mat.name in first:
-                report.warnings.append(f"material '{mat.display_name}' (line {mat.line}) repeats the name of line "
-                                       f"{first[mat.name]}; written as a separate material")
-            first.setdefault(mat.name, mat.line)
-            prim = author.material(scope, identifier(mat.name, used), mat)
-            paths.setdefault(mat.name, prim.path)
-            report.materials += 1
+    for k, mat in enumerate(materials):
+        if resolvers is not None:
+            author.resolver = resolvers[k]
+        if mat.name in first:
+            report.warnings.append(f"material '{mat.display_name}' (line {mat.line}) repeats the name of line "
+                                   f"{first[mat.name]}; written as a separate material")
+        first.setdefault(mat.name, mat.line)
+        prim = author.material(scope, identifier(mat.name, used), mat)
+        paths.setdefault(mat.name, prim.path)
+        report.materials += 1
     return paths
 
 
-def save(layer, out_path: str, report: Report | None = None) -> None:
-    """Export the layer to ``out_path`` atomically (the format follows the extension).  With a
-    ``report``, the layer is saved under the temporary file's name and validated there, in memory
-    (``package.validate_layer``): ``report.problems``."""
+def save(draft: Draft, out_path: str, report: Report | None = None) -> None:
+    """Write the draft to ``out_path`` atomically (the format follows the extension): committed to
+    a layer named after the temporary file and saved.  With a ``report``, that layer is validated
+    in memory (``package.validate_layer``): ``report.problems``."""
     from pxr import Sdf
 
     with atomic_output(out_path) as tmp:
-        if report is None:
-            written = layer.Export(tmp)
-        else:
-            final = Sdf.Layer.New(layer.GetFileFormat(), tmp)
-            final.TransferContent(layer)
-            written = final.Save()
-            report.problems = [p.replace(tmp, out_path) for p in validate_layer(final)] if written else None
-            del final
-        if not written:
+        layer = Sdf.Layer.New(Sdf.FileFormat.FindByExtension(os.path.splitext(tmp)[1].lstrip(".")), tmp)
+        draft.commit(layer)
+        if not layer.Export(tmp):  # (Save would refuse a usdc whose data is not crate-backed)
             raise OSError(f"{out_path}: USD could not write the layer")
+        if report is not None:
+            report.problems = [p.replace(tmp, out_path) for p in validate_layer(layer)]
+        del layer
 
 
 def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None = None, resolver=None,
@@ -106,9 +97,9 @@ def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None
 
     report = Report()
     resolver = resolver or FileResolver(os.path.dirname(os.path.abspath(src_path)))
-    layer, _, scope, author = begin(out_path, report, resolver, roughness, usdz, textures, force, convention)
+    draft, _, scope, author = begin(out_path, report, resolver, roughness, usdz, textures, force, convention)
     write_materials(doc.materials, scope, author, report)
-    save(layer, out_path, report if check else None)
+    save(draft, out_path, report if check else None)
     return report
 
 
@@ -133,9 +124,9 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str | None = None, a
     by_folder = {os.path.dirname(lib): FileResolver(os.path.dirname(lib), allow_outside=allow_outside)
                  for _, lib in docs}
     resolvers = [by_folder[os.path.dirname(lib)] for doc, lib in docs for _ in doc.materials]
-    layer, root, scope, author = begin(out_path, report, FileResolver(folder, allow_outside=allow_outside),
+    draft, root, scope, author = begin(out_path, report, FileResolver(folder, allow_outside=allow_outside),
                                        roughness, usdz, textures, force, convention)
     paths = write_materials(materials, scope, author, report, resolvers)
     write_meshes(model, root, paths, report)
-    save(layer, out_path, report if check else None)
+    save(draft, out_path, report if check else None)
     return report

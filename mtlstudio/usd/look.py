@@ -17,18 +17,17 @@ def surface_of_material(mat, folder: str, scratch: str, *, convention: str = "au
                         allow_outside: bool = False) -> SurfaceInputs:
     """An MTL material as the USD export writes it: through ``usd.network.Author`` into a layer in
     memory (baked textures go to ``scratch``, a folder the caller removes), read back."""
-    from pxr import Sdf, Usd, UsdShade
+    from pxr import Usd, UsdShade
 
     from mtlstudio.mtl.resolver import FileResolver
     from mtlstudio.usd.export import Report, begin
 
     out = os.path.join(scratch, "preview.usda")
     report = Report()
-    layer, _, scope, author = begin(out, report, FileResolver(folder, allow_outside=allow_outside), None,
+    draft, _, scope, author = begin(out, report, FileResolver(folder, allow_outside=allow_outside), None,
                                     convention=convention)
-    with Sdf.ChangeBlock():
-        prim = author.material(scope, "Preview", mat)
-    stage = Usd.Stage.Open(layer)
+    prim = author.material(scope, "Preview", mat)
+    stage = Usd.Stage.Open(draft.layer())
     shader = UsdShade.Material(stage.GetPrimAtPath(prim.path)).ComputeSurfaceSource()[0]
     surf = read_surface(shader, scratch, getattr(mat, "display_name", "surface"))
     return SurfaceInputs(surf.name, surf.values, surf.textures, tuple(report.warnings))

@@ -136,6 +136,13 @@ def f32(x: float) -> float:
     return max(-FLT_MAX, min(FLT_MAX, float(x)))
 
 
+def float32(x: float) -> float:
+    """``x`` as a float attribute holds it: clamped to float32's range and rounded to float32."""
+    import struct
+
+    return struct.unpack("<f", struct.pack("<f", f32(x)))[0]
+
+
 def numbers(v) -> tuple:
     """The numbers of a statement's value (a colour, a number, a texture's options)."""
     if hasattr(v, "rgb"):

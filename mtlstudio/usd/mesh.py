@@ -5,8 +5,8 @@ normals and ``st`` face-varying; a mesh with several materials gets a ``GeomSubs
 (``materialBind`` family), each bound with ``MaterialBindingAPI``; a mesh whose faces lie in
 several ``g`` groups gets a ``GeomSubset`` per group (``group`` family), named after it.  Faces
 before any ``o`` make one mesh, ``mesh``.  Every mesh's arrays are
-computed at once with numpy (slices per mesh) and authored through Sdf in one change block (the
-Usd API would notify the stage at every attribute).
+computed at once with numpy (slices per mesh) and drafted (``draft.py``): the arrays go to the
+layer straight from numpy, the rest as text that usd-core parses in one call.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mtlstudio.mtl.document import display_text
+from mtlstudio.usd.draft import Prim, T
 from mtlstudio.usd.mapping import FLT_MAX, identifier
 
 
@@ -94,24 +95,20 @@ class _MeshWriter:
     """Authors the meshes of one OBJ under ``/<Asset>/Geom``."""
 
     def __init__(self, model, paths: dict, report):
-        from pxr import Sdf, Vt
-
-        self.Sdf, self.Vt, self.T = Sdf, Vt, Sdf.ValueTypeNames
         self.model, self.paths, self.report = model, paths, report
 
-    def attr(self, prim, name, type_name, value, *, uniform=False, interpolation=None):
-        Sdf = self.Sdf
-        a = Sdf.AttributeSpec(prim, name, type_name, Sdf.VariabilityUniform if uniform else Sdf.VariabilityVarying)
-        a.default = value
+    @staticmethod
+    def attr(prim, name, type_name, value, *, uniform=False, interpolation=None):
+        a = prim.attr(name, type_name, value, uniform=uniform)
         if interpolation:
-            a.SetInfo("interpolation", interpolation)
+            a.info["interpolation"] = interpolation
         return a
 
-    def bind(self, prim, material_path):
-        Sdf = self.Sdf
-        prim.SetInfo("apiSchemas", Sdf.TokenListOp.Create(prependedItems=["MaterialBindingAPI"]))
-        rel = Sdf.RelationshipSpec(prim, "material:binding", custom=False)
-        rel.targetPathList.explicitItems.append(material_path)
+    @staticmethod
+    def bind(prim, material_path):
+        if "MaterialBindingAPI" not in prim.api_schemas:
+            prim.api_schemas.append("MaterialBindingAPI")
+        prim.rel("material:binding", material_path)
 
     def material_of(self, k):
         mname = self.model.parts[k].material
@@ -123,7 +120,6 @@ class _MeshWriter:
 
     def mesh(self, geom, name: str, arr: MeshArrays, k: int):
         """Mesh ``k`` of ``arr``: its points, faces, normals, st, and its material bindings."""
-        T, Vt = self.T, self.Vt
         a, b = arr.starts[k], arr.stops[k]
         c0, c1 = int(arr.corner_at[a]), int(arr.corner_at[b])
         f0, f1 = int(arr.face_at[a]), int(arr.face_at[b])
@@ -131,32 +127,28 @@ class _MeshWriter:
         counts, fvi, M = arr.counts[f0:f1], arr.indices[c0:c1], arr.face_part[f0:f1]
         has_uv = any(arr.uv_parts[j] for j in np.unique(M).tolist())
         P = arr.points[p0:p1]
-        mesh = self.Sdf.PrimSpec(geom, name, self.Sdf.SpecifierDef, "Mesh")
+        mesh = Prim(geom, name, "Mesh")
         self.attr(mesh, "subdivisionScheme", T.Token, "none", uniform=True)
-        self.attr(mesh, "points", T.Point3fArray, Vt.Vec3fArray.FromNumpy(P))
-        self.attr(mesh, "faceVertexCounts", T.IntArray, Vt.IntArray.FromNumpy(counts))
-        self.attr(mesh, "faceVertexIndices", T.IntArray, Vt.IntArray.FromNumpy(fvi))
-        self.attr(mesh, "extent", T.Float3Array, Vt.Vec3fArray.FromNumpy(np.stack([P.min(axis=0), P.max(axis=0)])))
-        self.attr(mesh, "normals", T.Normal3fArray, Vt.Vec3fArray.FromNumpy(arr.normals[c0:c1]),
-                  interpolation="faceVarying")
+        self.attr(mesh, "points", T.Point3fArray, P)
+        self.attr(mesh, "faceVertexCounts", T.IntArray, counts)
+        self.attr(mesh, "faceVertexIndices", T.IntArray, fvi)
+        self.attr(mesh, "extent", T.Float3Array, np.stack([P.min(axis=0), P.max(axis=0)]))
+        self.attr(mesh, "normals", T.Normal3fArray, arr.normals[c0:c1], interpolation="faceVarying")
         if has_uv:
-            self.attr(mesh, "primvars:st", T.TexCoord2fArray, Vt.Vec2fArray.FromNumpy(arr.uvs[c0:c1]),
-                      interpolation="faceVarying")
+            self.attr(mesh, "primvars:st", T.TexCoord2fArray, arr.uvs[c0:c1], interpolation="faceVarying")
         names: set = set()  # (the subsets' names, both families)
         self.bind_materials(mesh, M, names)
         self.group_subsets(mesh, arr.face_group[f0:f1], names)
 
     def subset(self, mesh, name: str, family: str, faces, names: set):
-        T, Sdf = self.T, self.Sdf
-        sub = Sdf.PrimSpec(mesh, identifier(name, names), Sdf.SpecifierDef, "GeomSubset")
+        sub = Prim(mesh, identifier(name, names), "GeomSubset")
         self.attr(sub, "elementType", T.Token, "face", uniform=True)
         self.attr(sub, "familyName", T.Token, family, uniform=True)
-        self.attr(sub, "indices", T.IntArray, self.Vt.IntArray.FromNumpy(np.flatnonzero(faces).astype(np.int32)))
+        self.attr(sub, "indices", T.IntArray, np.flatnonzero(faces).astype(np.int32))
         return sub
 
     def bind_materials(self, mesh, M, names: set):
         """One material: bound on the mesh; several: a GeomSubset of its faces for each."""
-        T, Sdf = self.T, self.Sdf
         kinds = list(dict.fromkeys(M.tolist()))
         if len(kinds) == 1:
             m = self.material_of(kinds[0])
@@ -164,7 +156,8 @@ class _MeshWriter:
                 self.bind(mesh, m)
             return
         self.attr(mesh, "subsetFamily:materialBind:familyType", T.Token, "nonOverlapping", uniform=True)
-        mesh.SetInfo("apiSchemas", Sdf.TokenListOp.Create(prependedItems=["MaterialBindingAPI"]))
+        if "MaterialBindingAPI" not in mesh.api_schemas:
+            mesh.api_schemas.append("MaterialBindingAPI")
         for k in kinds:
             sub = self.subset(mesh, self.model.parts[k].material or "unbound", "materialBind", M == k, names)
             m = self.material_of(k)
@@ -177,7 +170,7 @@ class _MeshWriter:
         groups = [g for g in dict.fromkeys(G.tolist()) if g >= 0 and kinds[g] == "g"]
         if not groups or (len(groups) == 1 and bool((G == groups[0]).all())):
             return
-        self.attr(mesh, "subsetFamily:group:familyType", self.T.Token, "nonOverlapping", uniform=True)
+        self.attr(mesh, "subsetFamily:group:familyType", T.Token, "nonOverlapping", uniform=True)
         for g in groups:
             self.subset(mesh, objects[g], "group", G == g, names)
 
@@ -185,12 +178,9 @@ class _MeshWriter:
 def write_meshes(model, root, paths: dict, report) -> None:
     """Every mesh of ``model`` under ``root``/Geom, bound to the material prims of ``paths``
     (MTL name -> prim path)."""
-    from pxr import Sdf
-
     arr = mesh_arrays(model, report)
     writer = _MeshWriter(model, paths, report)
     used: set = set()
-    with Sdf.ChangeBlock():
-        geom = Sdf.PrimSpec(root, "Geom", Sdf.SpecifierDef, "Scope")
-        for k, g in enumerate(arr.groups):
-            writer.mesh(geom, identifier(model.objects[g] if g >= 0 else "mesh", used), arr, k)
+    geom = Prim(root, "Geom", "Scope")
+    for k, g in enumerate(arr.groups):
+        writer.mesh(geom, identifier(model.objects[g] if g >= 0 else "mesh", used), arr, k)

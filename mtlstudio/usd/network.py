@@ -1,4 +1,4 @@
-"""One MTL material as a UsdPreviewSurface network in an Sdf layer, by the statement table's USD column.
+"""One MTL material as a UsdPreviewSurface network in a drafted layer (``draft.py``), by the statement table's USD column.
 
 Per material: a ``Material`` prim, one ``UsdPreviewSurface`` wired to ``outputs:surface`` and one
 ``UsdPrimvarReader_float2`` reading ``st``; each input of ``mapping.EXPORT_INPUTS`` (walked through ``export_plan``) gets the
@@ -17,7 +17,8 @@ from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
 from mtlstudio.mtl.semantics import convention as convention_of
 from mtlstudio.mtl.semantics import effective_opacity, map_factor
-from mtlstudio.usd.mapping import (FLT_MAX, USDZ_IMAGE_FORMATS, export_plan, f32, file_ident, keep_bytes,
+from mtlstudio.usd.draft import T
+from mtlstudio.usd.mapping import (FLT_MAX, USDZ_IMAGE_FORMATS, export_plan, f32, file_ident, float32, keep_bytes,
                                    metallic_workflow, ns_from_roughness, number_word, numbers, option_words,
                                    plain, rgb, round7, roughness_from_ns, stem, usd_values, workflow_rows)
 
@@ -28,14 +29,14 @@ def _inside(path: str, folder: str) -> bool:
 
 
 class Author:
-    """Writes material networks into one Sdf layer (``report`` collects warnings and what was kept)."""
+    """Writes material networks into one drafted layer (``report`` collects warnings and what was kept)."""
 
-    def __init__(self, layer, out_path: str, resolver, report, roughness: str | None, *, usdz: bool = False,
+    def __init__(self, draft, out_path: str, resolver, report, roughness: str | None, *, usdz: bool = False,
                  textures: str = "reference", force: bool = True, convention: str = "auto"):
-        from pxr import Gf, Sdf
+        from pxr import Gf
 
-        self.Sdf, self.Gf, self.T = Sdf, Gf, Sdf.ValueTypeNames
-        self.layer, self.resolver, self.report = layer, resolver, report
+        self.Gf, self.T = Gf, T
+        self.draft, self.resolver, self.report = draft, resolver, report
         self.out_name, self.out_dir = out_path, os.path.dirname(os.path.abspath(out_path))
         self.usdz, self.force = usdz, force
         # the Ns -> roughness formula asked for (None: beckmann, or blender's for a Blender file)
@@ -48,19 +49,15 @@ class Author:
         self.assets: dict = {}  # texture file on disk -> asset path written
         self.staged_stems: set = set()  # names (lower case, no extension) taken in a usdz's textures/
 
-    # -- Sdf helpers ------------------------------------------------------------------------
+    # -- draft helpers ----------------------------------------------------------------------
     def prim(self, parent, name, type_name):
-        return self.Sdf.PrimSpec(parent, name, self.Sdf.SpecifierDef, type_name)
+        return self.draft.prim(parent, name, type_name)
 
     def attr(self, prim, name, type_name, value=None, *, uniform=False):
-        Sdf = self.Sdf
-        a = Sdf.AttributeSpec(prim, name, type_name, Sdf.VariabilityUniform if uniform else Sdf.VariabilityVarying)
-        if value is not None:
-            a.default = value
-        return a
+        return prim.attr(name, type_name, value, uniform=uniform)
 
     def connect(self, attr, path):
-        attr.connectionPathList.explicitItems.append(path)
+        attr.connections.append(path)
 
     def warn(self, text: str):
         self.report.warnings.append(f"material '{display_text(self.mat.name)}': {text}")
@@ -70,7 +67,7 @@ class Author:
         T = self.T
         m = self.prim(parent, ident, "Material")
         if ident != display_text(mat.name):
-            m.SetInfo("displayName", display_text(mat.name))
+            m.info["displayName"] = display_text(mat.name)
         shader = self.prim(m, "PreviewSurface", "Shader")
         self.attr(shader, "info:id", T.Token, "UsdPreviewSurface", uniform=True)
         out = self.attr(shader, "outputs:surface", T.Token)
@@ -179,11 +176,11 @@ class Author:
             if rough_tex is not None:
                 self.connect(a, rough_tex)
             else:
-                a.default = roughness_from_ns(ns, self.roughness, ks or (1.0, 1.0, 1.0))
-                back = ns_from_roughness(f32(a.default), self.roughness, ks or (1.0, 1.0, 1.0))
+                a.default = rough = float32(roughness_from_ns(ns, self.roughness, ks or (1.0, 1.0, 1.0)))
+                back = ns_from_roughness(rough, self.roughness, ks or (1.0, 1.0, 1.0))
                 # USD -> MTL inverts by its own --roughness: Ns as it was, where that may not give it back
                 if round7(back) != round7(float(ns)) or self.roughness != "beckmann":
-                    self.kept.update(Ns_value=float(ns), roughness_value=f32(a.default))
+                    self.kept.update(Ns_value=float(ns), roughness_value=rough)
 
     def opacity(self):
         get = self.values.get
@@ -247,7 +244,7 @@ class Author:
                    for ln in self.mat.unknown_statements()]
         if unknown:
             kept["unknown"] = unknown
-        self.m.customData = {"mtlstudio": usd_values(kept)}
+        self.m.info["customData"] = {"mtlstudio": usd_values(kept)}
         self.report.kept[display_text(self.mat.name)] = sorted(
             k for k in kept if k not in ("mtl_name", "no_highlight", "convention")
             and not k.endswith(("_file", "_bytes", "_written", "_asset", "_value")))
@@ -331,7 +328,7 @@ class Author:
     def texture(self, key, tmap, colorspace, channel, *, scale=None, bias=None, factor_key=None, file_path=None,
                 prim=None):
         """A UsdUVTexture for ``tmap`` (or an already baked ``file_path``); its output path, or None."""
-        Gf, Sdf, T = self.Gf, self.Sdf, self.T
+        Gf, T = self.Gf, self.T
         if tmap is None:
             return None
         if file_path is None:
@@ -359,7 +356,7 @@ class Author:
             return self.not_connected(key, display_text(str(e)))
         tex = self.prim(self.m, prim or st.BY_KEYWORD[key].usd.prim, "Shader")
         self.attr(tex, "info:id", T.Token, "UsdUVTexture", uniform=True)
-        self.attr(tex, "inputs:file", T.Asset, Sdf.AssetPath(asset))
+        self.attr(tex, "inputs:file", T.Asset, asset)
         self.used.add(key)
         self.connected[key] = (asset, baked, channel)
         self.attr(tex, "inputs:sourceColorSpace", T.Token, colorspace)
@@ -422,8 +419,7 @@ class Author:
             return self.not_connected(key, f"cannot read the texture ({display_text(why)})")
 
     def normal(self):
-        from pxr import Gf, Sdf
-
+        Gf = self.Gf
         get = self.values.get
         norm, bump = get("norm"), get("bump")
         tmap, key = (norm, "norm") if norm is not None else (bump, "bump")
@@ -450,10 +446,10 @@ class Author:
                            file_path=path)
         if out is None:
             return
-        tex = self.layer.GetPrimAtPath(out.GetPrimPath())
+        tex = self.draft.find(out.rsplit(".", 1)[0])
         tex.attributes["inputs:scale"].default = Gf.Vec4f(2.0 * bm, 2.0 * bm, 2.0, 1.0)
         if "inputs:bias" not in tex.attributes:
-            self.attr(tex, "inputs:bias", Sdf.ValueTypeNames.Float4, Gf.Vec4f(-bm, -bm, -1.0, 0.0))
+            self.attr(tex, "inputs:bias", self.T.Float4, Gf.Vec4f(-bm, -bm, -1.0, 0.0))
         else:
             tex.attributes["inputs:bias"].default = Gf.Vec4f(-bm, -bm, -1.0, 0.0)
         self.connect(self.attr(self.shader, "inputs:normal", self.T.Normal3f), out)
