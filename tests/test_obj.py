@@ -229,3 +229,15 @@ def test_mtllib_with_backslash_escaped_spaces(tmp_path):
     (tmp_path / "c.mtl").write_bytes(b"newmtl c\n")
     docs, warnings = read_mtllibs(str(tmp_path / "m.obj"), ["a\\ b.mtl c.mtl"])
     assert [d.materials[0].name for d, _ in docs] == ["ab", "c"] and warnings == []
+
+
+@given(st.lists(st.integers(-5, 40), max_size=60))
+def test_unique_helpers_agree_with_numpy(values):
+    from mtlstudio.geometry.obj_model import sorted_unique_index, unique_inverse
+
+    x = np.asarray(values, np.int64)
+    keys, inverse = unique_inverse(x)
+    want_keys, want_inverse = np.unique(x, return_inverse=True)
+    assert keys.tolist() == want_keys.tolist() and inverse.tolist() == want_inverse.reshape(-1).tolist()
+    xs = np.sort(x)
+    assert [a.tolist() for a in sorted_unique_index(xs)] == [a.tolist() for a in np.unique(xs, return_index=True)]

@@ -25,13 +25,15 @@ def _command(name: str):
     return importlib.import_module(f"mtlstudio.cli.{name}")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The whole parser, or with ``only`` a command's own (the same usage and help for it, without
+    importing every other command's module: a start-up cost of a short ``convert``)."""
     p = argparse.ArgumentParser(prog="mtlstudio", description="Material authoring for Wavefront MTL files.")
     p.add_argument("--version", action="version", version=f"mtlstudio {VERSION}")
     p.add_argument("--max-file-mb", metavar="MB", help="the largest input file read, before the command (default "
                                                         "512; also MTLSTUDIO_MAX_FILE_MB)")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMANDS:
+    for name in COMMANDS if only is None else (only,):
         _command(name).add_parser(sub)
     return p
 
@@ -98,7 +100,7 @@ def _main(argv: list[str]) -> int:
         argv = _limits(argv)
         if argv and argv[0] == "set":  # read by hand: its values may start with a dash
             return _command("set").run(argv[1:])
-        parser = build_parser()
+        parser = build_parser(argv[0] if argv and argv[0] in COMMANDS else None)
         args = parser.parse_args(argv)
         if args.command is None:
             parser.print_help()

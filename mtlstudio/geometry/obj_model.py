@@ -82,13 +82,33 @@ def smooth_normals(model: ObjModel) -> None:
         # one key per (vertex, group): corners of one group meeting at a vertex share a normal
         vertex = np.concatenate([part.position_index for part in todo]).astype(np.int64)
         key = vertex * (int(group.max()) + 1) + group
-        uniq, inverse = np.unique(key, return_inverse=True)
+        uniq, inverse = unique_inverse(key)
         acc = np.stack([np.bincount(inverse, face[:, j], minlength=len(uniq)) for j in range(3)], axis=1)
         smooth = _unit(acc)[inverse]
         normals = np.where((group > 0)[:, None], smooth, normals)
     at = 0
     for part in todo:
         part.normals, at = normals[at:at + len(part.position_index)], at + len(part.position_index)
+
+
+def unique_inverse(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``np.unique(x, return_inverse=True)`` for a 1-D integer array, without ``np.unique``, whose
+    first call imports ``numpy.ma`` (10 ms of a short conversion's start-up)."""
+    order = np.argsort(x, kind="stable")
+    xs = x[order]
+    new = np.ones(len(xs), bool)
+    new[1:] = xs[1:] != xs[:-1]
+    inverse = np.empty(len(x), np.intp)
+    inverse[order] = np.cumsum(new) - 1
+    return xs[new], inverse
+
+
+def sorted_unique_index(xs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``np.unique(xs, return_index=True)`` for a sorted 1-D array (see ``unique_inverse``)."""
+    first = np.ones(len(xs), bool)
+    first[1:] = xs[1:] != xs[:-1]
+    starts = np.flatnonzero(first)
+    return xs[starts], starts
 
 
 def _smoothing(part: ObjPart) -> np.ndarray:

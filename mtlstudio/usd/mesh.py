@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mtlstudio.geometry.obj_model import sorted_unique_index, unique_inverse
 from mtlstudio.mtl.document import display_text
 from mtlstudio.usd.draft import Prim, T
 from mtlstudio.usd.mapping import FLT_MAX, identifier
@@ -56,7 +57,7 @@ def mesh_arrays(model, report) -> MeshArrays:
     owner = np.asarray(model.object_of_group() + [-1], np.int64)  # (index -1 -> the -1 at the end)
     tri_obj = owner[tri_group]
     order = np.argsort(tri_obj, kind="stable")
-    groups, starts = np.unique(tri_obj[order], return_index=True)
+    groups, starts = sorted_unique_index(tri_obj[order])
     stops = np.r_[starts[1:], len(order)]
     # the OBJ's polygons again, for every mesh at once: a face's fan (0 1 2) (0 2 3) ... gives its
     # first triangle's three corners, then the last corner of each further triangle (a face's
@@ -73,7 +74,7 @@ def mesh_arrays(model, report) -> MeshArrays:
     # shared points per mesh, as in the file: the vertices its faces use, each once, in file order
     nv = max(len(model.vertices), 1)
     mesh_of_corner = np.repeat(np.arange(len(groups)), np.diff(corner_at[np.r_[starts, len(order)]]))
-    keys, fvi_all = np.unique(mesh_of_corner * nv + all_pidx[corners], return_inverse=True)
+    keys, fvi_all = unique_inverse(mesh_of_corner * nv + all_pidx[corners])
     point_at = np.searchsorted(keys, np.arange(len(groups) + 1) * nv)
     fvi_all = (fvi_all - point_at[mesh_of_corner]).astype(np.int32)
     P, N, UV = model.vertices[keys % nv], all_nrm[corners], all_uv[corners]
@@ -125,7 +126,7 @@ class _MeshWriter:
         f0, f1 = int(arr.face_at[a]), int(arr.face_at[b])
         p0, p1 = int(arr.point_at[k]), int(arr.point_at[k + 1])
         counts, fvi, M = arr.counts[f0:f1], arr.indices[c0:c1], arr.face_part[f0:f1]
-        has_uv = any(arr.uv_parts[j] for j in np.unique(M).tolist())
+        has_uv = any(arr.uv_parts[j] for j in set(M.tolist()))
         P = arr.points[p0:p1]
         mesh = Prim(geom, name, "Mesh")
         self.attr(mesh, "subdivisionScheme", T.Token, "none", uniform=True)
