@@ -3,7 +3,8 @@ same best-of-N for both.  Three ratios (issue "batches at studio scale"):
 
 1. **Whole process, one asset**: ``mtlstudio convert X.obj`` against a Python that imports bpy and
    converts X, each timed from outside; beside it the time of ``python -c "from pxr import Usd,
-   UsdShade, Sdf"`` (goal: a small conversion within 1.5x of that import).
+   UsdShade, Sdf"`` (goal: a small conversion within 1.5x of that import), for the OBJ assets and
+   for the corpus's material libraries alone (an OBJ needs numpy, a library does not).
 2. **In-process, per asset**: ``batch.convert.convert_one`` (parse, author, write, validate)
    against Blender's ``wm.obj_import`` + ``wm.usd_export`` in a Blender process kept running
    (``blender_convert.py serve``), one of ours then one of theirs (goal: >= 1.5x on every asset).
@@ -112,33 +113,41 @@ def in_process(objs: list[str], blender: Blender | None, tmp: str, fmt: str, rep
         print(f"worst in-process speed-up {worst:.2f}x (goal >= 1.5x: {'met' if worst >= 1.5 else 'NOT met'})")
 
 
-def whole_process(objs: list[str], blender_py: str | None, tmp: str, fmt: str, repeat: int) -> None:
+def whole_process(objs: list[str], mtls: list[str], blender_py: str | None, tmp: str, fmt: str,
+                  repeat: int) -> None:
+    """``mtlstudio convert`` of one asset against Blender converting it, each a process of its own;
+    a material library alone (what mtlstudio converts most: Blender has no MTL-only import) only
+    against the ``pxr`` import."""
     me = [sys.executable, "-m", "mtlstudio", "convert"]
     imp = min(timed([sys.executable, "-c", "from pxr import Usd, UsdShade, Sdf"]) for _ in range(repeat))
     print(f"\n1. whole process, one asset, to {fmt}, best of {repeat} (alternating); "
           f"`from pxr import Usd, UsdShade, Sdf` alone: {imp * 1e3:.0f} ms")
     print(f"{'asset':34s} {'mtlstudio ms':>12s} {'Blender ms':>11s} {'speed-up':>9s} {'/ pxr import':>12s}")
-    worst, small = None, None
-    for o in objs:
+    worst, small = None, {}
+    for o in objs + mtls:
         a = b = float("inf")
+        obj = o.endswith(".obj")
         for _ in range(repeat):
             out = os.path.join(tmp, "whole")
             shutil.rmtree(out, ignore_errors=True)
             a = min(a, timed(me + [o, "-o", out, "--format", fmt, "--force"]))
-            if blender_py:
+            if blender_py and obj:
                 os.makedirs(out, exist_ok=True)
                 b = min(b, timed([blender_py, BLENDER_SCRIPT, "batch", out, fmt, o]))
-        small = a if small is None else min(small, a)
+        kind = "OBJ asset" if obj else "MTL library"
+        small[kind] = min(small.get(kind, a), a)
         line = f"{os.path.basename(o):34s} {a * 1e3:12.0f}"
-        if blender_py:
+        if blender_py and obj:
             worst = min(worst or 1e9, b / a)
             line += f" {b * 1e3:11.0f} {b / a:8.2f}x"
         else:
             line += " " * 21
         print(line + f" {a / imp:11.2f}x")
-    print(f"smallest conversion / pxr import: {small / imp:.2f}x (goal <= 1.5x: "
-          f"{'met' if small / imp <= 1.5 else 'NOT met'})"
-          + (f"; worst whole-process speed-up {worst:.2f}x" if worst is not None else ""))
+    for kind, t in small.items():
+        print(f"smallest conversion of an {kind} / pxr import: {t / imp:.2f}x (goal <= 1.5x: "
+              f"{'met' if t / imp <= 1.5 else 'NOT met'})")
+    if worst is not None:
+        print(f"worst whole-process speed-up against Blender {worst:.2f}x")
 
 
 def batch(objs: list[str], blender_py: str | None, tmp: str, fmt: str, repeat: int, copies: int) -> None:
@@ -181,13 +190,14 @@ def main():
     ap.add_argument("--copies", type=int, default=5, help="copies of each corpus asset in the batch (default 5)")
     args = ap.parse_args()
     objs = sorted(glob.glob(os.path.join(args.corpus, "**", "*.obj"), recursive=True))
+    mtls = sorted(glob.glob(os.path.join(args.corpus, "**", "*.mtl"), recursive=True))
     if not objs:
         sys.exit(f"bench_convert: error: no OBJ files under {args.corpus}: give --corpus (the shared corpus is "
                  "../shared/corpus)")
     if args.blender_python and not os.path.exists(args.blender_python):
         sys.exit(f"bench_convert: error: --blender-python {args.blender_python} does not exist")
     with tempfile.TemporaryDirectory() as tmp:
-        whole_process(objs, args.blender_python, tmp, args.format, args.repeat)
+        whole_process(objs, mtls, args.blender_python, tmp, args.format, args.repeat)
         blender = Blender(args.blender_python) if args.blender_python else None
         try:
             in_process(objs + [library_obj(args.materials, tmp)], blender, tmp, args.format, args.repeat)
