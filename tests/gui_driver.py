@@ -124,6 +124,14 @@ def register(ed):
         index = st.selected
         key = (st.folder, st.material.head.raw, tuple(ln.raw for ln in st.material.lines))
         result["thumbnail_current"] = ed.viewport.thumbs.get(index, (None,))[0] == key
+        # an image dropped on a texture slot's field is assigned to it, relative to the library
+        ctx.set_ref("Inspector")
+        ctx.mouse_move("**/map_Kd/##text")
+        ctx.yield_(2)
+        drop_through_glfw([os.path.join(os.path.dirname(lib), "textures", "checker_diffuse.png")])
+        ctx.yield_(2)
+        tm = st.material.get("map_Kd")
+        result["dropped_image"] = None if tm is None else tm.path
         # a library dropped on the window opens (saved first: unsaved edits would ask)
         ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.s)
         ctx.yield_(2)

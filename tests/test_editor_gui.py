@@ -174,6 +174,10 @@ def test_the_list_preview_of_an_edited_material_catches_up(driven):
     assert driven["thumbnail_current"] is True
 
 
+def test_an_image_dropped_on_a_texture_slot_is_assigned_to_it(driven):
+    assert driven["dropped_image"] == "textures/checker_diffuse.png"
+
+
 def test_a_library_dropped_on_the_window_opens(driven):
     assert os.path.basename(driven["after_drop"]["path"]) == "dropped.mtl"
     assert driven["after_drop"]["materials"] == ["dropped_red"]

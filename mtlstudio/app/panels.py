@@ -356,8 +356,10 @@ def draw_settings(state: AppState, ui=None) -> None:
     if c:
         state.mesh = meshes[i]
         state.frame()  # (each mesh framed from the front: zoom and pitch do not carry over)
-    if imgui.button("frame (F)"):
+    if imgui.button("frame / reset view (F)"):
         state.frame()
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("Back to the front view, the whole mesh in view (orbit, zoom and pitch reset).")
     if state.model and state.mesh == state.model:
         _, state.own_materials = imgui.checkbox("each part with its own material", state.own_materials)
         if state.own_materials:
