@@ -95,6 +95,9 @@ def test_screenshot_mode_of_the_sample_library(tmp_path):
 
     spec = oiio.ImageInput.open(str(shot)).spec()
     assert (spec.width, spec.height) == (1280, 800)
+    umask = os.umask(0)
+    os.umask(umask)
+    assert os.stat(shot).st_mode & 0o777 == 0o666 & ~umask  # (not a temporary file's 0600)
 
 
 @pytest.mark.parametrize("name, data", [("new.mtl", None), ("bare.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl wood\nf 1 2 3\n")])
