@@ -26,8 +26,9 @@ from mtlstudio.app import main as app  # noqa: E402
 from mtlstudio.app import state  # noqa: E402
 
 
-def measure(frames: int, split: bool, selected: int, editing: bool) -> float:
-    """Median frame time; with ``editing``, Kd changes every frame (a slider being dragged)."""
+def measure(frames: int, split: bool, selected: int, editing: bool, library: str | None = None) -> float:
+    """Median frame time; with ``editing``, Kd changes every frame (a slider being dragged);
+    ``library``: another file than the sample library."""
     opened = state.AppState.open
     holder = {}
 
@@ -47,7 +48,7 @@ def measure(frames: int, split: bool, selected: int, editing: bool) -> float:
 
     app.Editor.after_frame = after
     try:
-        ed = app.run(state.SAMPLE, frames=frames)
+        ed = app.run(library or state.SAMPLE, frames=frames)
     finally:
         app.AppState.open = opened
         app.Editor.after_frame = original_after
@@ -80,6 +81,7 @@ def measure_idle(seconds: float) -> float:
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=120)
+    ap.add_argument("--materials", type=int, default=5000, help="materials of the large library (default 5000)")
     ap.add_argument("--idle", type=float, default=14.0, help="seconds left alone for the idle measurement (0: skip it)")
     args = ap.parse_args()
     if args.idle > 0:
@@ -92,6 +94,16 @@ def main():
                                        ("split comparison, dragging Kd", True, 1, True)):
         t = measure(args.frames, split, sel, editing)
         print(f"{label:38s} {t * 1e3:6.1f} ms per frame, {1 / t:5.1f} fps"
+              f" (goal >= 30 fps: {'met' if 1 / t >= 30 else 'NOT met'})")
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:  # a large library: the list shows only the rows in view
+        big = os.path.join(tmp, "big.mtl")
+        with open(big, "w") as f:
+            f.write("".join(f"newmtl m{i:05d}\nKd 0.5 {i % 7 / 7:.3f} 0.5\nKs 0.5 0.5 0.5\nNs 10\nillum 2\n"
+                            for i in range(args.materials)))
+        t = measure(args.frames, False, 1, True, big)
+        print(f"{f'{args.materials} materials, dragging Kd':38s} {t * 1e3:6.1f} ms per frame, {1 / t:5.1f} fps"
               f" (goal >= 30 fps: {'met' if 1 / t >= 30 else 'NOT met'})")
 
 

@@ -227,3 +227,18 @@ def test_the_edits_the_attack_found_are_refused(key, text):
     doc = parse(b"newmtl m\nKd 1 0 0\nnewmtl other\n")
     with pytest.raises(EditError):
         doc.materials[0].rename(text) if key == "newmtl" else doc.materials[0].set_text(key, text)
+
+
+@pytest.mark.parametrize("eol", ["\n", "\r\n", "\r"])
+def test_line_numbers_stay_right_after_edits_in_place_and_after_ones_that_move_lines(eol):
+    from mtlstudio import parse as parse_doc
+
+    text = eol.join(["# head", "newmtl a", "Kd 1 1 1", "Ns 10", "", "newmtl b", "Kd 0 0 0", ""])
+    doc = parse_doc(text.encode())
+    a = doc.material("a")
+    a.set("Ns", 250)  # in place: nothing moves
+    a.set("Ks", (0.5, 0.5, 0.5))  # a new line: everything below moves down
+    doc.material("b").set("Kd", (0.1, 0.2, 0.3))
+    fresh = parse_doc(doc.write())
+    assert [ln.lineno for ln in doc.lines] == [ln.lineno for ln in fresh.lines]
+    assert [m.line for m in doc.materials] == [m.line for m in fresh.materials] == [2, 7]

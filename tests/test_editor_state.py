@@ -376,3 +376,43 @@ def test_the_selected_materials_parts_can_stand_out(tmp_path):
     lit = st.model_parts(parts)
     assert lit[0][0].Kd == plain[0][0].Kd  # the selected material as it is
     assert lit[1][0].Kd == pytest.approx(tuple(k / 3 for k in plain[1][0].Kd))  # the others dimmed
+
+
+def test_the_material_views_are_made_once_per_document_state(tmp_path):
+    """The list and the inspector ask for the materials many times a frame: the same views until
+    an edit changes the document (a library of a thousand took 0.7 s a frame when each call made
+    them all again)."""
+    lib = tmp_path / "big.mtl"
+    lib.write_text("".join(f"newmtl m{i}\nKd 0.5 0.5 0.5\n" for i in range(1000)))
+    st = AppState.open(str(lib))
+    views = st.materials
+    assert st.materials is views and st.material is views[0] and len(views) == 1000
+    st.selected = 999
+    st.set_value("Kd", (0.1, 0.2, 0.3))
+    assert st.material.get("Kd").rgb == (0.1, 0.2, 0.3) and st.material.name == "m999"
+    st.add_material("added")
+    assert [m.name for m in st.materials[-2:]] == ["m999", "added"] and st.materials is not views
+    st.search = "m99"
+    assert [st.materials[i].name for i in st.visible()] == ["m99"] + [f"m{k}" for k in range(990, 1000)]
+
+
+def test_the_list_markers_wait_for_a_drag_to_settle_in_a_large_library(tmp_path, monkeypatch):
+    """Where the check is slow (a library of thousands), the markers are worked out again at most
+    every FLAGS_EVERY_S while a value keeps changing, and at once when it stops."""
+    from mtlstudio.app import state as state_module
+
+    monkeypatch.setattr(state_module, "FLAGS_BUSY_S", 0.0)  # (as if every check were slow)
+    monkeypatch.setattr(state_module, "FLAGS_EVERY_S", 3600.0)
+    path = tmp_path / "m.mtl"
+    path.write_bytes(b"newmtl ok\nKd 1 1 1\nnewmtl bad\nKd 1 1\n")
+    st = AppState.open(str(path))
+    assert st.flags() == {1: "error"}
+    st.selected = 1
+    st.set_text("Kd", "0.5 0.5 0.5")  # changing, frame after frame: the markers wait
+    assert st.flags() == {1: "error"}
+    assert st.flags() == {}  # the next frame, nothing changed: settled, checked
+    st.set_text("d", "0.5")
+    assert st.flags() == {}
+    st.set_text("Tr", "0.2")  # (d and Tr both: a warning)
+    assert st.flags() == {}
+    assert st.flags() == {1: "warning"}

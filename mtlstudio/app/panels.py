@@ -58,24 +58,19 @@ def draw_materials(state: AppState, ui) -> None:
     _, state.search = imgui.input_text("search", state.search)
     flags = state.flags()
     colours = {"error": imgui.ImVec4(1.0, 0.35, 0.3, 1.0), "warning": imgui.ImVec4(1.0, 0.8, 0.3, 1.0)}
-    for i in state.visible():
-        m = state.materials[i]
-        flag = flags.get(i)
-        glo = ui.material_thumbnail(i)
-        if glo is not None:  # a small preview (the list fills them in over frames)
-            imgui.image(imgui.ImTextureRef(glo), imgui.ImVec2(20, 20), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
-        else:
-            imgui.dummy(imgui.ImVec2(20, 20))
-        imgui.same_line()
-        if flag:  # a marker on the materials the check has something to say about (see Diagnostics)
-            imgui.push_style_color(imgui.Col_.text, colours[flag])
-        if imgui.selectable(f"{'! ' if flag == 'error' else '? ' if flag else ''}{m.display_name}##{i}",
-                            i == state.selected)[0]:
-            state.selected = i
-        if flag:
-            imgui.pop_style_color()
-            if imgui.is_item_hovered():
-                imgui.set_tooltip(f"this material has {flag}s: see the Diagnostics tab")
+    shown = state.visible()
+    materials = state.materials
+    # the list scrolls in a child of its own, above the add / rename / delete row; only the rows in
+    # view are made (a library may have thousands of materials)
+    footer = 2 * imgui.get_frame_height_with_spacing() + imgui.get_style().item_spacing.y
+    imgui.begin_child("material list", imgui.ImVec2(0, -footer))
+    clipper = imgui.ListClipper()
+    clipper.begin(len(shown))
+    while clipper.step():
+        for i in shown[clipper.display_start:clipper.display_end]:
+            _material_row(state, ui, materials[i], i, flags.get(i), colours)
+    clipper.end()
+    imgui.end_child()
     imgui.separator()
     _, ui.new_name = imgui.input_text("name", ui.new_name)
     name = ui.new_name.strip()
@@ -85,6 +80,28 @@ def draw_materials(state: AppState, ui) -> None:
         imgui.same_line()
     if imgui.button("delete"):
         state.delete()
+
+
+def _material_row(state: AppState, ui, m, i: int, flag, colours) -> None:
+    """One row of the material list: its small preview, its name (marked when the check has
+    something to say about it)."""
+    from imgui_bundle import imgui
+
+    glo = ui.material_thumbnail(i)
+    if glo is not None:  # a small preview (the list fills them in over frames)
+        imgui.image(imgui.ImTextureRef(glo), imgui.ImVec2(20, 20), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+    else:
+        imgui.dummy(imgui.ImVec2(20, 20))
+    imgui.same_line()
+    if flag:  # a marker on the materials the check has something to say about (see Diagnostics)
+        imgui.push_style_color(imgui.Col_.text, colours[flag])
+    if imgui.selectable(f"{'! ' if flag == 'error' else '? ' if flag else ''}{m.display_name}##{i}",
+                        i == state.selected)[0]:
+        state.selected = i
+    if flag:
+        imgui.pop_style_color()
+        if imgui.is_item_hovered():
+            imgui.set_tooltip(f"this material has {flag}s: see the Diagnostics tab")
 
 
 def _tooltip(row: st.Statement) -> None:

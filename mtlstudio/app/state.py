@@ -20,6 +20,9 @@ SAMPLE = sample_path("studio.mtl")
 UNTITLED = "untitled.mtl"
 #: the radius of each built-in mesh (a model is fitted into the unit sphere), for framing it
 MESH_RADIUS = {"sphere": 1.0, "cube": 3.0 ** 0.5, "plane": 2.0 ** 0.5}
+#: flags(): a check that costs more than this (seconds: a library of thousands) runs at most every
+#: FLAGS_EVERY_S while the document keeps changing, and once more when it settles
+FLAGS_BUSY_S, FLAGS_EVERY_S = 0.004, 0.3
 
 
 def dimmed(pm):
@@ -61,7 +64,9 @@ class AppState:
     up_axis: str = "Y"  # a model's up: Y (OBJ's usual), or Z (CAD, 3ds Max, Blender with Z up)
     message: str = ""
     reload_pending: bool = False
-    flags_for: tuple = (None, {})  # (the document bytes, flags()) last worked out
+    # flags(): (the document bytes checked, their flags, the bytes seen last, when, what the check cost)
+    flags_for: tuple = (None, {}, None, 0.0, 0.0)
+    views: tuple = (None, [])  # (the document's blocks, their Material views): made again after an edit
 
     # -- files ------------------------------------------------------------------------
     model: str | None = None  # the OBJ opened with its library, shown in the viewport
@@ -173,7 +178,7 @@ class AppState:
         self.mtime = os.stat(self.path).st_mtime
         self.undo.clear()
         self.redo.clear()
-        self.selected = min(self.selected, max(0, len(self.doc.materials) - 1))
+        self.selected = min(self.selected, max(0, len(self.materials) - 1))
 
     @property
     def dirty(self) -> bool:
@@ -204,16 +209,24 @@ class AppState:
     # -- selection ------------------------------------------------------------------------
     @property
     def materials(self):
-        return self.doc.materials
+        """The document's materials, as views made once per document state (``doc.materials``
+        makes fresh ones at each call: the list and the inspector ask many times a frame, and a
+        library of a thousand materials took 0.7 s a frame)."""
+        blocks = self.doc.blocks()  # (the same list until an edit changes the document)
+        if self.views[0] is not blocks:
+            self.views = (blocks, self.doc.materials)
+        return self.views[1]
 
     @property
     def material(self):
-        mats = self.doc.materials
+        mats = self.materials
         return mats[self.selected] if mats else None
 
     def visible(self) -> list[int]:
         q = self.search.lower()
-        return [i for i, m in enumerate(self.doc.materials) if q in m.display_name.lower()]
+        if not q:
+            return list(range(len(self.materials)))
+        return [i for i, m in enumerate(self.materials) if q in m.display_name.lower()]
 
     # -- edits -----------------------------------------------------------------------------
     def _state(self):
@@ -232,7 +245,7 @@ class AppState:
         if data != self.doc.write():
             self.doc = parse(data)
         self.lights, self.ambient = list(lights), tuple(ambient)
-        self.selected = min(self.selected, max(0, len(self.doc.materials) - 1))
+        self.selected = min(self.selected, max(0, len(self.materials) - 1))
 
     def do_undo(self):
         """Back one edit: snapshots equal to what is shown are skipped, so one drag or one typed
@@ -283,7 +296,7 @@ class AppState:
         except EditError as e:
             self.message = str(e)
             return
-        self.selected = len(self.doc.materials) - 1
+        self.selected = len(self.materials) - 1
 
     def duplicate(self, name: str):
         if self.material is None:
@@ -294,7 +307,7 @@ class AppState:
         except EditError as e:
             self.message = str(e)
             return
-        self.selected = next(i for i, m in enumerate(self.doc.materials) if m == new)
+        self.selected = next(i for i, m in enumerate(self.materials) if m == new)
 
     def rename(self, name: str):
         if self.material is None:
@@ -310,7 +323,7 @@ class AppState:
             return
         self.snapshot()
         self.doc.remove_material(self.material)
-        self.selected = max(0, min(self.selected, len(self.doc.materials) - 1))
+        self.selected = max(0, min(self.selected, len(self.materials) - 1))
 
     # -- what the panels show ----------------------------------------------------------------
     def diagnostics(self):
@@ -318,19 +331,29 @@ class AppState:
 
     def flags(self) -> dict:
         """Material index -> "error" or "warning" for the materials the check has something to say
-        about (worked out again only when the document changes), for the list's markers."""
+        about, for the list's markers: worked out again when the document changes, except while it
+        keeps changing (a slider dragged) in a library whose check takes more than ``FLAGS_BUSY_S``:
+        then at most every ``FLAGS_EVERY_S``, and once more when the edit settles."""
         import bisect
+        import time
 
         data = self.doc.write()
-        if self.flags_for[0] != data:
-            heads = [m.head.lineno for m in self.doc.materials]
-            found: dict = {}
-            for d in check_document(self.doc):
-                i = bisect.bisect_right(heads, d.line) - 1
-                if i >= 0:
-                    found[i] = "error" if d.is_error or found.get(i) == "error" else "warning"
-            self.flags_for = (data, found)
-        return self.flags_for[1]
+        checked, found, seen, when, cost = self.flags_for
+        if checked == data:
+            return found
+        now = time.monotonic()
+        settling = data != seen  # (changed again since the last frame)
+        self.flags_for = (checked, found, data, when, cost)
+        if settling and cost > FLAGS_BUSY_S and now - when < FLAGS_EVERY_S:
+            return found
+        heads = [m.head.lineno for m in self.materials]
+        found = {}
+        for d in check_document(self.doc):
+            i = bisect.bisect_right(heads, d.line) - 1
+            if i >= 0:
+                found[i] = "error" if d.is_error or found.get(i) == "error" else "warning"
+        self.flags_for = (data, found, data, now, time.monotonic() - now)
+        return found
 
     def material_text(self) -> str:
         """The raw MTL text of the selected material's block."""

@@ -30,6 +30,11 @@ class EditError(ValueError):
     """An edit that was refused (unknown key, bad value, wrong arity...)."""
 
 
+def _breaks(raw: str) -> int:
+    """The line breaks in a line's text (LF, CR or CRLF; a ``\\`` continuation holds several)."""
+    return raw.count("\n") + raw.count("\r") - raw.count("\r\n")
+
+
 class Document:
     """A parsed MTL file.  ``write()`` gives back the exact bytes."""
 
@@ -91,7 +96,7 @@ class Document:
         n = 1
         for ln in self.lines:
             ln.lineno = n
-            n += ln.raw.count("\n") + ln.raw.count("\r") - ln.raw.count("\r\n")
+            n += _breaks(ln.raw)
         self._blocks = None
         self._statements = None
 
@@ -357,11 +362,13 @@ class Material:
         if not sep:
             sep = " "
         new = _checked(indent + kw + sep + text + trail + comment, eol, ln.key, text)
+        breaks = _breaks(ln.raw)
         # keep the node's identity so views stay valid
         for slot in Line.__slots__:
             if slot != "lineno":
                 setattr(ln, slot, getattr(new, slot))
-        self.doc._changed()
+        if _breaks(ln.raw) != breaks:  # (the same line breaks: line numbers and blocks stay as they are,
+            self.doc._changed()  # and a slider dragged over a library of thousands renumbers nothing)
 
     def _insert(self, row: st.Statement, text: str) -> Line:
         """Insert a new statement after the material's last statement (before
