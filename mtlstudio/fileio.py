@@ -16,7 +16,6 @@ import contextlib
 import os
 import re
 import stat
-import tempfile
 import unicodedata
 from collections.abc import Iterator
 
@@ -60,12 +59,11 @@ def atomic_output(path: str, *, suffix: str | None = None) -> Iterator[str]:
     folder = os.path.dirname(os.path.abspath(path))
     ext = os.path.splitext(path)[1] if suffix is None else suffix
     try:
-        fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=ext or ".tmp", dir=folder)
+        tmp = _new_file(folder, "." + os.path.basename(path) + ".", ext or ".tmp")
     except FileNotFoundError:
         raise FileNotFoundError(2, f"cannot write {path}: the folder {folder} does not exist") from None
     except OSError as e:
         raise type(e)(e.errno, f"cannot write {path}: {e.strerror}") from None
-    os.close(fd)
     try:
         yield tmp
         os.chmod(tmp, _mode_for(path))
@@ -74,6 +72,22 @@ def atomic_output(path: str, *, suffix: str | None = None) -> Iterator[str]:
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def _new_file(folder: str, prefix: str, suffix: str) -> str:
+    """An empty file of a new name ``<prefix><random><suffix>`` in ``folder``, mode 0600, made
+    as ``tempfile.mkstemp`` makes its files (exclusively, not through a link), without importing
+    ``tempfile`` (and with it shutil, random, bz2, lzma: 8 ms of a short convert's start-up)."""
+    flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_BINARY", 0)
+    for _ in range(100):
+        name = os.path.join(folder, prefix + os.urandom(6).hex() + suffix)
+        try:
+            fd = os.open(name, flags, 0o600)
+        except FileExistsError:
+            continue
+        os.close(fd)
+        return name
+    raise FileExistsError(17, f"no free temporary name in {folder}")
 
 
 def remove_leftovers(outputs) -> None:

@@ -220,3 +220,29 @@ def test_a_broken_png_texture_is_one_clear_warning_without_libpng_noise(tmp_path
         r = subprocess.run([sys.executable, "-m", "mtlstudio", *argv], capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
         assert "libpng" not in r.stderr and "map_Kd 'trunc.png': unreadable (a broken PNG file" in r.stderr
+
+
+def test_the_temporary_file_is_new_private_and_never_a_link(tmp_path, monkeypatch):
+    """atomic_output's temporary (made without tempfile): a name of its own each time, mode 0600
+    until the end, and a link planted under the name it would pick is never followed."""
+    from mtlstudio import fileio
+
+    out = tmp_path / "x.usda"
+    seen = set()
+    for _ in range(20):
+        with fileio.atomic_output(str(out)) as tmp:
+            assert os.path.basename(tmp).startswith(".x.usda.") and tmp.endswith(".usda")
+            assert os.stat(tmp).st_mode & 0o777 == 0o600 and os.path.getsize(tmp) == 0
+            seen.add(tmp)
+            with open(tmp, "w") as f:
+                f.write("ok")
+    assert len(seen) == 20 and out.read_text() == "ok" and os.listdir(tmp_path) == ["x.usda"]
+    victim = tmp_path / "victim"
+    victim.write_text("keep")
+    names = iter([b"\x01" * 6, b"\x02" * 6])
+    planted = tmp_path / (".x.usda." + (b"\x01" * 6).hex() + ".usda")
+    os.symlink(victim, planted)
+    monkeypatch.setattr(os, "urandom", lambda n: next(names))
+    with fileio.atomic_output(str(out)) as tmp:
+        assert tmp.endswith((b"\x02" * 6).hex() + ".usda")  # (the planted name was skipped)
+    assert victim.read_text() == "keep"

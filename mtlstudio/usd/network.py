@@ -10,7 +10,6 @@ scaled by its ``factor`` statement), or a formula (``ns``, ``opacity``, ``displa
 from __future__ import annotations
 
 import os
-import shutil
 
 from mtlstudio.fileio import next_free
 from mtlstudio.mtl import statements as st
@@ -317,6 +316,8 @@ class Author:
                     self.report.warnings.append(f"texture '{display_text(os.path.basename(path))}' converted to PNG "
                                                 f"({'for the usdz package' if self.usdz else 'USD readers take PNG'})")
                 else:
+                    import shutil
+
                     shutil.copyfile(path, staged)
                 if foreign and self.stage_dir is None:
                     self.report.warnings.append(
