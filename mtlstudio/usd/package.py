@@ -38,9 +38,14 @@ def _context(ours: bool, package: bool):
     if ctx is None:
         from pxr import UsdValidation
 
-        chosen = [v for v in UsdValidation.ValidationRegistry().GetOrLoadAllValidators()
-                  if not ours or (v.GetMetadata().name.split(":")[0] in _APPLY
-                                  and (package or v.GetMetadata().name not in _PACKAGE_ONLY))]
+        registry = UsdValidation.ValidationRegistry()
+        if ours:  # chosen by their metadata, and only those loaded (loading every validator loads the
+            # plugins of physics, skeletons, media...: 18 ms of a short conversion)
+            names = [m.name for m in registry.GetAllValidatorMetadata() if m.name.split(":")[0] in _APPLY
+                     and (package or m.name not in _PACKAGE_ONLY)]
+            chosen = registry.GetOrLoadValidatorsByName(names)
+        else:
+            chosen = registry.GetOrLoadAllValidators()
         ctx = _CONTEXTS[key] = UsdValidation.ValidationContext(chosen)
     return ctx
 
