@@ -25,10 +25,38 @@ def _command(name: str):
     return importlib.import_module(f"mtlstudio.cli.{name}")
 
 
+def _columns() -> int:
+    """The terminal's width as ``shutil.get_terminal_size`` finds it ($COLUMNS, else the terminal
+    of standard output, else 80), without importing shutil (with bz2 and lzma: argparse's help
+    formatter imports it for every parser, 3 ms of every command's start-up)."""
+    try:
+        columns = int(os.environ.get("COLUMNS", "0"))
+    except ValueError:
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return columns if columns > 0 else 80
+
+
+class _Formatter(argparse.HelpFormatter):
+    def __init__(self, prog, indent_increment=2, max_help_position=24, width=None):
+        super().__init__(prog, indent_increment, max_help_position, _columns() - 2 if width is None else width)
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose help is laid out by ``_Formatter`` (its subcommands' parsers too)."""
+
+    def __init__(self, *args, formatter_class=_Formatter, **kwargs):
+        super().__init__(*args, formatter_class=formatter_class, **kwargs)
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The whole parser, or with ``only`` a command's own (the same usage and help for it, without
     importing every other command's module: a start-up cost of a short ``convert``)."""
-    p = argparse.ArgumentParser(prog="mtlstudio", description="Material authoring for Wavefront MTL files.")
+    p = _Parser(prog="mtlstudio", description="Material authoring for Wavefront MTL files.")
     p.add_argument("--version", action="version", version=f"mtlstudio {VERSION}")
     p.add_argument("--max-file-mb", metavar="MB", help="the largest input file read, before the command (default "
                                                         "512; also MTLSTUDIO_MAX_FILE_MB)")

@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Mapping
-from decimal import Decimal
 from types import MappingProxyType
 from typing import NamedTuple
 
@@ -67,6 +66,8 @@ def format_number(x: float) -> str:
         return "0"
     r = repr(x)
     if "e" in r or "E" in r:
+        from decimal import Decimal  # (only here: 1.5 ms of start-up)
+
         r = format(Decimal(r), "f")
     if "." in r:
         r = r.rstrip("0").rstrip(".")
