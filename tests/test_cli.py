@@ -213,6 +213,23 @@ def test_check_and_dump_start_without_numpy():
     assert r.returncode == 0, r.stderr[-2000:]
 
 
+def test_a_short_convert_imports_only_what_it_needs(tmp_path):
+    """Start-up of a short conversion (issue "batches at studio scale"): a material library needs no
+    numpy, and no conversion imports the other commands, tempfile, shutil, logging or dask."""
+    obj = tmp_path / "tri.obj"
+    obj.write_text("mtllib lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n")
+    (tmp_path / "lib.mtl").write_text("newmtl a\nKd 0.5 0.5 0.5\nNs 50\n")
+    never = ["tempfile", "shutil", "logging", "dask", "decimal", "mtlstudio.cli.render", "mtlstudio.cli.edit",
+             "mtlstudio.preview", "imgui_bundle", "moderngl", "OpenImageIO"]
+    for src, allowed in ((tmp_path / "lib.mtl", []), (obj, ["numpy"])):
+        code = ("import sys; from mtlstudio.cli import main\n"
+                f"assert main(['convert', {str(src)!r}, '-o', {str(tmp_path / 'out')!r}, '--force']) == 0\n"
+                f"bad = [m for m in {never + (['numpy'] if not allowed else [])!r} if m in sys.modules]\n"
+                "assert not bad, bad\n")
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path)
+        assert r.returncode == 0, r.stderr[-2000:]
+
+
 _JSON_LEAF = hs.one_of(hs.floats(allow_nan=False, allow_infinity=False), hs.integers(-10**6, 10**6), hs.booleans(),
                        hs.text(max_size=12), hs.sampled_from([1e-5, 1e-7, -2.5e-10, 0.0001, 1e16, 5e-324, -0.0]))
 _JSON = hs.recursive(_JSON_LEAF, lambda kids: hs.lists(kids, max_size=4) | hs.dictionaries(
