@@ -9,8 +9,6 @@ last frame's pixels (tests, screenshots) through a public call, never the render
 
 from __future__ import annotations
 
-import os
-
 from mtlstudio.app.state import AppState
 from mtlstudio.preview.pipeline import USD_MODEL
 from mtlstudio.preview.scene import replace_settings

@@ -56,9 +56,6 @@ def render_material(material, folder: str, mesh, scene: Scene, settings, *, refe
 
     Returns ``(image, warnings)``: a float (size, size, 4) premultiplied linear image, row 0 at the top.
     """
-    from mtlstudio.mtl.resolver import FileResolver
-    from mtlstudio.preview.textures import TextureLoader
-
     if settings.model == USD_MODEL:
         raise ValueError("the UsdPreviewSurface preview of an MTL material goes through the USD export: "
                          "usd.look.render_surface_of")
