@@ -95,7 +95,7 @@ def sample_draft(text="plain", number=0.5, asset="tex/wood.png", custom=None) ->
     t = d.prim(m, "Tex", "Shader")
     t.attr("inputs:file", dr.ASSET, asset)
     mesh = d.prim(d.prim(root, "Geom", "Scope"), "mesh", "Mesh")
-    mesh.api_schemas.append("MaterialBindingAPI")
+    mesh.apply("MaterialBindingAPI")
     pts = np.array([[0, 0, 0], [1, 0, 0], [0, number, 0]], np.float32)
     mesh.attr("points", dr.POINT3F_ARRAY, pts)
     mesh.attr("faceVertexCounts", dr.INT_ARRAY, np.array([3], np.int32))
@@ -150,8 +150,7 @@ def test_a_nan_is_written_as_nan():
     assert math.isnan(v)
 
 
-def test_find_and_attributes():
+def test_attributes_are_a_prims_attributes_only():
     d = sample_draft()
-    tex = d.find("/A/Materials/m/Tex")
-    assert tex is not None and list(tex.attributes) == ["inputs:file"]
-    assert d.find("/A/Nothing/here") is None and d.find("/B") is None
+    mesh = d.roots[0].children[1].children[0]
+    assert mesh.path == "/A/Geom/mesh" and list(mesh.attributes) == ["points", "faceVertexCounts", "normals"]

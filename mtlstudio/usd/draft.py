@@ -35,7 +35,7 @@ class T:
     Normal3fArray, TexCoord2fArray = NORMAL3F_ARRAY, TEXCOORD2F_ARRAY
 
 
-_VECTORS = {FLOAT2, FLOAT3, FLOAT4, COLOR3F, NORMAL3F, "point3f", "vector3f", "texCoord2f"}
+_VECTORS = {FLOAT2, FLOAT3, FLOAT4, COLOR3F, NORMAL3F}
 #: arrays set through the API after the import (from numpy): name -> Vt array type
 _BULK = {FLOAT3_ARRAY: "Vec3fArray", POINT3F_ARRAY: "Vec3fArray", NORMAL3F_ARRAY: "Vec3fArray",
          TEXCOORD2F_ARRAY: "Vec2fArray", INT_ARRAY: "IntArray"}
@@ -84,12 +84,10 @@ def _value(type_name: str, value) -> str | None:
         return quote(value)
     if type_name == ASSET:
         return _asset(value)
-    if type_name in (FLOAT, "double", "half"):
+    if type_name == FLOAT:
         return number(value)
     if type_name == INT:
         return str(int(value))
-    if type_name == "bool":
-        return "1" if value else "0"
     if type_name in _VECTORS:
         return "(" + ", ".join(number(c) for c in value) + ")"
     if type_name == INT_ARRAY and hasattr(value, "tolist") and len(value) <= INLINE_INTS:
@@ -159,6 +157,11 @@ class Prim:
         a = self.properties[name] = Attr(self, name, type_name, default, uniform)
         return a
 
+    def apply(self, schema: str) -> None:
+        """Prepend an API schema (``MaterialBindingAPI``) to the prim's ``apiSchemas``, once."""
+        if schema not in self.api_schemas:
+            self.api_schemas.append(schema)
+
     def rel(self, name: str, target: str) -> Rel:
         r = self.properties[name] = Rel(name, [target])
         return r
@@ -181,16 +184,8 @@ class Draft:
             self.roots.append(p)
         return p
 
-    def find(self, path: str) -> Prim | None:
-        """The prim at ``path`` (``/A/B``)."""
-        names = path.strip("/").split("/")
-        found = next((p for p in self.roots if p.name == names[0]), None)
-        for name in names[1:]:
-            found = None if found is None else next((c for c in found.children if c.name == name), None)
-        return found
-
     def text(self) -> tuple[str, list]:
-        """``(usda text, [(attribute path, type, value)] to set after the import)``."""
+        """``(usda text, [the attributes whose values are set after the import]``)."""
         out = ["#usda 1.0", "("]
         for key, v in self.metadata.items():
             out.append(f"    {key} = {quote(v) if isinstance(v, str) else number(v)}")

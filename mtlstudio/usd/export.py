@@ -78,7 +78,6 @@ def save(draft: Draft, out_path: str, report: Report | None = None) -> None:
             raise OSError(f"{out_path}: USD could not write the layer")
         if report is not None:
             report.problems = [p.replace(tmp, out_path) for p in validate_layer(layer)]
-        del layer
 
 
 def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None = None, resolver=None,

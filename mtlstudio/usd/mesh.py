@@ -107,8 +107,7 @@ class _MeshWriter:
 
     @staticmethod
     def bind(prim, material_path):
-        if "MaterialBindingAPI" not in prim.api_schemas:
-            prim.api_schemas.append("MaterialBindingAPI")
+        prim.apply("MaterialBindingAPI")
         prim.rel("material:binding", material_path)
 
     def material_of(self, k):
@@ -157,8 +156,7 @@ class _MeshWriter:
                 self.bind(mesh, m)
             return
         self.attr(mesh, "subsetFamily:materialBind:familyType", T.Token, "nonOverlapping", uniform=True)
-        if "MaterialBindingAPI" not in mesh.api_schemas:
-            mesh.api_schemas.append("MaterialBindingAPI")
+        mesh.apply("MaterialBindingAPI")
         for k in kinds:
             sub = self.subset(mesh, self.model.parts[k].material or "unbound", "materialBind", M == k, names)
             m = self.material_of(k)

@@ -55,8 +55,9 @@ class Author:
     def attr(self, prim, name, type_name, value=None, *, uniform=False):
         return prim.attr(name, type_name, value, uniform=uniform)
 
-    def connect(self, attr, path):
-        attr.connections.append(path)
+    def connect(self, attr, source):
+        """``attr`` takes its value from the attribute ``source`` (a drafted output)."""
+        attr.connections.append(source.path)
 
     def warn(self, text: str):
         self.report.warnings.append(f"material '{display_text(self.mat.name)}': {text}")
@@ -70,7 +71,7 @@ class Author:
         shader = self.prim(m, "PreviewSurface", "Shader")
         self.attr(shader, "info:id", T.Token, "UsdPreviewSurface", uniform=True)
         out = self.attr(shader, "outputs:surface", T.Token)
-        self.connect(self.attr(m, "outputs:surface", T.Token), out.path)
+        self.connect(self.attr(m, "outputs:surface", T.Token), out)
         reader = self.prim(m, "stReader", "Shader")
         self.attr(reader, "info:id", T.Token, "UsdPrimvarReader_float2", uniform=True)
         self.attr(reader, "inputs:varname", T.String, "st")
@@ -328,7 +329,7 @@ class Author:
 
     def texture(self, key, tmap, colorspace, channel, *, scale=None, bias=None, factor_key=None, file_path=None,
                 prim=None):
-        """A UsdUVTexture for ``tmap`` (or an already baked ``file_path``); its output path, or None."""
+        """A UsdUVTexture for ``tmap`` (or an already baked ``file_path``); its output attribute, or None."""
         Gf, T = self.Gf, self.T
         if tmap is None:
             return None
@@ -370,8 +371,8 @@ class Author:
             self.attr(tex, "inputs:bias", T.Float4, Gf.Vec4f(*bias, 0.0))
         self.texture_coordinates(tex, tmap)
         if channel == "rgb":
-            return self.attr(tex, "outputs:rgb", T.Float3).path
-        return self.attr(tex, f"outputs:{channel}", T.Float).path
+            return self.attr(tex, "outputs:rgb", T.Float3)
+        return self.attr(tex, f"outputs:{channel}", T.Float)
 
     def texture_coordinates(self, tex, tmap):
         """``st`` straight from the reader, or through a ``UsdTransform2d`` for ``-s`` / ``-o``."""
@@ -379,16 +380,16 @@ class Author:
         st_in = self.attr(tex, "inputs:st", T.Float2)
         s, o = [f32(x) for x in tmap.option("s")], [f32(x) for x in tmap.option("o")]
         if (s[0], s[1]) == (1.0, 1.0) and (o[0], o[1]) == (0.0, 0.0):
-            self.connect(st_in, self.st_out.path)
+            self.connect(st_in, self.st_out)
             return
         xf = self.prim(self.m, tex.name + "Transform", "Shader")
         self.attr(xf, "info:id", T.Token, "UsdTransform2d", uniform=True)
-        self.connect(self.attr(xf, "inputs:in", T.Float2), self.st_out.path)
+        self.connect(self.attr(xf, "inputs:in", T.Float2), self.st_out)
         if (s[0], s[1]) != (1.0, 1.0):
             self.attr(xf, "inputs:scale", T.Float2, Gf.Vec2f(s[0], s[1]))
         if (o[0], o[1]) != (0.0, 0.0):
             self.attr(xf, "inputs:translation", T.Float2, Gf.Vec2f(o[0], o[1]))
-        self.connect(st_in, self.attr(xf, "outputs:result", T.Float2).path)
+        self.connect(st_in, self.attr(xf, "outputs:result", T.Float2))
 
     def baked_roughness(self, tmap, ns, ks):
         """map_Ns baked into a roughness texture (PNG next to the output) through the roughness formula."""
@@ -447,7 +448,7 @@ class Author:
                            file_path=path)
         if out is None:
             return
-        tex = self.draft.find(out.rsplit(".", 1)[0])
+        tex = out.prim
         tex.attributes["inputs:scale"].default = Gf.Vec4f(2.0 * bm, 2.0 * bm, 2.0, 1.0)
         if "inputs:bias" not in tex.attributes:
             self.attr(tex, "inputs:bias", self.T.Float4, Gf.Vec4f(-bm, -bm, -1.0, 0.0))
