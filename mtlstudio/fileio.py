@@ -93,14 +93,32 @@ def _new_file(folder: str, prefix: str, suffix: str) -> str:
 def remove_leftovers(outputs) -> None:
     """The temporary files and staging folders that writes of these outputs left beside them
     (``.<name>.*``: ``atomic_output`` and usdz staging), when a writer was stopped (Ctrl-C, a
-    killed worker) before its own clean-up ran.  Call it only once nothing writes them any more."""
-    import glob
+    killed worker) before its own clean-up ran.  Call it only once nothing writes them any more.
+    Each folder is listed once (a batch of 20,000 thumbnails in one folder: one listing)."""
     import shutil
 
+    by_folder: dict[str, set[str]] = {}
     for out in outputs:
-        folder = os.path.dirname(os.path.abspath(out))
-        for left in glob.glob(os.path.join(glob.escape(folder), glob.escape("." + os.path.basename(out)) + ".*")):
-            shutil.rmtree(left, ignore_errors=True) if os.path.isdir(left) else os.unlink(left)
+        by_folder.setdefault(os.path.dirname(os.path.abspath(out)), set()).add(os.path.basename(out))
+    for folder, names in by_folder.items():
+        try:
+            entries = os.listdir(folder)
+        except OSError:
+            continue
+        for entry in entries:
+            if entry.startswith(".") and _left_by(entry, names):
+                left = os.path.join(folder, entry)
+                shutil.rmtree(left, ignore_errors=True) if os.path.isdir(left) else os.unlink(left)
+
+
+def _left_by(entry: str, names: set[str]) -> bool:
+    """Whether ``entry`` is ``.<name>.<anything>`` for one of ``names`` (names may hold dots)."""
+    dot = entry.find(".", 1)
+    while dot != -1:
+        if entry[1:dot] in names:
+            return True
+        dot = entry.find(".", dot + 1)
+    return False
 
 
 def _keep_owner(path: str, tmp: str) -> None:

@@ -246,3 +246,23 @@ def test_the_temporary_file_is_new_private_and_never_a_link(tmp_path, monkeypatc
     with fileio.atomic_output(str(out)) as tmp:
         assert tmp.endswith((b"\x02" * 6).hex() + ".usda")  # (the planted name was skipped)
     assert victim.read_text() == "keep"
+
+
+def test_leftovers_of_stopped_writes_go_and_nothing_else(tmp_path, monkeypatch):
+    """remove_leftovers (after Ctrl-C or a killed worker): the temporary files and staging folders
+    of the given outputs go, names with dots included; another file's temporary, the user's own
+    dot files and the outputs themselves stay.  One listing per folder, whatever the batch size."""
+    from mtlstudio import fileio
+
+    (tmp_path / "a.b.png").write_text("done")
+    for left in [".a.b.png.0123abcd.png", ".m1.png.ff.png", ".x.usdz.staging-9"]:
+        (tmp_path / left).mkdir() if "staging" in left else (tmp_path / left).write_text("half")
+    keep = [".bashrc", ".m10.png.aa.png", ".other.png.12.png", "a.b.png"]
+    for k in keep[:-1]:
+        (tmp_path / k).write_text("mine")
+    listed = []
+    real = os.listdir
+    monkeypatch.setattr(os, "listdir", lambda p: listed.append(p) or real(p))
+    fileio.remove_leftovers([str(tmp_path / n) for n in ["a.b.png", "m1.png", "x.usdz", "m2.png"] * 500])
+    monkeypatch.undo()
+    assert sorted(os.listdir(tmp_path)) == sorted(keep) and len(listed) == 1

@@ -17,7 +17,7 @@ from dataclasses import replace
 from mtlstudio.batch.inputs import Progress, become_worker, expand_inputs
 from mtlstudio.batch.jobs import Job, Options, Result, render_asset, run_job, worker_init
 from mtlstudio.batch.sheet import forget_tiles, write_sheet
-from mtlstudio.fileio import next_free, safe_name, unique_names
+from mtlstudio.fileio import next_free, remove_leftovers, safe_name, unique_names
 from mtlstudio.mtl.document import display_text
 
 FORMATS = ("png", "jpg", "exr", "tif")
@@ -226,6 +226,33 @@ def default_jobs(jobs: list, opts: Options, cores: int | None = None) -> int:
     return max(1, min(cores, len(jobs), int(work / WORKER_START_S)))
 
 
+def _render(jobs: list, opts: Options, scheduler: str | None, outdir: str, progress) -> list:
+    if scheduler is not None and jobs:
+        return run_on_cluster(jobs, opts, scheduler, outdir, progress)
+    interval = sys.getswitchinterval()
+    worker_init(opts)  # this process renders too (and sets what the workers inherit)
+    try:
+        return run_jobs(jobs, opts, progress)
+    finally:
+        sys.setswitchinterval(interval)  # this process may be the editor's
+
+
+def _write_sheets(results: list, sheets: list, size: int, err) -> list[str]:
+    """The contact sheets whose tiles were all written; each one not written is said on ``err``."""
+    written = []
+    for path, sheet_path, first, n, labels in sheets:
+        if not all(results[i].ok for i in range(first, first + n)):
+            print(f"{display_text(path)}: error: contact sheet not written (a tile failed)", file=err)
+            continue
+        try:
+            write_sheet(sheet_path, [results[i].job.out for i in range(first, first + n)], labels, size)
+        except OSError as e:
+            print(f"{display_text(path)}: error: contact sheet not written ({e})", file=err)
+            continue
+        written.append(sheet_path)
+    return written
+
+
 def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *, out=None, err=None,
               written: list | None = None, scheduler: str | None = None) -> int:
     """Thumbnails of every input; messages go to ``err``, the summary to ``out``; the exit status
@@ -254,35 +281,24 @@ def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *,
     if jobs_n is None:
         jobs_n = default_jobs(jobs, opts)
     opts.workers = max(1, min(jobs_n, len(jobs)))  # never more processes than jobs
-    interval = sys.getswitchinterval()
-    if scheduler is not None and jobs:
-        results = run_on_cluster(jobs, opts, scheduler, outdir, progress)
-    else:
-        worker_init(opts)  # this process renders too (and sets what the workers inherit)
-        try:
-            results = run_jobs(jobs, opts, progress)
-        finally:
-            sys.setswitchinterval(interval)  # this process may be the editor's
-    progress.close()
-    bad_sources = set()
-    _print_warnings(results, err)
-    for res in results:
-        where = display_text(res.job.source)
-        if not res.ok:
-            print(f"{where}{res.where}: error: {res.error} (no {os.path.basename(res.job.out)})", file=err)
-            bad_sources.add(res.job.source)
+    bad_sources: set = set()
+    try:
+        results = _render(jobs, opts, scheduler, outdir, progress)
+        progress.close()
+        _print_warnings(results, err)
+        for res in results:
+            if not res.ok:
+                print(f"{display_text(res.job.source)}{res.where}: error: {res.error} "
+                      f"(no {os.path.basename(res.job.out)})", file=err)
+                bad_sources.add(res.job.source)
+        written += [res.job.out for res in results if res.ok]
+        sheets_written = _write_sheets(results, sheets, opts.size, err)
+        written += sheets_written
+    except BaseException:  # Ctrl-C: what this process or a stopped worker left half-written goes
+        remove_leftovers([job.out for job in jobs] + [s[1] for s in sheets])
+        raise
+    bad_sources |= {s[0] for s in sheets if s[1] not in sheets_written}  # (an unwritable sheet fails its input)
     failed += len(bad_sources)
-    written += [res.job.out for res in results if res.ok]
-    for path, sheet_path, first, n, labels in sheets:
-        if not all(results[i].ok for i in range(first, first + n)):
-            print(f"{display_text(path)}: error: contact sheet not written (a tile failed)", file=err)
-            continue
-        try:
-            write_sheet(sheet_path, [results[i].job.out for i in range(first, first + n)], labels, opts.size)
-        except OSError as e:
-            print(f"{display_text(path)}: error: contact sheet not written ({e})", file=err)
-            continue
-        written.append(sheet_path)
     forget_tiles()
     ok = sum(r.ok for r in results)
     print(f"{ok} thumbnail(s) written to {outdir}" + (f", {failed} input(s) failed" if failed else ""), file=out)
