@@ -219,8 +219,8 @@ def test_obj_geometry(tmp_path):
     assert list(crate.GetFaceVertexCountsAttr().Get()) == [4] * 6  # the file's quads, kept
     assert len(crate.GetPointsAttr().Get()) == 8  # its corners shared, as in the file
     st = UsdGeom.PrimvarsAPI(crate).GetPrimvar("st")
-    assert st and st.GetInterpolation() == "faceVarying"
-    assert crate.GetNormalsInterpolation() == "faceVarying"
+    assert st and st.GetInterpolation() == "faceVarying" and list(st.GetIndices()) == [0, 1, 2, 3] * 6
+    assert crate.GetNormalsInterpolation() == "uniform" and len(crate.GetNormalsAttr().Get()) == 6  # (its vn)
     bound = UsdShade.MaterialBindingAPI(crate.GetPrim()).GetDirectBinding().GetMaterialPath()
     assert bound == "/scene/Materials/checker_wood"
     assert stage.GetPrimAtPath("/scene/Materials/matte_clay")  # every material of the mtllib

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+from helpers import corpus_params
 
 from mtlstudio.batch.convert import Task, convert_one
 
@@ -75,3 +76,86 @@ def test_the_layout_validates(tmp_path):
 
     _convert(tmp_path, OBJ % (b"o chair\ng seat", b"g back", b"g legs"))
     assert validate(str(tmp_path / "a.usda")) == []
+
+
+def _per_corner(mesh):
+    """A mesh's normals and st, one per corner (face-vertex), however they are written."""
+    import numpy as np
+    from pxr import UsdGeom
+
+    counts = np.asarray(mesh.GetFaceVertexCountsAttr().Get())
+    fvi = np.asarray(mesh.GetFaceVertexIndicesAttr().Get())
+    of = {"vertex": fvi, "uniform": np.repeat(np.arange(len(counts)), counts), "faceVarying": np.arange(len(fvi))}
+    normals = np.asarray(mesh.GetNormalsAttr().Get())[of[mesh.GetNormalsInterpolation()]]
+    st = UsdGeom.PrimvarsAPI(mesh).GetPrimvar("st")
+    uv = np.asarray(st.ComputeFlattened())[of[st.GetInterpolation()]] if st else None
+    return normals, uv, mesh.GetNormalsInterpolation(), st.GetInterpolation() if st else None, \
+        bool(st and st.IsIndexed())
+
+
+CUBE_V = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+CUBE_F = [(1, 4, 3, 2), (5, 6, 7, 8), (1, 2, 6, 5), (2, 3, 7, 6), (3, 4, 8, 7), (4, 1, 5, 8)]
+FACE_N = [(0, 0, -1), (0, 0, 1), (0, -1, 0), (1, 0, 0), (0, 1, 0), (-1, 0, 0)]
+CORNER_N = [(-1, -1, -1), (1, -1, -1), (1, 1, -1), (-1, 1, -1), (-1, -1, 1), (1, -1, 1), (1, 1, 1), (-1, 1, 1)]
+
+
+def _cube(case: str):
+    """A cube OBJ whose normals / uvs are per face (``flat``), per point with uv seams (``smooth``)
+    or neither (``mixed``), and what each corner's normal and uv are."""
+    normals = FACE_N if case == "flat" else CORNER_N
+    uvs = [(i / 8, (i * 3 % 8) / 8) for i in range(24)]
+    text = CUBE_V + b"".join(b"vn %d %d %d\n" % n for n in normals) + b"".join(b"vt %g %g\n" % t for t in uvs)
+    text += b"usemtl red\n"
+    per_n, per_uv = [], []
+    for k, face in enumerate(CUBE_F):
+        corners = []
+        for j, v in enumerate(face):
+            n = k + 1 if case == "flat" else 2 if (case, k, j) == ("mixed", 0, 0) else v
+            t = {"flat": v, "smooth": (k * 4 + j) % 12 + 1, "mixed": k * 4 + j + 1}[case]
+            corners.append(b"%d/%d/%d" % (v, t, n))
+            per_n.append(normals[n - 1])
+            per_uv.append(uvs[t - 1])
+        text += b"f " + b" ".join(corners) + b"\n"
+    return b"mtllib m.mtl\n" + text, per_n, per_uv
+
+
+@pytest.mark.parametrize("case, want", [
+    ("flat", ("uniform", "vertex", False)),  # face normals: one per face; st one per point
+    ("smooth", ("vertex", "faceVarying", True)),  # vn as v: one per point; st with seams, indexed
+    ("mixed", ("faceVarying", "faceVarying", False)),  # one corner off its point's and face's normal; every st its own
+])
+def test_normals_and_st_are_written_compactly_and_say_the_same(tmp_path, case, want):
+    import numpy as np
+
+    obj, per_n, per_uv = _cube(case)
+    _, meshes = _convert(tmp_path, obj)
+    n, uv, n_how, uv_how, uv_indexed = _per_corner(meshes["mesh"])
+    assert (n_how, uv_how, uv_indexed) == want
+    assert np.array_equal(n, np.asarray(per_n, np.float32)) and np.array_equal(uv, np.asarray(per_uv, np.float32))
+
+
+@pytest.mark.parametrize("obj", corpus_params("**/*.obj"))
+def test_every_corpus_mesh_says_the_reader_s_normals_and_st_exactly(tmp_path, obj):
+    """Compacted or not, each corner's normal and st in the USD are the reader's (-0 written as 0)."""
+    import numpy as np
+    from pxr import Usd, UsdGeom
+
+    from mtlstudio.geometry.obj import parse_obj, smooth_normals
+    from mtlstudio.usd.export import Report
+    from mtlstudio.usd.mesh import mesh_arrays
+
+    out = tmp_path / "a.usdc"
+    convert_one(Task(obj, str(out), "usdc"))  # (ok or not: a corpus file may have errors of its own)
+    with open(obj, "rb") as f:
+        model = parse_obj(f.read())
+    smooth_normals(model)
+    arr = mesh_arrays(model, Report())
+    stage = Usd.Stage.Open(str(out))
+    meshes = [UsdGeom.Mesh(p) for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)]
+    assert len(meshes) == len(arr.groups)
+    for k, mesh in enumerate(meshes):
+        c0, c1 = int(arr.corner_at[arr.starts[k]]), int(arr.corner_at[arr.stops[k]])
+        n, uv, *_ = _per_corner(mesh)
+        assert np.array_equal(n, arr.normals[c0:c1], equal_nan=True) and not np.signbit(n[n == 0]).any()
+        if uv is not None:
+            assert np.array_equal(uv, arr.uvs[c0:c1], equal_nan=True)

@@ -105,9 +105,10 @@ def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None
 def convert_obj(obj_path: str, out_path: str, *, roughness: str | None = None, allow_outside: bool = False,
                 usdz: bool = False, textures: str = "reference", force: bool = True,
                 convention: str = "auto", check: bool = False) -> Report:
-    """An OBJ asset: a Mesh per object / group (its polygons and shared points as in the file, normals
-    and st face-varying), GeomSubsets per material with MaterialBindingAPI, and the materials of
-    its mtllibs (``textures`` as for ``convert_document``).  Raises ``ObjError``."""
+    """An OBJ asset: a Mesh per object (its polygons and shared points as in the file, normals and
+    st in the fewest values: ``mesh.compact``), GeomSubsets per material with MaterialBindingAPI
+    and per ``g`` group, and the materials of its mtllibs (``textures`` as for
+    ``convert_document``).  Raises ``ObjError``."""
     from mtlstudio.geometry.obj import parse_obj, smooth_normals
     from mtlstudio.mtl.library import read_mtllibs
     from mtlstudio.mtl.resolver import FileResolver, read_input

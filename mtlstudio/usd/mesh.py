@@ -1,7 +1,10 @@
 """OBJ geometry as USD meshes: one Mesh per OBJ object (``o``), its faces in file order per material.
 
-The polygons and shared points are the file's (quads stay quads, each vertex once per mesh),
-normals and ``st`` face-varying; a mesh with several materials gets a ``GeomSubset`` per material
+The polygons and shared points are the file's (quads stay quads, each vertex once per mesh).
+Normals and ``st`` are written in the fewest values that say exactly the same (``compact``): one
+per point (``vertex``) where every corner of a point agrees, one per face (``uniform``, normals of
+flat faces), else one per corner (``faceVarying``), ``st`` then indexed (``primvars:st:indices``)
+where that halves it.  A mesh with several materials gets a ``GeomSubset`` per material
 (``materialBind`` family), each bound with ``MaterialBindingAPI``; a mesh whose faces lie in
 several ``g`` groups gets a ``GeomSubset`` per group (``group`` family), named after it.  Faces
 before any ``o`` make one mesh, ``mesh``.  Every mesh's arrays are
@@ -92,6 +95,40 @@ def mesh_arrays(model, report) -> MeshArrays:
                       fvi_all, face_part, face_group, P32, N32, UV32, uv_parts)
 
 
+def compact(corner_values: np.ndarray, fvi: np.ndarray, face: np.ndarray, n_points: int, n_faces: int):
+    """Face-varying values (one per corner) in the fewest values that say exactly the same:
+    ``(values, interpolation)``, ``vertex`` (one per point) where every corner of a point has the
+    same value, ``uniform`` (one per face) where every corner of a face has, whichever is shorter,
+    else the corners' own (``faceVarying``).  Values are compared bit for bit (lossless), after
+    -0 becomes 0 (a computed face normal's zeros carry the cross product's signs)."""
+    corner_values = corner_values + corner_values.dtype.type(0)  # (-0 + 0 = +0; a copy)
+    kinds = []
+    for how, of, n in (("vertex", fvi, n_points), ("uniform", face, n_faces)):
+        values = np.zeros((n, corner_values.shape[1]), corner_values.dtype)
+        values[of] = corner_values  # (one corner's value per point / face: then all are compared with it)
+        if np.array_equal(values[of].view(np.uint32), corner_values.view(np.uint32)):
+            kinds.append((n, how, values))
+    if not kinds:
+        return corner_values, "faceVarying"
+    _, how, values = min(kinds, key=lambda k: k[0])
+    return values, how
+
+
+def indexed(values: np.ndarray):
+    """``(unique values, indices)`` of a face-varying primvar when that is less than half the size
+    (``primvars:st:indices``, as usdzconvert writes ``st``), else ``(values, None)``.  The unique
+    values keep the order of their first use; bit-exact."""
+    key = np.ascontiguousarray(values).view(np.uint64).reshape(-1)  # (two float32 = 8 bytes)
+    uniq, inverse = unique_inverse(key)
+    if not len(values) or 2 * len(uniq) > len(values):
+        return values, None
+    order = np.argsort(inverse, kind="stable")
+    first = order[np.flatnonzero(np.r_[True, inverse[order][1:] != inverse[order][:-1]])]  # (each one's first use)
+    rank = np.empty(len(uniq), np.int32)
+    rank[np.argsort(first, kind="stable")] = np.arange(len(uniq), dtype=np.int32)
+    return np.ascontiguousarray(values[np.sort(first)]), rank[inverse]
+
+
 class _MeshWriter:
     """Authors the meshes of one OBJ under ``/<Asset>/Geom``."""
 
@@ -133,9 +170,15 @@ class _MeshWriter:
         self.attr(mesh, "faceVertexCounts", T.IntArray, counts)
         self.attr(mesh, "faceVertexIndices", T.IntArray, fvi)
         self.attr(mesh, "extent", T.Float3Array, np.stack([P.min(axis=0), P.max(axis=0)]))
-        self.attr(mesh, "normals", T.Normal3fArray, arr.normals[c0:c1], interpolation="faceVarying")
+        face = np.repeat(np.arange(len(counts)), counts)
+        values, how = compact(arr.normals[c0:c1], fvi, face, len(P), len(counts))
+        self.attr(mesh, "normals", T.Normal3fArray, values, interpolation=how)
         if has_uv:
-            self.attr(mesh, "primvars:st", T.TexCoord2fArray, arr.uvs[c0:c1], interpolation="faceVarying")
+            values, how = compact(arr.uvs[c0:c1], fvi, face, len(P), len(counts))
+            values, index = indexed(values) if how == "faceVarying" else (values, None)
+            self.attr(mesh, "primvars:st", T.TexCoord2fArray, values, interpolation=how)
+            if index is not None:
+                self.attr(mesh, "primvars:st:indices", T.IntArray, index)
         names: set = set()  # (the subsets' names, both families)
         self.bind_materials(mesh, M, names)
         self.group_subsets(mesh, arr.face_group[f0:f1], names)
