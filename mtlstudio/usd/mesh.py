@@ -95,23 +95,31 @@ def mesh_arrays(model, report) -> MeshArrays:
                       fvi_all, face_part, face_group, P32, N32, UV32, uv_parts)
 
 
-def compact(corner_values: np.ndarray, fvi: np.ndarray, face: np.ndarray, n_points: int, n_faces: int):
+def compact(corner_values: np.ndarray, fvi: np.ndarray, face_starts: np.ndarray, n_points: int):
     """Face-varying values (one per corner) in the fewest values that say exactly the same:
     ``(values, interpolation)``, ``vertex`` (one per point) where every corner of a point has the
-    same value, ``uniform`` (one per face) where every corner of a face has, whichever is shorter,
-    else the corners' own (``faceVarying``).  Values are compared bit for bit (lossless), after
-    -0 becomes 0 (a computed face normal's zeros carry the cross product's signs)."""
+    same value, ``uniform`` (one per face; ``face_starts``: each face's first corner) where every
+    corner of a face has, whichever is shorter, else the corners' own (``faceVarying``).  Values
+    are compared bit for bit (lossless), after -0 becomes 0 (a computed face normal's zeros carry
+    the cross product's signs).  Column by column: numpy's 1-D gathers are 10x its 2-D ones."""
     corner_values = corner_values + corner_values.dtype.type(0)  # (-0 + 0 = +0; a copy)
-    kinds = []
-    for how, of, n in (("vertex", fvi, n_points), ("uniform", face, n_faces)):
-        values = np.zeros((n, corner_values.shape[1]), corner_values.dtype)
-        values[of] = corner_values  # (one corner's value per point / face: then all are compared with it)
-        if np.array_equal(values[of].view(np.uint32), corner_values.view(np.uint32)):
-            kinds.append((n, how, values))
-    if not kinds:
-        return corner_values, "faceVarying"
-    _, how, values = min(kinds, key=lambda k: k[0])
-    return values, how
+    bits = corner_values.view(np.uint32)
+    cols = [np.ascontiguousarray(bits[:, j]) for j in range(bits.shape[1])]
+    tries = [(n_points, "vertex"), (len(face_starts), "uniform")]
+    for _, how in sorted(tries, key=lambda t: t[0]):  # (the shorter first: if it holds, it is the answer)
+        if how == "vertex":
+            index = fvi.astype(np.intp)
+            values = [np.zeros(n_points, np.uint32) for _ in cols]
+            for v, c in zip(values, cols):
+                v[index] = c  # (one corner's value per point: then every corner is compared with it)
+            if all(np.array_equal(np.take(v, index), c) for v, c in zip(values, cols)):
+                return np.stack(values, axis=1).view(corner_values.dtype), how
+        else:
+            inner = np.ones(len(bits), bool)
+            inner[face_starts] = False  # (corners after their face's first: each must equal the one before)
+            if all(not (inner[1:] & (c[1:] != c[:-1])).any() for c in cols):
+                return np.take(corner_values, face_starts, axis=0), how
+    return corner_values, "faceVarying"
 
 
 def indexed(values: np.ndarray):
@@ -170,11 +178,11 @@ class _MeshWriter:
         self.attr(mesh, "faceVertexCounts", T.IntArray, counts)
         self.attr(mesh, "faceVertexIndices", T.IntArray, fvi)
         self.attr(mesh, "extent", T.Float3Array, np.stack([P.min(axis=0), P.max(axis=0)]))
-        face = np.repeat(np.arange(len(counts)), counts)
-        values, how = compact(arr.normals[c0:c1], fvi, face, len(P), len(counts))
+        face_starts = np.cumsum(counts) - counts
+        values, how = compact(arr.normals[c0:c1], fvi, face_starts, len(P))
         self.attr(mesh, "normals", T.Normal3fArray, values, interpolation=how)
         if has_uv:
-            values, how = compact(arr.uvs[c0:c1], fvi, face, len(P), len(counts))
+            values, how = compact(arr.uvs[c0:c1], fvi, face_starts, len(P))
             values, index = indexed(values) if how == "faceVarying" else (values, None)
             self.attr(mesh, "primvars:st", T.TexCoord2fArray, values, interpolation=how)
             if index is not None:
