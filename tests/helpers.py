@@ -57,3 +57,18 @@ def model_with_library_elsewhere(tmp_path):
                     b"v -1 -1 0\nv 0 -1 0\nv 0 1 0\nv -1 1 0\nv 1 -1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
                     b"usemtl red\nf 1/1 2/2 3/3 4/4\nusemtl blue\nf 2/1 5/2 6/3 3/4\n")
     return obj
+
+
+def per_corner(mesh):
+    """A mesh's normals and st, one per corner (face-vertex), however they are written."""
+    import numpy as np
+    from pxr import UsdGeom
+
+    counts = np.asarray(mesh.GetFaceVertexCountsAttr().Get())
+    fvi = np.asarray(mesh.GetFaceVertexIndicesAttr().Get())
+    of = {"vertex": fvi, "uniform": np.repeat(np.arange(len(counts)), counts), "faceVarying": np.arange(len(fvi))}
+    normals = np.asarray(mesh.GetNormalsAttr().Get())[of[mesh.GetNormalsInterpolation()]]
+    st = UsdGeom.PrimvarsAPI(mesh).GetPrimvar("st")
+    uv = np.asarray(st.ComputeFlattened())[of[st.GetInterpolation()]] if st else None
+    return normals, uv, mesh.GetNormalsInterpolation(), st.GetInterpolation() if st else None, \
+        bool(st and st.IsIndexed())

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import per_corner
 
 from mtlstudio.geometry.model import load_model
 from mtlstudio.geometry.obj import parse_obj, smooth_normals
@@ -95,5 +96,5 @@ def test_every_geometry_reader_gets_the_rule(tmp_path):
     convert_obj(str(path), str(out))
     stage = Usd.Stage.Open(str(out))
     meshes = [UsdGeom.Mesh(p) for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)]
-    got = np.vstack([np.asarray(m.GetNormalsAttr().Get()) for m in meshes])
+    got = np.vstack([per_corner(m)[0] for m in meshes])
     assert len(got) == 12 and np.allclose(got[:8], [0.0, 0.0, 1.0]) and np.allclose(got[8:], [0.0, -1.0, 0.0])

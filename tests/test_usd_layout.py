@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from helpers import corpus_params
+from helpers import corpus_params, per_corner
 
 from mtlstudio.batch.convert import Task, convert_one
 
@@ -78,21 +78,6 @@ def test_the_layout_validates(tmp_path):
     assert validate(str(tmp_path / "a.usda")) == []
 
 
-def _per_corner(mesh):
-    """A mesh's normals and st, one per corner (face-vertex), however they are written."""
-    import numpy as np
-    from pxr import UsdGeom
-
-    counts = np.asarray(mesh.GetFaceVertexCountsAttr().Get())
-    fvi = np.asarray(mesh.GetFaceVertexIndicesAttr().Get())
-    of = {"vertex": fvi, "uniform": np.repeat(np.arange(len(counts)), counts), "faceVarying": np.arange(len(fvi))}
-    normals = np.asarray(mesh.GetNormalsAttr().Get())[of[mesh.GetNormalsInterpolation()]]
-    st = UsdGeom.PrimvarsAPI(mesh).GetPrimvar("st")
-    uv = np.asarray(st.ComputeFlattened())[of[st.GetInterpolation()]] if st else None
-    return normals, uv, mesh.GetNormalsInterpolation(), st.GetInterpolation() if st else None, \
-        bool(st and st.IsIndexed())
-
-
 CUBE_V = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
 CUBE_F = [(1, 4, 3, 2), (5, 6, 7, 8), (1, 2, 6, 5), (2, 3, 7, 6), (3, 4, 8, 7), (4, 1, 5, 8)]
 FACE_N = [(0, 0, -1), (0, 0, 1), (0, -1, 0), (1, 0, 0), (0, 1, 0), (-1, 0, 0)]
@@ -129,7 +114,7 @@ def test_normals_and_st_are_written_compactly_and_say_the_same(tmp_path, case, w
 
     obj, per_n, per_uv = _cube(case)
     _, meshes = _convert(tmp_path, obj)
-    n, uv, n_how, uv_how, uv_indexed = _per_corner(meshes["mesh"])
+    n, uv, n_how, uv_how, uv_indexed = per_corner(meshes["mesh"])
     assert (n_how, uv_how, uv_indexed) == want
     assert np.array_equal(n, np.asarray(per_n, np.float32)) and np.array_equal(uv, np.asarray(per_uv, np.float32))
 
@@ -155,7 +140,7 @@ def test_every_corpus_mesh_says_the_reader_s_normals_and_st_exactly(tmp_path, ob
     assert len(meshes) == len(arr.groups)
     for k, mesh in enumerate(meshes):
         c0, c1 = int(arr.corner_at[arr.starts[k]]), int(arr.corner_at[arr.stops[k]])
-        n, uv, *_ = _per_corner(mesh)
+        n, uv, *_ = per_corner(mesh)
         assert np.array_equal(n, arr.normals[c0:c1], equal_nan=True) and not np.signbit(n[n == 0]).any()
         if uv is not None:
             assert np.array_equal(uv, arr.uvs[c0:c1], equal_nan=True)

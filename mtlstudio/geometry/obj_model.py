@@ -75,7 +75,7 @@ def smooth_normals(model: ObjModel) -> None:
     # overflow in the cross products, and the normals' directions do not change with it
     k = 2.0 ** -int(np.frexp(big)[1]) if big > 1e150 else 1.0
     todo = [part for part in model.parts if part.normals is None]
-    face = np.concatenate([_face_normals(part, k) for part in todo])
+    face = _face_normals(np.concatenate([part.positions for part in todo]), k)  # (one cross product for all)
     group = np.concatenate([np.repeat(_smoothing(part), 3) for part in todo])
     normals = _unit(face)  # flat: the face normal
     if group.any():
@@ -116,9 +116,9 @@ def _smoothing(part: ObjPart) -> np.ndarray:
     return np.zeros(t, np.int64) if part.smoothing is None else np.asarray(part.smoothing, np.int64)
 
 
-def _face_normals(part: ObjPart, k: float) -> np.ndarray:
-    """Each corner's (unnormalised, area-weighted) face normal."""
-    p = part.positions.reshape(-1, 3, 3) * k
+def _face_normals(positions: np.ndarray, k: float) -> np.ndarray:
+    """Each corner's (unnormalised, area-weighted) face normal, for triangles' corners (3 a row)."""
+    p = positions.reshape(-1, 3, 3) * k
     return np.repeat(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), 3, axis=0)
 
 
