@@ -92,17 +92,21 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
     fgrp = state(grp_rows, grp_ids)[face_of_tri]
     fsmooth = np.maximum(state(s_rows, s_ids), 0)[face_of_tri] if any(s_ids) else None
     parts = []
-    for m in dict.fromkeys(fmat.tolist()):
-        sel_t = fmat == m
-        c = corners[tri[sel_t].reshape(-1)]
+    # (1-D gathers, column by column: numpy's are 4-10x faster than its gathers of rows)
+    cv, ct, cn = (np.ascontiguousarray(corners[:, j]) for j in range(3))
+    used = list(dict.fromkeys(fmat.tolist()))  # (the materials, in the order of first use)
+    for m in used:
+        rows = np.flatnonzero(fmat == m) if len(used) > 1 else np.arange(len(fmat))
+        at = np.take(tri, rows, axis=0).reshape(-1)
+        pv, pt, pn = np.take(cv, at), np.take(ct, at), np.take(cn, at)
         uv = None
-        if (c[:, 1] >= 0).any():
-            uv = vt[np.maximum(c[:, 1], 0)]
-            uv[c[:, 1] < 0] = 0.0
-        nrm = vn[c[:, 2]] if len(vn) and (c[:, 2] >= 0).all() else None
-        gids = sorted(set(fgrp[sel_t].tolist()) - {-1})
-        parts.append(ObjPart(mats[m] if m >= 0 else None, v[c[:, 0]], uv, nrm, c[:, 0],
-                             list(dict.fromkeys(groups[g] for g in gids)), fgrp[sel_t], (kk == 1)[sel_t],
-                             None if fsmooth is None else fsmooth[sel_t]))
+        if (pt >= 0).any():
+            uv = np.take(vt, np.maximum(pt, 0), axis=0)
+            uv[pt < 0] = 0.0
+        nrm = np.take(vn, pn, axis=0) if len(vn) and (pn >= 0).all() else None
+        gids = sorted(set(np.take(fgrp, rows).tolist()) - {-1})
+        parts.append(ObjPart(mats[m] if m >= 0 else None, np.take(v, pv, axis=0), uv, nrm, pv,
+                             list(dict.fromkeys(groups[g] for g in gids)), np.take(fgrp, rows), np.take(kk == 1, rows),
+                             None if fsmooth is None else np.take(fsmooth, rows)))
     warnings = [] if parts else [(0, "the OBJ has no faces")]
     return ObjModel(mtllibs, parts, v, warnings, objects, kinds)

@@ -80,7 +80,8 @@ def mesh_arrays(model, report) -> MeshArrays:
     keys, fvi_all = unique_inverse(mesh_of_corner * nv + all_pidx[corners])
     point_at = np.searchsorted(keys, np.arange(len(groups) + 1) * nv)
     fvi_all = (fvi_all - point_at[mesh_of_corner]).astype(np.int32)
-    P, N, UV = model.vertices[keys % nv], all_nrm[corners], all_uv[corners]
+    P = np.take(model.vertices, keys % nv, axis=0)
+    N, UV = np.take(all_nrm, corners, axis=0), np.take(all_uv, corners, axis=0)
     if max(np.abs(P).max(initial=0), np.abs(UV).max(initial=0), np.abs(N).max(initial=0)) > FLT_MAX:
         big = np.abs(P).max(axis=1) > FLT_MAX
         for g in range(len(groups)):  # which meshes, for the report
@@ -127,14 +128,19 @@ def indexed(values: np.ndarray):
     (``primvars:st:indices``, as usdzconvert writes ``st``), else ``(values, None)``.  The unique
     values keep the order of their first use; bit-exact."""
     key = np.ascontiguousarray(values).view(np.uint64).reshape(-1)  # (two float32 = 8 bytes)
-    uniq, inverse = unique_inverse(key)
-    if not len(values) or 2 * len(uniq) > len(values):
+    order = np.argsort(key, kind="stable")
+    ks = np.take(key, order)
+    new = np.ones(len(ks), bool)
+    new[1:] = ks[1:] != ks[:-1]
+    first = order[new]  # (each value's first use: the sort is stable)
+    if not len(values) or 2 * len(first) > len(values):
         return values, None
-    order = np.argsort(inverse, kind="stable")
-    first = order[np.flatnonzero(np.r_[True, inverse[order][1:] != inverse[order][:-1]])]  # (each one's first use)
-    rank = np.empty(len(uniq), np.int32)
-    rank[np.argsort(first, kind="stable")] = np.arange(len(uniq), dtype=np.int32)
-    return np.ascontiguousarray(values[np.sort(first)]), rank[inverse]
+    inverse = np.empty(len(key), np.intp)
+    inverse[order] = np.cumsum(new) - 1
+    rank = np.empty(len(first), np.int32)
+    by_use = np.argsort(first, kind="stable")
+    rank[by_use] = np.arange(len(first), dtype=np.int32)
+    return np.take(values, first[by_use], axis=0), np.take(rank, inverse)
 
 
 class _MeshWriter:
@@ -177,7 +183,8 @@ class _MeshWriter:
         self.attr(mesh, "points", T.Point3fArray, P)
         self.attr(mesh, "faceVertexCounts", T.IntArray, counts)
         self.attr(mesh, "faceVertexIndices", T.IntArray, fvi)
-        self.attr(mesh, "extent", T.Float3Array, np.stack([P.min(axis=0), P.max(axis=0)]))
+        columns = np.ascontiguousarray(P.T)  # (numpy reduces rows of three slowly)
+        self.attr(mesh, "extent", T.Float3Array, np.stack([columns.min(axis=1), columns.max(axis=1)]))
         face_starts = np.cumsum(counts) - counts
         values, how = compact(arr.normals[c0:c1], fvi, face_starts, len(P))
         self.attr(mesh, "normals", T.Normal3fArray, values, interpolation=how)
