@@ -286,3 +286,15 @@ def test_a_large_batch_with_workers_and_a_sheet_ends_cleanly_under_faulthandler(
     assert r.returncode == 0 and "Fatal Python error" not in r.stderr and "Segmentation" not in r.stderr, \
         r.stderr[-3000:]
     assert len(os.listdir(tmp_path / "out" / "big")) == 3000 and (tmp_path / "out" / "big.png").stat().st_size > 0
+
+
+def test_a_contact_sheet_that_cannot_be_written_fails_its_input(tmp_path, capsys):
+    """The tiles are written, the sheet's place is taken by a folder: its input counts as failed."""
+    lib = tmp_path / "lib.mtl"
+    lib.write_text("newmtl a\nKd 1 0 0\nnewmtl b\nKd 0 0 1\n")
+    out = tmp_path / "out"
+    (out / "lib.png").mkdir(parents=True)
+    assert run(str(lib), "-o", str(out), "--size", "16", "--sheet") == 1
+    err = capsys.readouterr().err
+    assert "contact sheet not written" in err and "Traceback" not in err
+    assert sorted(os.listdir(out / "lib")) == ["a.png", "b.png"]
