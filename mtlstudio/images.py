@@ -106,10 +106,20 @@ def write_image(path: str, rgba: np.ndarray) -> None:
     else:
         pixels = rgba if rgba.dtype == np.uint8 else display_pixels(rgba, alpha=fmt != "jpg")
         spec = output_spec(path, w, h, pixels.shape[2], oiio.UINT8)
-    with atomic_output(path) as tmp:
+    _write_pixels(path, None, spec, pixels)
+
+
+def _write_pixels(path: str, suffix: str | None, spec, pixels: np.ndarray) -> None:
+    """Write ``pixels`` by ``spec`` to ``path`` through OpenImageIO, atomically (the temporary
+    named with ``suffix``, default the path's extension); its error message taken (never left
+    pending), as an ``OSError``."""
+    import OpenImageIO as oiio
+
+    with atomic_output(path, suffix=suffix) as tmp:
         out = oiio.ImageOutput.create(tmp)
         if out is None or not out.open(tmp, spec):
-            raise OSError(f"{path}: cannot write: {oiio.geterror()}")
+            why = oiio.geterror() if out is None else out.geterror() or oiio.geterror()
+            raise OSError(f"{path}: cannot write: {why}")
         ok = out.write_image(pixels)
         error = "" if ok else (out.geterror() or oiio.geterror())
         out.close()
@@ -255,15 +265,7 @@ def write_png8(path: str, px: np.ndarray) -> None:
     import OpenImageIO as oiio
 
     h, w, c = px.shape
-    with atomic_output(path, suffix=".png") as tmp:
-        out = oiio.ImageOutput.create(tmp)
-        if out is None or not out.open(tmp, oiio.ImageSpec(w, h, c, oiio.UINT8)):
-            raise OSError(f"{path}: cannot write: {oiio.geterror() if out is None else out.geterror()}")
-        ok = out.write_image(np.ascontiguousarray(px))
-        error = "" if ok else out.geterror()
-        out.close()
-        if not ok:
-            raise OSError(f"{path}: cannot write: {error}")
+    _write_pixels(path, ".png", oiio.ImageSpec(w, h, c, oiio.UINT8), np.ascontiguousarray(px))
 
 
 def convert_to_png(src: str, dst: str) -> None:

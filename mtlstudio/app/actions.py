@@ -39,15 +39,15 @@ class FileActions:
         except (OSError, ValueError) as e:
             self.state.message = f"cannot open {os.path.basename(path)}: {e}"
             return False
-        new.lights, new.ambient, new.settings = self.state.lights, self.state.ambient, self.state.settings
-        self.state = new
+        self._switch_to(new)
         recent.add(path)
-        if self.viewport is not None:
-            self.viewport.invalidate()
         return True
 
     def new_library(self) -> None:
-        new = AppState.open(None)
+        self._switch_to(AppState.open(None))
+
+    def _switch_to(self, new: AppState) -> None:
+        """Show ``new`` in place of the current document, under the same lights and settings."""
         new.lights, new.ambient, new.settings = self.state.lights, self.state.ambient, self.state.settings
         self.state = new
         if self.viewport is not None:

@@ -81,9 +81,12 @@ def _render(args, where, usd, model, scratch, fail, lights, ambient, camera, sca
     from mtlstudio.preview import Camera, Scene, Settings, render_material
 
     try:
-        source, errors = _usd_material(args, where, scratch) if usd else _mtl_material(args, where)
+        source, said = _usd_material(args, where, scratch) if usd else _mtl_material(args, where)
     except (MtlstudioError, OSError) as e:
         return fail(str(e))
+    # an MTL's errors (printed: the rest of the material is used) make the exit 1; a USD file's
+    # notes (textures not read) are warnings
+    errors, notes = ([], said) if usd else (said, [])
     if source is None:
         return 1
     try:
@@ -101,7 +104,7 @@ def _render(args, where, usd, model, scratch, fail, lights, ambient, camera, sca
             from mtlstudio.preview.pipeline import render_surface
 
             image, warnings = render_surface(source, folder, mesh, scene, settings, reference=args.reference)
-            warnings = list(errors) + warnings
+            warnings = notes + warnings
         else:
             from mtlstudio.usd.look import render_surface_of
 
@@ -115,15 +118,11 @@ def _render(args, where, usd, model, scratch, fail, lights, ambient, camera, sca
     name = source.name if usd else source.display_name
     for w in warnings:
         print(f"{where}: warning: material '{display_text(name)}': {w}", file=sys.stderr)
-    errors = [] if usd else errors
     try:
         write_image(args.output, image)
     except OSError as e:
         return fail(str(e))
     return 1 if errors else 0
-
-
-
 
 
 def _mtl_material(args, where):

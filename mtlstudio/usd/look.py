@@ -51,7 +51,6 @@ def usd_surfaces(path: str):
     return out
 
 
-
 def render_surface_of(material, folder: str, mesh, scene, settings, *, reference: bool = False, renderer=None,
                       allow_outside: bool = False, convention: str = "auto"):
     """An MTL material under the UsdPreviewSurface preview: ``(image, warnings)`` (baked textures

@@ -106,21 +106,32 @@ def compact(corner_values: np.ndarray, fvi: np.ndarray, face_starts: np.ndarray,
     corner_values = corner_values + corner_values.dtype.type(0)  # (-0 + 0 = +0; a copy)
     bits = corner_values.view(np.uint32)
     cols = [np.ascontiguousarray(bits[:, j]) for j in range(bits.shape[1])]
-    tries = [(n_points, "vertex"), (len(face_starts), "uniform")]
-    for _, how in sorted(tries, key=lambda t: t[0]):  # (the shorter first: if it holds, it is the answer)
-        if how == "vertex":
-            index = fvi.astype(np.intp)
-            values = [np.zeros(n_points, np.uint32) for _ in cols]
-            for v, c in zip(values, cols):
-                v[index] = c  # (one corner's value per point: then every corner is compared with it)
-            if all(np.array_equal(np.take(v, index), c) for v, c in zip(values, cols)):
-                return np.stack(values, axis=1).view(corner_values.dtype), how
-        else:
-            inner = np.ones(len(bits), bool)
-            inner[face_starts] = False  # (corners after their face's first: each must equal the one before)
-            if all(not (inner[1:] & (c[1:] != c[:-1])).any() for c in cols):
-                return np.take(corner_values, face_starts, axis=0), how
+    # the shorter first: if it holds, it is the answer
+    for how in ("vertex", "uniform") if n_points <= len(face_starts) else ("uniform", "vertex"):
+        values = _per_point(cols, fvi, n_points) if how == "vertex" else _per_face(cols, face_starts)
+        if values is not None:
+            return values.view(corner_values.dtype), how
     return corner_values, "faceVarying"
+
+
+def _per_point(cols: list, fvi: np.ndarray, n_points: int):
+    """The value of each point, (n_points, k) bits, when all its corners agree; else None."""
+    index = fvi.astype(np.intp)
+    values = [np.zeros(n_points, np.uint32) for _ in cols]
+    for v, c in zip(values, cols):
+        v[index] = c  # (one corner's value per point: then every corner is compared with it)
+    if all(np.array_equal(np.take(v, index), c) for v, c in zip(values, cols)):
+        return np.stack(values, axis=1)
+    return None
+
+
+def _per_face(cols: list, face_starts: np.ndarray):
+    """The value of each face, (faces, k) bits, when all its corners agree; else None."""
+    inner = np.ones(len(cols[0]), bool)
+    inner[face_starts] = False  # (corners after their face's first: each must equal the one before)
+    if all(not (inner[1:] & (c[1:] != c[:-1])).any() for c in cols):
+        return np.stack([np.take(c, face_starts) for c in cols], axis=1)
+    return None
 
 
 def indexed(values: np.ndarray):

@@ -33,7 +33,7 @@ _CONTEXTS: dict = {}
 def _context(ours: bool, package: bool):
     """The validation context, made once per process: every validator, or for a file mtlstudio
     just wrote (``ours``) those that look at what it writes (a usdz's package rules only for one)."""
-    key = (ours, package)
+    key = (ours, package and ours)  # (all of them: one context, package or not)
     ctx = _CONTEXTS.get(key)
     if ctx is None:
         from pxr import UsdValidation
