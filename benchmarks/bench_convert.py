@@ -85,7 +85,7 @@ class Blender:
 
 def ours_in_process(obj: str, out: str, fmt: str) -> float:
     t = time.perf_counter()
-    r = convert_one(Task(obj, out, fmt, force=True))
+    r = convert_one(Task.of(obj, out, format=fmt, force=True))
     dt = time.perf_counter() - t
     assert r.ok, r.messages
     return dt

@@ -24,6 +24,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
 from mtlstudio.batch import convert  # noqa: E402
+from mtlstudio.options import ConvertOptions  # noqa: E402
 
 
 def assets(n: int, folder: str) -> list[str]:
@@ -47,7 +48,7 @@ def assets(n: int, folder: str) -> list[str]:
 def run_once(inputs: list[str], address: str, out: str) -> float:
     shutil.rmtree(out, ignore_errors=True)
     os.makedirs(out)
-    tasks, errors, _ = convert.plan(inputs, out, fmt="usdc")
+    tasks, errors, _ = convert.plan(inputs, out, ConvertOptions(format="usdc"))
     assert not errors, errors[:3]
     t = time.perf_counter()
     results = convert.run(tasks, 1, scheduler=address)

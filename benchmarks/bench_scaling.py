@@ -20,7 +20,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
 from mtlstudio.batch import thumbs  # noqa: E402
-from mtlstudio.batch.jobs import Options  # noqa: E402
+from mtlstudio.options import ThumbnailOptions  # noqa: E402
 from mtlstudio.mtl.document import parse  # noqa: E402
 from mtlstudio.usd.export import convert_document  # noqa: E402
 from mtlstudio.usd.importer import usd_to_mtl  # noqa: E402
@@ -36,8 +36,8 @@ def library(n: int, path: str) -> str:
 def time_thumbs(n: int, tmp: str) -> float:
     lib = library(n, os.path.join(tmp, f"lib{n}.mtl"))
     t = time.perf_counter()
-    code = thumbs.run_batch([lib], os.path.join(tmp, f"thumbs{n}"), Options(size=16), 1, out=io.StringIO(),
-                            err=io.StringIO())
+    code = thumbs.run_batch([lib], os.path.join(tmp, f"thumbs{n}"), ThumbnailOptions(size=16), 1,
+                            progress_stream=io.StringIO()).status
     assert code == 0
     return time.perf_counter() - t
 

@@ -27,6 +27,7 @@ sys.path.insert(0, ROOT)
 
 from mtlstudio.batch import jobs as batch_jobs  # noqa: E402
 from mtlstudio.batch import thumbs  # noqa: E402
+from mtlstudio.options import ThumbnailOptions  # noqa: E402
 
 
 def _f3d_engine(size):
@@ -45,7 +46,7 @@ def _f3d_engine(size):
 def bench_models(objs, size, repeat):
     """Median time per model thumbnail, ours and f3d's, measured in alternation (model by model,
     round by round) so that a machine getting faster or slower during the run favours neither."""
-    opts = batch_jobs.Options(size=size)
+    opts = ThumbnailOptions(size=size)
     batch_jobs.worker_init(opts)
     eng = _f3d_engine(size)
     ours = {p: [] for p in objs}
@@ -92,8 +93,8 @@ def bench_batch(objs, size, copies, jobs):
                 shutil.copytree(os.path.dirname(obj), folder)
                 paths.append(os.path.join(folder, os.path.basename(obj)))
         t = time.perf_counter()
-        code = thumbs.run_batch(paths, os.path.join(tmp, "out"), thumbs.Options(size=size), jobs,
-                                out=open(os.devnull, "w"), err=open(os.devnull, "w"))
+        code = thumbs.run_batch(paths, os.path.join(tmp, "out"), ThumbnailOptions(size=size), jobs,
+                                progress_stream=open(os.devnull, "w")).status
         ours = (time.perf_counter() - t) / len(paths)
         assert code == 0 or all(os.path.exists(os.path.join(tmp, "out", os.path.splitext(os.path.basename(p))[0]
                                                             + ".png")) for p in paths[:1]), code
@@ -126,8 +127,8 @@ def bench_materials(n, size, jobs):
             f.write(lib.getvalue())
         try:
             t = time.perf_counter()
-            code = thumbs.run_batch([path], os.path.join(tmp, "out"), thumbs.Options(size=size), jobs,
-                                    out=open(os.devnull, "w"), err=open(os.devnull, "w"))
+            code = thumbs.run_batch([path], os.path.join(tmp, "out"), ThumbnailOptions(size=size), jobs,
+                                    progress_stream=open(os.devnull, "w")).status
             dt = time.perf_counter() - t
             written = len(glob.glob(os.path.join(tmp, "out", "*", "*.png")))
         finally:

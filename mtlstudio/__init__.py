@@ -27,18 +27,21 @@ Diagnostic
     One finding: ``path``, ``line``, ``col``, ``severity``, ``code``, ``message``.
 Color, Opacity, TextureMap
     Statement values.
-MtlstudioError, BatchError, MtlstudioWarning, EditError
+RenderOptions, ThumbnailOptions, ConvertOptions
+    The options of render / thumbnails / to_usd (the commands' flags), checked once; ``options=``.
+MtlstudioError, OptionError, BatchError, MtlstudioWarning, EditError
     What goes wrong, and what is worth knowing.
 """
 
 from mtlstudio.api import (BatchError, Library, MtlstudioError, MtlstudioWarning, check, from_usd, load, render,
                            thumbnails, to_usd)
+from mtlstudio.options import ConvertOptions, OptionError, RenderOptions, ThumbnailOptions
 from mtlstudio.mtl.diagnostics import Diagnostic
 from mtlstudio.mtl.document import Document, EditError, Line, Material, parse
 from mtlstudio.mtl.values import Color, Opacity, TextureMap
 from mtlstudio.version import VERSION
 
-__all__ = ["BatchError", "Color", "Diagnostic", "Document", "EditError", "Library", "Line", "Material",
-           "MtlstudioError", "MtlstudioWarning", "Opacity", "TextureMap", "check", "from_usd", "load", "parse",
-           "render", "thumbnails", "to_usd"]
+__all__ = ["BatchError", "Color", "ConvertOptions", "Diagnostic", "Document", "EditError", "Library", "Line",
+           "Material", "MtlstudioError", "MtlstudioWarning", "Opacity", "OptionError", "RenderOptions", "TextureMap",
+           "ThumbnailOptions", "check", "from_usd", "load", "parse", "render", "thumbnails", "to_usd"]
 __version__ = VERSION

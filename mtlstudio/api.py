@@ -15,30 +15,18 @@ from __future__ import annotations
 
 import os
 import warnings as _warnings
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterator
 
+from mtlstudio.errors import BatchError, MtlstudioError, MtlstudioWarning
 from mtlstudio.fileio import write_atomic
 from mtlstudio.mtl.diagnostics import Diagnostic
 from mtlstudio.mtl.document import Document, Material, display_text, parse
+from mtlstudio.options import ConvertOptions, OptionError, RenderOptions, ThumbnailOptions, signature
+
+__all__ = ["BatchError", "Library", "MtlstudioError", "MtlstudioWarning", "OptionError", "check", "from_usd", "load",
+           "render", "thumbnails", "to_usd", "ConvertOptions", "RenderOptions", "ThumbnailOptions", "find_material"]
 
 PathLike = str | os.PathLike
-
-
-class MtlstudioError(Exception):
-    """An input mtlstudio cannot use; the message says which and why."""
-
-
-class BatchError(MtlstudioError):
-    """Some inputs of a batch failed (``errors="raise"``); ``failures`` holds their messages and
-    ``written`` the paths that were written all the same."""
-
-    def __init__(self, failures: list[str], written: list[str]):
-        super().__init__(f"{len(failures)} input(s) failed:\n" + "\n".join(failures))
-        self.failures, self.written = failures, written
-
-
-class MtlstudioWarning(UserWarning):
-    """Something worth knowing about an input that did not stop the work (a missing texture...)."""
 
 
 def _warn(message: str, depth: int = 0) -> None:
@@ -129,200 +117,146 @@ def load(path: PathLike) -> Library:
 
 
 def check(path: PathLike, *, allow_outside: bool = False) -> list[Diagnostic]:
-    """The diagnostics of an MTL file (its text and its texture look-ups), or of a USD file
-    (usd-core's validators); each with ``path``, ``line``, ``col``, ``severity``, ``code``,
-    ``message``.  Raises ``OSError`` when the file cannot be read."""
-    from dataclasses import replace
+    """What ``mtlstudio check`` says of a file, as ``Diagnostic`` objects (each with ``path``, ``line``,
+    ``col``, ``severity``, ``code``, ``message``): an MTL's text and texture look-ups; an OBJ's
+    geometry, its libraries (their findings name the library's path) and its ``usemtl`` names; a USD
+    file's usd-core validators.  Raises ``OSError`` when the file cannot be read."""
+    from mtlstudio.batch.check import check_path
 
-    path = os.fspath(path)
-    from mtlstudio.batch.convert import is_usd
-
-    if is_usd(path):
-        from mtlstudio.usd.package import validate
-
-        if not os.path.isfile(path):
-            raise FileNotFoundError(path)
-        return [Diagnostic("error", "usd-validation", p, 1, 1, path) for p in validate(path)]
-    from mtlstudio.mtl.check import check_file
-
-    _, diags = check_file(path, allow_outside=allow_outside)
-    return [replace(d, path=path) for d in diags]
+    return check_path(os.fspath(path), allow_outside=allow_outside)
 
 
 def find_material(doc: Document, name: str | None, where: str) -> Material:
     """The named material (the first of the library without a name); ``MtlstudioError`` if none."""
-    if not doc.materials:
-        raise MtlstudioError(f"{where}: the file defines no material")
-    if name is None:
-        return doc.materials[0]
+    from mtlstudio.batch.render import find_material as find
+
+    return find(doc, name, where)
+
+
+def _options(cls, options, kwargs):
+    """The options of one call, checked once (``OptionError`` names the keyword)."""
     try:
-        return doc.material(name)
-    except KeyError:
-        names = ", ".join(m.display_name for m in doc.materials)
-        raise MtlstudioError(f"{where}: no material named '{display_text(name)}' (materials: {names})") from None
+        return cls.build(options, **kwargs)
+    except OptionError as e:  # (raised here: the caller's traceback, not the option model's)
+        raise OptionError(e.name, e.flag, e.problem, e.text) from None
 
 
-def _lights(lights) -> tuple:
-    from mtlstudio.preview.scene import DEFAULT_LIGHTS, Light, parse_light
-
-    out = tuple(lt if isinstance(lt, Light) else parse_light(lt) for lt in (lights or ()))
-    return out or DEFAULT_LIGHTS
-
-
-def render(path: PathLike, material: str | None = None, *, size: int = 512, mesh: str = "sphere",
-           lights: Iterable = (), ambient=None, camera=(0.0, 0.0, 3.0), fov: float = 45.0,
-           scale=(1.0, 1.0, 1.0), shading: str = "phong", model: str = "blinn-phong",
-           energy_normalized: bool = False, msaa: int = 1, filter: str = "trilinear", reference: bool = False,
-           allow_outside: bool = False, convention: str = "auto"):
-    """Render one material of an MTL file (the first without ``material``) with the Blinn-Phong
-    preview, as ``mtlstudio render`` does; ``model="usdpreviewsurface"``: as the exported USD
-    looks (the UsdPreviewSurface preview, through the USD export's mapping).
+def render(path: PathLike, material: str | None = None, *, options: RenderOptions | None = None, **kwargs):
+    """Render one material of an MTL or USD file (the first without ``material``), as ``mtlstudio
+    render`` does: the Blinn-Phong preview for an MTL (``model="usdpreviewsurface"``: as the exported
+    USD looks), the UsdPreviewSurface preview for a USD file.  The keywords are the command's flags
+    (``RenderOptions``: ``size``, ``mesh``, ``lights``, ``ambient``, ``camera``, ``fov``, ``scale``,
+    ``shading``, ``model``, ``msaa``, ``filter``, ``reference``, ``allow_outside``, ``convention``...),
+    or ``options=RenderOptions(...)``; ``output``: also write the image there (.png .exr .jpg .tif).
 
     Returns a float32 (size, size, 4) numpy array: linear, premultiplied RGBA, row 0 at the top.
     ``lights``: ``--light`` specs (``"point:2,2,2:1,1,1"``) or ``Light`` objects (default: the
     studio rig); ``mesh``: sphere, cube, plane or an OBJ path; ``reference``: the float64 renderer
     instead of OpenGL.  Warnings (a missing texture, a clamped value) are ``MtlstudioWarning``
     warnings; errors in the MTL are warnings too, and the readable statements are used.
-    Raises ``MtlstudioError`` (no such material, a bad argument) or ``OSError``.
+    Raises ``OptionError`` (a bad option), ``MtlstudioError`` (no such material...) or ``OSError``.
     """
     import numpy as np
 
-    from mtlstudio.geometry.model import get_mesh
-    from mtlstudio.mtl.check import check_file
-    from mtlstudio.preview.pipeline import render_material
-    from mtlstudio.preview.scene import DEFAULT_AMBIENT, Camera, Scene, Settings, SpecError
+    from mtlstudio.batch.render import render_file
 
+    opts = _options(RenderOptions, options, dict(kwargs, material=material) if material is not None else kwargs)
     path = os.fspath(path)
     where = display_text(path)
-    if not 1 <= size <= 16384:
-        raise MtlstudioError(f"size must be 1..16384, got {size}")
-    try:
-        scene = Scene(_lights(lights), tuple(ambient) if ambient is not None else DEFAULT_AMBIENT,
-                      Camera(tuple(camera), (0.0, 0.0, 0.0), float(fov)))
-    except SpecError as e:
-        raise MtlstudioError(str(e)) from None
-    doc, diags = check_file(path, allow_outside=allow_outside)
-    for d in diags:
-        if d.is_error:
-            _warn(d.format(where))
-    mat = find_material(doc, material, where)
-    settings = Settings(size=size, shading=shading, model=model, msaa=msaa, energy_normalized=energy_normalized,
-                        scale=tuple(scale), filtering=filter)
-    from mtlstudio.usd.look import render_surface_of
+    done = render_file(path, opts)
+    for d in done.errors:
+        _warn(d.format(where))
+    for n in done.warnings:
+        _warn(f"{where}: {n}")
+    image = np.ascontiguousarray(done.image, np.float32)
+    if opts.output is not None:
+        from mtlstudio.images import write_image
 
-    draw = render_surface_of if model == "usdpreviewsurface" else render_material
-    image, notes = draw(mat, os.path.dirname(os.path.abspath(path)), get_mesh(os.fspath(mesh)), scene, settings,
-                        reference=reference, allow_outside=allow_outside, convention=convention)
-    for n in notes:
-        _warn(f"{where}: material '{mat.display_name}': {n}")
-    return np.ascontiguousarray(image, np.float32)
+        write_image(opts.output, image)
+    return image
 
 
-def _batch_report(messages: list[str], failures: list[str], written: list[str], errors: str,
-                  depth: int) -> list[str]:
-    for m in messages:
-        if ": note: " not in m:  # (what customData keeps: the command line lists it)
-            _warn(m, depth)
-    if failures and errors == "raise":
-        raise BatchError(failures, written)
-    for f in failures:
-        _warn(f, depth)
-    return written
+render.__signature__ = signature(RenderOptions, leading=("path", "material"), extra={})
 
 
-def to_usd(inputs, outdir: PathLike, *, format: str = "usda", jobs: int | None = None, force: bool = False,
-           roughness: str | None = None, allow_outside: bool = False, textures: str = "reference",
-           errors: str = "warn", convention: str = "auto", scheduler: str | None = None) -> list[str]:
+def _batch_report(result, errors: str, depth: int):
+    from mtlstudio.mtl.document import display_text as shown
+
+    if errors not in ("warn", "raise"):
+        raise MtlstudioError(f"errors must be 'warn' or 'raise', got {errors!r}")
+    for d in result.warnings:
+        _warn(d.format(shown(d.path)), depth)
+    if result.failures and errors == "raise":
+        raise BatchError(result.failures, result.written)
+    for d in result.failures:
+        _warn(d.format(shown(d.path)), depth)
+    return result
+
+
+def to_usd(inputs, outdir: PathLike, *, options: ConvertOptions | None = None, errors: str = "warn", **kwargs):
     """Convert MTL libraries and OBJ assets (files, folders, globs) to USD, as ``mtlstudio convert``
-    does: ``outdir/<input stem>.<format>`` for each (usda, usdc or usdz).  USD inputs come back as
-    MTL (see ``from_usd``); ``jobs``: processes (default: chosen from the batch).  Returns the paths
-    written; inputs that failed are warnings, or one ``BatchError`` at the end with
-    ``errors="raise"``.  ``textures="copy"`` copies the textures into ``outdir/<stem>_textures/``
-    so that ``outdir`` can be moved on its own (``"reference"``: named where they lie).
-    ``convention``: how the maps are meant, ``"spec"``, ``"blender"`` or ``"auto"`` (the file's
-    header); ``roughness``: the Ns formula (None: beckmann, blender's for a Blender file).
-    ``scheduler``: run on a Dask cluster (``"tcp://host:8786"``, or ``"local:N"`` for N local
-    worker processes; needs ``mtlstudio[distributed]``), as ``--scheduler`` does."""
-    return _to_usd(inputs, outdir, format=format, jobs=jobs, force=force, roughness=roughness,
-                   allow_outside=allow_outside, textures=textures, errors=errors, convention=convention,
-                   scheduler=scheduler)
+    does: ``outdir/<input stem>.<format>`` for each (usda, usdc or usdz); USD inputs come back as
+    MTL (see ``from_usd``).  The keywords are the command's flags (``ConvertOptions``: ``format``,
+    ``jobs``, ``force``, ``roughness``, ``convention``, ``scheduler``, ``allow_outside``,
+    ``textures``), or ``options=ConvertOptions(...)``.
+
+    Returns a ``BatchResult``: the list of paths written, with ``failures``, ``warnings`` and
+    ``notes`` as ``Diagnostic`` objects.  Failures are ``MtlstudioWarning`` warnings, or one
+    ``BatchError`` at the end with ``errors="raise"``.  ``textures="copy"`` copies the textures into
+    ``outdir/<stem>_textures/`` so that ``outdir`` can be moved on its own; ``convention``: how the
+    maps are meant (``"spec"``, ``"blender"`` or ``"auto"``: the file's header); ``roughness``: the
+    Ns formula (None: beckmann, blender's for a Blender file); ``scheduler``: run on a Dask cluster
+    (``"tcp://host:8786"``, or ``"local:N"``; needs ``mtlstudio[distributed]``)."""
+    return _to_usd(inputs, outdir, _options(ConvertOptions, options, kwargs), errors)
 
 
-def _to_usd(inputs, outdir, *, format="usda", jobs=None, force=False, roughness=None, allow_outside=False,
-            textures="reference", errors="warn", convention="auto", scheduler=None) -> list[str]:
-    from mtlstudio.batch import convert
-    from mtlstudio.batch.inputs import expand_inputs
+to_usd.__signature__ = signature(ConvertOptions, leading=("inputs", "outdir"), extra={"errors": "warn"})
 
-    if format not in convert.FORMATS:
-        raise MtlstudioError(f"format must be one of {', '.join(convert.FORMATS)}, got {format!r}")
-    from mtlstudio.mtl.semantics import CONVENTIONS
 
-    if convention not in CONVENTIONS:
-        raise MtlstudioError(f"convention must be one of {', '.join(CONVENTIONS)}, got {convention!r}")
-    if textures not in convert.TEXTURE_MODES:
-        raise MtlstudioError(f"textures must be one of {', '.join(convert.TEXTURE_MODES)}, got {textures!r}")
-    outdir = os.fspath(outdir)
-    files, missing = expand_inputs(_paths(inputs))
-    os.makedirs(outdir, exist_ok=True)
-    tasks, problems, notes = convert.plan(files, outdir, fmt=format, force=force, roughness=roughness,
-                                          allow_outside=allow_outside, textures=textures, convention=convention)
+def _to_usd(inputs, outdir, opts: ConvertOptions, errors: str):
     from mtlstudio.batch.cluster import ClusterError
+    from mtlstudio.batch.convert import convert_batch
 
     try:
-        results = convert.run(tasks, jobs or convert.default_jobs([t.source for t in tasks]), scheduler=scheduler)
+        result = convert_batch(_paths(inputs), os.fspath(outdir), opts)
     except ClusterError as e:
         raise MtlstudioError(str(e)) from None
-    messages = notes + [m for r in results if r.ok for m in r.messages]
-    failures = [f"{display_text(m)}: error: no such file, folder or match" for m in missing] + problems + \
-        [m for r in results if not r.ok for m in r.messages if ": error: " in m]
-    return _batch_report(messages, failures, [r.task.out for r in results if r.ok or r.wrote], errors, 2)
+    return _batch_report(result, errors, 2)
 
 
 def from_usd(inputs, outdir: PathLike, *, roughness: str = "beckmann", force: bool = False, jobs: int | None = None,
-             errors: str = "warn", scheduler: str | None = None) -> list[str]:
+             errors: str = "warn", scheduler: str | None = None):
     """UsdPreviewSurface materials of USD files (usda, usdc, usdz) back to MTL libraries:
-    ``outdir/<input stem>.mtl`` for each.  Returns the MTL paths written."""
-    from mtlstudio.batch.convert import is_usd
+    ``outdir/<input stem>.mtl`` for each.  Returns the MTL paths written (a ``BatchResult``)."""
+    from mtlstudio import kinds
 
     paths = _paths(inputs)
-    not_usd = [p for p in paths if not is_usd(p)]
+    not_usd = [p for p in paths if kinds.kind_of(p) != kinds.USD]
     if not_usd:
         raise MtlstudioError(f"not a USD file: {', '.join(not_usd)} (to_usd converts MTL and OBJ)")
-    return _to_usd(paths, outdir, roughness=roughness, force=force, jobs=jobs, errors=errors, scheduler=scheduler)
+    opts = _options(ConvertOptions, None, dict(roughness=roughness, force=force, jobs=jobs, scheduler=scheduler))
+    return _to_usd(paths, outdir, opts, errors)
 
 
-def thumbnails(inputs, outdir: PathLike, *, size: int = 256, sheet: bool = False, mesh: str = "sphere",
-               format: str = "png", lights: Iterable = (), ambient=None, msaa: int = 1, jobs: int | None = None,
-               allow_outside: bool = False, errors: str = "warn", scheduler: str | None = None,
-               model: str = "blinn-phong") -> list[str]:
+def thumbnails(inputs, outdir: PathLike, *, options: ThumbnailOptions | None = None, errors: str = "warn", **kwargs):
     """Thumbnails as ``mtlstudio thumbs`` makes them: ``outdir/<library>/<material>.<format>`` for
     each material of an MTL, ``outdir/<model>.<format>`` for each OBJ, and with ``sheet`` a contact
-    sheet ``outdir/<library>.<format>``.  Returns the paths written (images, then sheets).
-    ``scheduler``: run on a Dask cluster, as for ``to_usd``."""
+    sheet ``outdir/<library>.<format>``.  The keywords are the command's flags
+    (``ThumbnailOptions``: ``size``, ``mesh``, ``jobs``, ``sheet``, ``format``, ``lights``,
+    ``ambient``, ``msaa``, ``allow_outside``, ``model``, ``scheduler``), or ``options=``.
+    Returns a ``BatchResult``: the paths written (images, then sheets) with the findings."""
+    from mtlstudio.batch.cluster import ClusterError, scheduler_address
+    from mtlstudio.batch.thumbs import run_batch
+
+    opts = _options(ThumbnailOptions, options, kwargs)
     import io
 
-    from mtlstudio.batch.jobs import Options
-    from mtlstudio.batch.thumbs import FORMATS, run_batch
-    from mtlstudio.preview.scene import DEFAULT_AMBIENT
-
-    if format not in FORMATS:
-        raise MtlstudioError(f"format must be one of {', '.join(FORMATS)}, got {format!r}")
-    if not 8 <= size <= 8192:
-        raise MtlstudioError(f"size must be 8..8192, got {size}")
-    user_lights = tuple(lights or ())
-    opts = Options(size=size, mesh=mesh if mesh in ("sphere", "cube", "plane") else os.path.abspath(mesh),
-                   fmt=format, sheet=sheet, lights=_lights(user_lights) if user_lights else (),
-                   ambient=tuple(ambient) if ambient is not None else DEFAULT_AMBIENT, msaa=msaa,
-                   allow_outside=allow_outside, model=model)
-    written: list[str] = []
-    err = io.StringIO()
-    from mtlstudio.batch.cluster import ClusterError
-
     try:
-        run_batch(_paths(inputs), os.fspath(outdir), opts, jobs, out=io.StringIO(), err=err, written=written,
-                  scheduler=scheduler)
+        result = run_batch(_paths(inputs), os.fspath(outdir), opts, opts.jobs,
+                           scheduler=scheduler_address(opts.scheduler), progress_stream=io.StringIO())
     except ClusterError as e:
         raise MtlstudioError(str(e)) from None
-    lines = [ln for ln in err.getvalue().splitlines() if ln.strip()]
-    failures = [ln for ln in lines if ": error: " in ln]
-    return _batch_report([ln for ln in lines if ln not in failures], failures, written, errors, 1)
+    return _batch_report(result, errors, 1)
+
+
+thumbnails.__signature__ = signature(ThumbnailOptions, leading=("inputs", "outdir"), extra={"errors": "warn"})

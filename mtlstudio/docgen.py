@@ -2,7 +2,8 @@
 
 ``python -m mtlstudio.docgen`` rewrites ``docs/statements.md`` (from
 ``statements.STATEMENTS`` and ``TEXTURE_OPTIONS``) and
-``docs/diagnostics.md`` (from ``diagnostics.CODES``).  A test fails when the
+``docs/diagnostics.md`` (from ``diagnostics.CODES``) and the tables of options in ``docs/cli.md``
+(from ``mtlstudio.options``).  A test fails when the
 committed pages differ from what this writes.
 """
 
@@ -10,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import sys
 
 from mtlstudio.mtl import diagnostics as dg
@@ -126,14 +128,29 @@ def usd_mapping_md() -> str:
     return "\n".join(out) + "\n"
 
 
-PAGES = {"statements.md": statements_md, "diagnostics.md": diagnostics_md, "usd-mapping.md": usd_mapping_md}
+_BLOCK = re.compile(r"(<!-- options: (\w+) -->\n)(.*?)(<!-- /options -->)", re.S)
+
+
+def cli_md() -> str:
+    """docs/cli.md with each command's table of options made anew from ``mtlstudio.options`` (the
+    prose around the tables is written by hand; the tables sit between ``<!-- options: NAME -->``
+    and ``<!-- /options -->``)."""
+    from mtlstudio.options import COMMAND_OPTIONS, table
+
+    with open(os.path.join(DOCS, "cli.md"), encoding="utf-8") as f:
+        text = f.read()
+    return _BLOCK.sub(lambda m: m.group(1) + table(COMMAND_OPTIONS[m.group(2)]) + "\n" + m.group(4), text)
+
+
+PAGES = {"cli.md": cli_md, "statements.md": statements_md, "diagnostics.md": diagnostics_md, "usd-mapping.md": usd_mapping_md}
 
 
 def main(argv=None) -> int:
     os.makedirs(DOCS, exist_ok=True)
     for name, fn in PAGES.items():
+        text = fn()  # (before the file is opened for writing: cli.md's is made from the page itself)
         with open(os.path.join(DOCS, name), "w", encoding="utf-8") as f:
-            f.write(fn())
+            f.write(text)
         print(f"wrote docs/{name}")
     return 0
 

@@ -33,7 +33,7 @@ def corpus_file(relpath: str) -> str:
     return path
 
 
-def dying_worker(opts, jobs, counter, chunk, queue):
+def dying_worker(opts, workers, jobs, counter, chunk, queue):
     """A thumbnail worker process that takes one job and dies without a word (a driver crash),
     leaving the file named by $MTLSTUDIO_TEST_DIED behind to say it has taken its job."""
     with counter.get_lock():

@@ -107,7 +107,10 @@ def test_a_bad_input_is_a_warning_or_one_batch_error(workdir):
     assert written == [os.path.join("o1", "bad.usda"), os.path.join("o1", "studio.usda")]
     with pytest.raises(mtlstudio.BatchError) as e:
         mtlstudio.to_usd(["nope.mtl", "samples/studio.mtl"], "o2", errors="raise")
-    assert e.value.written == [os.path.join("o2", "studio.usda")] and "nope.mtl" in e.value.failures[0]
+    assert e.value.written == [os.path.join("o2", "studio.usda")]
+    (failure,) = e.value.failures
+    assert isinstance(failure, mtlstudio.Diagnostic)
+    assert (failure.path, failure.severity, failure.message) == ("nope.mtl", "error", "no such file, folder or match")
 
 
 def test_import_mtlstudio_stays_light():

@@ -66,7 +66,7 @@ def test_auto_reads_the_header(header, blender):
 
 def _usd(src, out, conv="auto"):
     os.makedirs(os.path.dirname(out), exist_ok=True)
-    r = convert_one(Task(src, out, "usda", None, False, "reference", True, conv))
+    r = convert_one(Task.of(src, out, force=True, convention=conv))
     assert r.ok, r.messages
     from pxr import Usd, UsdShade
 
@@ -124,7 +124,7 @@ def test_the_way_back_keeps_the_statements_and_the_convention(blender_file, tmp_
     usd = str(tmp_path / "out" / "scene.usda")
     _usd(blender_file, usd)
     mtl = str(tmp_path / "out" / "back.mtl")
-    assert convert_one(Task(usd, mtl, "mtl")).ok
+    assert convert_one(Task.of(usd, mtl)).ok
     with open(mtl, "rb") as f:
         doc = parse(f.read())
     assert convention(doc) == "blender"  # the header says so: converted again, it reads the same

@@ -38,6 +38,8 @@ TEXT_CASES = {
 FILE_CASES = ("texture-missing", "texture-outside", "texture-not-file", "texture-case")
 #: codes about an OBJ (check model.obj): test_check_of_an_obj_checks_its_libraries_and_usemtl_names
 OBJ_CASES = ("obj-error", "mtllib-unread", "usemtl-unknown")
+#: codes about a file's kind: tests/test_kinds.py
+KIND_CASES = ("wrong-kind",)
 
 
 def codes_of(data: bytes):
@@ -45,7 +47,7 @@ def codes_of(data: bytes):
 
 
 def test_every_code_has_a_case():
-    assert set(TEXT_CASES) | set(FILE_CASES) | set(OBJ_CASES) == set(dg.CODES)
+    assert set(TEXT_CASES) | set(FILE_CASES) | set(OBJ_CASES) | set(KIND_CASES) == set(dg.CODES)
 
 
 @pytest.mark.parametrize("code", sorted(TEXT_CASES))

@@ -92,6 +92,9 @@ def test_levels_reach_gl():
             w, h = max(1, 48 >> lod), max(1, 32 >> lod)
             fbo = ctx.simple_framebuffer((w, h))
             fbo.use()
+            # (the shared renderer's state from an earlier test must not decide what is drawn here)
+            ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND | moderngl.CULL_FACE)
+            ctx.scissor = None
             tex.use(0)
             prog["t"], prog["lod"] = 0, lod
             vao.render(vertices=3)

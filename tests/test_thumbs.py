@@ -174,7 +174,9 @@ def test_a_worker_that_dies_fails_only_its_jobs(tmp_path, monkeypatch):
 
     from helpers import dying_worker
 
-    opts = thumbs.Options(size=16)
+    from mtlstudio.options import ThumbnailOptions
+
+    opts = ThumbnailOptions(size=16)
     jobs, problems, _, _ = thumbs.plan([STUDIO], str(tmp_path), opts)
     assert not problems
     died = tmp_path / "died"
@@ -188,9 +190,8 @@ def test_a_worker_that_dies_fails_only_its_jobs(tmp_path, monkeypatch):
         return real(job)
 
     monkeypatch.setattr(thumbs, "run_job", waiting)
-    opts.workers = 2
-    thumbs.worker_init(opts)
-    results = thumbs.run_jobs(jobs, opts, thumbs.Progress(len(jobs), io.StringIO()), worker=dying_worker)
+    thumbs.worker_init(opts, 2)
+    results = thumbs.run_jobs(jobs, opts, thumbs.Progress(len(jobs), io.StringIO()), workers=2, worker=dying_worker)
     failed = [r for r in results if not r.ok]
     assert len(failed) == 1 and failed[0].error == "its worker process stopped unexpectedly"
     assert sum(r.ok for r in results) == len(jobs) - 1
@@ -206,7 +207,8 @@ def test_batch_leaves_the_switch_interval_as_it_was(tmp_path):
 
 def test_the_default_jobs_follow_the_batch():
     from mtlstudio.batch import inputs
-    from mtlstudio.batch.jobs import Job, Options
+    from mtlstudio.batch.jobs import Job
+    from mtlstudio.options import ThumbnailOptions as Options
 
     small = [Job("material", STUDIO, "x.png", i) for i in range(12)]
     large = [Job("material", STUDIO, "x.png", i) for i in range(600)]
@@ -222,7 +224,7 @@ def test_more_jobs_than_images_start_no_idle_worker(tmp_path, monkeypatch):
     real = thumbs.run_jobs
 
     def spy(jobs, opts, progress, **kw):
-        started.append(opts.workers)
+        started.append(kw["workers"])
         return real(jobs, opts, progress, **kw)
 
     monkeypatch.setattr(thumbs, "run_jobs", spy)

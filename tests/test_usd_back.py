@@ -86,10 +86,10 @@ def back(src: str, tmp, fmt: str) -> str:
     usd = os.path.join(tmp, fmt, os.path.splitext(os.path.basename(src))[0] + "." + fmt)
     os.makedirs(os.path.dirname(usd), exist_ok=True)
     os.makedirs(os.path.join(tmp, fmt + "-back"), exist_ok=True)
-    r = convert_one(Task(src, usd, fmt, "beckmann", False, "reference", True))
+    r = convert_one(Task.of(src, usd, format=fmt, roughness="beckmann", force=True))
     assert r.ok or r.wrote, r.messages
     mtl = os.path.join(tmp, fmt + "-back", os.path.splitext(os.path.basename(src))[0] + ".mtl")
-    r = convert_one(Task(usd, mtl, "mtl", "beckmann", False, "reference", True))
+    r = convert_one(Task.of(usd, mtl, roughness="beckmann", force=True))
     assert r.ok, r.messages
     return mtl
 
@@ -121,7 +121,7 @@ def test_a_texture_changed_in_usd_wins_over_the_statement_kept(tmp_path):
     points the texture elsewhere, the MTL follows USD."""
     src = _library(str(tmp_path / "in"))
     usd = str(tmp_path / "q.usda")
-    assert convert_one(Task(src, usd, "usda", "beckmann", False, "reference", True)).ok is not None
+    assert convert_one(Task.of(src, usd, roughness="beckmann", force=True)).ok is not None
     with open(usd, encoding="utf-8") as f:
         text = f.read()
     assert "@../in/colour.png@" in text or "@in/colour.png@" in text
@@ -131,7 +131,7 @@ def test_a_texture_changed_in_usd_wins_over_the_statement_kept(tmp_path):
         f.write(text)
     (tmp_path / "back").mkdir()
     mtl = str(tmp_path / "back" / "q.mtl")
-    assert convert_one(Task(usd, mtl, "mtl", "beckmann", False, "reference", True)).ok
+    assert convert_one(Task.of(usd, mtl, roughness="beckmann", force=True)).ok
     got = statements(mtl)
     assert got[("options", "map_Kd")][0] == _digest(tmp_path / "other.png")
 

@@ -33,7 +33,7 @@ def _convert(tmp_path, obj: bytes):
     (tmp_path / "m.mtl").write_bytes(MTL)
     (tmp_path / "a.obj").write_bytes(obj)
     out = tmp_path / "a.usda"
-    r = convert_one(Task(str(tmp_path / "a.obj"), str(out), "usda"))
+    r = convert_one(Task.of(str(tmp_path / "a.obj"), str(out)))
     assert r.ok, r.messages
     stage = Usd.Stage.Open(str(out))
     meshes = {p.GetName(): UsdGeom.Mesh(p) for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)}
@@ -130,7 +130,7 @@ def test_every_corpus_mesh_says_the_reader_s_normals_and_st_exactly(tmp_path, ob
     from mtlstudio.usd.mesh import mesh_arrays
 
     out = tmp_path / "a.usdc"
-    convert_one(Task(obj, str(out), "usdc"))  # (ok or not: a corpus file may have errors of its own)
+    convert_one(Task.of(obj, str(out), format="usdc"))  # (ok or not: a corpus file may have errors of its own)
     with open(obj, "rb") as f:
         model = parse_obj(f.read())
     smooth_normals(model)

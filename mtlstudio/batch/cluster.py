@@ -12,8 +12,9 @@ from __future__ import annotations
 import contextlib
 import os
 
-INSTALL_HINT = 'pip install "mtlstudio[distributed]"'
-ENVIRONMENT = "MTLSTUDIO_SCHEDULER"
+from mtlstudio.options import DISTRIBUTED_HINT as INSTALL_HINT
+from mtlstudio.options import SCHEDULER_ENV as ENVIRONMENT
+
 #: how often a task whose worker raised runs again (a worker that dies is Dask's own business:
 #: its tasks are run elsewhere, up to distributed.scheduler.allowed-failures times)
 RETRIES = 2
@@ -25,15 +26,6 @@ def _connect_timeout() -> str:
         return f"{max(0.1, float(os.environ.get('MTLSTUDIO_SCHEDULER_TIMEOUT', '20')))}s"
     except ValueError:
         return "20s"
-
-
-def add_option(parser) -> None:
-    """``--scheduler``, shared by convert and thumbs."""
-    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                        help="run the batch on a Dask cluster: a scheduler's address (tcp://host:8786) or "
-                             f"local:N for a local cluster of N worker processes (default: ${ENVIRONMENT}, else "
-                             f"local processes; needs {INSTALL_HINT}); inputs and outputs must be on a file "
-                             "system every worker shares")
 
 
 class ClusterError(Exception):

@@ -10,57 +10,62 @@ its own task.  The command line (``cli/convert.py``) and the Python API (``mtlst
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
+from mtlstudio import kinds
 from mtlstudio.fileio import next_free, remove_leftovers, safe_name
-from mtlstudio.mtl.document import display_text
+from mtlstudio.mtl import diagnostics as dg
+from mtlstudio.mtl.diagnostics import Diagnostic
+from mtlstudio.options import TEXTURE_MODES, USD_FORMATS, ConvertOptions
 
-USD_EXTENSIONS = (".usd", ".usda", ".usdc", ".usdz")
-FORMATS = ("usda", "usdc", "usdz")
-TEXTURE_MODES = ("reference", "copy")
+FORMATS = USD_FORMATS
+__all__ = ["FORMATS", "TEXTURE_MODES", "Result", "Task", "convert_one", "default_jobs", "plan", "run"]
 
 
 @dataclass(frozen=True)
 class Task:
     source: str
     out: str
-    fmt: str = "usda"
-    roughness: str | None = None  # None: beckmann (blender's formula for a Blender file)
-    allow_outside: bool = False
-    textures: str = "reference"
-    force: bool = False
-    convention: str = "auto"  # how the maps are meant: auto, spec, blender
+    kind: str  # the input's kind (kinds.MTL, OBJ or USD)
+    opts: ConvertOptions = ConvertOptions()
+
+    @classmethod
+    def of(cls, source: str, out: str, **options) -> "Task":
+        """A task for one input, its kind found from the file, with these ``ConvertOptions``."""
+        return cls(source, out, kinds.accepted("convert", source)[0], ConvertOptions(**options))
 
 
 @dataclass
 class Result:
     task: Task
     ok: bool
-    messages: list = field(default_factory=list)  # "path: warning: ..." / "path: error: ..." lines
+    messages: list = field(default_factory=list)  # Diagnostics: errors, warnings, notes
     wrote: bool = False  # the output was written although the input had errors (ok is False)
 
 
-def is_usd(path: str) -> bool:
-    return path.lower().endswith(USD_EXTENSIONS)
+def plan(files: list[str], outdir: str, opts: ConvertOptions = ConvertOptions()) -> tuple[list[Task], list, list]:
+    """``(tasks, errors, notes)``: a task per input (``errors`` and ``notes`` are ``Diagnostic`` objects);
+    an existing output without ``force`` is an error, and so is an input of a kind convert does not
+    take."""
+    from mtlstudio.mtl.document import display_text
 
-
-def plan(files: list[str], outdir: str, *, fmt: str = "usda", force: bool = False, roughness: str | None = None,
-         allow_outside: bool = False, textures: str = "reference",
-         convention: str = "auto") -> tuple[list[Task], list[str], list[str]]:
-    """``(tasks, errors, notes)``: a task per input; an existing output without ``force`` is an error."""
     tasks, errors, notes, taken = [], [], [], {}
     for f in files:
+        kind, why_not = kinds.accepted("convert", f)
+        if why_not:
+            errors.append(Diagnostic(dg.ERROR, "wrong-kind", why_not, 0, 0, f))
+            continue
         base = safe_name(os.path.splitext(os.path.basename(f))[0])
         name = next_free(base, taken)
         if name != base:
-            notes.append(f"{display_text(f)}: written as '{name}' ('{base}' is taken by "
-                         f"{display_text(taken[base.lower()])})")
+            notes.append(dg.about_file(dg.WARNING, f"written as '{name}' ('{base}' is taken by "
+                                                   f"{display_text(taken[base.lower()])})", f))
         taken[name.lower()] = f
-        out = os.path.join(outdir, f"{name}.{'mtl' if is_usd(f) else fmt}")  # USD comes back as MTL
-        if os.path.exists(out) and not force:
-            errors.append(f"{display_text(out)}: error: exists (use --force to overwrite)")
+        out = os.path.join(outdir, f"{name}.{'mtl' if kind == kinds.USD else opts.format}")  # USD comes back as MTL
+        if os.path.exists(out) and not opts.force:
+            errors.append(dg.about_file(dg.ERROR, "exists (use --force to overwrite)", out))
             continue
-        tasks.append(Task(f, out, fmt, roughness, allow_outside, textures, force, convention))
+        tasks.append(Task(f, out, kind, opts))
     return tasks, errors, notes
 
 
@@ -73,13 +78,12 @@ def _message(e: Exception) -> str:
 def _from_usd(task: Task) -> Result:
     from mtlstudio.usd.importer import usd_to_mtl
 
-    where = display_text(task.source)
     try:
-        warnings = usd_to_mtl(task.source, task.out, roughness=task.roughness or "beckmann",
-                              allow_outside=task.allow_outside)
+        warnings = usd_to_mtl(task.source, task.out, roughness=task.opts.roughness or "beckmann",
+                              allow_outside=task.opts.allow_outside)
     except Exception as e:  # a file USD cannot open
-        return Result(task, False, [f"{where}: error: {_message(e)}"])
-    return Result(task, True, [f"{where}: warning: {w}" for w in warnings])
+        return Result(task, False, [dg.about_file(dg.ERROR, _message(e), task.source)])
+    return Result(task, True, [dg.about_file(dg.WARNING, w, task.source) for w in warnings])
 
 
 def _writer(task: Task):
@@ -90,46 +94,47 @@ def _writer(task: Task):
     from mtlstudio.mtl.resolver import FileResolver
     from mtlstudio.usd.export import convert_document, convert_obj
 
-    path, usdz = task.source, task.fmt == "usdz"
+    path, o = task.source, task.opts
+    usdz = o.format == "usdz"
     # validated as written, in memory; a usdz once packaged (its package rules)
     check = not usdz
-    if path.lower().endswith(".obj"):
-        return (lambda target: convert_obj(path, target, roughness=task.roughness, allow_outside=task.allow_outside,
-                                           usdz=usdz, textures=task.textures, force=task.force,
-                                           convention=task.convention, check=check)), [], None
-    where = display_text(path)
+    if task.kind == kinds.OBJ:
+        return (lambda target: convert_obj(path, target, roughness=o.roughness, allow_outside=o.allow_outside,
+                                           usdz=usdz, textures=o.textures, force=o.force,
+                                           convention=o.convention, check=check)), [], None
     try:
-        doc, diags = check_file(path, allow_outside=task.allow_outside)
+        doc, diags = check_file(path, allow_outside=o.allow_outside)
     except OSError as e:
-        return None, [], Result(task, False, [f"{where}:1:1: error: cannot read the file: {e.strerror or e}"])
-    errors = [d.format(where) for d in diags if d.is_error]
+        return None, [], Result(task, False, [Diagnostic(dg.ERROR, "", f"cannot read the file: {e.strerror or e}",
+                                                         1, 1, path)])
+    errors = [replace(d, path=path) for d in diags if d.is_error]
     if doc.binary_at is not None:
         return None, [], Result(task, False, errors)
     if not doc.materials:
-        return None, [], Result(task, False, errors + [f"{where}: error: the file defines no material"])
-    resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=task.allow_outside)
-    return (lambda target: convert_document(doc, path, target, resolver=resolver, roughness=task.roughness,
-                                            usdz=usdz, textures=task.textures, force=task.force,
-                                            convention=task.convention, check=check)), errors, None
+        return None, [], Result(task, False, errors + [dg.about_file(dg.ERROR, "the file defines no material", path)])
+    resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=o.allow_outside)
+    return (lambda target: convert_document(doc, path, target, resolver=resolver, roughness=o.roughness,
+                                            usdz=usdz, textures=o.textures, force=o.force,
+                                            convention=o.convention, check=check)), errors, None
 
 
 def convert_one(task: Task) -> Result:
     """Convert one input (here or in a worker process)."""
-    if is_usd(task.source):
+    if task.kind == kinds.USD:
         return _from_usd(task)
     from mtlstudio.usd.package import package_usdz, validate
 
-    if task.source.lower().endswith(".obj"):
+    if task.kind == kinds.OBJ:
         from mtlstudio.geometry.obj_model import ObjError  # (numpy: not for a library alone)
     else:
         ObjError = ()  # noqa: N806 - an except clause that catches nothing
 
-    where = display_text(task.source)
+    src = task.source
     write, errors, failed = _writer(task)
     if failed is not None:
         return failed
     try:
-        if task.fmt == "usdz":
+        if task.opts.format == "usdz":
             import tempfile
 
             with tempfile.TemporaryDirectory(prefix=_scratch_prefix(task.out),
@@ -141,18 +146,18 @@ def convert_one(task: Task) -> Result:
             report = write(task.out)
         problems = report.problems if report.problems is not None else validate(task.out, ours=True)
     except ObjError as e:
-        return Result(task, False, [f"{where}:{e.line}:{e.col}: error: {e.message}"])
+        return Result(task, False, [Diagnostic(dg.ERROR, "", e.message, e.line, e.col, src)])
     except OSError as e:
-        return Result(task, False, [f"{where}: error: {e}"])
+        return Result(task, False, [dg.about_file(dg.ERROR, str(e), src)])
     except Exception as e:  # USD raises Tf errors of many kinds
-        return Result(task, False, [f"{where}: error: {_message(e)}"])
-    msgs = [f"{where}: warning: {w}" for w in report.warnings]
+        return Result(task, False, [dg.about_file(dg.ERROR, _message(e), src)])
+    msgs = [dg.about_file(dg.WARNING, w, src) for w in report.warnings]
     kept = {k: v for k, v in report.kept.items() if v}
     if kept:
-        msgs.append(f"{where}: note: kept in customData (UsdPreviewSurface has no input for them): " + "; ".join(
-            f"{m}: {', '.join(v)}" for m, v in kept.items()))
+        msgs.append(dg.about_file(dg.NOTE, "kept in customData (UsdPreviewSurface has no input for them): " + "; ".join(
+            f"{m}: {', '.join(v)}" for m, v in kept.items()), src))
     if problems:
-        return Result(task, False, msgs + [f"{display_text(task.out)}: error: {p} [usd-validation]" for p in problems])
+        return Result(task, False, msgs + [dg.about_file(dg.ERROR, p, task.out, "usd-validation") for p in problems])
     if errors:  # written, from the statements that could be read; the input still counts as failed
         return Result(task, False, errors + msgs, wrote=True)
     return Result(task, True, msgs)
@@ -185,7 +190,7 @@ def run(tasks: list[Task], jobs: int = 1, progress=None, *, scheduler: str | Non
 
 
 def _failed(task: Task, message: str) -> Result:
-    return Result(task, False, [f"{display_text(task.source)}: error: {message}"])
+    return Result(task, False, [dg.about_file(dg.ERROR, message, task.source)])
 
 
 def _run_on_cluster(tasks: list[Task], scheduler: str, progress) -> list[Result]:
@@ -216,3 +221,38 @@ def _run(tasks: list[Task], jobs: int, progress) -> list[Result]:
         if progress is not None:
             progress.step(os.path.basename(t.out))
     return results
+
+
+def convert_batch(inputs: list[str], outdir: str, opts: ConvertOptions, *, report=None,
+                  progress=None):
+    """Every input (files, folders, globs) converted into ``outdir``: what ``mtlstudio convert``
+    and ``mtlstudio.to_usd`` do.  Returns a ``BatchResult`` (the paths written, with every finding;
+    ``report`` also gets each as it comes); ``progress``: a stream for the progress bar.  Raises
+    ``ClusterError`` when ``opts.scheduler`` names a cluster that cannot run it."""
+    from mtlstudio.batch.cluster import scheduler_address
+    from mtlstudio.batch.inputs import Progress, expand_inputs
+    from mtlstudio.batch.report import BatchResult, Report
+
+    report = report if report is not None else Report()
+    files, missing = expand_inputs(inputs)
+    for m in missing:
+        report.error(m, "no such file, folder or match")
+    os.makedirs(outdir, exist_ok=True)
+    tasks, errors, notes = plan(files, outdir, opts)
+    for d in errors + notes:
+        report.add(d)
+    bar = Progress(len(tasks), progress) if progress is not None else None
+    jobs = opts.jobs or default_jobs([t.source for t in tasks])
+    try:
+        results = run(tasks, jobs, bar, scheduler=scheduler_address(opts.scheduler))
+    finally:
+        if bar is not None:
+            bar.close()
+    written, failed = [], len(missing) + len(errors)
+    for res in results:
+        for m in res.messages:
+            report.add(m)
+        if res.ok or res.wrote:  # (a library with errors is written from what could be read, and fails)
+            written.append(res.task.out)
+        failed += not res.ok
+    return BatchResult(written, report.items, failed)

@@ -6,14 +6,17 @@ import glob
 import os
 import sys
 
+from mtlstudio.kinds import FOLDER_KINDS, suffix_kind
 
-def expand_inputs(inputs: list[str]) -> tuple[list[str], list[str]]:
-    """Files from files, folders (recursively: *.mtl, *.obj) and globs; and inputs that matched nothing."""
+
+def expand_inputs(inputs: list[str], folder_kinds: tuple[str, ...] = FOLDER_KINDS) -> tuple[list[str], list[str]]:
+    """Files from files, folders (recursively: the files whose suffix names one of ``folder_kinds``)
+    and globs; and inputs that matched nothing."""
     files, missing = [], []
     for item in inputs:
         if os.path.isdir(item):
             found = sorted(p for p in glob.glob(os.path.join(item, "**", "*"), recursive=True)
-                           if p.lower().endswith((".mtl", ".obj")) and os.path.isfile(p))
+                           if suffix_kind(p) in folder_kinds and os.path.isfile(p))
         elif any(c in item for c in "*?["):
             found = sorted(p for p in glob.glob(item, recursive=True) if os.path.isfile(p))
         else:

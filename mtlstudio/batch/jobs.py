@@ -1,7 +1,7 @@
 """The worker side of a thumbnail batch: one job (a material or a model) to one image.
 
 Each worker process keeps one GL context, its program cache and its texture cache for the whole
-batch (``STATE``).
+batch (its ``Worker``, made by ``worker_init``).
 """
 
 from __future__ import annotations
@@ -16,24 +16,11 @@ import numpy as np
 from mtlstudio.geometry.meshes import thumbnail_sphere
 from mtlstudio.mtl.document import display_text
 from mtlstudio.mtl.resolver import read_input
+from mtlstudio.options import ThumbnailOptions
 
 
 #: the camera of model thumbnails: a three-quarter view from above, distance 3 (frames the unit sphere)
 MODEL_CAMERA = tuple(3.0 * c / np.linalg.norm((1.6, 1.1, 2.2)) for c in (1.6, 1.1, 2.2))
-
-
-@dataclass
-class Options:
-    size: int = 256
-    mesh: str = "sphere"
-    fmt: str = "png"
-    sheet: bool = False
-    lights: tuple = ()
-    ambient: tuple = (0.1, 0.1, 0.1)
-    msaa: int = 1
-    allow_outside: bool = False
-    workers: int = 1
-    model: str = "blinn-phong"  # or "usdpreviewsurface": material thumbnails as the exported USD looks
 
 
 @dataclass
@@ -50,38 +37,55 @@ class Result:
     ok: bool
     warnings: list = field(default_factory=list)
     error: str | None = None
-    where: str = ""  # ":line:col" of an error in the input, when known
+    line: int = 0  # where in the input the error is, when known
+    col: int = 0
 
 
 # -- the worker side ------------------------------------------------------------------
-_STATE: dict = {}
+class Worker:
+    """One process's share of a batch: the options, how many processes share the batch, and what
+    it keeps from job to job (documents, texture loaders, meshes, its texture-reading threads)."""
+
+    def __init__(self, opts: ThumbnailOptions, workers: int = 1):
+        self.opts, self.workers = opts, workers
+        self.docs: dict = {}  # library path -> its materials
+        self.loaders: dict = {}  # folder -> TextureLoader
+        self.meshes: dict = {}  # mesh name -> mesh
+        self.pool = None  # the texture-reading threads, started on first use
+
+
+_worker: Worker | None = None  # this process's (worker_init)
+
+
+def current() -> Worker:
+    assert _worker is not None, "worker_init first"
+    return _worker
 
 
 #: the GIL switch interval of a thumbnail worker (seconds; Python's default is 0.005)
 SWITCH_INTERVAL = 0.0005
 
 
-def worker_init(opts: Options):
-    if opts.workers > 1:
+def worker_init(opts: ThumbnailOptions, workers: int = 1) -> Worker:
+    """Set this process up for a batch of ``workers`` processes (GL context and programs stay)."""
+    global _worker
+    if workers > 1:
         # one rasteriser thread per worker: the workers already use every core
         os.environ.setdefault("LP_NUM_THREADS", "1")
     # texture threads hand the GIL back and forth many times per JPEG (Pillow's reading, numpy's
     # copies); at the default 5 ms switch interval each hand-over can wait that long behind the
     # OBJ parse on the main thread (a 4.6 ms decode took 12 ms in a model's batch step)
     sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL))
-    _STATE.clear()
-    _STATE["opts"] = opts
-    _STATE["docs"] = {}
-    _STATE["loaders"] = {}
-    _STATE["meshes"] = {}
+    _worker = Worker(opts, workers)
+    return _worker
 
 
 def reset_caches() -> None:
     """Forget loaded documents and textures (GPU copies too); the GL context and programs stay."""
     from mtlstudio.preview.pipeline import shared_gpu_renderer
 
-    _STATE["docs"].clear()
-    _STATE["loaders"].clear()
+    current().docs.clear()
+    current().loaders.clear()
     shared_gpu_renderer().release_textures()
 
 
@@ -89,12 +93,13 @@ def _loader(folder: str):
     from mtlstudio.preview.textures import TextureLoader
     from mtlstudio.mtl.resolver import FileResolver
 
-    opts = _STATE["opts"]
-    ld = _STATE["loaders"].get(folder)
+    w = current()
+    opts = w.opts
+    ld = w.loaders.get(folder)
     if ld is None:
-        if len(_STATE["loaders"]) >= 8:  # a new folder: forget the textures of the old ones
+        if len(w.loaders) >= 8:  # a new folder: forget the textures of the old ones
             reset_caches()
-        ld = _STATE["loaders"][folder] = TextureLoader(FileResolver(folder, allow_outside=opts.allow_outside),
+        ld = w.loaders[folder] = TextureLoader(FileResolver(folder, allow_outside=opts.allow_outside),
                                                        max_size=max(256, 2 * opts.size))
     return ld
 
@@ -104,9 +109,10 @@ def _materials(path: str) -> list:
     list them again: that made a 40,000-material batch quadratic)."""
     from mtlstudio.mtl.document import parse
 
-    mats = _STATE["docs"].get(path)
+    docs = current().docs
+    mats = docs.get(path)
     if mats is None:
-        mats = _STATE["docs"][path] = parse(read_input(path)).materials
+        mats = docs[path] = parse(read_input(path)).materials
     return mats
 
 
@@ -114,7 +120,7 @@ def _scene(camera):
     from mtlstudio.preview.pipeline import prepare_scene
     from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene
 
-    opts = _STATE["opts"]  # (the command line has checked the light specs: nothing to warn about)
+    opts = current().opts  # (the options have checked the light specs: nothing to warn about)
     return prepare_scene(Scene(opts.lights or DEFAULT_LIGHTS, opts.ambient or DEFAULT_AMBIENT, Camera(camera)))[0]
 
 
@@ -123,11 +129,11 @@ def _material_job(job: Job) -> Result:
     from mtlstudio.preview.pipeline import prepare_material, shared_gpu_renderer
     from mtlstudio.preview.scene import Settings
 
-    opts = _STATE["opts"]
+    opts, meshes = current().opts, current().meshes
     mat = _materials(job.source)[job.index]
-    mesh = _STATE["meshes"].get(opts.mesh)
+    mesh = meshes.get(opts.mesh)
     if mesh is None:
-        mesh = _STATE["meshes"][opts.mesh] = thumbnail_sphere(opts.size) if opts.mesh == "sphere" else \
+        mesh = meshes[opts.mesh] = thumbnail_sphere(opts.size) if opts.mesh == "sphere" else \
             get_mesh(opts.mesh)
     r = shared_gpu_renderer()
     folder = os.path.dirname(os.path.abspath(job.source))
@@ -136,7 +142,7 @@ def _material_job(job: Job) -> Result:
         return _finish(job, img, warnings + r.warnings, r)
     pm, warnings = prepare_material(mat)
     img = r.render(pm, _scene((0.0, 0.0, 3.0)), mesh, Settings(size=opts.size, msaa=opts.msaa),
-                   _loader(folder), read=opts.fmt == "exr")
+                   _loader(folder), read=opts.format == "exr")
     return _finish(job, img, warnings + r.warnings, r)
 
 
@@ -150,14 +156,14 @@ def _surface_image(mat, folder: str, mesh, renderer):
     from mtlstudio.preview.textures import TextureLoader
     from mtlstudio.usd.look import surface_of_material
 
-    opts = _STATE["opts"]
+    opts = current().opts
     with tempfile.TemporaryDirectory(prefix="mtlstudio-thumb-") as scratch:  # (what the export bakes)
         surf = surface_of_material(mat, folder, scratch, allow_outside=opts.allow_outside)
         # (the export kept the textures inside the folder unless allowed; the baked ones are in scratch)
         loader = TextureLoader(FileResolver(folder, allow_outside=True), max_size=max(256, 2 * opts.size))
         img = renderer.render(surf, _scene((0.0, 0.0, 3.0)), mesh,
                               Settings(size=opts.size, msaa=opts.msaa, model="usdpreviewsurface"), loader,
-                              read=opts.fmt == "exr")
+                              read=opts.format == "exr")
     return img, list(surf.notes)
 
 
@@ -165,13 +171,12 @@ def _pool():
     """The worker's texture-reading threads (started on first use): two in a single process, so
     that a large JPEG decodes beside the small ones while the OBJ is parsed; one per worker when
     several workers already share the cores."""
-    pool = _STATE.get("pool")
-    if pool is None:
+    w = current()
+    if w.pool is None:
         from concurrent.futures import ThreadPoolExecutor
 
-        pool = _STATE["pool"] = ThreadPoolExecutor(max_workers=1 if _STATE["opts"].workers > 1 else 2,
-                                                   thread_name_prefix="mtlstudio-textures")
-    return pool
+        w.pool = ThreadPoolExecutor(max_workers=1 if w.workers > 1 else 2, thread_name_prefix="mtlstudio-textures")
+    return w.pool
 
 
 def _model_materials(obj_path: str, libs: list[str]):
@@ -181,7 +186,7 @@ def _model_materials(obj_path: str, libs: list[str]):
     from mtlstudio.mtl.library import read_mtllibs
     from mtlstudio.preview.pipeline import prepare_material
 
-    docs, warnings = read_mtllibs(obj_path, libs, allow_outside=_STATE["opts"].allow_outside)
+    docs, warnings = read_mtllibs(obj_path, libs, allow_outside=current().opts.allow_outside)
     warnings = [f"{w}; default material used" for w in warnings]
     materials = {}
     for doc, path in docs:
@@ -203,7 +208,7 @@ def _model_job(job: Job) -> Result:
     from mtlstudio.preview.features import used_maps
     from mtlstudio.geometry.model import load_model
 
-    opts = _STATE["opts"]
+    opts = current().opts
     r = shared_gpu_renderer()
     scene, settings = _scene(MODEL_CAMERA), Settings(size=opts.size, msaa=opts.msaa)
     folder = os.path.dirname(os.path.abspath(job.source))
@@ -240,7 +245,7 @@ def _model_job(job: Job) -> Result:
         more = f" (and {len(names) - 1} more)" if len(names) > 1 else ""
         warnings.append(f"material '{names[0]}'{more}: {n}")
     try:
-        img = r.render_parts(parts, scene, settings, read=opts.fmt == "exr")
+        img = r.render_parts(parts, scene, settings, read=opts.format == "exr")
         return _finish(job, img, warnings + r.warnings, r)
     finally:
         for _, mesh, _ in parts:
@@ -252,10 +257,10 @@ def _finish(job: Job, img, warnings, renderer) -> Result:
     from mtlstudio.images import write_image
 
     if img is None:
-        img = renderer.read_display(alpha=_STATE["opts"].fmt != "jpg")
+        img = renderer.read_display(alpha=current().opts.format != "jpg")
     os.makedirs(os.path.dirname(os.path.abspath(job.out)), exist_ok=True)
     write_image(job.out, img)
-    if _STATE["opts"].sheet and job.kind == "material":
+    if current().opts.sheet and job.kind == "material":
         from mtlstudio.batch.sheet import remember
 
         remember(job.out, img)
@@ -266,12 +271,12 @@ _CLUSTER_LOCK = threading.Lock()  # one GL context per worker process: its tasks
 
 
 def render_asset(item) -> list:
-    """A cluster task (``batch.cluster``): every thumbnail of one input, ``item = (opts, jobs)``,
-    in order; the worker process is set up for ``opts`` on its first such task."""
-    opts, jobs = item
+    """A cluster task (``batch.cluster``): every thumbnail of one input, ``item = (opts, workers,
+    jobs)``, in order; the worker process is set up for ``opts`` on its first such task."""
+    opts, workers, jobs = item
     with _CLUSTER_LOCK:
-        if _STATE.get("opts") != opts:
-            worker_init(opts)
+        if _worker is None or (_worker.opts, _worker.workers) != (opts, workers):
+            worker_init(opts, workers)
         return [run_job(job) for job in jobs]
 
 
@@ -281,7 +286,7 @@ def run_job(job: Job) -> Result:
     try:
         return _material_job(job) if job.kind == "material" else _model_job(job)
     except ObjError as e:
-        return Result(job, False, error=e.message, where=f":{e.line}:{e.col}")
+        return Result(job, False, error=e.message, line=e.line, col=e.col)
     except Exception as e:  # one bad input never stops the batch
         msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
         return Result(job, False, error=msg)

@@ -14,21 +14,30 @@ import os
 import sys
 from dataclasses import replace
 
+from mtlstudio import kinds
 from mtlstudio.batch.inputs import Progress, become_worker, expand_inputs
-from mtlstudio.batch.jobs import Job, Options, Result, render_asset, run_job, worker_init
+from mtlstudio.batch.jobs import Job, Result, render_asset, run_job, worker_init
+from mtlstudio.batch.report import BatchResult, Report
 from mtlstudio.batch.sheet import forget_tiles, write_sheet
 from mtlstudio.fileio import next_free, remove_leftovers, safe_name, unique_names
+from mtlstudio.mtl import diagnostics as dg
+from mtlstudio.mtl.diagnostics import Diagnostic
 from mtlstudio.mtl.document import display_text
+from mtlstudio.options import IMAGE_FORMATS as FORMATS
+from mtlstudio.options import ThumbnailOptions
 
-FORMATS = ("png", "jpg", "exr", "tif")
+__all__ = ["FORMATS", "plan", "run_batch", "run_jobs", "worker_loop"]
 
 
-def plan(files: list[str], outdir: str, opts: Options):
-    """Jobs for the inputs, and per-file problems found while planning (unreadable, errors)."""
+def plan(files: list[str], outdir: str, opts: ThumbnailOptions):
+    """``(jobs, problems, notes, sheets)`` for the inputs: ``problems`` maps each input that failed
+    in planning (unreadable, errors, a kind thumbs does not take) to its error ``Diagnostic`` objects;
+    ``notes`` are warnings (names taken by another input)."""
     from mtlstudio.mtl.check import check_file
 
-    jobs, problems, notes, sheets = [], [], [], []
-    ext = opts.fmt
+    jobs, problems, notes, sheets = [], {}, [], []
+    ext = opts.format
+    kind = {path: kinds.accepted("thumbs", path) for path in files}
     files_taken: set[str] = set()  # top-level images: model thumbnails and contact sheets
     folders_taken: set[str] = set()  # per-library folders
 
@@ -36,35 +45,37 @@ def plan(files: list[str], outdir: str, opts: Options):
         base = safe_name(stem)
         cand = next_free(base, taken)
         if cand != base:
-            notes.append(f"{display_text(path)}: its {what} is written as '{cand}' ('{base}' is taken by "
-                         "another input)")
+            notes.append(Diagnostic(dg.WARNING, "", f"its {what} is written as '{cand}' ('{base}' is taken by "
+                                                    "another input)", 0, 0, path))
         taken.add(cand.lower())
         return cand
 
     # model images first: OUTDIR/<stem>.<ext> is theirs; a contact sheet of the same stem gives way
     for path in files:
-        if path.lower().endswith(".obj"):
+        if kind[path][1]:
+            problems[path] = [Diagnostic(dg.ERROR, "wrong-kind", kind[path][1], 0, 0, path)]
+        elif kind[path][0] == kinds.OBJ:
             stem = os.path.splitext(os.path.basename(path))[0]
             jobs.append(Job("model", path, os.path.join(outdir, f"{claim(stem, path, 'image', files_taken)}.{ext}")))
     for path in files:
-        if path.lower().endswith(".obj"):
+        if kind[path] != (kinds.MTL, None):
             continue
         stem = os.path.splitext(os.path.basename(path))[0]
         try:
             doc, diags = check_file(path, allow_outside=opts.allow_outside)
         except OSError as e:
-            problems.append((path, [f"cannot read the file: {e.strerror or e}"]))
+            problems[path] = [dg.about_file(dg.ERROR, f"cannot read the file: {e.strerror or e}", path)]
             continue
-        errors = [d for d in diags if d.is_error]
+        errors = [replace(d, path=path) for d in diags if d.is_error]
         if errors:  # reported, the file counts as failed, and every material it defines still gets its image
-            problems.append((path, [d.format(display_text(path)) for d in errors]))
+            problems[path] = errors
             if doc.binary_at is not None:
                 continue
         if not doc.materials:
-            problems.append((path, ["the file defines no material"]))
+            problems[path] = [dg.about_file(dg.ERROR, "the file defines no material", path)]
             continue
         names, collisions = unique_names([m.name for m in doc.materials])
-        notes += [f"{display_text(path)}: {c}" for c in collisions]
+        notes += [Diagnostic(dg.WARNING, "", c, 0, 0, path) for c in collisions]
         folder = os.path.join(outdir, claim(stem, path, "folder", folders_taken))
         first = len(jobs)
         for i, n in enumerate(names):
@@ -87,17 +98,17 @@ def _claim(counter, n: int, chunk: int):
         yield from range(first, min(n, first + chunk))
 
 
-def worker_loop(opts: Options, jobs: list, counter, chunk: int, queue) -> None:
+def worker_loop(opts: ThumbnailOptions, workers: int, jobs: list, counter, chunk: int, queue) -> None:
     """A worker process: render jobs until the counter runs out, each result sent back by index."""
     become_worker()
-    worker_init(opts)
+    worker_init(opts, workers)
     for i in _claim(counter, len(jobs), chunk):
         queue.put((i, run_job(jobs[i])))
     queue.put((None, os.getpid()))
 
 
-def run_jobs(jobs: list, opts: Options, progress, *, worker=worker_loop) -> list:
-    """Run the jobs here and in ``opts.workers - 1`` worker processes that share one job counter:
+def run_jobs(jobs: list, opts: ThumbnailOptions, progress, *, workers: int = 1, worker=worker_loop) -> list:
+    """Run the jobs here and in ``workers - 1`` worker processes that share one job counter:
     this process starts at once (a spawned worker needs about 0.35 s to import and make its GL
     context, as long as 20 model thumbnails), the workers join in when ready.  A worker that dies
     (a driver crash) fails the jobs it had taken; the others go on.  Ctrl-C (or any failure here)
@@ -111,14 +122,14 @@ def run_jobs(jobs: list, opts: Options, progress, *, worker=worker_loop) -> list
     live: list = []  # the workers that have not said they are done
     counter = queue = None
     chunk = 1
-    if opts.workers > 1:
+    if workers > 1:
         import multiprocessing as mp
 
         ctx = mp.get_context("spawn")  # a fresh GL context per worker; never fork one
         counter, queue = ctx.Value("q", 0), ctx.Queue()
-        chunk = max(1, min(8, len(jobs) // (opts.workers * 8)))
-        live = [ctx.Process(target=worker, args=(opts, jobs, counter, chunk, queue), daemon=True)
-                for _ in range(opts.workers - 1)]
+        chunk = max(1, min(8, len(jobs) // (workers * 8)))
+        live = [ctx.Process(target=worker, args=(opts, workers, jobs, counter, chunk, queue), daemon=True)
+                for _ in range(workers - 1)]
         for w in live:
             w.start()
     procs = list(live)
@@ -165,7 +176,7 @@ def _collect(jobs, live, counter, chunk, queue, done) -> None:
                 break  # the rest died without a word (their results are all read: the queue is empty)
 
 
-def _print_warnings(results: list, err) -> None:
+def _report_warnings(results: list, report: Report) -> None:
     """Each warning once per input file: a note that many materials of one library share (3ds Max
     writes Ka 0 0 0 next to every map_Ka) names the first image and how many more."""
     by_source: dict = {}
@@ -175,10 +186,10 @@ def _print_warnings(results: list, err) -> None:
     for source, warnings in by_source.items():
         for w, outs in warnings.items():
             more = f" (and {len(outs) - 1} more)" if len(outs) > 1 else ""
-            print(f"{display_text(source)}: warning: {outs[0]}{more}: {w}", file=err)
+            report.warning(source, f"{outs[0]}{more}: {w}")
 
 
-def run_on_cluster(jobs: list, opts: Options, scheduler: str, outdir: str, progress) -> list:
+def run_on_cluster(jobs: list, opts: ThumbnailOptions, scheduler: str, outdir: str, progress) -> list:
     """The jobs on a Dask cluster, one task per input file; the results in the jobs' order."""
     from mtlstudio.batch import cluster
 
@@ -186,16 +197,16 @@ def run_on_cluster(jobs: list, opts: Options, scheduler: str, outdir: str, progr
     for i, job in enumerate(jobs):
         by_source.setdefault(job.source, []).append(i)
     groups = list(by_source.values())
-    remote = replace(opts, workers=2)  # (several workers per machine: one rasteriser thread each)
+    remote = 2  # (several workers per machine: one rasteriser thread each)
 
     def failed(item, message):
-        return [Result(job, False, error=f"its cluster task failed ({message})") for job in item[1]]
+        return [Result(job, False, error=f"its cluster task failed ({message})") for job in item[2]]
 
     def arrived(rs):
         for r in rs:
             progress.step(os.path.basename(r.job.out))
 
-    done = cluster.run_batch(scheduler, render_asset, [(remote, [jobs[i] for i in g]) for g in groups],
+    done = cluster.run_batch(scheduler, render_asset, [(opts, remote, [jobs[i] for i in g]) for g in groups],
                              inputs=list(by_source), outdir=outdir, outputs=[job.out for job in jobs],
                              failed=failed, on_result=arrived)
     results: list = [None] * len(jobs)
@@ -205,7 +216,7 @@ def run_on_cluster(jobs: list, opts: Options, scheduler: str, outdir: str, progr
     return results
 
 
-def default_jobs(jobs: list, opts: Options, cores: int | None = None) -> int:
+def default_jobs(jobs: list, opts: ThumbnailOptions, cores: int | None = None) -> int:
     """The processes for these thumbnails when ``--jobs`` is not given: this process renders while
     the workers start, so a worker pays for itself once its share of the work is about its start
     (0.5 s; measured: 150 materials render at 128/s with one process, 174/s with two); a material thumbnail costs about 8 ms at 256 pixels (more with size and MSAA), a
@@ -226,73 +237,73 @@ def default_jobs(jobs: list, opts: Options, cores: int | None = None) -> int:
     return max(1, min(cores, len(jobs), int(work / WORKER_START_S)))
 
 
-def _render(jobs: list, opts: Options, scheduler: str | None, outdir: str, progress) -> list:
+def _render(jobs: list, opts: ThumbnailOptions, workers: int, scheduler: str | None, outdir: str, progress) -> list:
     if scheduler is not None and jobs:
         return run_on_cluster(jobs, opts, scheduler, outdir, progress)
     interval = sys.getswitchinterval()
-    worker_init(opts)  # this process renders too (and sets what the workers inherit)
+    worker_init(opts, workers)  # this process renders too (and sets what the workers inherit)
     try:
-        return run_jobs(jobs, opts, progress)
+        return run_jobs(jobs, opts, progress, workers=workers)
     finally:
         sys.setswitchinterval(interval)  # this process may be the editor's
 
 
-def _write_sheets(results: list, sheets: list, size: int, err) -> list[str]:
-    """The contact sheets whose tiles were all written; each one not written is said on ``err``."""
+def _write_sheets(results: list, sheets: list, size: int, report: Report) -> list[str]:
+    """The contact sheets whose tiles were all written; each one not written is reported."""
     written = []
     for path, sheet_path, first, n, labels in sheets:
         if not all(results[i].ok for i in range(first, first + n)):
-            print(f"{display_text(path)}: error: contact sheet not written (a tile failed)", file=err)
+            report.error(path, "contact sheet not written (a tile failed)")
             continue
         try:
             write_sheet(sheet_path, [results[i].job.out for i in range(first, first + n)], labels, size)
         except OSError as e:
-            print(f"{display_text(path)}: error: contact sheet not written ({e})", file=err)
+            report.error(path, f"contact sheet not written ({e})")
             continue
         written.append(sheet_path)
     return written
 
 
-def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *, out=None, err=None,
-              written: list | None = None, scheduler: str | None = None) -> int:
-    """Thumbnails of every input; messages go to ``err``, the summary to ``out``; the exit status
-    (1 when an input failed).  ``written``: a list the paths of the written images are added to.
-    ``scheduler``: run on that Dask cluster (``batch.cluster``; raises ``ClusterError``)."""
-    written = [] if written is None else written
-    out = out or sys.stdout
-    err = err or sys.stderr
-    files, missing = expand_inputs(inputs)
+def run_batch(inputs: list[str], outdir: str, opts: ThumbnailOptions, jobs_n: int | None = None, *,
+              report: Report | None = None, scheduler: str | None = None, progress_stream=None) -> BatchResult:
+    """Thumbnails of every input: the images written, then the sheets (a ``BatchResult``, with every
+    finding; ``report`` also gets each as it comes).  ``jobs_n``: processes (None: chosen from the
+    batch); ``scheduler``: run on that Dask cluster (``batch.cluster``; raises ``ClusterError``)."""
+    report = report if report is not None else Report()
+    if opts.mesh not in ("sphere", "cube", "plane"):  # (workers elsewhere, in other folders, read it too)
+        opts = replace(opts, mesh=os.path.abspath(opts.mesh))
+    files, missing = expand_inputs(inputs, kinds.FOLDER_KINDS)
     failed = 0
     for m in missing:
-        print(f"{display_text(m)}: error: no such file, folder or match", file=err)
+        report.error(m, "no such file, folder or match")
         failed += 1
     jobs, problems, notes, sheets = plan(files, outdir, opts)
     planned = {job.source for job in jobs}
-    for path, msgs in problems:
-        for m in msgs:
-            print(m if m.startswith(display_text(path)) else f"{display_text(path)}: error: {m}", file=err)
+    for path, diags in problems.items():
+        for d in diags:
+            report.add(d)
         if path not in planned:
-            print(f"{display_text(path)}: skipped", file=err)
+            report.say(f"{display_text(path)}: skipped")
         failed += 1
     for n in notes:
-        print(f"warning: {n}", file=err)
+        report.add(n)
     os.makedirs(outdir, exist_ok=True)
-    progress = Progress(len(jobs), err)
+    progress = Progress(len(jobs), progress_stream if progress_stream is not None else sys.stderr)
     if jobs_n is None:
         jobs_n = default_jobs(jobs, opts)
-    opts.workers = max(1, min(jobs_n, len(jobs)))  # never more processes than jobs
+    workers = max(1, min(jobs_n, len(jobs)))  # never more processes than jobs
     bad_sources: set = set()
+    written: list[str] = []
     try:
-        results = _render(jobs, opts, scheduler, outdir, progress)
+        results = _render(jobs, opts, workers, scheduler, outdir, progress)
         progress.close()
-        _print_warnings(results, err)
+        _report_warnings(results, report)
         for res in results:
             if not res.ok:
-                print(f"{display_text(res.job.source)}{res.where}: error: {res.error} "
-                      f"(no {os.path.basename(res.job.out)})", file=err)
+                report.error(res.job.source, f"{res.error} (no {os.path.basename(res.job.out)})", res.line, res.col)
                 bad_sources.add(res.job.source)
         written += [res.job.out for res in results if res.ok]
-        sheets_written = _write_sheets(results, sheets, opts.size, err)
+        sheets_written = _write_sheets(results, sheets, opts.size, report)
         written += sheets_written
     except BaseException:  # Ctrl-C: what this process or a stopped worker left half-written goes
         remove_leftovers([job.out for job in jobs] + [s[1] for s in sheets])
@@ -300,6 +311,4 @@ def run_batch(inputs: list[str], outdir: str, opts: Options, jobs_n: int = 1, *,
     bad_sources |= {s[0] for s in sheets if s[1] not in sheets_written}  # (an unwritable sheet fails its input)
     failed += len(bad_sources)
     forget_tiles()
-    ok = sum(r.ok for r in results)
-    print(f"{ok} thumbnail(s) written to {outdir}" + (f", {failed} input(s) failed" if failed else ""), file=out)
-    return 1 if failed else 0
+    return BatchResult(written, report.items, failed, made=sum(r.ok for r in results))

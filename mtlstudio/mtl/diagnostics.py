@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 ERROR = "error"
 WARNING = "warning"
+NOTE = "note"  # what a batch kept or chose that is worth knowing (never a failure)
 
 #: code -> (severity, description)
 CODES: dict[str, tuple[str, str]] = {
@@ -41,6 +42,7 @@ CODES: dict[str, tuple[str, str]] = {
     "texture-missing": (WARNING, "a texture file that does not exist"),
     "texture-outside": (WARNING, "a texture path that leaves the MTL's folder (absolute or ../); not read"),
     "texture-not-file": (WARNING, "a texture path that names a folder or a device, not a regular file"),
+    "wrong-kind": (ERROR, "a file of a kind the command does not take (thumbs given a USD file, check an image)"),
     "texture-case": (WARNING, "a texture file found only with different letter case"),
 }
 
@@ -62,8 +64,14 @@ class Diagnostic:
     path: str = ""  # the file it is about, where known (``mtlstudio.check`` sets it)
 
     def format(self, path: str, *, strict: bool = False) -> str:
-        sev = ERROR if strict else self.severity
-        return f"{path}:{self.line}:{self.col}: {sev}: {self.message} [{self.code}]"
+        """``path:line:col: severity: message [code]``; about the file as a whole (line 0), with no
+        line and column; without a code, with no ``[code]``."""
+        sev = ERROR if strict and self.severity != NOTE else self.severity
+        where = f"{path}:{self.line}:{self.col}" if self.line else path
+        return f"{where}: {sev}: {self.message}" + (f" [{self.code}]" if self.code else "")
+
+    def __str__(self) -> str:
+        return self.format(self.path)
 
     def to_json(self) -> dict:
         return {"line": self.line, "col": self.col, "severity": self.severity, "code": self.code,
@@ -72,6 +80,11 @@ class Diagnostic:
     @property
     def is_error(self) -> bool:
         return self.severity == ERROR
+
+
+def about_file(severity: str, message: str, path: str, code: str = "") -> Diagnostic:
+    """A finding about a whole file (no line): a batch's ``path: error: message``."""
+    return Diagnostic(severity, code, message, 0, 0, path)
 
 
 def make(code: str, message: str, line: int, col: int = 1) -> Diagnostic:

@@ -1,0 +1,162 @@
+"""One material of a file to one image: what ``mtlstudio render`` and ``mtlstudio.render`` both do.
+
+An MTL material renders with the Blinn-Phong (or Phong) preview, or as its exported USD looks; a
+USD file's UsdPreviewSurface material with the UsdPreviewSurface preview (layers and textures
+outside the file's folder are not read unless allowed).  ``read_source`` finds the material,
+``draw`` renders it; ``render_file`` does both.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field, replace
+
+from mtlstudio import kinds
+from mtlstudio.errors import MtlstudioError
+from mtlstudio.mtl.document import Document, Material, display_text
+from mtlstudio.options import OptionError, RenderOptions
+
+USD_MODEL = "usdpreviewsurface"
+
+
+@dataclass
+class Source:
+    """The material a render draws: a ``Material`` view of an MTL, or a USD file's ``SurfaceInputs``."""
+
+    path: str
+    material: object | None  # None: an MTL file that is not text (its error says so)
+    model: str
+    usd: bool = False
+    errors: list = field(default_factory=list)  # Diagnostics of the MTL (their statements skipped)
+    notes: list = field(default_factory=list)  # warnings found while reading (USD textures left out)
+
+    @property
+    def name(self) -> str:
+        return self.material.name if self.usd else self.material.display_name
+
+
+@dataclass
+class Rendered:
+    image: object  # float32 (size, size, 4), linear, premultiplied, row 0 at the top
+    errors: list  # the MTL's errors (Diagnostics): their statements were skipped
+    warnings: list  # "material 'x': ..." texts
+
+
+def find_material(doc: Document, name: str | None, where: str) -> Material:
+    """The named material (the first of the library without a name); ``MtlstudioError`` if none."""
+    if not doc.materials:
+        raise MtlstudioError(f"{where}: the file defines no material")
+    if name is None:
+        return doc.materials[0]
+    try:
+        return doc.material(name)
+    except KeyError:
+        names = ", ".join(m.display_name for m in doc.materials)
+        raise MtlstudioError(f"{where}: no material named '{display_text(name)}' (materials: {names})") from None
+
+
+def read_source(path: str, opts: RenderOptions, scratch: str) -> Source:
+    """The material ``opts.material`` (the first without it) of an MTL or USD file; a usdz's textures
+    are taken out into ``scratch``.  Raises ``MtlstudioError`` (no such material, a file of another
+    kind, a model the file cannot have) or ``OSError``."""
+    where = display_text(path)
+    kind, why_not = kinds.accepted("render", path)
+    if why_not:
+        raise MtlstudioError(f"{where}: {why_not}")
+    usd = kind == kinds.USD
+    model = opts.model or (USD_MODEL if usd else "blinn-phong")
+    if usd and model != USD_MODEL:
+        raise MtlstudioError(f"{where}: a USD material renders with --model usdpreviewsurface, not {model}")
+    if usd:
+        surface, notes = _usd_material(path, opts, scratch)
+        return Source(path, surface, model, True, notes=notes)
+    from mtlstudio.mtl.check import check_file
+
+    try:
+        doc, diags = check_file(path, allow_outside=opts.allow_outside)
+    except OSError as e:
+        raise OSError(f"{where}: cannot read the file: {e.strerror or e}") from None
+    errors = [replace(d, path=path) for d in diags if d.is_error]
+    if doc.binary_at is not None:
+        return Source(path, None, model, errors=errors)
+    return Source(path, find_material(doc, opts.material, where), model, errors=errors)
+
+
+def draw(source: Source, opts: RenderOptions) -> tuple:
+    """``(image, warnings)`` of a source read by ``read_source``."""
+    from mtlstudio.geometry.model import get_mesh
+    from mtlstudio.preview.pipeline import render_material, render_surface
+    from mtlstudio.preview.scene import DEFAULT_LIGHTS, Camera, Scene, Settings
+
+    try:
+        mesh = get_mesh(opts.mesh)
+    except (OSError, ValueError) as e:
+        raise OptionError("mesh", "--mesh", f"{opts.mesh}: {e}") from None
+    except Exception as e:  # trimesh raises many kinds on a broken OBJ
+        raise OptionError("mesh", "--mesh", f"{opts.mesh}: cannot read the mesh ({type(e).__name__}: {e})") from None
+    settings = Settings(size=opts.size, shading=opts.shading, model=source.model, msaa=opts.msaa,
+                        energy_normalized=opts.energy_normalized, scale=opts.scale, filtering=opts.filter)
+    scene = Scene(opts.lights or DEFAULT_LIGHTS, opts.ambient, Camera(opts.camera, (0.0, 0.0, 0.0), opts.fov))
+    folder = os.path.dirname(os.path.abspath(source.path))
+    try:
+        if source.usd:
+            image, warnings = render_surface(source.material, folder, mesh, scene, settings, reference=opts.reference)
+            return image, source.notes + warnings
+        from mtlstudio.usd.look import render_surface_of
+
+        render = render_surface_of if source.model == USD_MODEL else render_material
+        return render(source.material, folder, mesh, scene, settings, reference=opts.reference,
+                      allow_outside=opts.allow_outside, convention=opts.convention)
+    except ValueError as e:
+        raise MtlstudioError(str(e)) from None
+    except RuntimeError as e:  # no GL context
+        raise MtlstudioError(f"{e}; --reference renders without OpenGL") from None
+
+
+def render_file(path: str, opts: RenderOptions) -> Rendered:
+    """Read and draw; ``MtlstudioError`` when there is no image to give (an MTL that is not text)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="mtlstudio-render-") as scratch:  # (a usdz's textures, taken out)
+        source = read_source(path, opts, scratch)
+        if source.material is None:
+            raise MtlstudioError("; ".join(d.format(display_text(path)) for d in source.errors))
+        image, warnings = draw(source, opts)
+    return Rendered(image, source.errors, [f"material '{display_text(source.name)}': {w}" for w in warnings])
+
+
+def _usd_material(path: str, opts: RenderOptions, scratch: str):
+    """``(SurfaceInputs, notes)`` of a USD file's UsdPreviewSurface material."""
+    from mtlstudio.mtl.resolver import read_input
+    from mtlstudio.preview.surface import SurfaceInputs
+    from mtlstudio.usd.importer import CompositionError, check_composition, unpacked
+    from mtlstudio.usd.look import usd_surfaces
+
+    where = display_text(path)
+    read_input(path)  # (a regular file within the size limit, or a clear OSError)
+    try:
+        check_composition(path, allow_outside=opts.allow_outside)
+        found = usd_surfaces(path)
+    except CompositionError as e:
+        raise MtlstudioError(str(e)) from None
+    except Exception as e:  # USD raises Tf errors of many kinds
+        from mtlstudio.usd.package import usd_message
+
+        raise MtlstudioError(f"{where}: cannot read the USD file ({usd_message(e)})") from None
+    if not found:
+        raise MtlstudioError(f"{where}: no UsdPreviewSurface material in the file")
+    names = [n for n, _ in found]
+    if opts.material is not None and opts.material not in names:
+        raise MtlstudioError(f"{where}: no material '{opts.material}' (it has: {', '.join(names[:20])})")
+    surf = dict(found)[opts.material] if opts.material is not None else found[0][1]
+    root = os.path.realpath(os.path.dirname(os.path.abspath(path)))
+    kept, notes = {}, []
+    for key, t in surf.textures.items():
+        if ".usdz[" in t.path:  # inside the package: taken out into the scratch folder
+            kept[key] = replace(t, path=unpacked(t.path, scratch))
+        elif os.path.realpath(t.path).startswith(root + os.sep) or opts.allow_outside:
+            kept[key] = t
+        else:
+            notes.append(f"{key} texture '{display_text(t.path)}' leaves the file's folder; it is not read "
+                         "(use --allow-outside to read it)")
+    return SurfaceInputs(surf.name, surf.values, kept), notes
