@@ -30,7 +30,8 @@ KINDS: tuple[Kind, ...] = (
     Kind(MTL, "an MTL library", ".mtl", (".mtl",)),
     Kind(OBJ, "an OBJ model", ".obj", (".obj",)),
     Kind(USD, "a USD file", "USD", (".usd", ".usda", ".usdc", ".usdz")),
-    Kind(IMAGE, "an image", "image", (".png", ".jpg", ".jpeg", ".exr", ".tif", ".tiff", ".hdr", ".tga", ".bmp")),
+    Kind(IMAGE, "an image", "image", (".png", ".jpg", ".jpeg", ".exr", ".tif", ".tiff", ".hdr", ".tga", ".bmp",
+                                             ".dds")),
 )
 BY_NAME = {k.name: k for k in KINDS}
 _BY_SUFFIX = {s: k.name for k in KINDS for s in k.suffixes}
@@ -56,6 +57,11 @@ _OBJ_WORDS = {b"v", b"vt", b"vn", b"vp", b"f", b"l", b"p", b"o", b"g", b"s", b"u
 def suffix_kind(path: str) -> str | None:
     """The kind the suffix names (any letter case), or None."""
     return _BY_SUFFIX.get(os.path.splitext(os.fspath(path))[1].lower())
+
+
+def is_package(path: str) -> bool:
+    """Whether a USD file is a usdz package (a zip of layers and textures) rather than one layer."""
+    return os.fspath(path).lower().endswith(".usdz")
 
 
 def kind_of(path: str, default: str | None = None) -> str | None:

@@ -128,3 +128,25 @@ def test_map_aat():
 def test_shortest_round_trip_numbers(x, text):
     assert format_number(x) == text
     assert float(text) == x
+
+
+def test_every_usd_rule_of_the_table_is_one_the_exporter_and_importer_know():
+    from mtlstudio.usd import mapping
+
+    assert {r.usd.rule for r in st.STATEMENTS} <= set(mapping.RULES)
+    for write, read in mapping.FORMULA_RULES.values():
+        from mtlstudio.usd.importer import _Reader  # (the method names the rule table gives)
+        from mtlstudio.usd.network import Author
+
+        assert callable(getattr(Author, write)) and callable(getattr(_Reader, read))
+
+
+def test_one_usdpreviewsurface_schema_gives_every_order():
+    from mtlstudio import previewsurface as ps
+    from mtlstudio.usd import mapping
+
+    assert mapping.EXPORT_INPUTS == ps.EXPORT_ORDER and mapping.IMPORT_INPUTS == ps.IMPORT_ORDER
+    assert sorted(ps.EXPORT_ORDER) == sorted(ps.IMPORT_ORDER)
+    used = {r.usd.input for r in st.STATEMENTS if r.usd.input}
+    assert used <= set(ps.EXPORT_ORDER) <= set(ps.BY_NAME)  # every input a row maps to is written and read
+    assert ps.BY_NAME["diffuseColor"].default == (0.18, 0.18, 0.18) and ps.BY_NAME["roughness"].default == 0.5

@@ -11,7 +11,7 @@ import pytest
 PACKAGE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "mtlstudio")
 
 #: the floors, lowest first: a module may import its own floor and the ones below it, never above
-LAYERS = ("samples", "version", "errors", "kinds", "resources", "mtl", "fileio", "geometry", "images", "preview", "usd",
+LAYERS = ("samples", "version", "errors", "kinds", "previewsurface", "resources", "mtl", "fileio", "geometry", "images", "preview", "usd",
           "options", "batch", "app",
           "docgen", "api", "cli", "__main__")
 MAX_MODULE_LINES = 500
@@ -139,3 +139,12 @@ def test_private_names_stay_in_their_module():
                 if node.attr not in own:
                     bad.append(f"{name}:{node.lineno} uses {ast.unparse(node)}")
     assert not bad
+
+
+def test_the_preview_never_imports_pxr():
+    """The USD side reads USD (usd/surface_network.py) and hands the preview plain data."""
+    found = {name for name, tree in TREES.items() if name.startswith("mtlstudio.preview")
+             for node in ast.walk(tree) if isinstance(node, (ast.Import, ast.ImportFrom))
+             and any((a.name if isinstance(node, ast.Import) else node.module or "").startswith("pxr")
+                     for a in node.names)}
+    assert found == set()

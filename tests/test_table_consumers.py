@@ -85,3 +85,53 @@ def test_usd_maps_or_keeps_them_and_brings_them_back(table, tmp_path):
     mat = parse(back.read_bytes()).materials[0]
     assert mat.get("Psp") == 0.25 and mat.get("Pc") == 0.5 and mat.get("Kd").rgb == (0.5, 0.5, 0.5)
     assert mat.get("map_Pc").path == "../coat.png" and mat.get("map_Pc").option("s")[:2] == (2.0, 2.0)
+
+
+#: the emissive map under another keyword: a row with a ``preview=`` entry (its feature, unit, sampler)
+GLOW = st.Statement("map_Glow", st.MAP, "Glow map", colorspace="srgb", options=("clamp", "s", "o"), group="map",
+                    doc="Multiplies Ke (a test row).", widget=st.MAP_UI,
+                    preview=st.Preview(feature="HAS_MAP_KE", sampler="Ke", unit=3, needs="HAS_EMISSIVE"))
+
+
+def _glow_table():
+    return st.using(tuple(GLOW if r.keyword == "map_Ke" else r for r in st.STATEMENTS))
+
+
+def _red_png(folder) -> str:
+    import numpy as np
+
+    from mtlstudio.images import write_image
+
+    img = np.zeros((8, 8, 4), np.float32)
+    img[..., 0] = img[..., 3] = 1.0
+    write_image(str(folder / "red.png"), img)
+    return "red.png"
+
+
+def test_a_row_with_a_preview_entry_reaches_the_features_the_uniforms_and_the_shader(tmp_path):
+    import numpy as np
+
+    from mtlstudio.preview import features, gpu
+    from mtlstudio.preview.pipeline import prepare_material, render_material
+    from mtlstudio.preview.scene import DEFAULT_LIGHTS, Scene, Settings
+    from mtlstudio.geometry.meshes import sphere as uv_sphere
+
+    red = _red_png(tmp_path)
+    text = f"newmtl m\nKd 0 0 0\nKs 0 0 0\nKe 1 1 1\nmap_Glow {red}\n".encode()
+    settings = Settings(size=16)
+    with _glow_table():
+        mat = parse(text).materials[0]
+        pm, _ = prepare_material(mat)
+        assert "map_Glow" in pm.maps and "map_Ke" not in pm.maps
+        f = features.scene_features(pm, DEFAULT_LIGHTS, (0.1, 0.1, 0.1), settings)
+        assert "HAS_MAP_KE" in f and features.used_maps(f) == ["map_Glow"]
+        assert gpu.map_units()["map_Glow"] == (3, "Ke") and "map_Ke" not in gpu.map_units()
+        for reference in (False, True):  # the GPU's shader and the float64 twin alike
+            img, _ = render_material(mat, str(tmp_path), uv_sphere(), Scene(DEFAULT_LIGHTS), settings,
+                                     reference=reference)
+            centre = img[8, 8, :3]
+            assert centre[0] > 0.9 and centre[1] < 0.05 and centre[2] < 0.05, reference  # it sampled the red glow
+    # the table swapped back: map_Glow is an unknown statement again, the sphere glows white (Ke 1)
+    assert "map_Glow" not in gpu.map_units() and gpu.map_units()["map_Ke"] == (3, "Ke")
+    img, _ = render_material(parse(text).materials[0], str(tmp_path), uv_sphere(), Scene(DEFAULT_LIGHTS), settings)
+    assert np.all(img[8, 8, :3] > 0.9)

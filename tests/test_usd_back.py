@@ -149,3 +149,26 @@ def test_corpus_statements_come_back(tmp_path, fmt):
         lost_all.update({(os.path.basename(src), *key): v for key, v in lost.items()})
     print(f"{fmt}: {total - len(lost_all)} of {total} statements come back identical")
     assert not lost_all, lost_all
+
+
+def test_a_texture_that_names_no_file_is_a_warning_not_a_crash(tmp_path):
+    """Blender writes a UsdUVTexture without inputs:file for every missing image: USD -> MTL and
+    the USD look both read the input's value instead (one warning), never 'NoneType has no path'."""
+    usda = tmp_path / "fileless.usda"
+    usda.write_text('#usda 1.0\ndef Material "M"\n{\n    token outputs:surface.connect = </M/P.outputs:surface>\n'
+                    '    def Shader "P"\n    {\n        uniform token info:id = "UsdPreviewSurface"\n'
+                    '        color3f inputs:diffuseColor = (0.5, 0.2, 0.1)\n'
+                    '        color3f inputs:diffuseColor.connect = </M/T.outputs:rgb>\n        token outputs:surface\n'
+                    '    }\n    def Shader "T"\n    {\n        uniform token info:id = "UsdUVTexture"\n'
+                    '        float3 outputs:rgb\n    }\n}\n')
+    mtl = tmp_path / "back" / "fileless.mtl"
+    mtl.parent.mkdir()
+    r = convert_one(Task.of(str(usda), str(mtl)))
+    assert r.ok, r.messages
+    assert [d.message for d in r.messages] == ["material 'M': a texture names no file (of diffuseColor); its value "
+                                               "is written instead"]
+    assert parse(mtl.read_bytes()).materials[0].get("Kd").rgb == (0.5, 0.2, 0.1)
+    from mtlstudio.usd.look import usd_surfaces
+
+    ((name, surf),) = usd_surfaces(str(usda))
+    assert name == "M" and surf.textures == {} and surf.value("diffuseColor") == pytest.approx((0.5, 0.2, 0.1))

@@ -12,14 +12,14 @@ class FileActions:
     def dropped(self, paths: list[str]) -> None:
         """Files dropped on the window: a library or an OBJ opens (asking first if there are unsaved
         edits); an image dropped on a texture slot is assigned to it (relative to the library)."""
-        from mtlstudio.images import FORMATS
+        from mtlstudio import kinds
 
         for path in paths:
-            ext = os.path.splitext(path)[1].lower()
-            if ext in (".mtl", ".obj"):
+            kind = kinds.kind_of(path)
+            if kind in kinds.ACCEPTS["edit"]:
                 self.discard_then(lambda p=path: self.open_file(p))
                 return
-            if self.hovered_slot and (ext in FORMATS or ext in (".tga", ".bmp", ".hdr", ".jpeg")):
+            if self.hovered_slot and kind == kinds.IMAGE:
                 rel = os.path.relpath(path, self.state.folder).replace(os.sep, "/")
                 tm = self.state.material.get(self.hovered_slot) if self.state.material is not None else None
                 if tm is not None:

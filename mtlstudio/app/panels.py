@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import os
 
+from mtlstudio import kinds
 from mtlstudio.app.colours import TOOLTIP as COLOUR_TOOLTIP
 from mtlstudio.app.colours import from_display, to_display
 from mtlstudio.app.state import AppState
 from mtlstudio.mtl import statements as st
 from mtlstudio.preview.scene import replace_settings
 
-_IMAGES = (".png", ".jpg", ".jpeg", ".tga", ".tif", ".tiff", ".exr", ".bmp", ".hdr", ".dds")
 
 
 def f32(x) -> float:
@@ -33,7 +33,7 @@ def images_under(folder: str, limit: int = 500) -> list[str]:
     for root, dirs, files in os.walk(folder):
         dirs[:] = sorted(d for d in dirs if not d.startswith("."))
         for f in sorted(files):
-            if f.lower().endswith(_IMAGES):
+            if kinds.suffix_kind(f) == kinds.IMAGE:
                 out.append(os.path.relpath(os.path.join(root, f), folder).replace(os.sep, "/"))
                 if len(out) >= limit:
                     return out

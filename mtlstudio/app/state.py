@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
+from mtlstudio import kinds
 from mtlstudio.mtl.check import check_document
 from mtlstudio.mtl.document import EditError, parse
 from mtlstudio.mtl.resolver import read_input
@@ -63,7 +64,6 @@ class AppState:
     highlight: bool = False  # an OBJ's parts of other materials than the selected one drawn dimmed
     up_axis: str = "Y"  # a model's up: Y (OBJ's usual), or Z (CAD, 3ds Max, Blender with Z up)
     message: str = ""
-    reload_pending: bool = False
     # flags(): (the document bytes checked, their flags, the bytes seen last, when, what the check cost)
     flags_for: tuple = (None, {}, None, 0.0, 0.0)
     views: tuple = (None, [])  # (the document's blocks, their Material views): made again after an edit
@@ -77,7 +77,7 @@ class AppState:
         """Open an MTL library (one that does not exist yet: empty, and Save creates it), an OBJ
         (its first mtllib, with the model in the viewport; without one, an untitled library of its
         ``usemtl`` names), or, without a path, an untitled library of one material."""
-        if path and path.lower().endswith(".obj"):
+        if path and kinds.kind_of(path) == kinds.OBJ:
             from mtlstudio.geometry.obj import parse_obj
             from mtlstudio.mtl.library import library_paths
 

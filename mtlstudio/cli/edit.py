@@ -22,9 +22,17 @@ def add_parser(sub):
 def run(args) -> int:
     from mtlstudio.app.main import run as run_editor
 
+    from mtlstudio import kinds
+
+    if args.file and os.path.isfile(args.file):
+        why_not = kinds.accepted("edit", args.file)[1]
+        if why_not:
+            print(f"mtlstudio edit: error: {display_text(args.file)}: {why_not}", file=sys.stderr)
+            return 1
     if args.file and not os.path.isfile(args.file):
         folder = os.path.dirname(os.path.abspath(args.file))
-        new_library = not os.path.exists(args.file) and args.file.lower().endswith(".mtl") and os.path.isdir(folder)
+        new_library = not os.path.exists(args.file) and kinds.suffix_kind(args.file) == kinds.MTL and \
+            os.path.isdir(folder)
         if not new_library:  # (a new .mtl opens empty; a missing OBJ, a folder or a missing folder is an error)
             print(f"mtlstudio edit: error: {display_text(args.file)}: no such file", file=sys.stderr)
             return 1

@@ -53,7 +53,7 @@ class Widget:
 
 @dataclass(frozen=True)
 class Preview:
-    """How the Blinn-Phong preview uses a statement (``render/features.py``, ``render/gpu.py``).
+    """How the Blinn-Phong preview uses a statement (``preview/features.py``, ``preview/gpu.py``).
 
     A value feeds ``uniform`` from the ``PreviewMaterial`` field ``field``; a map is sampled when
     its ``feature`` is compiled in: ``u_map_<sampler>`` on texture unit ``unit``, with
@@ -71,10 +71,6 @@ class Preview:
     per_pixel: bool = False
     yields_to: str = ""
     neutral: tuple = (1.0, 1.0, 1.0, 1.0)
-
-
-#: how a statement becomes UsdPreviewSurface: the rules ``usd/export.py`` and ``usd/importer.py`` know
-USD_RULES = ("colour", "float", "texture", "ns", "ns-map", "opacity", "opacity-map", "displacement", "normal", "kept")
 
 
 @dataclass(frozen=True)
@@ -221,7 +217,6 @@ UNIT_SLIDER = Widget("slider", (0.0, 1.0))
 PBR_SLIDER = Widget("slider", (0.0, 1.0), preview=False)
 MAP_UI = Widget("map")
 PBR_MAP_UI = Widget("map", preview=False)
-KEPT = Usd()
 
 
 def _value(field_name: str, uniform: str = "") -> Preview:
@@ -384,6 +379,22 @@ def using(rows: tuple[Statement, ...]):
         yield STATEMENTS
     finally:
         STATEMENTS, BY_KEYWORD, BY_SPELLING = saved
+
+
+def per_table(fn):
+    """A value made from the current table (``fn(rows)``), made again only when the table changes
+    (``using``): what a consumer derives from the rows (the preview's maps, units and uniforms) follows
+    the table at run time instead of being fixed when its module was imported."""
+    cache: list = [None, None]
+
+    def current():
+        rows = STATEMENTS
+        if cache[0] is not rows:
+            cache[1], cache[0] = fn(rows), rows
+        return cache[1]
+
+    current.__name__, current.__doc__ = fn.__name__, fn.__doc__
+    return current
 
 
 def lookup(keyword: str) -> Statement | None:

@@ -23,7 +23,8 @@ from mtlstudio.resources import sample_path
 
 from mtlstudio.preview import lighting64 as lg
 from mtlstudio.preview.material import MapSlot, PreviewMaterial
-from mtlstudio.preview.surface import DEFAULTS, SurfaceInputs
+from mtlstudio.preview.surface import SurfaceInputs
+from mtlstudio.previewsurface import DEFAULTS
 from mtlstudio.geometry.meshes import sphere
 from mtlstudio.preview.scene import Camera, Scene, Settings, parse_light
 from mtlstudio.images import linear_to_srgb, read_image, srgb_to_linear

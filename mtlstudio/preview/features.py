@@ -32,12 +32,25 @@ from __future__ import annotations
 from mtlstudio.mtl import statements as st
 from mtlstudio.preview.scene import DIRECTIONAL, POINT, SPOT
 
-#: the map rows of the statement table the preview samples, in table order
-PREVIEW_MAP_ROWS = tuple(r for r in st.STATEMENTS if r.preview is not None and r.preview.feature)
-#: the map each feature samples
-FEATURE_MAPS = {r.preview.feature: r.keyword for r in PREVIEW_MAP_ROWS}
-#: the terms a material may switch on, then every map feature, then alpha (the all-features program has them all)
-MATERIAL_FEATURES = ("HAS_AMBIENT", "HAS_EMISSIVE", "HAS_SPECULAR", "HAS_ATTENUATION", *FEATURE_MAPS, "HAS_ALPHA")
+
+
+@st.per_table
+def preview_map_rows(rows) -> tuple:
+    """The map rows of the statement table the preview samples, in table order."""
+    return tuple(r for r in rows if r.preview is not None and r.preview.feature)
+
+
+@st.per_table
+def feature_maps(rows) -> dict:
+    """The map each feature samples."""
+    return {r.preview.feature: r.keyword for r in preview_map_rows()}
+
+
+@st.per_table
+def material_features(rows) -> tuple:
+    """The terms a material may switch on, then every map feature, then alpha (the all-features
+    program has them all)."""
+    return ("HAS_AMBIENT", "HAS_EMISSIVE", "HAS_SPECULAR", "HAS_ATTENUATION", *feature_maps(), "HAS_ALPHA")
 
 
 def settings_features(settings) -> set[str]:
@@ -80,7 +93,7 @@ def scene_features(mat, lights, ambient, settings) -> frozenset[str]:
     else:
         counts = {t: sum(1 for lt in lights if lt.type == t) for t in (DIRECTIONAL, POINT, SPOT)}
         f |= {f"NUM_DIR={counts[DIRECTIONAL]}", f"NUM_POINT={counts[POINT]}", f"NUM_SPOT={counts[SPOT]}"}
-    for row in PREVIEW_MAP_ROWS:
+    for row in preview_map_rows():
         p = row.preview
         if row.keyword not in mat.maps or (p.needs and p.needs not in f) or (p.yields_to in mat.maps):
             continue
@@ -92,12 +105,12 @@ def scene_features(mat, lights, ambient, settings) -> frozenset[str]:
 
 def used_maps(features: frozenset[str]) -> list[str]:
     """The maps a program with these features reads (the textures worth loading)."""
-    return [key for feat, key in FEATURE_MAPS.items() if feat in features]
+    return [key for feat, key in feature_maps().items() if feat in features]
 
 
 def all_features(settings) -> frozenset[str]:
     """The all-features program for these settings (light counts and illum become uniforms)."""
-    f = settings_features(settings) | {"ALL_FEATURES"} | set(MATERIAL_FEATURES)
+    f = settings_features(settings) | {"ALL_FEATURES"} | set(material_features())
     if settings.shading == "gouraud":
-        f -= {r.preview.feature for r in PREVIEW_MAP_ROWS if r.preview.per_pixel}
+        f -= {r.preview.feature for r in preview_map_rows() if r.preview.per_pixel}
     return frozenset(f)

@@ -15,22 +15,28 @@ from mtlstudio.mtl import statements as st
 from mtlstudio.preview import features as ft
 from mtlstudio.preview.programs import ProgramCache
 from mtlstudio.preview.scene import DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
-from mtlstudio.preview.surface import DEFAULTS as SURFACE_DEFAULTS
-from mtlstudio.preview.surface import TEXTURED as SURFACE_TEXTURED
 from mtlstudio.preview.surface import SurfaceInputs, neutral_input, surface_features
 from mtlstudio.preview.textures import TextureImage, TextureLoader, fallback, neutral_texel
+from mtlstudio.previewsurface import DEFAULTS as SURFACE_DEFAULTS
+from mtlstudio.previewsurface import TEXTURED as SURFACE_TEXTURED
 from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, safe_unit, scale_matrix
 
 GL_SRGB8_ALPHA8 = 0x8C43
 GL_RGBA8 = 0x8058
 GL_RGBA32F = 0x8814
 
-#: map -> (texture unit, uniform suffix): the statement table's preview column
-MAP_UNITS = {r.keyword: (r.preview.unit, r.preview.sampler) for r in st.STATEMENTS
-             if r.preview is not None and r.preview.feature}
-#: uniform -> PreviewMaterial field, for every value the preview reads
-VALUE_UNIFORMS = {r.preview.uniform: r.preview.field for r in st.STATEMENTS
-                  if r.preview is not None and r.preview.uniform}
+
+
+@st.per_table
+def map_units(rows) -> dict:
+    """map -> (texture unit, uniform suffix): the statement table's preview column."""
+    return {r.keyword: (r.preview.unit, r.preview.sampler) for r in rows if r.preview is not None and r.preview.feature}
+
+
+@st.per_table
+def value_uniforms(rows) -> dict:
+    """uniform -> PreviewMaterial field, for every value the preview reads."""
+    return {r.preview.uniform: r.preview.field for r in rows if r.preview is not None and r.preview.uniform}
 
 
 def create_context(standalone: bool = True):
@@ -239,7 +245,7 @@ class GLRenderer:
         feats = ft.all_features(settings) if all_features else scene_feats
         prog = self.programs.get("preview", feats)
         vao = self._vao(prog, self._flat_cache(mesh) if settings.shading == "flat" else mesh)
-        u = {uniform: getattr(mat, name) for uniform, name in VALUE_UNIFORMS.items()}
+        u = {uniform: getattr(mat, name) for uniform, name in value_uniforms().items()}
         u["u_use_norm"], u["u_use_bump"] = int("HAS_NORM" in scene_feats), int("HAS_BUMP" in scene_feats)
         members = self._members(prog)
         for name, value in frame.items():
@@ -376,7 +382,7 @@ class GLRenderer:
         return hit[1]
 
     def _bind_maps(self, members, mat, textures, filtering):
-        for key, (unit, sfx) in MAP_UNITS.items():
+        for key, (unit, sfx) in map_units().items():
             sampler = f"u_map_{sfx}"
             if sampler not in members:
                 continue

@@ -15,10 +15,18 @@ from mtlstudio.mtl.semantics import LUMINANCE as RGB_LUMINANCE
 from mtlstudio.mtl.semantics import convention as convention_of
 from mtlstudio.mtl.semantics import effective_opacity, map_factor
 
-#: the maps the preview samples (the statement table's preview column), in table order
-PREVIEW_MAPS = tuple(r.keyword for r in st.STATEMENTS if r.preview is not None and r.preview.feature)
-#: the colours the preview reads, each with the map that multiplies it
-PREVIEW_COLOURS = tuple(r.keyword for r in st.STATEMENTS if r.preview is not None and r.form == st.COLOR)
+
+
+@st.per_table
+def preview_maps(rows) -> tuple:
+    """The maps the preview samples (the statement table's preview column), in table order."""
+    return tuple(r.keyword for r in rows if r.preview is not None and r.preview.feature)
+
+
+@st.per_table
+def preview_colours(rows) -> tuple:
+    """The colours the preview reads, each with the map that multiplies it."""
+    return tuple(r.keyword for r in rows if r.preview is not None and r.form == st.COLOR)
 
 LUMINANCE = (*RGB_LUMINANCE, 0.0)
 _CHANNEL_WEIGHTS = {"r": (1.0, 0.0, 0.0, 0.0), "g": (0.0, 1.0, 0.0, 0.0), "b": (0.0, 0.0, 1.0, 0.0),
@@ -113,7 +121,7 @@ def preview_material(mat, convention: str = "auto") -> PreviewMaterial:
     notes: list[str] = []
     get = mat.get
     maps = {}
-    for key in PREVIEW_MAPS:
+    for key in preview_maps():
         tm = get(key)
         if tm is None:
             continue
@@ -123,7 +131,7 @@ def preview_material(mat, convention: str = "auto") -> PreviewMaterial:
         maps[key] = MapSlot(key, tm.path, st.BY_KEYWORD[key].colorspace == "srgb", (s[0], s[1]), (o[0], o[1]),
                             bool(tm.option("clamp")), _limited(float(tm.option("bm")), f"{key} -bm", notes), chan)
     colours = {}
-    for key in PREVIEW_COLOURS:
+    for key in preview_colours():
         v = get(key)
         c = _colour(v, st.BY_KEYWORD[key].default, key, notes)
         mkey = "map_" + key

@@ -17,9 +17,11 @@ import math
 import numpy as np
 
 from mtlstudio.images import srgb_to_linear
+from mtlstudio.preview.features import feature_maps
 from mtlstudio.preview import lighting64 as lg
 from mtlstudio.preview import surface64 as s64
-from mtlstudio.preview.surface import COLOUR_INPUTS, SurfaceInputs, surface_features
+from mtlstudio.preview.surface import SurfaceInputs, surface_features
+from mtlstudio.previewsurface import COLOUR_INPUTS
 from mtlstudio.preview.textures import TextureImage, fallback
 from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, scale_matrix
 
@@ -215,8 +217,11 @@ class ReferenceRenderer:
         w1 = ((c[:, 0] - cx) * (a[:, 1] - cy) - (c[:, 1] - cy) * (a[:, 0] - cx)) / area
         return np.stack([w0, w1, 1.0 - w0 - w1], axis=1)
 
-    def _map(self, ctx, key, uv):
+    def _map(self, ctx, feature, uv):
+        """The texels the map of ``feature`` (``HAS_MAP_KD``...) gives at ``uv``: the table says
+        which statement that is (``features.feature_maps``), as it says the GPU's sampler."""
         mat = ctx["mat"]
+        key = feature_maps()[feature]
         slot = mat.maps.get(key)
         s = self._sampler(key, slot, ctx["textures"])
         sampler, channels = s
@@ -275,12 +280,12 @@ class ReferenceRenderer:
         uv = self._interp(ctx, ctx["uv"], tri, bary)
         Kd = np.broadcast_to(np.asarray(mat.Kd, np.float64), (n, 3)).copy()
         if "HAS_MAP_KD" in feats:
-            Kd *= self._map(ctx, "map_Kd", uv)[0][:, :3]
+            Kd *= self._map(ctx, "HAS_MAP_KD", uv)[0][:, :3]
         alpha = np.ones(n)
         if "HAS_ALPHA" in feats:
             alpha = np.full(n, mat.opacity)
             if "HAS_MAP_D" in feats:
-                t, slot, ch = self._map(ctx, "map_d", uv)
+                t, slot, ch = self._map(ctx, "HAS_MAP_D", uv)
                 alpha = alpha * (t @ np.asarray(slot.channel_weights(ch)))
             alpha = np.clip(alpha, 0.0, 1.0)
         if "UNLIT" in feats:
@@ -290,12 +295,12 @@ class ReferenceRenderer:
             if "HAS_EMISSIVE" in feats:
                 Ke = np.broadcast_to(np.asarray(mat.Ke, np.float64), (n, 3)).copy()
                 if "HAS_MAP_KE" in feats:
-                    Ke *= self._map(ctx, "map_Ke", uv)[0][:, :3]
+                    Ke *= self._map(ctx, "HAS_MAP_KE", uv)[0][:, :3]
                 color += Ke
             if "HAS_AMBIENT" in feats:
                 Ka = np.broadcast_to(np.asarray(mat.Ka, np.float64), (n, 3)).copy()
                 if "HAS_MAP_KA" in feats:
-                    Ka *= self._map(ctx, "map_Ka", uv)[0][:, :3]
+                    Ka *= self._map(ctx, "HAS_MAP_KA", uv)[0][:, :3]
                 color += Ka * np.asarray(scene.ambient, np.float64)
             if ctx["gouraud"] is not None:
                 diffuse = self._interp(ctx, ctx["gouraud"][0], tri, bary)
@@ -306,7 +311,7 @@ class ReferenceRenderer:
                 V = lg.safe_normalize(np.asarray(scene.camera.position, np.float64) - P)
                 Ns = np.full(n, mat.Ns)
                 if "HAS_MAP_NS" in feats:
-                    t, slot, ch = self._map(ctx, "map_Ns", uv)
+                    t, slot, ch = self._map(ctx, "HAS_MAP_NS", uv)
                     Ns = Ns * np.maximum(t @ np.asarray(slot.channel_weights(ch)), 0.0)
                 diffuse, specular = lg.accumulate_lights(P, N, V, Ns, scene.lights,
                                                          specular="HAS_SPECULAR" in feats, model=settings.model,
@@ -315,7 +320,7 @@ class ReferenceRenderer:
             if "HAS_SPECULAR" in feats:
                 Ks = np.broadcast_to(np.asarray(mat.Ks, np.float64), (n, 3)).copy()
                 if "HAS_MAP_KS" in feats:
-                    Ks *= self._map(ctx, "map_Ks", uv)[0][:, :3]
+                    Ks *= self._map(ctx, "HAS_MAP_KS", uv)[0][:, :3]
                 color += Ks * specular
         color = np.maximum(color, 0.0)
         return np.concatenate([color * alpha[:, None], alpha[:, None]], axis=1)
@@ -335,15 +340,15 @@ class ReferenceRenderer:
         N = lg.safe_normalize(self._interp(ctx, ctx["Nv"], tri, bary))
         N = np.where(front[:, None], N, -N)
         if "HAS_NORM" in feats:
-            t, slot, _ = self._map(ctx, "norm", uv)
+            t, slot, _ = self._map(ctx, "HAS_NORM", uv)
             tn = t[:, :3] * 2.0 - 1.0
             tn[:, :2] *= slot.bm
             N = self._tangent_normal(ctx, tri, bary, N, tn)
         elif "HAS_BUMP" in feats:
-            slot = ctx["mat"].maps["bump"]
+            slot = ctx["mat"].maps[feature_maps()["HAS_BUMP"]]
 
             def height(uvs):
-                t, _, ch = self._map(ctx, "bump", uvs)
+                t, _, ch = self._map(ctx, "HAS_BUMP", uvs)
                 return (t @ np.asarray(slot.channel_weights(ch))) * slot.bm * BUMP_SCALE
 
             # derivatives over the 2x2 pixel quad, like GPU dFdx / dFdy: differences between the

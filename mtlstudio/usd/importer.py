@@ -8,44 +8,33 @@ from __future__ import annotations
 import functools
 import os
 
+from mtlstudio.kinds import is_package
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
-from mtlstudio.usd.mapping import (GENERIC_RULES, IMPORT_INPUTS, ns_from_roughness, number_word, option_words, round7,
+from mtlstudio.usd.surface_network import connected_texture, st_transform
+from mtlstudio.usd.surface_network import get as _get
+from mtlstudio.usd.mapping import (FORMULA_RULES, GENERIC_RULES, IMPORT_INPUTS, ns_from_roughness, number_word, option_words, round7,
                                    rows_for, unkept_bytes)
 
 
-def _texture(shader_input):
-    """(UsdUVTexture shader, output name) connected to an input, or (None, None)."""
-    from pxr import UsdShade
-
-    if not shader_input or not shader_input.HasConnectedSource():
+def _texture(shader_input, fileless: list | None = None):
+    """(UsdUVTexture shader, output name) connected to an input, or (None, None); a texture that
+    names no file counts as none (and its input's name is added to ``fileless``)."""
+    tex, out = connected_texture(shader_input)
+    if tex is not None and not getattr(_get(tex, "file"), "path", ""):
+        if fileless is not None:
+            fileless.append(shader_input.GetBaseName())
         return None, None
-    src = shader_input.GetConnectedSources()[0]
-    if not src:
-        return None, None
-    s = UsdShade.Shader(src[0].source.GetPrim())
-    return (s, src[0].sourceName) if s.GetIdAttr().Get() == "UsdUVTexture" else (None, None)
-
-
-def _get(shader, name):
-    i = shader.GetInput(name)
-    return i.Get() if i and i.Get() is not None else None
+    return tex, out
 
 
 def _map_text(tex, out_dir, usd_dir, *, extra=()):
-    """The value text of a map statement for a UsdUVTexture: options, then the file."""
-    from pxr import UsdShade
-
-    s = t = None
-    st = tex.GetInput("st")
-    if st and st.HasConnectedSource():
-        xf = UsdShade.Shader(st.GetConnectedSources()[0][0].source.GetPrim())
-        if xf.GetIdAttr().Get() == "UsdTransform2d":
-            s, t = _get(xf, "scale"), _get(xf, "translation")
+    """The value text of a map statement for a UsdUVTexture (one that names a file): options, then
+    the file."""
+    s, t = st_transform(tex)
     opts = option_words(extra, s, t, _get(tex, "wrapS") == "clamp")
     asset = _get(tex, "file")
-    path = asset.resolvedPath or os.path.join(usd_dir, asset.path) if asset is not None else ""
-    path = unpacked(path, out_dir)
+    path = unpacked(asset.resolvedPath or os.path.join(usd_dir, asset.path), out_dir)
     rel = os.path.relpath(path, out_dir) if os.path.isabs(path) else asset.path
     return " ".join(opts + [rel.replace(os.sep, "/")])
 
@@ -113,7 +102,7 @@ def _rebased(key: str, text: str, file: str | None, usd_path: str, out_dir: str)
         return text
     usd_dir = os.path.dirname(os.path.abspath(usd_path))
     where = os.path.join(usd_dir, file)
-    if usd_path.lower().endswith(".usdz"):
+    if is_package(usd_path):
         where = unpacked(f"{os.path.abspath(usd_path)}[{file}]", out_dir)
         if where.endswith("]"):
             return text  # (not in the package)
@@ -130,6 +119,10 @@ class _Reader:
         self.maps: dict = {}
         self.assets: dict = {}  # map statement -> the asset path its texture names, as authored
         self.spec_wf = _get(shader, "useSpecularWorkflow")
+        self.fileless: list[str] = []  # inputs fed by a UsdUVTexture that names no file (Blender's missing images)
+
+    def texture(self, inp: str):
+        return _texture(self.sh.GetInput(inp), self.fileless)
 
     def map_text(self, tex, extra=(), *, key):
         asset = _get(tex, "file")
@@ -137,23 +130,21 @@ class _Reader:
         return _map_text(tex, self.out_dir, self.usd_dir, extra=extra)
 
     def read(self):
-        special = {"ns": self.roughness_to_ns, "opacity": self.opacity, "normal": self.normal,
-                   "displacement": self.displacement}
         for inp in IMPORT_INPUTS:
             rows = rows_for(inp)
             generic = [r for r in rows if r.usd.rule in GENERIC_RULES]
-            rules = [r.usd.rule for r in rows if r.usd.rule in special]
+            rules = [r.usd.rule for r in rows if r.usd.rule in FORMULA_RULES]
             metallic_rows = any(r.usd.workflow == "metallic" for r in generic)
             if rules and not (metallic_rows and self.spec_wf == 0):
-                special[rules[0]]()
+                getattr(self, FORMULA_RULES[rules[0]][1])()
             else:
                 self.generic(inp, generic)
-        return self.values, self.maps, self.assets
+        return self.values, self.maps, self.assets, self.fileless
 
     def generic(self, inp: str, rows):
         value_row = next((r for r in rows if r.usd.rule != "texture"), None)
         tex_row = next((r for r in rows if r.usd.rule == "texture"), None)
-        tex, _ = _texture(self.sh.GetInput(inp)) if tex_row is not None else (None, None)
+        tex, _ = self.texture(inp) if tex_row is not None else (None, None)
         if tex is not None:
             self.maps[tex_row.keyword] = self.map_text(tex, key=tex_row.keyword)
             if tex_row.usd.factor:  # the export scales the texture by its factor statement
@@ -168,7 +159,7 @@ class _Reader:
         self.values[value_row.keyword] = tuple(value) if value_row.usd.rule == "colour" else float(value)
 
     def roughness_to_ns(self):
-        tex, _ = _texture(self.sh.GetInput("roughness"))
+        tex, _ = self.texture("roughness")
         if tex is not None:
             self.maps["map_Ns"] = self.map_text(tex, key="map_Ns")
         elif _get(self.sh, "roughness") is not None:
@@ -176,7 +167,7 @@ class _Reader:
             self.values["Ns"] = ns_from_roughness(r, self.roughness, self.values.get("Ks", (1.0, 1.0, 1.0)))
 
     def opacity(self):
-        tex, out = _texture(self.sh.GetInput("opacity"))
+        tex, out = self.texture("opacity")
         if tex is not None:
             chan = {"a": ["-imfchan m"], "r": ["-imfchan r"]}.get(out, [])
             self.maps["map_d"] = self.map_text(tex, extra=chan, key="map_d")
@@ -186,14 +177,14 @@ class _Reader:
             self.values["d"] = float(_get(self.sh, "opacity"))
 
     def normal(self):
-        tex, _ = _texture(self.sh.GetInput("normal"))
+        tex, _ = self.texture("normal")
         if tex is not None:
             scale = _get(tex, "scale")
             bm = float(scale[0]) / 2.0 if scale is not None else 1.0
             self.maps["norm"] = self.map_text(tex, extra=[f"-bm {number_word(bm)}"] if bm != 1.0 else [], key="norm")
 
     def displacement(self):
-        tex, _ = _texture(self.sh.GetInput("displacement"))
+        tex, _ = self.texture("displacement")
         if tex is not None:
             scale, bias = _get(tex, "scale"), _get(tex, "bias")
             gain = float(scale[0]) if scale is not None else 1.0
@@ -317,7 +308,7 @@ def check_composition(usd_path: str, *, allow_outside: bool = False) -> None:
             raise CompositionError(f"{display_text(usd_path)}: it pulls in {display_text(path)}, which is not a "
                                    "regular file; not read")
         layer = Sdf.Layer.FindOrOpen(real)
-        if layer is None or real.lower().endswith(".usdz"):
+        if layer is None or is_package(real):
             continue  # (a package's own layers lie inside it)
         for ref in layer.GetExternalReferences():
             if ref and "://" not in ref:
@@ -350,7 +341,10 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
         if not surface or surface.GetIdAttr().Get() != "UsdPreviewSurface":
             warnings.append(f"{prim.GetPath()}: no UsdPreviewSurface; written without values")
         else:
-            values, maps, assets = _Reader(surface, out_dir, usd_dir, roughness).read()
+            values, maps, assets, fileless = _Reader(surface, out_dir, usd_dir, roughness).read()
+            if fileless:
+                warnings.append(f"material '{display_text(name)}': a texture names no file (of "
+                                f"{', '.join(dict.fromkeys(fileless))}); its value is written instead")
             if kept.pop("no_highlight", False) and values.get("Ks") == (0.0, 0.0, 0.0):
                 del values["Ks"]  # the export's black specularColor for illum 0 / 1: not a statement of the MTL
             _as_written(maps, assets, kept, usd_path, out_dir)

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import os
 
-from mtlstudio.preview.surface import SurfaceInputs, read_surface
+from mtlstudio.preview.surface import SurfaceInputs
+from mtlstudio.usd.surface_network import read_surface
 
 
 def surface_of_material(mat, folder: str, scratch: str, *, convention: str = "auto",

@@ -16,6 +16,7 @@ import re
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
 from mtlstudio.mtl.semantics import luminance
+from mtlstudio.previewsurface import EXPORT_ORDER, IMPORT_ORDER
 
 #: texture options -> how they map (docs/usd-mapping.md)
 OPTION_MAPPING = {
@@ -26,12 +27,9 @@ OPTION_MAPPING = {
 ROUGHNESS_MODES = st.ROUGHNESS_MODES
 #: image formats a usdz package may hold (the usdz specification: PNG, JPEG, OpenEXR)
 USDZ_IMAGE_FORMATS = (".png", ".jpg", ".jpeg", ".exr")
-#: the UsdPreviewSurface inputs in the order the exporter authors them (the order of the layer)
-EXPORT_INPUTS = ("diffuseColor", "emissiveColor", "specularColor", "metallic", "roughness", "opacity", "ior",
-                 "clearcoat", "clearcoatRoughness", "displacement", "normal")
-#: the order the importer reads them back (the order of the MTL statements it writes)
-IMPORT_INPUTS = ("diffuseColor", "specularColor", "emissiveColor", "metallic", "opacity", "ior", "clearcoat",
-                 "clearcoatRoughness", "roughness", "normal", "displacement")
+#: the UsdPreviewSurface inputs in the order the exporter authors them (the order of the layer), and
+#: the order the importer reads them back (the order of the MTL statements it writes): the schema's
+EXPORT_INPUTS, IMPORT_INPUTS = EXPORT_ORDER, IMPORT_ORDER
 #: the largest float32: USD's colours and floats are 32-bit, so an MTL value beyond it (Kd 1e300)
 #: is written as this rather than as inf
 FLT_MAX = 3.4028234663852886e38
@@ -61,11 +59,6 @@ def rows_for(inp: str) -> list[st.Statement]:
     return _index().get(("input", inp), [])
 
 
-def kept_rows() -> tuple[st.Statement, ...]:
-    """The statements kept in customData (no UsdPreviewSurface input), in table order."""
-    return _index()["kept"]
-
-
 def workflow_rows(workflow: str) -> list[st.Statement]:
     """The statements that belong to one workflow (``specular``: Ks, map_Ks; ``metallic``: Pm, Pr...)."""
     return _index().get(("workflow", workflow), [])
@@ -73,6 +66,17 @@ def workflow_rows(workflow: str) -> list[st.Statement]:
 
 #: the rules that are a value or a texture of the input itself; the others have a formula each
 GENERIC_RULES = ("colour", "float", "texture")
+#: rule -> (the exporter's method, the importer's method) for the rules with a formula of their own
+#: (``network.Author`` writes, ``importer._Reader`` reads); ``ns-map`` and ``opacity-map`` are the
+#: textures the ``ns`` and ``opacity`` methods write and read with their values
+FORMULA_RULES = {
+    "ns": ("roughness_from_ns", "roughness_to_ns"),
+    "opacity": ("opacity", "opacity"),
+    "displacement": ("displacement", "displacement"),
+    "normal": ("normal", "normal"),
+}
+#: every rule a row of the statement table may name (tests/test_statements.py checks the table)
+RULES = (*GENERIC_RULES, *FORMULA_RULES, "ns-map", "opacity-map", "kept")
 
 
 def export_plan(workflow: str) -> tuple:

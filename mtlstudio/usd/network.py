@@ -17,8 +17,8 @@ from mtlstudio.mtl.document import display_text
 from mtlstudio.mtl.semantics import convention as convention_of
 from mtlstudio.mtl.semantics import effective_opacity, map_factor
 from mtlstudio.usd.draft import T
-from mtlstudio.usd.mapping import (FLT_MAX, USDZ_IMAGE_FORMATS, export_plan, f32, file_ident, float32, keep_bytes,
-                                   metallic_workflow, ns_from_roughness, number_word, numbers, option_words,
+from mtlstudio.usd.mapping import (FLT_MAX, FORMULA_RULES, USDZ_IMAGE_FORMATS, export_plan, f32, file_ident, float32,
+                                   keep_bytes, metallic_workflow, ns_from_roughness, number_word, numbers, option_words,
                                    plain, rgb, round7, roughness_from_ns, stem, usd_values, workflow_rows)
 
 
@@ -101,8 +101,6 @@ class Author:
             r.keyword in self.values for r in workflow_rows("specular"))
         if self.no_highlight:
             self.kept["no_highlight"] = True  # (USD -> MTL writes no Ks for the black specularColor)
-        special = {"ns": self.roughness_from_ns, "opacity": self.opacity, "displacement": self.displacement,
-                   "normal": self.normal}
         values = self.values
         for inp, value_row, tex_row, specials in export_plan(self.workflow):
             if inp == "metallic":
@@ -116,8 +114,8 @@ class Author:
                 self.attr(self.shader, "inputs:specularColor", self.T.Color3f, self.Gf.Vec3f(0.0, 0.0, 0.0))
             elif not (given and self.generic(inp, value_row, tex_row)):
                 for rule in specials:
-                    if rule in special:
-                        special[rule]()
+                    if rule in FORMULA_RULES:
+                        getattr(self, FORMULA_RULES[rule][0])()
         self.keep_the_rest()
         return m
 

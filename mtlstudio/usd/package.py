@@ -6,6 +6,7 @@ import os
 import re
 
 from mtlstudio.fileio import atomic_output
+from mtlstudio.kinds import is_package
 
 
 _TF_ERROR = re.compile(r"Error in '[^']*' at line \d+ in file [^:]*: '(.*?)'\s*(?=\n\s*Error in|\Z)", re.S)
@@ -56,7 +57,7 @@ def validate(path: str, *, ours: bool = False) -> list[str]:
     geometry, shading, and for a usdz the package rules); ``check`` runs them all on any file."""
     from pxr import Usd
 
-    return _errors(Usd.Stage.Open(path), _context(ours, path.lower().endswith(".usdz")))
+    return _errors(Usd.Stage.Open(path), _context(ours, is_package(path)))
 
 
 def validate_layer(layer) -> list[str]:

@@ -1,0 +1,103 @@
+"""The one reader of a UsdPreviewSurface network, shared by the USD look (``read_surface``: what
+the preview draws) and USD -> MTL (``usd/importer.py``): the value of an input, the
+``UsdUVTexture`` connected to it and the ``UsdTransform2d`` feeding that texture's ``st``.
+
+Real files are messy: a texture with no ``inputs:file`` (Blender writes one for every missing
+image), a value of the wrong type, a connection to something that is not a texture.  Each reads as
+"not there" (``None``), never as an error."""
+
+from __future__ import annotations
+
+import os
+
+from mtlstudio.preview.surface import SurfaceInputs, TextureInput
+from mtlstudio.previewsurface import BY_NAME, DEFAULTS, TEXTURED
+
+
+def get(shader, name: str):
+    """The value of ``inputs:<name>``, or None."""
+    i = shader.GetInput(name)
+    return i.Get() if i and i.Get() is not None else None
+
+
+def connected_texture(shader_input):
+    """``(UsdUVTexture shader, output name)`` connected to an input, or ``(None, None)``."""
+    from pxr import UsdShade
+
+    if not shader_input or not shader_input.HasConnectedSource():
+        return None, None
+    src = shader_input.GetConnectedSources()[0]
+    if not src:
+        return None, None
+    s = UsdShade.Shader(src[0].source.GetPrim())
+    return (s, src[0].sourceName) if s.GetIdAttr().Get() == "UsdUVTexture" else (None, None)
+
+
+def st_transform(tex):
+    """``(scale, translation)`` of the ``UsdTransform2d`` feeding a texture's ``st`` (each None
+    where not authored, both None without one)."""
+    from pxr import UsdShade
+
+    st = tex.GetInput("st")
+    if st and st.HasConnectedSource():
+        xf = UsdShade.Shader(st.GetConnectedSources()[0][0].source.GetPrim())
+        if xf.GetIdAttr().Get() == "UsdTransform2d":
+            return get(xf, "scale"), get(xf, "translation")
+    return None, None
+
+
+def _floats(value, n: int, default: tuple) -> tuple:
+    try:
+        out = tuple(float(x) for x in value)
+    except TypeError:  # (a scalar where a vector was meant)
+        return default
+    return out[:n] if len(out) >= n else default
+
+
+def texture_input(key: str, shader_input, anchor: str) -> TextureInput | None:
+    """The ``TextureInput`` for a connected input, or None (no texture, or one with no file)."""
+    tex, out = connected_texture(shader_input)
+    if tex is None:
+        return None
+    asset = get(tex, "file")
+    if asset is None or not getattr(asset, "path", ""):
+        return None
+    path = asset.resolvedPath or os.path.normpath(os.path.join(anchor, asset.path))
+    colour = BY_NAME[key].colour
+    channel = "rgb" if colour else (out if out in ("r", "g", "b", "a") else "r")
+    space = get(tex, "sourceColorSpace")
+    srgb = space == "sRGB" or (space in (None, "auto") and BY_NAME[key].srgb)
+    s, t = st_transform(tex)
+    st_scale = _floats(s, 2, (1.0, 1.0)) if s is not None else (1.0, 1.0)
+    st_offset = _floats(t, 2, (0.0, 0.0)) if t is not None else (0.0, 0.0)
+    scale, bias = get(tex, "scale"), get(tex, "bias")
+    return TextureInput(key, path, channel, srgb,
+                        _floats(scale, 4, (1.0, 1.0, 1.0, 1.0)) if scale is not None else (1.0, 1.0, 1.0, 1.0),
+                        _floats(bias, 4, (0.0, 0.0, 0.0, 0.0)) if bias is not None else (0.0, 0.0, 0.0, 0.0),
+                        st_scale, st_offset, get(tex, "wrapS") == "clamp")
+
+
+def read_surface(shader, anchor: str, name: str = "surface") -> SurfaceInputs:
+    """The inputs of a UsdPreviewSurface shader (``UsdShade.Shader``); texture paths that USD did
+    not resolve are taken relative to ``anchor``."""
+    values, textures = dict(DEFAULTS), {}
+    for key in DEFAULTS:
+        v = get(shader, key)
+        if v is not None:
+            values[key] = _value(key, v)
+        if key in TEXTURED:
+            t = texture_input(key, shader.GetInput(key), anchor)
+            if t is not None:
+                textures[key] = t
+    return SurfaceInputs(name, values, textures)
+
+
+def _value(key: str, v):
+    """A value read as the schema's type (one that does not fit it: the default)."""
+    default = BY_NAME[key].default
+    if isinstance(default, tuple):
+        return _floats(v, 3, default)
+    try:
+        return int(v) if BY_NAME[key].type == "int" else float(v)
+    except (TypeError, ValueError):
+        return default
