@@ -1,8 +1,8 @@
 """Build of the optional native parts; everything else is in pyproject.toml.
 
-Both extensions are optional: without a C compiler the package installs and works, OBJ numbers
-are then read by numpy (``mtlstudio.geometry.obj.NATIVE``) and mipmaps made by the GL driver
-(``mtlstudio.preview.mipmaps.NATIVE``): the same results, slower.
+Both extensions are optional: without a C compiler the package installs and works, OBJ files are
+then read by the careful line-by-line parser (``mtlstudio.geometry.obj.NATIVE``) and mipmaps made
+by the GL driver (``mtlstudio.preview.mipmaps.NATIVE``): the same results, slower.
 """
 
 from setuptools import Extension, setup

@@ -26,7 +26,8 @@ BOXES = {
             "#f7d4d4"),
     "image": (14.6, 6.0, 1.6, "image\n(PNG, EXR...)", "#e8e8e8"),
     "obj": (0.2, 4.2, 2.4, "OBJ bytes -> geometry/:\nOBJ reader, meshes,\nmodels", "#d9f2d9"),
-    "usd": (7.0, 4.2, 3.0, "usd/ mapping, network,\nmesh, importer:\nUsdPreviewSurface", "#e3d4f7"),
+    "usd": (7.0, 4.2, 3.0, "usd/ mapping, network, mesh,\nimporter, surface_network\n(previewsurface.py schema)",
+            "#e3d4f7"),
     "usdfile": (10.8, 4.2, 2.9, "usda / usdc / usdz\n(and back to MTL)", "#e8e8e8"),
 }
 #: (from, side, to, side)
@@ -63,9 +64,10 @@ def main() -> None:
                                      connectionstyle="arc3,rad=-0.12"))
     ax.add_patch(FancyBboxPatch((0.2, 2.2), 16.0, 1.2, boxstyle="round,pad=0.02,rounding_size=0.12", fc="#fde2c4",
                                 ec="#555555", lw=1.0))
-    ax.text(8.2, 2.8, "batch/ (thumbnails, contact sheets)   |   app/ (the editor: state, panels from the table's "
-            "widgets, viewport)   |   cli/ (one module per command)\nthey call the packages above; nothing above "
-            "imports them", ha="center", va="center", fontsize=8.5)
+    ax.text(8.2, 2.8, "options.py (one options model) -> batch/ (check, render, thumbnails, conversion: Diagnostics, "
+            "BatchResult)   |   app/ (the editor)\napi.py and cli/ (one module per command) both call batch/ with the "
+            "same options; kinds.py tells every file's kind; nothing above imports them", ha="center", va="center",
+            fontsize=8.5)
     ax.text(0.2, 9.05, "mtlstudio: the data flow.  Solid arrows: data.  Dashed: the statement table's columns feed "
             "the parser, the checker, the preview's features and uniforms, the USD mapping (and the inspector, docs).",
             fontsize=9)

@@ -77,7 +77,8 @@ def atomic_output(path: str, *, suffix: str | None = None) -> Iterator[str]:
 def _new_file(folder: str, prefix: str, suffix: str) -> str:
     """An empty file of a new name ``<prefix><random><suffix>`` in ``folder``, mode 0600, made
     as ``tempfile.mkstemp`` makes its files (exclusively, not through a link), without importing
-    ``tempfile`` (and with it shutil, random, bz2, lzma: 8 ms of a short convert's start-up)."""
+    ``tempfile`` (and with it shutil, random, bz2, lzma: a share of a short convert's start-up;
+    docs/benchmarks.md, design measurements)."""
     flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_BINARY", 0)
     for _ in range(100):
         name = os.path.join(folder, prefix + os.urandom(6).hex() + suffix)

@@ -80,8 +80,8 @@ def output_spec(path: str, width: int, height: int, channels: int, pixel_type):
     elif fmt != "jpg":
         spec.attribute("oiio:UnassociatedAlpha", 1)  # the alpha is straight already
     if fmt == "png":
-        # zlib level 3 and no row filter: 5x faster to write than the defaults (level 6, adaptive
-        # filters) for a rendered 256 x 256 image, files about 40% larger
+        # zlib level 3 and no row filter: much faster to write than the defaults (level 6, adaptive
+        # filters), files somewhat larger (docs/benchmarks.md, design measurements)
         spec.attribute("png:compressionLevel", 3)
         spec.attribute("png:filter", 8)
     if fmt == "jpg":

@@ -7,7 +7,9 @@ and compares, so a move that changes one output byte fails.  Run it by hand to r
     .venv/bin/python tests/recorded_outputs.py --write
 
 Paths in the printed text are replaced by ``<SAMPLES>``, ``<CORPUS>`` and ``<OUT>`` so that the
-manifest does not depend on where the checkout lies.
+manifest does not depend on where the checkout lies.  Images the GPU drew are recorded as a grid of
+block means and compared with a tolerance (``grids_match``), so that the suite passes on another GL
+driver; everything else byte for byte.
 """
 
 from __future__ import annotations
@@ -58,6 +60,43 @@ def _file_digest(path: str) -> str:
                                     for i in z.infolist()))
     with open(path, "rb") as f:
         return _digest(_content(path, f.read()))
+
+
+#: images the GPU drew (render and thumbs, not --reference): recorded as an 8 x 8 grid of their mean
+#: 8-bit RGBA, compared with a tolerance (another GL driver rounds and rasterises a little otherwise);
+#: every other file, the CPU's, byte for byte
+GRID = 8
+IMAGE_SUFFIXES = (".png", ".jpg", ".tif", ".exr")
+
+
+def gpu_drawn(command: str, name: str) -> bool:
+    return command.startswith(("render-", "thumbs-")) and command != "render-reference" and \
+        name.lower().endswith(IMAGE_SUFFIXES)
+
+
+def image_grid(path: str) -> str:
+    """The image's mean RGBA over a GRID x GRID grid of blocks, 8-bit, as hex."""
+    import numpy as np
+    import OpenImageIO as oiio
+
+    buf = oiio.ImageBuf(path)
+    px = np.asarray(buf.get_pixels(oiio.FLOAT), np.float64)
+    if px.shape[-1] == 3:
+        px = np.concatenate([px, np.ones(px.shape[:2] + (1,))], axis=-1)
+    px = np.clip(px[..., :4], 0.0, 1.0)
+    rows = [np.array_split(band, GRID, axis=1) for band in np.array_split(px, GRID, axis=0)]
+    means = np.array([[block.reshape(-1, 4).mean(axis=0) for block in row] for row in rows])
+    return bytes(np.round(means * 255).astype(np.uint8).reshape(-1)).hex()
+
+
+def grids_match(a: str, b: str, mean_tol: float = 1.5, max_tol: int = 12) -> bool:
+    """Two grids match when their blocks differ by at most ``max_tol`` / 255 each and ``mean_tol``
+    / 255 on average (an image moved, recoloured or missing a texture differs by far more)."""
+    x, y = bytes.fromhex(a), bytes.fromhex(b)
+    if len(x) != len(y):
+        return False
+    d = [abs(p - q) for p, q in zip(x, y)]
+    return max(d) <= max_tol and sum(d) / len(d) <= mean_tol
 
 
 def commands(samples: str, corpus: str | None) -> list[tuple[str, list[str]]]:
@@ -128,7 +167,8 @@ def record(samples: str = SAMPLES, corpus: str | None = None, exe: list[str] | N
             for dirpath, _, names in os.walk(folder):
                 for n in names:
                     full = os.path.join(dirpath, n)
-                    files[os.path.relpath(full, folder).replace(os.sep, "/")] = _file_digest(full)
+                    rel = os.path.relpath(full, folder).replace(os.sep, "/")
+                    files[rel] = {"grid": image_grid(full)} if gpu_drawn(name, n) else _file_digest(full)
             out[name] = {"rc": p.returncode, "stdout": clean(p.stdout), "stderr": clean(p.stderr),
                          "files": dict(sorted(files.items()))}
     finally:

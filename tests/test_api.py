@@ -30,12 +30,41 @@ def workdir(tmp_path, monkeypatch):
     return tmp_path
 
 
+def _expected(code: str) -> dict[int, str]:
+    """line number -> the output its ``print`` is documented to show (``# → text``)."""
+    return {i: line.split("# →", 1)[1].strip() for i, line in enumerate(code.splitlines(), 1) if "# →" in line}
+
+
+def _matches(shown: str, expected: str) -> bool:
+    return re.fullmatch(".*".join(re.escape(part) for part in expected.split("...")), shown) is not None
+
+
 @pytest.mark.parametrize("k", range(len(_examples())))
-def test_every_example_of_the_api_page_runs(k, workdir):
+def test_every_example_of_the_api_page_runs_and_prints_what_it_says(k, workdir):
+    """Each example runs, and each ``print`` shows what its ``# →`` comment says (a ``print`` with
+    no such comment fails: the page must say what it prints)."""
     code = _examples()[k]
+    name = f"docs/api.md example {k + 1}"
+    expected, shown = _expected(code), []
+
+    def checked_print(*args, sep=" ", end="\n", **_):
+        frame = sys._getframe(1)
+        assert frame.f_code.co_filename == name, "only the example's own prints are checked"
+        shown.append((frame.f_lineno, sep.join(str(a) for a in args)))
+
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        exec(compile(code, f"docs/api.md example {k + 1}", "exec"), {"__name__": "__example__"})
+        exec(compile(code, name, "exec"), {"__name__": "__example__", "print": checked_print})
+    for line, text in shown:
+        assert line in expected, f"{name}, line {line}: print without a '# →' comment (it showed {text!r})"
+        assert _matches(text, expected[line]), f"{name}, line {line}: showed {text!r}, the page says {expected[line]!r}"
+    assert {line for line, _ in shown} >= set(expected), f"{name}: a documented print never ran"
+
+
+def test_a_wrong_output_on_the_page_would_fail():
+    assert _matches("(64, 64, 4) (32, 32, 4)", "(64, 64, 4) (32, 32, 4)")
+    assert _matches("broken.mtl:2:4: error: x [arity]", "broken.mtl:... [...]")
+    assert not _matches("(64, 64, 4)", "(32, 32, 4)") and not _matches("x [arity] extra", "x [...]y")
 
 
 def test_load_edit_save_is_a_minimal_diff(workdir):

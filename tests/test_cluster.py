@@ -55,16 +55,7 @@ def test_convert_on_the_cluster_writes_the_same_bytes(tmp_path, scheduler, capsy
         assert main(["convert", *inputs, "-o", str(tmp_path / f"local-{fmt}"), "--format", fmt, "--jobs", "1"]) == 0
         assert main(["convert", *inputs, "-o", str(tmp_path / f"dask-{fmt}"), "--format", fmt,
                      "--scheduler", scheduler]) == 0
-        if fmt == "usda":
-            _same_tree(tmp_path / f"local-{fmt}", tmp_path / f"dask-{fmt}")
-        else:  # a usdz stamps its entries with the time: compare what they hold
-            import zipfile
-
-            for name in os.listdir(tmp_path / "local-usdz"):
-                with zipfile.ZipFile(tmp_path / "local-usdz" / name) as a, \
-                        zipfile.ZipFile(tmp_path / "dask-usdz" / name) as b:
-                    assert [(i.filename, a.read(i)) for i in a.infolist()] == \
-                        [(i.filename, b.read(i)) for i in b.infolist()]
+        _same_tree(tmp_path / f"local-{fmt}", tmp_path / f"dask-{fmt}")  # (a usdz too: its members' times are fixed)
     assert "8 file(s) written" in capsys.readouterr().out
 
 

@@ -71,20 +71,27 @@ CASES = {
 }
 
 
-def _fast_or_careful(data):
-    try:
-        return parse_fast(data)
-    except Irregular:
-        return parse_careful(data)  # the fast path declined: parse_obj uses the careful one
+#: the cases the native scanner declines (it hands them to the careful parser): a continued line,
+#: index forms it does not read (``1//``, ``+1``), blanks other than space and tab
+DECLINED = {"continuation", "index forms", "unicode blanks"}
 
 
 @NEEDS_NATIVE
-@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("name", sorted(set(CASES) - DECLINED))
 def test_fast_and_careful_agree(name):
     data = CASES[name]
     careful = parse_careful(data)
-    same(_fast_or_careful(data), careful)
+    same(parse_fast(data), careful)
     same(parse_obj(data), careful)
+
+
+@NEEDS_NATIVE
+@pytest.mark.parametrize("name", sorted(DECLINED))
+def test_the_scanner_declines_what_it_does_not_read_and_the_careful_parser_reads_it(name):
+    data = CASES[name]
+    with pytest.raises(Irregular):
+        parse_fast(data)
+    same(parse_obj(data), parse_careful(data))
 
 
 def test_native_scanner_reads_the_common_cases():

@@ -295,3 +295,24 @@ def test_non_finite_api_inputs_are_clamped_with_warnings():
         img, warnings = render_material(pm, SAMPLES, SPHERE, Scene(DEFAULT_LIGHTS), Settings(size=16),
                                         reference=reference)
         assert np.isfinite(img).all() and len(warnings) == 4
+
+
+def test_the_renderers_caches_never_hand_a_new_object_a_dead_ones_resources():
+    """ObjectCache (preview/caches.py) keys by identity and holds the objects: an id reused by a new
+    object finds nothing, and forget() returns everything made for one object."""
+    from mtlstudio.preview.caches import ObjectCache
+
+    class Thing:
+        pass
+
+    cache = ObjectCache("test")
+    a, b, p = Thing(), Thing(), Thing()
+    cache.put((p, a), (), "vao-a")
+    cache.put((p, b), (), "vao-b")
+    cache.put((a,), (True,), "buffers-a")
+    assert cache.get((p, a)) == "vao-a" and cache.get((a,), (True,)) == "buffers-a" and cache.get((a,), (False,)) is None
+    c = Thing()
+    cache._items[(id(p), id(c))] = ((p, a), "stale")  # (as if c had been given a dead object's id)
+    assert cache.get((p, c)) is None
+    assert sorted(cache.forget(a)) == ["buffers-a", "stale", "vao-a"] and cache.values() == ["vao-b"]
+    assert cache.clear() == ["vao-b"] and len(cache) == 0

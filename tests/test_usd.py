@@ -182,6 +182,30 @@ def test_convert_cli(tmp_path, capsys):
     assert names[0].endswith(".usdc") and any(n.endswith("checker_diffuse.png") for n in names)
 
 
+def test_a_usdz_is_the_same_bytes_from_run_to_run(tmp_path):
+    """Every member is stamped 1980-01-01 00:00 (the zip writer stamps the time of day), its CRC and
+    its 64-byte alignment untouched: two runs a clock tick apart write the same package."""
+    import time
+    import zipfile
+
+    from mtlstudio.usd import package
+
+    scene = os.path.join(os.path.dirname(STUDIO), "studio_scene.obj")
+    outs = []
+    for i in range(2):
+        out = tmp_path / f"run{i}"
+        assert main(["convert", scene, "-o", str(out), "--jobs", "1", "--format", "usdz"]) == 0
+        outs.append((out / "studio_scene.usdz").read_bytes())
+        if not i:
+            time.sleep(2.1)  # (the zip clock counts in 2 s)
+    assert outs[0] == outs[1]
+    with zipfile.ZipFile(tmp_path / "run0" / "studio_scene.usdz") as z:
+        assert z.testzip() is None
+        assert {i.date_time for i in z.infolist()} == {(1980, 1, 1, 0, 0, 0)}
+        assert all((i.header_offset + 30 + len(i.filename) + len(i.extra)) % 64 == 0 for i in z.infolist())
+    assert (package.ZIP_DATE, package.ZIP_TIME) == (0x0021, 0)
+
+
 def test_convert_batch_goes_on_past_bad_inputs(tmp_path, capsys):
     bad = tmp_path / "bad.mtl"
     bad.write_bytes(b"newmtl a\nKd 1 1\n")

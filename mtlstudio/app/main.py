@@ -67,7 +67,7 @@ class Editor(FileActions):
     def setup_style():
         """The default theme, with window backgrounds drawn by the clear colour instead of by ImGui:
         on a software rasteriser, filling every docked window again costs more than the rest of
-        the frame (36 ms against 11 ms per 1280 x 800 frame on llvmpipe, measured)."""
+        the frame (docs/benchmarks.md, design measurements)."""
         from imgui_bundle import hello_imgui, imgui
 
         hello_imgui.imgui_default_settings.setup_default_imgui_style()
@@ -396,8 +396,9 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
     rp.imgui_window_params.show_status_fps = False
     rp.callbacks.show_status = ed.status
     rp.ini_disable = True
-    # idle: with no input the window redraws once a second (a frame costs ~60 ms of CPU on llvmpipe) (the viewport only re-renders
-    # when something it shows changed); any input, a drag included, wakes it at full rate
+    # idle: with no input the window redraws once a second (a frame's CPU cost on llvmpipe:
+    # docs/benchmarks.md; the viewport only re-renders when something it shows changed); any input,
+    # a drag included, wakes it at full rate
     rp.fps_idling.enable_idling = ed.frames is None and register_tests is None
     rp.fps_idling.fps_idle = 1.0
     rp.callbacks.post_init = ed.post_init

@@ -165,7 +165,8 @@ def convert_one(task: Task) -> Result:
 
 def default_jobs(files: list[str]) -> int:
     """The processes for a batch of these inputs (see ``inputs.default_jobs``): a conversion costs
-    about 10 ms plus 60 ms per MB of input (corpus assets, usdc, this machine)."""
+    about 10 ms plus 60 ms per MB of input (the cost model: docs/benchmarks.md, design
+    measurements)."""
     from mtlstudio.batch.inputs import default_jobs as choose
 
     return choose(files, seconds_per_item=0.010, seconds_per_mb=0.060)

@@ -51,8 +51,8 @@ class Progress:
             self.stream.write("\n")
 
 
-#: what a worker process costs before it does any work (spawn, imports, a GL context or usd-core):
-#: measured 0.35-0.5 s on the 2-core machine
+#: what a worker process costs before it does any work (spawn, imports, a GL context or usd-core;
+#: docs/benchmarks.md, design measurements)
 WORKER_START_S = 0.5
 
 

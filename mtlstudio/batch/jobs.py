@@ -74,7 +74,7 @@ def worker_init(opts: ThumbnailOptions, workers: int = 1) -> Worker:
         os.environ.setdefault("LP_NUM_THREADS", "1")
     # texture threads hand the GIL back and forth many times per JPEG (Pillow's reading, numpy's
     # copies); at the default 5 ms switch interval each hand-over can wait that long behind the
-    # OBJ parse on the main thread (a 4.6 ms decode took 12 ms in a model's batch step)
+    # OBJ parse on the main thread (docs/benchmarks.md, design measurements)
     sys.setswitchinterval(min(sys.getswitchinterval(), SWITCH_INTERVAL))
     _worker = Worker(opts, workers)
     return _worker

@@ -44,7 +44,8 @@ def forget_tiles() -> None:
 
 def _font(px: int):
     """OpenImageIO's DroidSans (what its text rendering uses) at ``px`` pixels, through Pillow
-    (40x quicker per label than ``ImageBufAlgo.render_text``); Pillow's own font without it."""
+    (far quicker per label than ``ImageBufAlgo.render_text``: docs/benchmarks.md); Pillow's own
+    font without it."""
     import OpenImageIO as oiio
     from PIL import ImageFont
 

@@ -218,9 +218,9 @@ def run_on_cluster(jobs: list, opts: ThumbnailOptions, scheduler: str, outdir: s
 
 def default_jobs(jobs: list, opts: ThumbnailOptions, cores: int | None = None) -> int:
     """The processes for these thumbnails when ``--jobs`` is not given: this process renders while
-    the workers start, so a worker pays for itself once its share of the work is about its start
-    (0.5 s; measured: 150 materials render at 128/s with one process, 174/s with two); a material thumbnail costs about 8 ms at 256 pixels (more with size and MSAA), a
-    model about 10 ms plus 200 ms per MB of OBJ."""
+    the workers start, so a worker pays for itself once its share of the work is about its start;
+    the cost model (a material thumbnail about 8 ms at 256 pixels, more with size and MSAA, a
+    model about 10 ms plus 200 ms per MB of OBJ) and its measurements are in docs/benchmarks.md."""
     from mtlstudio.batch.inputs import WORKER_START_S
 
     cores = cores or os.cpu_count() or 1

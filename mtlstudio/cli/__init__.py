@@ -28,7 +28,7 @@ def _command(name: str):
 def _columns() -> int:
     """The terminal's width as ``shutil.get_terminal_size`` finds it ($COLUMNS, else the terminal
     of standard output, else 80), without importing shutil (with bz2 and lzma: argparse's help
-    formatter imports it for every parser, 3 ms of every command's start-up)."""
+    formatter imports it for every parser: a share of every command's start-up, docs/benchmarks.md)."""
     try:
         columns = int(os.environ.get("COLUMNS", "0"))
     except ValueError:

@@ -1,10 +1,9 @@
 """Preview meshes as plain float64 arrays: the built-in sphere, cube and plane, and OBJ files.
 
 The ``sphere`` has radius 1 at the origin; 128 x 64 segments keep Phong
-shading within 1/255 of the exact sphere away from the silhouette (measured:
-0.45/255 at Ns 200, 0.8/255 at Ns 1000; ``tests/test_render.py`` checks it
-against an exact ray-cast) while a 512 x 512 frame stays above 60 fps on
-llvmpipe.  ``cube`` is [-1, 1]^3,
+shading within 1/255 of the exact sphere away from the silhouette
+(``tests/test_render.py`` checks it against an exact ray-cast) while a 512 x 512
+frame stays interactive on llvmpipe (docs/benchmarks.md, design measurements).  ``cube`` is [-1, 1]^3,
 ``plane`` the square [-1, 1]^2 in the XY plane facing +Z (the camera).
 Triangles wind counter-clockwise seen from outside.
 """

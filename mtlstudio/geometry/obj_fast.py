@@ -92,7 +92,7 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
     fgrp = state(grp_rows, grp_ids)[face_of_tri]
     fsmooth = np.maximum(state(s_rows, s_ids), 0)[face_of_tri] if any(s_ids) else None
     parts = []
-    # (1-D gathers, column by column: numpy's are 4-10x faster than its gathers of rows)
+    # (1-D gathers, column by column: numpy's are faster than its gathers of rows; docs/benchmarks.md)
     cv, ct, cn = (np.ascontiguousarray(corners[:, j]) for j in range(3))
     used = list(dict.fromkeys(fmat.tolist()))  # (the materials, in the order of first use)
     for m in used:

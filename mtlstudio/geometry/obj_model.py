@@ -93,7 +93,7 @@ def smooth_normals(model: ObjModel) -> None:
 
 def unique_inverse(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``np.unique(x, return_inverse=True)`` for a 1-D integer array, without ``np.unique``, whose
-    first call imports ``numpy.ma`` (10 ms of a short conversion's start-up)."""
+    first call imports ``numpy.ma`` (a share of a short conversion's start-up; docs/benchmarks.md)."""
     order = np.argsort(x, kind="stable")
     xs = x[order]
     new = np.ones(len(xs), bool)
@@ -124,7 +124,8 @@ def _face_normals(positions: np.ndarray, k: float) -> np.ndarray:
 
 def _unit(v: np.ndarray) -> np.ndarray:
     """Rows of ``v`` made unit length (zero rows stay zero); column by column (numpy's reductions
-    and broadcasts over rows of three are 4x slower), the same numbers as ``np.linalg.norm``."""
+    and broadcasts over rows of three are slower: docs/benchmarks.md), the same numbers as
+    ``np.linalg.norm``."""
     x, y, z = (np.ascontiguousarray(v[:, j]) for j in range(3))
     ln = np.sqrt(x * x + y * y + z * z)
     ok = ln > 0

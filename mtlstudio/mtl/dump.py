@@ -81,9 +81,9 @@ _SMALL_EXPONENT = re.compile(rb"e-\d")  # (a literal prefix: re scans for it qui
 
 def to_bytes(obj) -> bytes:
     """The JSON of ``dump`` as UTF-8 (surrogate escapes kept): ``json.dumps(obj, indent=2,
-    ensure_ascii=False)`` exactly, made by orjson (15x quicker than json's pure-Python indenting
-    encoder on a 100,000-material library) where it is installed and gives the same text, else
-    by json."""
+    ensure_ascii=False)`` exactly, made by orjson (far quicker than json's pure-Python indenting
+    encoder: docs/benchmarks.md, design measurements) where it is installed and gives the same
+    text, else by json."""
     def slow():
         return json.dumps(obj, indent=2, ensure_ascii=False).encode("utf-8", "surrogateescape")
 

@@ -66,7 +66,7 @@ def format_number(x: float) -> str:
         return "0"
     r = repr(x)
     if "e" in r or "E" in r:
-        from decimal import Decimal  # (imported only here: 1.5 ms of start-up)
+        from decimal import Decimal  # (imported only here: it costs start-up time, docs/benchmarks.md)
         r = format(Decimal(r), "f")
     if "." in r:
         r = r.rstrip("0").rstrip(".")

@@ -13,6 +13,7 @@ import numpy as np
 
 from mtlstudio.mtl import statements as st
 from mtlstudio.preview import features as ft
+from mtlstudio.preview.caches import ObjectCache
 from mtlstudio.preview.programs import ProgramCache
 from mtlstudio.preview.scene import DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
 from mtlstudio.preview.surface import SurfaceInputs, neutral_input, surface_features
@@ -95,41 +96,39 @@ class GLRenderer:
         # 8-bit textures get mipmap chains made on the CPU where the extension was built (see mipmaps.py)
         self._levels = LevelUploader() if cpu_mipmaps else None
         self.programs = ProgramCache(self.ctx)
-        self._textures: dict = {}
-        self._vaos: dict = {}
-        self._meshes: dict = {}
-        self._fbos: dict = {}
-        self._neutral: dict = {}
-        self._member_cache: dict = {}
+        # one typed cache per kind of resource (caches.py): keyed by the objects they were made for
+        self._textures = ObjectCache("textures")  # (image; srgb, clamp, filtering) -> texture
+        self._vaos = ObjectCache("vertex arrays")  # (program, mesh) -> vertex array
+        self._buffers = ObjectCache("mesh buffers")  # (mesh; tangents) -> (vertex buffer, index buffer)
+        self._flat_meshes = ObjectCache("flat meshes")  # (mesh) -> its flat-shaded copy
+        self._members_of = ObjectCache("program members")  # (program) -> {name: uniform or attribute}
+        self._fbos: dict = {}  # (size, samples) -> framebuffers
+        self._neutral: dict = {}  # map -> its 1 x 1 neutral texture
         self.warnings: list[str] = []
         self.target = None  # the framebuffer of the last render
 
     # -- resources --------------------------------------------------------
     def _mesh_buffers(self, mesh, tangents: bool):
-        key = (id(mesh), tangents)
-        hit = self._meshes.get(key)
-        if hit is None or hit[0] is not mesh:
+        hit = self._buffers.get((mesh,), (tangents,))
+        if hit is None:
             vbo = self.ctx.buffer(mesh.interleaved(tangents))
             ibo = self.ctx.buffer(np.ascontiguousarray(mesh.indices, np.uint32))
-            hit = self._meshes[key] = (mesh, vbo, ibo)
-        return hit[1], hit[2]
+            hit = self._buffers.put((mesh,), (tangents,), (vbo, ibo))
+        return hit
 
     def _vao(self, prog, mesh):
-        key = (id(prog), id(mesh))
-        vao = self._vaos.get(key)
+        vao = self._vaos.get((prog, mesh))
         if vao is None:
             # only programs with normal or bump maps read the tangents: others skip computing them
             vbo, ibo = self._mesh_buffers(mesh, "in_tangent" in self._members(prog))
-            vao = self.ctx.vertex_array(prog, [(vbo, "3f 3f 2f 4f", "in_position", "in_normal", "in_uv",
-                                                "in_tangent")], ibo, skip_errors=True)
-            self._vaos[key] = vao
+            vao = self._vaos.put((prog, mesh), (), self.ctx.vertex_array(
+                prog, [(vbo, "3f 3f 2f 4f", "in_position", "in_normal", "in_uv", "in_tangent")], ibo, skip_errors=True))
         return vao
 
     def texture(self, image: TextureImage, srgb: bool, clamp: bool, filtering: str = "trilinear"):
-        key = (id(image), srgb, clamp, filtering)
-        hit = self._textures.get(key)
-        if hit is not None and hit[0] is image:
-            return hit[1]
+        hit = self._textures.get((image,), (srgb, clamp, filtering))
+        if hit is not None:
+            return hit
         import moderngl
 
         h, w = image.pixels.shape[:2]
@@ -152,8 +151,7 @@ class GLRenderer:
             if data is None or self._levels is None or not self._levels.upload(tex, fmt, data, w, h, srgb):
                 tex.build_mipmaps()
             tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
-        self._textures[key] = (image, tex)
-        return tex
+        return self._textures.put((image,), (srgb, clamp, filtering), tex)
 
     def _neutral_texture(self, key):
         tex = self._neutral.get(key)
@@ -356,30 +354,23 @@ class GLRenderer:
     def release_textures(self) -> None:
         """Drop every cached texture (a batch moving on to other folders)."""
         with self.ctx:
-            for _, tex in self._textures.values():
+            for tex in self._textures.clear():
                 tex.release()
-        self._textures.clear()
 
     def forget(self, mesh) -> None:
         """Release the GPU buffers of a mesh that will not be drawn again (batch jobs)."""
         with self.ctx:
-            for key in [k for k in self._vaos if k[1] == id(mesh)]:
-                self._vaos.pop(key).release()
-            for key in ((id(mesh), False), (id(mesh), True)):
-                hit = self._meshes.pop(key, None)
-                if hit is not None:
-                    hit[1].release()
-                    hit[2].release()
-            hit = self._meshes.pop(("flat", id(mesh)), None)
-            if hit is not None:
-                self.forget(hit[1])
+            for vao in self._vaos.forget(mesh):
+                vao.release()
+            for vbo, ibo in self._buffers.forget(mesh):
+                vbo.release()
+                ibo.release()
+            for flat in self._flat_meshes.forget(mesh):
+                self.forget(flat)
 
     def _flat_cache(self, mesh):
-        key = ("flat", id(mesh))
-        hit = self._meshes.get(key)
-        if hit is None or hit[0] is not mesh:
-            hit = self._meshes[key] = (mesh, mesh.flat())
-        return hit[1]
+        flat = self._flat_meshes.get((mesh,))
+        return flat if flat is not None else self._flat_meshes.put((mesh,), (), mesh.flat())
 
     def _bind_maps(self, members, mat, textures, filtering):
         for key, (unit, sfx) in map_units().items():
@@ -420,10 +411,8 @@ class GLRenderer:
     def _members(self, prog) -> dict:
         """A program's active uniforms and attributes by name (moderngl's ``name in prog`` walks
         them all: a dict built once is far quicker for the dozens of lookups of each draw)."""
-        hit = self._member_cache.get(id(prog))
-        if hit is None or hit[0] is not prog:
-            hit = self._member_cache[id(prog)] = (prog, {name: prog[name] for name in prog})
-        return hit[1]
+        hit = self._members_of.get((prog,))
+        return hit if hit is not None else self._members_of.put((prog,), (), {name: prog[name] for name in prog})
 
     @staticmethod
     def _set(members, name, value):

@@ -1,11 +1,11 @@
 """Mipmap chains made on the CPU and given to GL level by level.
 
-Mesa's llvmpipe builds a chain by rendering each level with a blit shader (1.5 ms for a
-384 x 384 texture on two cores, the largest cost of a textured thumbnail after decoding);
-``native_mipmaps.chain`` makes the same 2 x 2 box chain, sRGB colour averaged in linear light, in
-0.2 ms.  moderngl cannot define levels 1..n of a texture, so they are uploaded with
-``glTexImage2D`` from GLVND's ``libOpenGL`` (it dispatches to the current context, EGL or GLX).
-Where either is missing the driver's ``glGenerateMipmap`` is used, as before.
+Mesa's llvmpipe builds a chain by rendering each level with a blit shader (the largest cost of a
+textured thumbnail after decoding); ``native_mipmaps.chain`` makes the same 2 x 2 box chain, sRGB
+colour averaged in linear light, several times faster (docs/benchmarks.md, design measurements).
+moderngl cannot define levels 1..n of a texture, so they are uploaded with ``glTexImage2D`` from
+GLVND's ``libOpenGL`` (it dispatches to the current context, EGL or GLX).  Where either is missing
+the driver's ``glGenerateMipmap`` is used, as before.
 """
 
 from __future__ import annotations

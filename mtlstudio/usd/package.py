@@ -41,7 +41,7 @@ def _context(ours: bool, package: bool):
 
         registry = UsdValidation.ValidationRegistry()
         if ours:  # chosen by their metadata, and only those loaded (loading every validator loads the
-            # plugins of physics, skeletons, media...: 18 ms of a short conversion)
+            # plugins of physics, skeletons, media...; docs/benchmarks.md, design measurements)
             names = [m.name for m in registry.GetAllValidatorMetadata() if m.name.split(":")[0] in _APPLY
                      and (package or m.name not in _PACKAGE_ONLY)]
             chosen = registry.GetOrLoadValidatorsByName(names)
@@ -77,6 +77,37 @@ def _errors(stage, context) -> list[str]:
     return [e.GetMessage() for e in context.Validate(stage) if e.GetType() == error]
 
 
+#: the time every member of a package we write is stamped with: 1980-01-01 00:00, the first a zip
+#: can say (DOS date 0x0021, time 0), so that a package is byte for byte the same from run to run
+ZIP_DATE, ZIP_TIME = 0x0021, 0x0000
+
+
+def fix_zip_times(path: str) -> None:
+    """Stamp every member of a zip file with ``ZIP_DATE`` / ``ZIP_TIME``, in place: the modification
+    times of the local headers and of the central directory (fixed-size fields: no offset, size or
+    CRC changes, so a usdz keeps its 64-byte alignment)."""
+    import struct
+
+    with open(path, "r+b") as f:
+        data = bytearray(f.read())
+        end = data.rfind(b"PK\x05\x06")
+        if end < 0 or end + 22 > len(data):
+            return
+        count, _, start = struct.unpack_from("<HII", data, end + 10)
+        at = start
+        for _ in range(count):
+            if data[at:at + 4] != b"PK\x01\x02":
+                return  # (not a zip we understand: left as it is)
+            n, m, k = struct.unpack_from("<HHH", data, at + 28)
+            local = struct.unpack_from("<I", data, at + 42)[0]
+            struct.pack_into("<HH", data, at + 12, ZIP_TIME, ZIP_DATE)
+            if data[local:local + 4] == b"PK\x03\x04":
+                struct.pack_into("<HH", data, local + 10, ZIP_TIME, ZIP_DATE)
+            at += 46 + n + m + k
+        f.seek(0)
+        f.write(data)
+
+
 def package_usdz(usd_path: str, usdz_path: str) -> None:
     """A usdz package of ``usd_path`` and the textures it references (written atomically).
 
@@ -110,3 +141,4 @@ def package_usdz(usd_path: str, usdz_path: str) -> None:
                 writer.AddFile(a, r.replace(os.sep, "/"))
             if not writer.Save():
                 raise OSError(f"{usdz_path}: the usdz package could not be written")
+        fix_zip_times(tmp)
