@@ -300,8 +300,8 @@ def test_the_file_menu_new_open_recent_and_exports(lib, tmp_path, monkeypatch):
     ed.state.set_value("Kd", (1.0, 0.0, 0.0))
     ran = []
     ed.discard_then(lambda: ran.append(1))  # unsaved edits: ask first
-    assert ed.asking_discard and not ran
-    ed.after_discard()
+    assert ed.prompt.kind == "discard" and not ran
+    ed.discard_and_go_on()
     assert ran == [1]
     ed.new_library()
     assert ed.state.path is None and [m.name for m in ed.state.materials] == ["material"]
@@ -416,3 +416,45 @@ def test_the_list_markers_wait_for_a_drag_to_settle_in_a_large_library(tmp_path,
     st.set_text("Tr", "0.2")  # (d and Tr both: a warning)
     assert st.flags() == {}
     assert st.flags() == {1: "warning"}
+
+
+def test_the_menus_and_the_keys_come_from_one_table():
+    from mtlstudio.app import commands
+    from mtlstudio.app.main import Editor
+
+    names = [c.name for c in commands.COMMANDS]
+    assert len(names) == len(set(names))
+    for c in commands.COMMANDS:
+        assert callable(getattr(Editor, c.run)), c.name
+        assert not c.enabled or callable(getattr(Editor, c.enabled)), c.name
+        shown = c.shortcut.lower().replace("+", " ").split()
+        assert (not c.keys) == (not c.shortcut), c.name  # a key is shown in its menu, and only a key
+        if c.keys:  # the menu shows the first chord
+            assert tuple(shown) == c.keys[0], c.name
+    assert commands.MENUS == ("File", "Edit", "View")
+
+
+def test_one_prompt_at_a_time(lib, tmp_path):
+    from mtlstudio.app.main import Editor
+    from mtlstudio.app.prompts import DISCARD, EXIT, PATH, RELOAD
+
+    ed = Editor(AppState.open(str(lib)))
+    assert ed.prompt is None and ed.confirm_exit()  # nothing to save: no question
+    ed.state.set_value("Kd", (1.0, 0.0, 0.0))
+    assert not ed.confirm_exit() and ed.prompt.kind == EXIT
+    ed.close_prompt()
+    ed.cmd_reload()
+    assert ed.prompt.kind == RELOAD
+    ed.reload_dropping_edits()
+    assert ed.prompt is None and not ed.state.dirty
+    ed.state.set_value("Kd", (1.0, 0.0, 0.0))
+    ed.cmd_new()
+    assert ed.prompt.kind == DISCARD
+    ed.discard_and_go_on()
+    assert ed.prompt is None and ed.state.path is None
+    ed.state.set_value("Kd", (0.0, 1.0, 0.0))
+    quits = []  # (an untitled library: Save and quit asks where, then quits)
+    ed.quit_now = lambda: quits.append(1)
+    ed.save_and_quit()
+    assert ed.prompt.kind == PATH and ed.prompt.quit_after and not quits
+    assert ed.prompt.then(str(tmp_path / "new.mtl")) and (tmp_path / "new.mtl").is_file()

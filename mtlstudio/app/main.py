@@ -2,8 +2,8 @@
 
 ``state.py`` holds the plain data and the edits; ``panels.py`` draws the panels from it (no GL);
 ``viewport.py`` is the GL side, made in ``post_init`` (the window's own context) and freed in
-``before_exit``.  This module is the shell: the window, its docking layout, menus, shortcuts and
-prompts.  Every change shows in the next frame; a slider only changes uniforms, so dragging
+``before_exit``.  This module is the shell: the window and its docking layout; the menus and
+shortcuts come from one table (``commands.py``), the questions are one value (``prompts.py``).  Every change shows in the next frame; a slider only changes uniforms, so dragging
 compiles nothing.
 """
 
@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import os
 
-from mtlstudio.app import panels
+from mtlstudio.app import commands, panels, prompts
 from mtlstudio.app.actions import FileActions
+from mtlstudio.app.prompts import DISCARD, EXIT, PATH, RELOAD, Prompt
 from mtlstudio.app.state import AppState
 
 
@@ -31,14 +32,7 @@ class Editor(FileActions):
         self.viewport = None
         self.new_name = ""
         self.picking = None  # the map slot whose file is being chosen
-        self.asking_exit = False  # the unsaved-changes prompt is open
-        self.asking_reload = False  # the file changed on disk while we have edits
-        self.asking_path = False  # a path prompt is to open (Save As, Open, Export...)
-        self.save_as_path = ""  # the path being typed
-        self.path_action = None  # (title, label, what to do with the path: True when done)
-        self.then_quit = False  # quit once the Save As is done
-        self.asking_discard = False  # New / Open with unsaved edits: discard them first?
-        self.after_discard = None
+        self.prompt: Prompt | None = None  # the question open (prompts.py), if any
         self.hovered_slot = None  # the texture slot under the mouse (where a dropped image goes)
         self.title = None  # the window title shown (with * while there are unsaved edits)
 
@@ -85,52 +79,37 @@ class Editor(FileActions):
     def confirm_exit(self) -> bool:
         """Called when the window is asked to close: with unsaved changes, ask first (a modal)."""
         if self.state.dirty:
-            self.asking_exit = True
+            self.prompt = Prompt(EXIT)
             return False
         return True
 
     def prompts(self):
-        """The modal questions: unsaved changes on exit, a file changed on disk under our edits."""
+        """The open question's modal (prompts.py)."""
+        prompts.draw(self)
+
+    # -- what the prompts' buttons do ---------------------------------------------------------
+    def close_prompt(self) -> None:
+        self.prompt = None
+
+    def quit_now(self) -> None:
         from imgui_bundle import hello_imgui
 
-        st = self.state
+        hello_imgui.get_runner_params().app_shall_exit = True
 
-        def quit_app():
-            hello_imgui.get_runner_params().app_shall_exit = True
+    def save_and_quit(self) -> None:
+        self.prompt = None
+        if self.save():
+            self.quit_now()
+        elif self.prompt is not None and self.prompt.kind == PATH:  # untitled: quit once saved where asked
+            self.prompt.quit_after = True
 
-        def stop_asking_exit():
-            self.asking_exit = False
+    def reload_dropping_edits(self) -> None:
+        self.state.load()
+        self.prompt = None
 
-        def reload():
-            st.load()
-            self.asking_reload = False
-
-        def keep():
-            self.asking_reload = False
-
-        def save_and_quit():
-            self.then_quit = True
-            if self.save():
-                quit_app()
-            self.asking_exit = False
-
-        _modal("Unsaved changes", self.asking_exit, f"{st.title} has unsaved changes.",
-               [("Save and quit", save_and_quit, True), ("Quit without saving", quit_app, False),
-                ("Cancel", stop_asking_exit, True)])
-        _modal("Changed on disk", self.asking_reload,
-               f"{st.title} changed on disk, and you have edits.",
-               [("Reload (drop my edits)", reload, True), ("Keep my edits", keep, True)])
-
-        def discard():
-            self.asking_discard = False
-            self.after_discard()
-
-        def keep_editing():
-            self.asking_discard = False
-
-        _modal("Discard changes?", self.asking_discard, f"{st.title} has unsaved changes.",
-               [("Discard them", discard, True), ("Cancel", keep_editing, True)])
-        self.path_prompt()
+    def discard_and_go_on(self) -> None:
+        then, self.prompt = self.prompt.then, None
+        then()
 
     def save(self, path: str | None = None) -> bool:
         """Save; an untitled library asks where first (False: not saved yet)."""
@@ -149,46 +128,16 @@ class Editor(FileActions):
         return True
 
     def save_as(self, path: str) -> bool:
-        from imgui_bundle import hello_imgui
-
-        if not self.save(path):
-            return False
-        if self.then_quit:
-            hello_imgui.get_runner_params().app_shall_exit = True
-        return True
+        return self.save(path)
 
     def ask_path(self, title: str, label: str, default: str, action) -> None:
         """Ask for a path in a modal; ``action(path)`` runs on OK (True: done, the modal closes)."""
-        self.save_as_path, self.path_action, self.asking_path = default, (title, label, action), True
-
-    def path_prompt(self):
-        from imgui_bundle import imgui
-
-        if self.path_action is None:
-            return
-        title, label, action = self.path_action
-        if self.asking_path:
-            imgui.open_popup(title)
-            self.asking_path = False
-        if imgui.begin_popup_modal(title, None, imgui.WindowFlags_.always_auto_resize)[0]:
-            imgui.text(label)
-            imgui.set_next_item_width(520)
-            _, self.save_as_path = imgui.input_text("##path", self.save_as_path)
-            if imgui.button("OK") and self.save_as_path.strip():
-                if action(os.path.abspath(os.path.expanduser(self.save_as_path.strip()))):
-                    imgui.close_current_popup()
-                    self.path_action = None
-            imgui.same_line()
-            if imgui.button("Cancel"):
-                self.then_quit = False
-                self.path_action = None
-                imgui.close_current_popup()
-            imgui.end_popup()
+        self.prompt = Prompt(PATH, action, title, label, default)
 
     def discard_then(self, action) -> None:
         """Run ``action`` now, or after asking when the library has unsaved edits."""
         if self.state.dirty:
-            self.after_discard, self.asking_discard = action, True
+            self.prompt = Prompt(DISCARD, action)
         else:
             action()
 
@@ -245,85 +194,78 @@ class Editor(FileActions):
             window.set_title(title)
             self.title = title
 
-    # -- menus and keys -------------------------------------------------------------------
+    # -- menus and keys: one table (commands.py) ------------------------------------------------
     def menus(self):
-        from imgui_bundle import imgui
-
-        st = self.state
-        if imgui.begin_menu("File"):
-            if imgui.menu_item("New", "Ctrl+N", False)[0]:
-                self.discard_then(self.new_library)
-            if imgui.menu_item("Open...", "Ctrl+O", False)[0]:
-                self.discard_then(lambda: self.ask_path("Open", "Open a library (.mtl) or a model (.obj):",
-                                                        st.folder + os.sep, self.open_file))
-            if imgui.begin_menu("Open Recent"):
-                from mtlstudio.app import recent
-
-                items = recent.load()
-                if not items:
-                    imgui.menu_item("(none yet)", "", False, False)
-                for p in items:
-                    if imgui.menu_item(p, "", False)[0]:
-                        self.discard_then(lambda p=p: self.open_file(p))
-                imgui.end_menu()
-            imgui.separator()
-            if imgui.menu_item("Save", "Ctrl+S", False)[0]:
-                self.save()
-            if imgui.menu_item("Save as...", "", False)[0]:
-                self.ask_path("Save as", "Save the library as:", st.suggested_path(), self.save_as)
-            if imgui.menu_item("Reload", "", False, st.path is not None)[0]:
-                if st.dirty:
-                    self.asking_reload = True  # the same question as a change on disk
-                else:
-                    st.load()
-            imgui.separator()
-            if imgui.menu_item("Export USD...", "", False)[0]:
-                self.ask_path("Export USD", "Write the USD file (.usda or .usdc):",
-                              os.path.splitext(st.suggested_path())[0] + ".usda", self.export_usd_to)
-            if imgui.menu_item("Export thumbnails...", "", False)[0]:
-                self.ask_path("Export thumbnails", "Write a thumbnail per material into the folder:",
-                              os.path.join(st.folder, "thumbs", os.path.splitext(st.title)[0]), self.thumbnails_to)
-            imgui.separator()
-            if imgui.menu_item("Quit", "", False)[0] and self.confirm_exit():
-                from imgui_bundle import hello_imgui
-
-                hello_imgui.get_runner_params().app_shall_exit = True
-            imgui.end_menu()
-        if imgui.begin_menu("Edit"):
-            if imgui.menu_item("Undo", "Ctrl+Z", False, bool(st.undo))[0]:
-                st.do_undo()
-            if imgui.menu_item("Redo", "Ctrl+Shift+Z", False, bool(st.redo))[0]:
-                st.do_redo()
-            imgui.end_menu()
-        if imgui.begin_menu("View"):  # the panels, to show again one that was closed
-            from imgui_bundle import hello_imgui
-
-            for w in hello_imgui.get_runner_params().docking_params.dockable_windows:
-                if imgui.menu_item(w.label, "", w.is_visible)[0]:
-                    w.is_visible = not w.is_visible
-            if imgui.menu_item("Frame the mesh", "F", False)[0]:
-                st.frame()
-            imgui.end_menu()
+        commands.draw_menus(self)
 
     def shortcuts(self):
+        commands.run_shortcuts(self)
+
+    def has_file(self) -> bool:
+        return self.state.path is not None
+
+    def can_undo(self) -> bool:
+        return bool(self.state.undo)
+
+    def can_redo(self) -> bool:
+        return bool(self.state.redo)
+
+    def cmd_new(self):
+        self.discard_then(self.new_library)
+
+    def cmd_open(self):
+        self.discard_then(lambda: self.ask_path("Open", "Open a library (.mtl) or a model (.obj):",
+                                                self.state.folder + os.sep, self.open_file))
+
+    def menu_recent(self):
         from imgui_bundle import imgui
 
+        from mtlstudio.app import recent
+
+        items = recent.load()
+        if not items:
+            imgui.menu_item("(none yet)", "", False, False)
+        for p in items:
+            if imgui.menu_item(p, "", False)[0]:
+                self.discard_then(lambda p=p: self.open_file(p))
+
+    def cmd_save_as(self):
+        self.ask_path("Save as", "Save the library as:", self.state.suggested_path(), self.save_as)
+
+    def cmd_reload(self):
+        if self.state.dirty:
+            self.prompt = Prompt(RELOAD)  # the same question as a change on disk
+        else:
+            self.state.load()
+
+    def cmd_export_usd(self):
+        self.ask_path("Export USD", "Write the USD file (.usda or .usdc):",
+                      os.path.splitext(self.state.suggested_path())[0] + ".usda", self.export_usd_to)
+
+    def cmd_export_thumbnails(self):
         st = self.state
-        ctrl = imgui.Key.mod_ctrl
-        shift = imgui.Key.mod_shift
-        if imgui.is_key_chord_pressed(ctrl | imgui.Key.s):
-            self.save()
-        if imgui.is_key_chord_pressed(ctrl | imgui.Key.n):
-            self.discard_then(self.new_library)
-        if imgui.is_key_chord_pressed(ctrl | imgui.Key.o):
-            self.discard_then(lambda: self.ask_path("Open", "Open a library (.mtl) or a model (.obj):",
-                                                    self.state.folder + os.sep, self.open_file))
-        if imgui.is_key_chord_pressed(ctrl | imgui.Key.z):
-            st.do_undo()
-        if imgui.is_key_chord_pressed(ctrl | imgui.Key.y) or imgui.is_key_chord_pressed(ctrl | shift | imgui.Key.z):
-            st.do_redo()
-        if not imgui.get_io().want_text_input and imgui.is_key_pressed(imgui.Key.f, False):
-            st.frame()
+        self.ask_path("Export thumbnails", "Write a thumbnail per material into the folder:",
+                      os.path.join(st.folder, "thumbs", os.path.splitext(st.title)[0]), self.thumbnails_to)
+
+    def cmd_quit(self):
+        if self.confirm_exit():
+            self.quit_now()
+
+    def cmd_undo(self):
+        self.state.do_undo()
+
+    def cmd_redo(self):
+        self.state.do_redo()
+
+    def menu_windows(self):  # the panels, to show again one that was closed
+        from imgui_bundle import hello_imgui, imgui
+
+        for w in hello_imgui.get_runner_params().docking_params.dockable_windows:
+            if imgui.menu_item(w.label, "", w.is_visible)[0]:
+                w.is_visible = not w.is_visible
+
+    def cmd_frame(self):
+        self.state.frame()
 
     def after_frame(self):
         from imgui_bundle import hello_imgui
@@ -338,7 +280,7 @@ class Editor(FileActions):
         st = self.state
         if st.changed_on_disk():
             if st.dirty:
-                self.asking_reload = True
+                self.prompt = Prompt(RELOAD)
                 st.mtime = os.stat(st.path).st_mtime if os.path.exists(st.path) else 0.0
             else:
                 st.load()
@@ -352,24 +294,6 @@ def status_line(st, dirty: bool | None = None) -> str:
     """``studio.mtl *  |  saved studio.mtl``: the file, a star while it has unsaved edits, the last message."""
     dirty = st.dirty if dirty is None else dirty
     return f"{st.title}{' *' if dirty else ''}" + (f"  |  {st.message}" if st.message else "")
-
-
-def _modal(title: str, asking: bool, text: str, buttons) -> None:
-    """A modal question: ``text`` and a row of ``(label, action, closes)`` buttons."""
-    from imgui_bundle import imgui
-
-    if asking:
-        imgui.open_popup(title)
-    if imgui.begin_popup_modal(title, None, imgui.WindowFlags_.always_auto_resize)[0]:
-        imgui.text(text)
-        for k, (label, action, closes) in enumerate(buttons):
-            if k:
-                imgui.same_line()
-            if imgui.button(label):
-                action()
-                if closes:
-                    imgui.close_current_popup()
-        imgui.end_popup()
 
 
 def run(path: str | None = None, *, screenshot: str | None = None, frames: int | None = None,
