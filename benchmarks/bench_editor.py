@@ -34,7 +34,7 @@ def measure(frames: int, split: bool, selected: int, editing: bool, library: str
 
     def open_with(path):
         st = holder["st"] = opened(path)
-        st.split, st.selected = split, selected
+        st.view.split, st.selected = split, selected
         return st
 
     app.AppState.open = open_with

@@ -79,7 +79,7 @@ def register(ed):
         ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.s)
         ctx.yield_(2)
         result["saved"] = open(lib, "rb").read().decode("utf-8", "replace")
-        undo_steps = len(st.undo)
+        undo_steps = len(st.library.undo)
         for _ in range(undo_steps):
             ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)
             ctx.yield_(1)
@@ -140,7 +140,7 @@ def register(ed):
             f.write("newmtl dropped_red\nKd 1 0 0\n")
         drop_through_glfw([other])
         ctx.yield_(3)
-        result["after_drop"] = {"path": st.path if ed.state is st else ed.state.path,
+        result["after_drop"] = {"path": st.library.path if ed.state is st else ed.state.library.path,
                                 "materials": [m.name for m in ed.state.materials]}
         result["completed"] = True
         hello_imgui.get_runner_params().app_shall_exit = True

@@ -119,7 +119,7 @@ from mtlstudio.app import main as app, state
 opened = state.AppState.open
 def open_split(path):
     st = opened(path)
-    st.split, st.compare_with, st.selected = True, "usdpreviewsurface", 10  # pbr_copper
+    st.view.split, st.view.compare_with, st.selected = True, "usdpreviewsurface", 10  # pbr_copper
     return st
 state.AppState.open = open_split
 app.AppState.open = open_split
@@ -142,8 +142,9 @@ def test_the_split_view_shows_blinn_phong_and_the_usd_preview(tmp_path):
     assert px.shape[:2] == (800, 1280)
 
 
-CHECKER = SPLIT_USD.replace('st.split, st.compare_with, st.selected = True, "usdpreviewsurface", 10  # pbr_copper',
-                            'st.background, st.selected = "checker", 8  # tinted_glass')
+CHECKER = SPLIT_USD.replace(
+    'st.view.split, st.view.compare_with, st.selected = True, "usdpreviewsurface", 10  # pbr_copper',
+    'st.view.background, st.selected = "checker", 8  # tinted_glass')
 
 
 def test_a_checker_background_shows_transparency(tmp_path):

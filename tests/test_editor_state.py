@@ -32,16 +32,16 @@ def test_edit_save_is_a_minimal_diff(lib):
 
 def test_undo_and_redo_restore_exact_bytes(lib):
     st = AppState.open(str(lib))
-    original = st.doc.write()
+    original = st.library.doc.write()
     st.set_value("Kd", (1.0, 0.0, 0.0))
     st.set_text("map_Kd", "-s 2 2 textures/checker_diffuse.png")
     st.add_material("new one")
     st.do_undo()
     st.do_undo()
     st.do_undo()
-    assert st.doc.write() == original
+    assert st.library.doc.write() == original
     st.do_redo()
-    assert b"Kd 1 0 0" in st.doc.write()
+    assert b"Kd 1 0 0" in st.library.doc.write()
 
 
 def test_one_snapshot_per_drag(lib):
@@ -49,9 +49,9 @@ def test_one_snapshot_per_drag(lib):
     st.snapshot()  # the widget activates
     for ns in (10.0, 20.0, 30.0):
         st.set_value("Ns", ns, snapshot=False)  # the drag
-    assert len(st.undo) == 1
+    assert len(st.library.undo) == 1
     st.do_undo()
-    assert st.doc.write() == lib.read_bytes()
+    assert st.library.doc.write() == lib.read_bytes()
 
 
 def test_bad_edits_leave_a_message(lib):
@@ -97,7 +97,7 @@ def test_broken_file_opens_with_diagnostics(tmp_path):
 def test_camera_orbit(lib):
     st = AppState.open(str(lib))
     assert st.camera().position == pytest.approx((0.0, 0.0, 3.0))
-    st.yaw, st.pitch = 90.0, 0.0
+    st.view.yaw, st.view.pitch = 90.0, 0.0
     assert st.camera().position == pytest.approx((3.0, 0.0, 0.0), abs=1e-9)
 
 
@@ -105,7 +105,7 @@ def test_open_an_obj_edits_its_library_and_shows_the_model():
     from helpers import SAMPLES
 
     st = AppState.open(os.path.join(SAMPLES, "studio_scene.obj"))
-    assert st.path == STUDIO and st.mesh == st.model and st.model.endswith("studio_scene.obj")
+    assert st.library.path == STUDIO and st.view.mesh == st.view.model and st.view.model.endswith("studio_scene.obj")
 
 
 def test_the_model_is_drawn_with_each_part_s_own_material(tmp_path):
@@ -116,7 +116,7 @@ def test_the_model_is_drawn_with_each_part_s_own_material(tmp_path):
     for name in ("studio_scene.obj", "studio.mtl"):
         shutil.copyfile(os.path.join(SAMPLES, name), tmp_path / name)
     st = AppState.open(str(tmp_path / "studio_scene.obj"))
-    parts = load_model(st.model).parts
+    parts = load_model(st.view.model).parts
     names = [n for n, _ in parts]
     assert names == ["glossy_plastic", "checker_wood", "neon_sign"]
     drawn = st.model_parts(parts)
@@ -127,9 +127,9 @@ def test_the_model_is_drawn_with_each_part_s_own_material(tmp_path):
     after = {pm.name: pm.Kd for pm, _ in st.model_parts(parts)}
     assert after["neon_sign"] == pytest.approx((0.0, 1.0, 0.0))
     assert after["glossy_plastic"] == kd["glossy_plastic"] and after["checker_wood"] == kd["checker_wood"]
-    st.own_materials = False  # or every part with the selected material
+    st.view.own_materials = False  # or every part with the selected material
     assert {pm.name for pm, _ in st.model_parts(parts)} == {"neon_sign"}
-    st.own_materials = True
+    st.view.own_materials = True
     st.rename("renamed")  # a part whose usemtl the library no longer has: the default material
     default = PreviewMaterial()
     assert st.model_parts(parts)[2][0] == default
@@ -142,14 +142,14 @@ def test_an_obj_without_a_library_opens_with_an_untitled_one_of_its_materials(tm
     p = tmp_path / "x.obj"
     p.write_bytes(head + b"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl wood\nf 1 2 3\nusemtl steel\nf 1 3 2\n")
     st = AppState.open(str(p))
-    assert st.path is None and st.model == str(p) and st.mesh == str(p)
+    assert st.library.path is None and st.view.model == str(p) and st.view.mesh == str(p)
     assert [m.name for m in st.materials] == ["wood", "steel"] and not st.dirty
     assert st.suggested_path() == str(tmp_path / "x.mtl") and st.folder == str(tmp_path)
     with pytest.raises(NeedsPath):
         st.save()
     st.set_value("Kd", (0.5, 0.25, 0.0))
     st.save(st.suggested_path())
-    assert st.path == str(tmp_path / "x.mtl") and not st.dirty
+    assert st.library.path == str(tmp_path / "x.mtl") and not st.dirty
     assert b"newmtl wood\nKd 0.5 0.25 0\n" in (tmp_path / "x.mtl").read_bytes()
 
 
@@ -158,7 +158,7 @@ def test_edit_without_a_file_is_an_untitled_library(tmp_path, monkeypatch):
 
     monkeypatch.chdir(tmp_path)
     st = AppState.open(None)
-    assert st.path is None and st.title == "untitled.mtl" and [m.name for m in st.materials] == ["material"]
+    assert st.library.path is None and st.title == "untitled.mtl" and [m.name for m in st.materials] == ["material"]
     assert not st.dirty and st.suggested_path() == str(tmp_path / "untitled.mtl")
     with pytest.raises(NeedsPath):  # (never the bundled sample: Ctrl+S must not overwrite it)
         st.save()
@@ -175,13 +175,13 @@ def test_a_library_that_does_not_exist_is_created_by_save(tmp_path):
 
 def test_one_drag_is_one_undo_step(lib):
     st = AppState.open(str(lib))
-    before = st.doc.write()
+    before = st.library.doc.write()
     st.snapshot()  # the widget activates
     for v in (0.2, 0.4, 0.6):
         st.set_value("Ns", v * 100, snapshot=False)
     st.snapshot()  # ... and snapshots again as it lets go (the colour picker did)
     st.do_undo()
-    assert st.doc.write() == before
+    assert st.library.doc.write() == before
     st.do_redo()
     assert st.material.get("Ns") == 60
 
@@ -193,11 +193,11 @@ def test_framing_puts_the_whole_mesh_in_view(lib, mesh):
     from mtlstudio.app.state import MESH_RADIUS
 
     st = AppState.open(str(lib))
-    st.mesh, st.yaw, st.pitch, st.distance = mesh, 40.0, 30.0, 1.5
+    st.view.mesh, st.view.yaw, st.view.pitch, st.view.distance = mesh, 40.0, 30.0, 1.5
     st.frame()
-    assert (st.yaw, st.pitch) == (0.0, 0.0)
+    assert (st.view.yaw, st.view.pitch) == (0.0, 0.0)
     half = math.radians(45.0 / 2)
-    assert MESH_RADIUS[mesh] / st.distance <= math.sin(half)  # its bounding sphere inside the cone of view
+    assert MESH_RADIUS[mesh] / st.view.distance <= math.sin(half)  # its bounding sphere inside the cone of view
 
 
 def test_render_thumbnails_never_saves_the_library(lib):
@@ -214,13 +214,13 @@ def test_render_thumbnails_never_saves_the_library(lib):
 
 def test_light_edits_undo_too(lib):
     st = AppState.open(str(lib))
-    before = list(st.lights)
+    before = list(st.view.lights)
     st.add_light("spot")
-    st.set_light(0, st.lights[0].__class__("point", (1.0, 2.0, 3.0)), snapshot=True)
-    st.ambient = (0.5, 0.5, 0.5)
+    st.set_light(0, st.view.lights[0].__class__("point", (1.0, 2.0, 3.0)), snapshot=True)
+    st.view.ambient = (0.5, 0.5, 0.5)
     st.do_undo()
     st.do_undo()
-    assert st.lights == before
+    assert st.view.lights == before
 
 
 def test_menu_actions_export_usd_and_thumbnails(lib):
@@ -295,7 +295,7 @@ def test_the_file_menu_new_open_recent_and_exports(lib, tmp_path, monkeypatch):
     other = tmp_path / "other.mtl"
     other.write_bytes(b"newmtl x\nKd 0 1 0\n")
     ed = Editor(AppState.open(str(lib)))
-    assert ed.open_file(str(other)) and ed.state.path == str(other) and recent.load() == [str(other)]
+    assert ed.open_file(str(other)) and ed.state.library.path == str(other) and recent.load() == [str(other)]
     assert not ed.open_file(str(tmp_path / "missing.obj")) and "cannot open" in ed.state.message
     ed.state.set_value("Kd", (1.0, 0.0, 0.0))
     ran = []
@@ -304,7 +304,7 @@ def test_the_file_menu_new_open_recent_and_exports(lib, tmp_path, monkeypatch):
     ed.discard_and_go_on()
     assert ran == [1]
     ed.new_library()
-    assert ed.state.path is None and [m.name for m in ed.state.materials] == ["material"]
+    assert ed.state.library.path is None and [m.name for m in ed.state.materials] == ["material"]
     assert ed.open_file(str(lib))
     assert recent.load() == [str(lib), str(other)]
     assert ed.export_usd_to(str(tmp_path / "x.usda")) and (tmp_path / "x.usda").stat().st_size > 0
@@ -324,7 +324,7 @@ def test_dropping_files_on_the_window(lib, tmp_path, monkeypatch):
     other.write_bytes(b"newmtl x\nKd 0 1 0\n")
     ed = Editor(AppState.open(str(lib)))
     ed.dropped([str(other)])  # a library opens
-    assert ed.state.path == str(other)
+    assert ed.state.library.path == str(other)
     tex = tmp_path / "wood.png"
     tex.write_bytes(b"")
     ed.hovered_slot = "map_Kd"
@@ -372,7 +372,7 @@ def test_the_selected_materials_parts_can_stand_out(tmp_path):
     st = AppState.open(str(obj))
     parts = [("a", None), ("b", None)]
     plain = st.model_parts(parts)
-    st.highlight, st.selected = True, 0
+    st.view.highlight, st.selected = True, 0
     lit = st.model_parts(parts)
     assert lit[0][0].Kd == plain[0][0].Kd  # the selected material as it is
     assert lit[1][0].Kd == pytest.approx(tuple(k / 3 for k in plain[1][0].Kd))  # the others dimmed
@@ -451,7 +451,7 @@ def test_one_prompt_at_a_time(lib, tmp_path):
     ed.cmd_new()
     assert ed.prompt.kind == DISCARD
     ed.discard_and_go_on()
-    assert ed.prompt is None and ed.state.path is None
+    assert ed.prompt is None and ed.state.library.path is None
     ed.state.set_value("Kd", (0.0, 1.0, 0.0))
     quits = []  # (an untitled library: Save and quit asks where, then quits)
     ed.quit_now = lambda: quits.append(1)

@@ -48,7 +48,8 @@ class FileActions:
 
     def _switch_to(self, new: AppState) -> None:
         """Show ``new`` in place of the current document, under the same lights and settings."""
-        new.lights, new.ambient, new.settings = self.state.lights, self.state.ambient, self.state.settings
+        old = self.state.view
+        new.view.lights, new.view.ambient, new.view.settings = old.lights, old.ambient, old.settings
         self.state = new
         if self.viewport is not None:
             self.viewport.invalidate()
@@ -70,7 +71,7 @@ class FileActions:
 
         st = self.state
         out = out or os.path.splitext(st.suggested_path())[0] + ".usda"
-        convert_document(st.doc, out, out, resolver=FileResolver(st.folder))
+        convert_document(st.library.doc, out, out, resolver=FileResolver(st.folder))
         st.message = f"exported {os.path.basename(out)}"
 
     def thumbnails(self, out: str | None = None):
@@ -83,7 +84,7 @@ class FileActions:
         from mtlstudio.preview.pipeline import shared_gpu_renderer
 
         # the window's renderer (its GL context), or without a window a headless one
-        n = write_thumbnails(st.doc, st.folder, out, self.renderer or shared_gpu_renderer())
+        n = write_thumbnails(st.library.doc, st.folder, out, self.renderer or shared_gpu_renderer())
         if self.viewport is not None:
             self.viewport.invalidate()  # (the renderer drew elsewhere: the viewport draws again)
         st.message = f"{n} thumbnail(s) in {out} (the library itself is not saved)"

@@ -3,8 +3,8 @@
 ``state.py`` holds the plain data and the edits; ``panels.py`` draws the panels from it (no GL);
 ``viewport.py`` is the GL side, made in ``post_init`` (the window's own context) and freed in
 ``before_exit``.  This module is the shell: the window and its docking layout; the menus and
-shortcuts come from one table (``commands.py``), the questions are one value (``prompts.py``).  Every change shows in the next frame; a slider only changes uniforms, so dragging
-compiles nothing.
+shortcuts come from one table (``commands.py``), the questions are one value (``prompts.py``).
+Every change shows in the next frame; a slider only changes uniforms, so dragging compiles nothing.
 """
 
 from __future__ import annotations
@@ -124,7 +124,7 @@ class Editor(FileActions):
         except OSError as e:
             self.state.message = f"not saved: {e}"
             return False
-        recent.add(self.state.path)
+        recent.add(self.state.library.path)
         return True
 
     def save_as(self, path: str) -> bool:
@@ -202,13 +202,13 @@ class Editor(FileActions):
         commands.run_shortcuts(self)
 
     def has_file(self) -> bool:
-        return self.state.path is not None
+        return self.state.library.path is not None
 
     def can_undo(self) -> bool:
-        return bool(self.state.undo)
+        return bool(self.state.library.undo)
 
     def can_redo(self) -> bool:
-        return bool(self.state.redo)
+        return bool(self.state.library.redo)
 
     def cmd_new(self):
         self.discard_then(self.new_library)
@@ -281,7 +281,7 @@ class Editor(FileActions):
         if st.changed_on_disk():
             if st.dirty:
                 self.prompt = Prompt(RELOAD)
-                st.mtime = os.stat(st.path).st_mtime if os.path.exists(st.path) else 0.0
+                st.library.mtime = os.stat(st.library.path).st_mtime if os.path.exists(st.library.path) else 0.0
             else:
                 st.load()
                 st.message = "reloaded: the file changed on disk"

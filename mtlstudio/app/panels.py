@@ -309,17 +309,17 @@ def draw_lights(state: AppState, ui=None) -> None:
 
     from imgui_bundle import imgui
 
-    changed, amb = imgui.color_edit3("ambient", list(state.ambient), imgui.ColorEditFlags_.float)
+    changed, amb = imgui.color_edit3("ambient", list(state.view.ambient), imgui.ColorEditFlags_.float)
     if imgui.is_item_activated():
         state.snapshot()
     if changed:
-        state.ambient = tuple(f32(a) for a in amb)
+        state.view.ambient = tuple(f32(a) for a in amb)
     for kind in ("directional", "point", "spot"):
         if imgui.button(f"+ {kind}"):
             state.add_light(kind)
         imgui.same_line()
     imgui.new_line()
-    for i, lt in enumerate(list(state.lights)):
+    for i, lt in enumerate(list(state.view.lights)):
         imgui.push_id(i)
         imgui.text(f"{i}: {lt.type}")
         imgui.same_line()
@@ -340,51 +340,51 @@ def draw_settings(state: AppState, ui=None) -> None:
 
     models = ["blinn-phong", "phong", "usdpreviewsurface"]
     model_labels = ["Blinn-Phong specular (N.H)", "Phong specular (R.V)", "UsdPreviewSurface (the exported USD)"]
-    c, i = imgui.combo("specular model", models.index(state.settings.model), model_labels)
+    c, i = imgui.combo("specular model", models.index(state.view.settings.model), model_labels)
     if c:
-        state.settings = replace_settings(state.settings, model=models[i])
+        state.view.settings = replace_settings(state.view.settings, model=models[i])
     shadings = ["phong", "gouraud", "flat"]
     # ("Phong" is a specular model and a shading mode: the labels say which is which)
     shading_labels = ["Phong (per-pixel)", "Gouraud (per-vertex)", "flat (per-face)"]
-    c, i = imgui.combo("shading", shadings.index(state.settings.shading), shading_labels)
+    c, i = imgui.combo("shading", shadings.index(state.view.settings.shading), shading_labels)
     if c:
-        state.settings = replace_settings(state.settings, shading=shadings[i])
+        state.view.settings = replace_settings(state.view.settings, shading=shadings[i])
     samples = [1, 2, 4, 8]
-    c, i = imgui.combo("MSAA", samples.index(state.settings.msaa), [str(s) for s in samples])
+    c, i = imgui.combo("MSAA", samples.index(state.view.settings.msaa), [str(s) for s in samples])
     if c:
-        state.settings = replace_settings(state.settings, msaa=samples[i])
-    _, state.split = imgui.checkbox("compare side by side", state.split)
-    if state.split:
+        state.view.settings = replace_settings(state.view.settings, msaa=samples[i])
+    _, state.view.split = imgui.checkbox("compare side by side", state.view.split)
+    if state.view.split:
         imgui.same_line()
         others = ["phong", "usdpreviewsurface"]
-        c, i = imgui.combo("##with", others.index(state.compare_with), ["Blinn-Phong | Phong",
+        c, i = imgui.combo("##with", others.index(state.view.compare_with), ["Blinn-Phong | Phong",
                                                                        "Blinn-Phong | UsdPreviewSurface"])
         if c:
-            state.compare_with = others[i]
-    _, state.show_lights = imgui.checkbox("show the lights", state.show_lights)
+            state.view.compare_with = others[i]
+    _, state.view.show_lights = imgui.checkbox("show the lights", state.view.show_lights)
     backgrounds = ["grey", "checker", "black"]
-    c, i = imgui.combo("background", backgrounds.index(state.background) if state.background in backgrounds else 0,
-                       ["grey", "checker (shows transparency)", "black"])
+    shown = backgrounds.index(state.view.background) if state.view.background in backgrounds else 0
+    c, i = imgui.combo("background", shown, ["grey", "checker (shows transparency)", "black"])
     if c:
-        state.background = backgrounds[i]
-    meshes = ["sphere", "cube", "plane"] + ([state.model] if state.model else [])
-    labels = meshes[:3] + ([os.path.basename(state.model)] if state.model else [])
-    c, i = imgui.combo("mesh", meshes.index(state.mesh) if state.mesh in meshes else 0, labels)
+        state.view.background = backgrounds[i]
+    meshes = ["sphere", "cube", "plane"] + ([state.view.model] if state.view.model else [])
+    labels = meshes[:3] + ([os.path.basename(state.view.model)] if state.view.model else [])
+    c, i = imgui.combo("mesh", meshes.index(state.view.mesh) if state.view.mesh in meshes else 0, labels)
     if c:
-        state.mesh = meshes[i]
+        state.view.mesh = meshes[i]
         state.frame()  # (each mesh framed from the front: zoom and pitch do not carry over)
     if imgui.button("frame / reset view (F)"):
         state.frame()
     if imgui.is_item_hovered():
         imgui.set_tooltip("Back to the front view, the whole mesh in view (orbit, zoom and pitch reset).")
-    if state.model and state.mesh == state.model:
-        _, state.own_materials = imgui.checkbox("each part with its own material", state.own_materials)
-        if state.own_materials:
-            _, state.highlight = imgui.checkbox("highlight the selected material's parts", state.highlight)
+    if state.view.model and state.view.mesh == state.view.model:
+        _, state.view.own_materials = imgui.checkbox("each part with its own material", state.view.own_materials)
+        if state.view.own_materials:
+            _, state.view.highlight = imgui.checkbox("highlight the selected material's parts", state.view.highlight)
         axes = ["Y", "Z"]
-        c, i = imgui.combo("up axis", axes.index(state.up_axis), ["Y up (OBJ's usual)", "Z up (CAD, 3ds Max)"])
+        c, i = imgui.combo("up axis", axes.index(state.view.up_axis), ["Y up (OBJ's usual)", "Z up (CAD, 3ds Max)"])
         if c:
-            state.up_axis = axes[i]
+            state.view.up_axis = axes[i]
             state.frame()
 
 

@@ -41,15 +41,25 @@ class NeedsPath(Exception):
 
 
 @dataclass
-class AppState:
-    path: str | None  # None: an untitled library, not saved yet
+class Library:
+    """The file being edited: its document, where it lives, its undo history and what is on disk."""
+
+    path: str | None = None  # None: an untitled library, not saved yet
     doc: object = None
-    selected: int = 0
-    search: str = ""
     undo: list = field(default_factory=list)  # (document bytes, lights, ambient) before each edit
     redo: list = field(default_factory=list)
     saved: bytes = b""  # the bytes on disk as of the last load / save
     mtime: float = 0.0
+    # flags(): (the document bytes checked, their flags, the bytes seen last, when, what the check cost)
+    flags_for: tuple = (None, {}, None, 0.0, 0.0)
+    views: tuple = (None, [])  # (the document's blocks, their Material views): made again after an edit
+
+
+@dataclass
+class View:
+    """How the library is shown: the lights, the camera, the mesh or model, the comparison, the
+    background.  Opening another library keeps it (``FileActions._switch_to``)."""
+
     lights: list = field(default_factory=lambda: list(DEFAULT_LIGHTS))
     ambient: tuple = DEFAULT_AMBIENT
     settings: Settings = field(default_factory=lambda: Settings(size=512, msaa=1))
@@ -63,14 +73,20 @@ class AppState:
     show_lights: bool = True  # the lights drawn over the preview
     highlight: bool = False  # an OBJ's parts of other materials than the selected one drawn dimmed
     up_axis: str = "Y"  # a model's up: Y (OBJ's usual), or Z (CAD, 3ds Max, Blender with Z up)
-    message: str = ""
-    # flags(): (the document bytes checked, their flags, the bytes seen last, when, what the check cost)
-    flags_for: tuple = (None, {}, None, 0.0, 0.0)
-    views: tuple = (None, [])  # (the document's blocks, their Material views): made again after an edit
-
-    # -- files ------------------------------------------------------------------------
     model: str | None = None  # the OBJ opened with its library, shown in the viewport
     own_materials: bool = True  # the OBJ drawn with each part's own material (else all with the selected one)
+
+
+@dataclass
+class AppState:
+    """The editor's state: the ``library`` (the file and its history), the ``view`` (how it is
+    shown), and what the panels share (the selected material, the list's search, the status line)."""
+
+    library: Library = field(default_factory=Library)
+    view: View = field(default_factory=View)
+    selected: int = 0
+    search: str = ""
+    message: str = ""
 
     @classmethod
     def open(cls, path: str | None) -> "AppState":
@@ -83,8 +99,8 @@ class AppState:
 
             obj = parse_obj(read_input(path))
             found = [p for _, p, _ in library_paths(path, obj.mtllibs) if p is not None]
-            st = cls(found[0] if found else None)
-            st.model = st.mesh = os.path.abspath(path)
+            st = cls(Library(found[0] if found else None))
+            st.view.model = st.view.mesh = os.path.abspath(path)
             if found:
                 st.load()
             else:
@@ -92,7 +108,7 @@ class AppState:
                 st.message = f"{os.path.basename(path)} names no material library: an untitled one of its materials"
             st.frame()
             return st
-        st = cls(path)
+        st = cls(Library(path))
         if path is None:
             st.new_library(["material"])
         else:
@@ -101,42 +117,42 @@ class AppState:
 
     def new_library(self, names) -> None:
         """An untitled document with these materials (grey, as the preview's default)."""
-        self.doc = parse(b"")
+        self.library.doc = parse(b"")
         for name in dict.fromkeys(names):
             try:
-                self.doc.add_material(name).set("Kd", (0.8, 0.8, 0.8))
+                self.library.doc.add_material(name).set("Kd", (0.8, 0.8, 0.8))
             except EditError:
                 continue
-        self.saved = self.doc.write()  # (nothing to save until something changes)
-        self.undo.clear()
-        self.redo.clear()
+        self.library.saved = self.library.doc.write()  # (nothing to save until something changes)
+        self.library.undo.clear()
+        self.library.redo.clear()
         self.selected = 0
 
     @property
     def title(self) -> str:
-        return os.path.basename(self.path) if self.path else UNTITLED
+        return os.path.basename(self.library.path) if self.library.path else UNTITLED
 
     @property
     def folder(self) -> str:
         """Where texture names are looked up: the library's folder (an untitled one: the model's, or here)."""
-        if self.path:
-            return os.path.dirname(os.path.abspath(self.path))
-        return os.path.dirname(self.model) if self.model else os.getcwd()
+        if self.library.path:
+            return os.path.dirname(os.path.abspath(self.library.path))
+        return os.path.dirname(self.view.model) if self.view.model else os.getcwd()
 
     def suggested_path(self) -> str:
         """Where Save As proposes to write an untitled library."""
-        if self.path:
-            return self.path
-        stem = os.path.splitext(os.path.basename(self.model))[0] if self.model else "untitled"
+        if self.library.path:
+            return self.library.path
+        stem = os.path.splitext(os.path.basename(self.view.model))[0] if self.view.model else "untitled"
         return os.path.join(self.folder, stem + ".mtl")
 
     def frame(self) -> None:
         """Look at the mesh from the front, far enough that all of it is in view."""
         import math
 
-        radius = MESH_RADIUS.get(self.mesh, 1.0)  # (a model is fitted into the unit sphere)
-        self.yaw, self.pitch = 0.0, 0.0
-        self.distance = max(1.2, 1.1 * radius / math.sin(math.radians(45.0 / 2)))
+        radius = MESH_RADIUS.get(self.view.mesh, 1.0)  # (a model is fitted into the unit sphere)
+        self.view.yaw, self.view.pitch = 0.0, 0.0
+        self.view.distance = max(1.2, 1.1 * radius / math.sin(math.radians(45.0 / 2)))
 
     def model_parts(self, parts) -> list:
         """The viewport's ``(PreviewMaterial, Mesh)`` list for an OBJ read as ``[(usemtl name, Mesh)]``:
@@ -146,7 +162,7 @@ class AppState:
         from mtlstudio.preview.material import PreviewMaterial
         from mtlstudio.preview.pipeline import prepare_material
 
-        if not self.own_materials and self.material is not None:
+        if not self.view.own_materials and self.material is not None:
             pm = prepare_material(self.material)[0]
             return [(pm, mesh) for _, mesh in parts]
         by_name: dict = {}
@@ -160,49 +176,49 @@ class AppState:
             pm = PreviewMaterial() if m is None else previews.get(name)
             if pm is None:
                 pm = previews[name] = prepare_material(m)[0]
-            if self.highlight and name != selected:
+            if self.view.highlight and name != selected:
                 pm = dimmed(pm)  # (the selected material's parts stand out)
             out.append((pm, mesh))
         return out
 
     def load(self):
-        if not os.path.exists(self.path):  # a new library: Save creates it
-            self.doc, self.saved, self.mtime = parse(b""), b"", 0.0
-            self.message = f"{os.path.basename(self.path)} is new: Save creates it"
-            self.undo.clear()
-            self.redo.clear()
+        if not os.path.exists(self.library.path):  # a new library: Save creates it
+            self.library.doc, self.library.saved, self.library.mtime = parse(b""), b"", 0.0
+            self.message = f"{os.path.basename(self.library.path)} is new: Save creates it"
+            self.library.undo.clear()
+            self.library.redo.clear()
             return
-        data = read_input(self.path)
-        self.doc = parse(data)
-        self.saved = data
-        self.mtime = os.stat(self.path).st_mtime
-        self.undo.clear()
-        self.redo.clear()
+        data = read_input(self.library.path)
+        self.library.doc = parse(data)
+        self.library.saved = data
+        self.library.mtime = os.stat(self.library.path).st_mtime
+        self.library.undo.clear()
+        self.library.redo.clear()
         self.selected = min(self.selected, max(0, len(self.materials) - 1))
 
     @property
     def dirty(self) -> bool:
-        return self.doc.write() != self.saved
+        return self.library.doc.write() != self.library.saved
 
     def save(self, path: str | None = None):
         """Write the library (atomically); an untitled one needs ``path`` (else ``NeedsPath``), and
         becomes that file."""
-        if path is None and self.path is None:
+        if path is None and self.library.path is None:
             raise NeedsPath
-        data = self.doc.write()
-        write_atomic(path or self.path, data)
-        if self.path is None:
-            self.path = path
-        if path is None or path == self.path:
-            self.saved = data
-            self.mtime = os.stat(self.path).st_mtime
-        self.message = f"saved {os.path.basename(path or self.path)}"
+        data = self.library.doc.write()
+        write_atomic(path or self.library.path, data)
+        if self.library.path is None:
+            self.library.path = path
+        if path is None or path == self.library.path:
+            self.library.saved = data
+            self.library.mtime = os.stat(self.library.path).st_mtime
+        self.message = f"saved {os.path.basename(path or self.library.path)}"
 
     def changed_on_disk(self) -> bool:
-        if self.path is None or not self.mtime:
+        if self.library.path is None or not self.library.mtime:
             return False
         try:
-            return os.stat(self.path).st_mtime != self.mtime
+            return os.stat(self.library.path).st_mtime != self.library.mtime
         except OSError:
             return False
 
@@ -212,10 +228,10 @@ class AppState:
         """The document's materials, as views made once per document state (``doc.materials``
         makes fresh ones at each call: the list and the inspector ask many times a frame, and a
         library of a thousand materials took 0.7 s a frame)."""
-        blocks = self.doc.blocks()  # (the same list until an edit changes the document)
-        if self.views[0] is not blocks:
-            self.views = (blocks, self.doc.materials)
-        return self.views[1]
+        blocks = self.library.doc.blocks()  # (the same list until an edit changes the document)
+        if self.library.views[0] is not blocks:
+            self.library.views = (blocks, self.library.doc.materials)
+        return self.library.views[1]
 
     @property
     def material(self):
@@ -230,37 +246,37 @@ class AppState:
 
     # -- edits -----------------------------------------------------------------------------
     def _state(self):
-        return self.doc.write(), tuple(self.lights), tuple(self.ambient)
+        return self.library.doc.write(), tuple(self.view.lights), tuple(self.view.ambient)
 
     def snapshot(self):
         """Remember the document and the lights before an edit (once per drag: call it when a
         widget activates)."""
         now = self._state()
-        if not self.undo or self.undo[-1] != now:
-            self.undo.append(now)
-            self.redo.clear()
+        if not self.library.undo or self.library.undo[-1] != now:
+            self.library.undo.append(now)
+            self.library.redo.clear()
 
     def _restore(self, saved):
         data, lights, ambient = saved
-        if data != self.doc.write():
-            self.doc = parse(data)
-        self.lights, self.ambient = list(lights), tuple(ambient)
+        if data != self.library.doc.write():
+            self.library.doc = parse(data)
+        self.view.lights, self.view.ambient = list(lights), tuple(ambient)
         self.selected = min(self.selected, max(0, len(self.materials) - 1))
 
     def do_undo(self):
         """Back one edit: snapshots equal to what is shown are skipped, so one drag or one typed
         value is one step (a widget may snapshot again when it lets go)."""
         now = self._state()
-        while self.undo and self.undo[-1] == now:
-            self.undo.pop()
-        if self.undo:
-            self.redo.append(now)
-            self._restore(self.undo.pop())
+        while self.library.undo and self.library.undo[-1] == now:
+            self.library.undo.pop()
+        if self.library.undo:
+            self.library.redo.append(now)
+            self._restore(self.library.undo.pop())
 
     def do_redo(self):
-        if self.redo:
-            self.undo.append(self._state())
-            self._restore(self.redo.pop())
+        if self.library.redo:
+            self.library.undo.append(self._state())
+            self._restore(self.library.redo.pop())
 
     def _edit(self, apply, snapshot: bool) -> bool:
         """Apply an edit to the selected material; False (and a message) when it is refused."""
@@ -292,7 +308,7 @@ class AppState:
     def add_material(self, name: str):
         self.snapshot()
         try:
-            self.doc.add_material(name)
+            self.library.doc.add_material(name)
         except EditError as e:
             self.message = str(e)
             return
@@ -303,7 +319,7 @@ class AppState:
             return
         self.snapshot()
         try:
-            new = self.doc.duplicate_material(self.material, name)
+            new = self.library.doc.duplicate_material(self.material, name)
         except EditError as e:
             self.message = str(e)
             return
@@ -322,12 +338,12 @@ class AppState:
         if self.material is None:
             return
         self.snapshot()
-        self.doc.remove_material(self.material)
+        self.library.doc.remove_material(self.material)
         self.selected = max(0, min(self.selected, len(self.materials) - 1))
 
     # -- what the panels show ----------------------------------------------------------------
     def diagnostics(self):
-        return check_document(self.doc)
+        return check_document(self.library.doc)
 
     def flags(self) -> dict:
         """Material index -> "error" or "warning" for the materials the check has something to say
@@ -337,22 +353,22 @@ class AppState:
         import bisect
         import time
 
-        data = self.doc.write()
-        checked, found, seen, when, cost = self.flags_for
+        data = self.library.doc.write()
+        checked, found, seen, when, cost = self.library.flags_for
         if checked == data:
             return found
         now = time.monotonic()
         settling = data != seen  # (changed again since the last frame)
-        self.flags_for = (checked, found, data, when, cost)
+        self.library.flags_for = (checked, found, data, when, cost)
         if settling and cost > FLAGS_BUSY_S and now - when < FLAGS_EVERY_S:
             return found
         heads = [m.head.lineno for m in self.materials]
         found = {}
-        for d in check_document(self.doc):
+        for d in check_document(self.library.doc):
             i = bisect.bisect_right(heads, d.line) - 1
             if i >= 0:
                 found[i] = "error" if d.is_error or found.get(i) == "error" else "warning"
-        self.flags_for = (data, found, data, now, time.monotonic() - now)
+        self.library.flags_for = (data, found, data, now, time.monotonic() - now)
         return found
 
     def material_text(self) -> str:
@@ -360,30 +376,30 @@ class AppState:
         mat = self.material
         if mat is None:
             return ""
-        start, end = self.doc.block_range(mat)
-        return "".join(ln.raw for ln in self.doc.lines[start:end]).encode("utf-8", "surrogateescape").decode(
+        start, end = self.library.doc.block_range(mat)
+        return "".join(ln.raw for ln in self.library.doc.lines[start:end]).encode("utf-8", "surrogateescape").decode(
             "utf-8", "replace")
 
     def camera(self) -> Camera:
         import math
 
-        y, p = math.radians(self.yaw), math.radians(max(-89.0, min(89.0, self.pitch)))
-        d = self.distance
+        y, p = math.radians(self.view.yaw), math.radians(max(-89.0, min(89.0, self.view.pitch)))
+        d = self.view.distance
         return Camera((d * math.sin(y) * math.cos(p), d * math.sin(p), d * math.cos(y) * math.cos(p)))
 
     def add_light(self, kind: str):
         defaults = {"directional": Light("directional", (1.0, 1.0, 1.0)),
                     "point": Light("point", (2.0, 2.0, 2.0), attenuation=(1.0, 0.0, 0.05)),
                     "spot": Light("spot", (0.0, 3.0, 3.0), spot_dir=(0.0, -1.0, -1.0))}
-        if sum(1 for lt in self.lights if lt.type == kind) < MAX_LIGHTS_PER_TYPE:
+        if sum(1 for lt in self.view.lights if lt.type == kind) < MAX_LIGHTS_PER_TYPE:
             self.snapshot()
-            self.lights.append(defaults[kind])
+            self.view.lights.append(defaults[kind])
 
     def remove_light(self, index: int):
         self.snapshot()
-        self.lights.pop(index)
+        self.view.lights.pop(index)
 
     def set_light(self, index: int, light, *, snapshot: bool = False):
         if snapshot:
             self.snapshot()
-        self.lights[index] = light
+        self.view.lights[index] = light

@@ -74,17 +74,17 @@ class Viewport:
             imgui.text("no material")
             return
         avail = imgui.get_content_region_avail()
-        models = ("blinn-phong", state.compare_with) if state.split else (state.settings.model,)
-        per_row = 2 if state.split else 1  # the same material under both models, side by side
-        size = int(max(64, min(avail.x / per_row - (8 if state.split else 0), avail.y - 30, 1024)))
+        models = ("blinn-phong", state.view.compare_with) if state.view.split else (state.view.settings.model,)
+        per_row = 2 if state.view.split else 1  # the same material under both models, side by side
+        size = int(max(64, min(avail.x / per_row - (8 if state.view.split else 0), avail.y - 30, 1024)))
         loader = self.textures_for(state.folder)
         pm = prepare_material(state.material)[0]
-        scene = prepare_scene(Scene(tuple(state.lights), state.ambient, state.camera()))[0]
-        settings = replace_settings(state.settings, size=size)
-        on_model = state.model is not None and state.mesh == state.model
-        model_parts = state.model_parts(self.model(state.model, state.up_axis)) if on_model else None
+        scene = prepare_scene(Scene(tuple(state.view.lights), state.view.ambient, state.camera()))[0]
+        settings = replace_settings(state.view.settings, size=size)
+        on_model = state.view.model is not None and state.view.mesh == state.view.model
+        model_parts = state.model_parts(self.model(state.view.model, state.view.up_axis)) if on_model else None
         redraw, settings = self._redraw(state, model_parts, settings, scene, models)
-        mesh = None if model_parts is not None else self.mesh(state.mesh, settings.size)
+        mesh = None if model_parts is not None else self.mesh(state.view.mesh, settings.size)
         for k, model in enumerate(models):
             if k:
                 imgui.same_line()
@@ -106,10 +106,10 @@ class Viewport:
                 self.capture = self.captured is None
             self.ctx.screen.use()  # give the window's framebuffer back to ImGui
             pos = imgui.get_cursor_screen_pos()
-            draw_background(imgui.get_window_draw_list(), pos, size, state.background)
+            draw_background(imgui.get_window_draw_list(), pos, size, state.view.background)
             imgui.image(imgui.ImTextureRef(self.shown[k].glo), imgui.ImVec2(size, size), imgui.ImVec2(0, 1),
                         imgui.ImVec2(1, 0))
-            if state.show_lights:
+            if state.view.show_lights:
                 draw_lights(imgui.get_window_draw_list(), pos, size, scene)
             if len(models) > 1:  # each half says which model it shows
                 imgui.get_window_draw_list().add_text(imgui.ImVec2(pos.x + 6, pos.y + 4), 0xFFFFFFFF,
@@ -144,10 +144,10 @@ class Viewport:
     def _redraw(self, state, model_parts, settings, scene, models):
         """``(draw again?, settings)``: the settings at half size while something is being dragged."""
         shown_lines = tuple(ln.raw for ln in state.material.lines) + (state.material.head.raw,)
-        if model_parts is not None and state.own_materials:  # every part's material can change (undo, reload)
+        if model_parts is not None and state.view.own_materials:  # every part's material can change (undo, reload)
             shown_lines = tuple(ln.raw for m in state.materials for ln in m.lines)
-        key = (shown_lines, tuple(state.lights), state.ambient, settings, scene.camera, state.mesh,
-               state.own_materials, models, state.up_axis, state.highlight, state.selected)
+        key = (shown_lines, tuple(state.view.lights), state.view.ambient, settings, scene.camera, state.view.mesh,
+               state.view.own_materials, models, state.view.up_axis, state.view.highlight, state.selected)
         changed = key != self.last_key
         self.last_key = key
         dragging = changed and self.changed_last_frame
@@ -167,10 +167,10 @@ class Viewport:
             return
         io = imgui.get_io()
         if imgui.is_mouse_dragging(0):
-            state.yaw -= io.mouse_delta.x * 0.5
-            state.pitch = max(-89.0, min(89.0, state.pitch + io.mouse_delta.y * 0.5))
+            state.view.yaw -= io.mouse_delta.x * 0.5
+            state.view.pitch = max(-89.0, min(89.0, state.view.pitch + io.mouse_delta.y * 0.5))
         if io.mouse_wheel:
-            state.distance = max(1.2, min(20.0, state.distance * (0.9 if io.mouse_wheel > 0 else 1.1)))
+            state.view.distance = max(1.2, min(20.0, state.view.distance * (0.9 if io.mouse_wheel > 0 else 1.1)))
 
     def mesh(self, name: str, size: int):
         """The viewport's mesh; the sphere with only the segments this size needs (a quarter-pixel
