@@ -136,9 +136,9 @@ def test_every_usd_rule_of_the_table_is_one_the_exporter_and_importer_know():
     assert {r.usd.rule for r in st.STATEMENTS} <= set(mapping.RULES)
     for write, read in mapping.FORMULA_RULES.values():
         from mtlstudio.usd.importer import _Reader  # (the method names the rule table gives)
-        from mtlstudio.usd.network import Author
+        from mtlstudio.usd.network import Network
 
-        assert callable(getattr(Author, write)) and callable(getattr(_Reader, read))
+        assert callable(getattr(Network, write)) and callable(getattr(_Reader, read))
 
 
 def test_one_usdpreviewsurface_schema_gives_every_order():

@@ -3,8 +3,9 @@
 Layout (the usdzconvert convention): ``/<Asset>`` an Xform, the default prim, of kind
 ``component``; ``upAxis`` Y and ``metersPerUnit`` 1 authored; materials under
 ``/<Asset>/Materials/<name>`` with the MTL name kept as ``displayName`` when the identifier
-differs.  Each material's network is written by ``network.Author`` from the statement table's USD
-column (``docs/usd-mapping.md`` is generated from it); OBJ meshes by ``mesh.py``.
+differs.  Each material's network is written by a ``network.Network`` (for the layer's
+``Author``) from the statement table's USD column (``docs/usd-mapping.md`` is generated from it);
+OBJ meshes by ``mesh.py``.
 """
 
 from __future__ import annotations

@@ -67,7 +67,7 @@ def workflow_rows(workflow: str) -> list[st.Statement]:
 #: the rules that are a value or a texture of the input itself; the others have a formula each
 GENERIC_RULES = ("colour", "float", "texture")
 #: rule -> (the exporter's method, the importer's method) for the rules with a formula of their own
-#: (``network.Author`` writes, ``importer._Reader`` reads); ``ns-map`` and ``opacity-map`` are the
+#: (``network.Network`` writes, ``importer._Reader`` reads); ``ns-map`` and ``opacity-map`` are the
 #: textures the ``ns`` and ``opacity`` methods write and read with their values
 FORMULA_RULES = {
     "ns": ("roughness_from_ns", "roughness_to_ns"),

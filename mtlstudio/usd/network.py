@@ -28,7 +28,9 @@ def _inside(path: str, folder: str) -> bool:
 
 
 class Author:
-    """Writes material networks into one drafted layer (``report`` collects warnings and what was kept)."""
+    """Writes material networks into one drafted layer (``report`` collects warnings and what was
+    kept): what the layer's networks share (the draft, the resolver, the textures staged for it, the
+    convention found per document); each material's own state is its ``Network``'s."""
 
     def __init__(self, draft, out_path: str, resolver, report, roughness: str | None, *, usdz: bool = False,
                  textures: str = "reference", force: bool = True, convention: str = "auto"):
@@ -39,7 +41,7 @@ class Author:
         self.out_name, self.out_dir = out_path, os.path.dirname(os.path.abspath(out_path))
         self.usdz, self.force = usdz, force
         # the Ns -> roughness formula asked for (None: beckmann, or blender's for a Blender file)
-        self.asked_roughness, self.roughness = roughness, roughness or "beckmann"
+        self.asked_roughness = roughness
         self.convention, self.conventions = convention, {}  # id(doc) -> "spec" / "blender"
         # where texture files are copied to, named relative to the layer: a usdz package's
         # textures/, or with --textures copy <stem>_textures/ (the output folder moves on its own)
@@ -48,7 +50,63 @@ class Author:
         self.assets: dict = {}  # texture file on disk -> asset path written
         self.staged_stems: set = set()  # names (lower case, no extension) taken in a usdz's textures/
 
-    # -- draft helpers ----------------------------------------------------------------------
+    def material(self, parent, ident, mat):
+        """Write one material's network under ``parent``; returns its drafted Material prim."""
+        return Network(self, mat).write(parent, ident)
+
+    # -- textures ---------------------------------------------------------------------------
+    def asset(self, path: str) -> str:
+        """The asset path to write for a texture file: relative to the output's folder.  For a usdz
+        package the file is staged as ``textures/<name>`` beside the layer (so the package holds it
+        under that name and USD has nothing to relocate), with ``--textures copy`` as
+        ``<stem>_textures/<name>``; formats the usdz spec does not allow (TGA, BMP, TIFF, DDS...)
+        are converted to PNG on the way."""
+        hit = self.assets.get(path)
+        if hit is None:
+            staged = path
+            # a file name that is not UTF-8 (Latin-1 bytes) cannot be written as a USD asset path
+            foreign = display_text(path) != path
+            if foreign or (self.stage_dir is not None and not _inside(path, self.out_dir)):
+                folder = self.stage_dir or os.path.join(self.out_dir, f"{stem(self.out_name)}_textures")
+                os.makedirs(folder, exist_ok=True)
+                ext = os.path.splitext(path)[1].lower()
+                convert = ext not in USDZ_IMAGE_FORMATS
+                ext = ".png" if convert else ext
+                name = next_free(file_ident(stem(path)), self.staged_stems)
+                self.staged_stems.add(name.lower())
+                staged = os.path.join(folder, name + ext)
+                if convert:
+                    from mtlstudio.images import convert_to_png
+
+                    convert_to_png(path, staged)
+                    self.report.warnings.append(f"texture '{display_text(os.path.basename(path))}' converted to PNG "
+                                                f"({'for the usdz package' if self.usdz else 'USD readers take PNG'})")
+                else:
+                    import shutil
+
+                    shutil.copyfile(path, staged)
+                if foreign and self.stage_dir is None:
+                    self.report.warnings.append(
+                        f"texture '{display_text(os.path.basename(path))}': its name is not UTF-8, which a USD "
+                        f"asset path must be; copied as {os.path.relpath(staged, self.out_dir)}")
+            hit = self.assets[path] = os.path.relpath(staged, self.out_dir).replace(os.sep, "/")
+        return hit
+
+
+
+class Network:
+    """One material's network, written once (``write``): what the material says (its lines and
+    values, its convention and workflow) and what its network has so far (the prims, what was used,
+    connected and kept).  The layer's shared parts (the draft, the resolver, the report, the staged
+    textures) are its ``author``'s."""
+
+    def __init__(self, author: Author, mat):
+        self.author, self.mat = author, mat
+        self.Gf, self.T = author.Gf, author.T
+        self.draft, self.resolver, self.report = author.draft, author.resolver, author.report
+        self.out_name, self.out_dir, self.usdz, self.force = author.out_name, author.out_dir, author.usdz, author.force
+        self.stage_dir = author.stage_dir
+
     def prim(self, parent, name, type_name):
         return self.draft.prim(parent, name, type_name)
 
@@ -59,12 +117,15 @@ class Author:
         """``attr`` takes its value from the attribute ``source`` (a drafted output)."""
         attr.connections.append(source.path)
 
+    def asset(self, path: str) -> str:
+        return self.author.asset(path)
+
     def warn(self, text: str):
         self.report.warnings.append(f"material '{display_text(self.mat.name)}': {text}")
 
     # -- the network ------------------------------------------------------------------------
-    def material(self, parent, ident, mat):
-        T = self.T
+    def write(self, parent, ident):
+        T, mat = self.T, self.mat
         m = self.prim(parent, ident, "Material")
         if ident != display_text(mat.name):
             m.info["displayName"] = display_text(mat.name)
@@ -88,10 +149,11 @@ class Author:
         if any(abs(x) > FLT_MAX for v in self.values.values() for x in numbers(v)):
             self.warn(f"values beyond float32 are written as +-{FLT_MAX:.7g}")
         doc = getattr(mat, "doc", None)
-        if id(doc) not in self.conventions:
-            self.conventions[id(doc)] = convention_of(doc, self.convention)
-        self.blender = self.conventions[id(doc)] == "blender"
-        self.roughness = self.asked_roughness or ("blender" if self.blender else "beckmann")
+        conventions = self.author.conventions
+        if id(doc) not in conventions:
+            conventions[id(doc)] = convention_of(doc, self.author.convention)
+        self.blender = conventions[id(doc)] == "blender"
+        self.roughness = self.author.asked_roughness or ("blender" if self.blender else "beckmann")
         # Blender's metallic texture is its refl map
         self.blender_metallic = self.blender and "refl" in self.values and not any(
             k in self.values for k in ("Pm", "map_Pm"))
@@ -288,43 +350,6 @@ class Author:
         return words == want.split() and text.endswith(tmap.path)
 
     # -- textures ---------------------------------------------------------------------------
-    def asset(self, path: str) -> str:
-        """The asset path to write for a texture file: relative to the output's folder.  For a usdz
-        package the file is staged as ``textures/<name>`` beside the layer (so the package holds it
-        under that name and USD has nothing to relocate), with ``--textures copy`` as
-        ``<stem>_textures/<name>``; formats the usdz spec does not allow (TGA, BMP, TIFF, DDS...)
-        are converted to PNG on the way."""
-        hit = self.assets.get(path)
-        if hit is None:
-            staged = path
-            # a file name that is not UTF-8 (Latin-1 bytes) cannot be written as a USD asset path
-            foreign = display_text(path) != path
-            if foreign or (self.stage_dir is not None and not _inside(path, self.out_dir)):
-                folder = self.stage_dir or os.path.join(self.out_dir, f"{stem(self.out_name)}_textures")
-                os.makedirs(folder, exist_ok=True)
-                ext = os.path.splitext(path)[1].lower()
-                convert = ext not in USDZ_IMAGE_FORMATS
-                ext = ".png" if convert else ext
-                name = next_free(file_ident(stem(path)), self.staged_stems)
-                self.staged_stems.add(name.lower())
-                staged = os.path.join(folder, name + ext)
-                if convert:
-                    from mtlstudio.images import convert_to_png
-
-                    convert_to_png(path, staged)
-                    self.report.warnings.append(f"texture '{display_text(os.path.basename(path))}' converted to PNG "
-                                                f"({'for the usdz package' if self.usdz else 'USD readers take PNG'})")
-                else:
-                    import shutil
-
-                    shutil.copyfile(path, staged)
-                if foreign and self.stage_dir is None:
-                    self.report.warnings.append(
-                        f"texture '{display_text(os.path.basename(path))}': its name is not UTF-8, which a USD "
-                        f"asset path must be; copied as {os.path.relpath(staged, self.out_dir)}")
-            hit = self.assets[path] = os.path.relpath(staged, self.out_dir).replace(os.sep, "/")
-        return hit
-
     def texture(self, key, tmap, colorspace, channel, *, scale=None, bias=None, factor_key=None, file_path=None,
                 prim=None):
         """A UsdUVTexture for ``tmap`` (or an already baked ``file_path``); its output attribute, or None."""
