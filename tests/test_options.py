@@ -159,3 +159,31 @@ def test_batches_return_what_they_wrote_and_diagnostics(work):
     assert len(thumbs) == 13 and thumbs.failed == 1
     (wrong,) = thumbs.failures
     assert (wrong.path, wrong.code) == ("usd/studio_scene.usdz", "wrong-kind")
+
+
+def _tree(folder) -> dict:
+    out = {}
+    for dirpath, _, names in os.walk(folder):
+        for n in names:
+            p = os.path.join(dirpath, n)
+            out[os.path.relpath(p, folder)] = open(p, "rb").read()
+    return out
+
+
+def test_a_folder_gives_the_same_files_from_the_command_and_the_api(work, capsys):
+    """thumbs and convert of a folder (MTL and OBJ inside): the same files, byte for byte, and the
+    same findings, from the command line and from the API."""
+    assert main(["thumbs", "samples", "-o", "cli-t", "--size", "16", "--jobs", "1", "--sheet"]) == 0
+    said = capsys.readouterr().err.splitlines()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = mtlstudio.thumbnails(["samples"], "api-t", size=16, jobs=1, sheet=True)
+    assert _tree("cli-t") == _tree("api-t") and len(res) == len(_tree("api-t"))
+    assert [d.format(d.path) for d in res.diagnostics] == said
+    assert main(["convert", "samples", "-o", "cli-u", "--jobs", "1"]) == 0
+    said = capsys.readouterr().err.splitlines()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = mtlstudio.to_usd(["samples"], "api-u", jobs=1)
+    assert _tree("cli-u") == _tree("api-u") and {"studio.usda", "studio_scene.usda"} <= set(_tree("api-u"))
+    assert [d.format(d.path) for d in res.diagnostics] == said
