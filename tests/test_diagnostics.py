@@ -31,6 +31,7 @@ TEXT_CASES = {
     "option-not-for-map": (b"newmtl a\nmap_Kd -bm 2 a.png\n", 2, 8),
     "d-and-tr": (b"newmtl a\nd 0.5\nTr 0.2\n", 3, 4),
     "tr-opaque": (b"newmtl a\nillum 2\nTr 1\n", 3, 4),
+    "d-opaque": (b"newmtl a\nillum 1\nd 0\n", 3, 3),
     "invisible": (b"newmtl a\nillum 4\nd 0\n", 3, 3),
     "map-not-file": (b"newmtl a\nrefl 0.4 0.4 0.4\n", 2, 6),
     "integral-float": (b"newmtl a\nillum 0.0\n", 2, 7),

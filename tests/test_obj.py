@@ -67,6 +67,8 @@ CASES = {
                       "f 1 2 3\n# note\x0cv 7 7 7\nf 1 2 3\nusemtl\u00a0c\nf 1 2 3\n".encode(),
     "smoothing groups": b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\ns 1\nf 1 2 3\ns off\nf 1 2 3\ns 4 # c\nf 1 2 3\n"
                         b"s 0\nf 1 2 3\ns 1\nusemtl b\nf 1 2 3\ns\nf 1 2 3\n",
+    "inline comments": b"mtllib lib.mtl # the library\nv 0 0 0\nv 1 0 0\nv 0 1 0\no Tri # one\ng # none\n"
+                       b"usemtl Red # base\nf 1 2 3\nusemtl Red#1\nf 1 2 3\nusemtl\t# nameless\nf 1 2 3\n",
     "utf8 names": "mtllib m\u00e4t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl \u6750\u8cea\nf 1 2 3\n".encode(),
 }
 
@@ -102,6 +104,7 @@ def test_native_scanner_reads_the_common_cases():
                  "crlf", "latin1 name", "interleaved runs", "four numbers", "comments after numbers", "number forms",
                  "tabs and lone cr", "extra words", "keywords alike", "utf8 names", "smoothing groups"):
         parse_fast(CASES[name])
+    parse_fast(CASES["inline comments"])
 
 
 _NUMBER = st.one_of(
@@ -248,3 +251,22 @@ def test_unique_helpers_agree_with_numpy(values):
     assert keys.tolist() == want_keys.tolist() and inverse.tolist() == want_inverse.reshape(-1).tolist()
     xs = np.sort(x)
     assert [a.tolist() for a in sorted_unique_index(xs)] == [a.tolist() for a in np.unique(xs, return_index=True)]
+
+
+def test_a_hash_after_a_blank_starts_a_comment_on_name_lines(tmp_path, capsys):
+    """``usemtl Red # base`` names Red, as MTL reads a comment (``Red#1`` keeps its '#'); the same in
+    the scanner, the careful parser, the look-ahead and check's usemtl messages."""
+    from mtlstudio.cli import main
+    from mtlstudio.geometry.obj import scan_statements
+    from mtlstudio.mtl.library import usemtl_lines
+
+    data = CASES["inline comments"]
+    for model in (parse_obj(data), parse_careful(data)):
+        assert [p.material for p in model.parts] == ["Red", "Red#1", ""]
+        assert model.mtllibs == ["lib.mtl"] and model.objects == ["Tri"]
+    assert scan_statements(data, b"usemtl") == ["Red", "Red#1"] and scan_statements(data, b"mtllib") == ["lib.mtl"]
+    assert [n for _, n in usemtl_lines(data)] == ["Red", "Red#1", ""]
+    (tmp_path / "lib.mtl").write_bytes(b"newmtl Red\nKd 1 0 0\nnewmtl Red#1\nKd 0 1 0\nnewmtl\nKd 0 0 1\n")
+    (tmp_path / "m.obj").write_bytes(data)
+    assert main(["check", str(tmp_path / "m.obj")]) == 0
+    assert "usemtl-unknown" not in capsys.readouterr().out

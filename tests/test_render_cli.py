@@ -121,7 +121,8 @@ def test_output_is_deterministic(tmp_path):
 
 @pytest.mark.parametrize("lines, says", [
     (b"Kd 0.8 0.8 0.8\nKs 0.5 0.5 0.5\nNs 0\nillum 2\n", "Ns 0 (written, or by default) with Ks above 0"),
-    (b"Kd 0.8 0.8 0.8\nd 0\n", "the material is invisible"),
+    (b"Kd 0.8 0.8 0.8\nKs 0.5 0.5 0.5\nNs 0.5\nillum 2\n", "Ns 0.5 (below 1) with Ks above 0"),
+    (b"Kd 0.8 0.8 0.8\nd 0\nillum 4\n", "the material is invisible"),
 ])
 def test_render_says_when_the_preview_would_mislead(tmp_path, capsys, lines, says):
     from mtlstudio.cli import main

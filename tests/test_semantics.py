@@ -29,7 +29,11 @@ def test_single_number_colour_is_grey():
     ("Tr 1\nillum 0\n", 1.0, ["tr-opaque"]),
     ("Tr 1\nillum 2\n", 1.0, ["tr-opaque"]),
     ("Tr 1\nillum 4\n", 0.0, ["invisible"]),
-    ("d 0\n", 0.0, ["invisible"]),
+    ("d 0\n", 1.0, ["d-opaque"]),  # (no illum: an opaque model, as for Tr 1)
+    ("d 0\nillum 2\n", 1.0, ["d-opaque"]),
+    ("d 0\nillum 4\n", 0.0, ["invisible"]),
+    ("d 0\nillum 9\n", 0.0, ["invisible"]),
+    ("d 0.2\nillum 2\n", 0.2, []),
     ("Tr 0\n", 1.0, []),
 ])
 def test_effective_opacity(text, opacity, codes):

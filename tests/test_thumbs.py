@@ -300,3 +300,20 @@ def test_a_contact_sheet_that_cannot_be_written_fails_its_input(tmp_path, capsys
     err = capsys.readouterr().err
     assert "contact sheet not written" in err and "Traceback" not in err
     assert sorted(os.listdir(out / "lib")) == ["a.png", "b.png"]
+
+
+@pytest.mark.parametrize("data", [b"# Blender 4.2 MTL File: 'None'\n# www.blender.org\n", b"\n", b""])
+def test_a_library_without_materials_is_a_note_not_a_failure(tmp_path, capsys, data):
+    """Blender 4 writes header-only libraries, Roblox a 1-byte one: nothing to draw or convert, said
+    in one line, exit 0 when nothing else failed (as check)."""
+    lib = tmp_path / "empty.mtl"
+    lib.write_bytes(data)
+    assert run(str(lib), STUDIO, "-o", str(tmp_path / "t"), "--size", "16") == 0
+    err = capsys.readouterr().err
+    assert f"{lib}: note: the file defines no material: no thumbnails" in err and "error" not in err
+    assert not (tmp_path / "t" / "empty").exists()
+    assert main(["convert", str(lib), "-o", str(tmp_path / "u")]) == 0
+    captured = capsys.readouterr()
+    assert f"{lib}: note: the file defines no material: nothing written" in captured.err
+    assert "0 file(s) written" in captured.out and not (tmp_path / "u" / "empty.usda").exists()
+    assert main(["check", str(lib)]) == 0

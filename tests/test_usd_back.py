@@ -172,3 +172,19 @@ def test_a_texture_that_names_no_file_is_a_warning_not_a_crash(tmp_path):
 
     ((name, surf),) = usd_surfaces(str(usda))
     assert name == "M" and surf.textures == {} and surf.value("diffuseColor") == pytest.approx((0.5, 0.2, 0.1))
+
+
+@pytest.mark.parametrize("lines, opacity", [(b"illum 2\nd 0\n", 1.0), (b"d 0\n", 1.0), (b"illum 4\nd 0\n", 0.0)])
+def test_d_0_on_an_opaque_illum_is_exported_opaque_and_comes_back_as_written(tmp_path, lines, opacity):
+    from pxr import Usd, UsdShade
+
+    src = tmp_path / "dz.mtl"
+    src.write_bytes(b"newmtl a\nKd 0.5 0.5 0.5\n" + lines)
+    usd, back = tmp_path / "dz.usda", tmp_path / "back" / "dz.mtl"
+    back.parent.mkdir()
+    assert convert_one(Task.of(str(src), str(usd))).ok
+    stage = Usd.Stage.Open(str(usd))  # (held: a prim is valid only while its stage lives)
+    shader = UsdShade.Shader(stage.GetPrimAtPath("/dz/Materials/a/PreviewSurface"))
+    assert shader.GetInput("opacity").Get() == opacity
+    assert convert_one(Task.of(str(usd), str(back))).ok
+    assert parse(back.read_bytes()).materials[0].get("d").factor == 0.0

@@ -19,6 +19,8 @@ from mtlstudio.mtl.diagnostics import Diagnostic
 from mtlstudio.options import TEXTURE_MODES, USD_FORMATS, ConvertOptions
 
 FORMATS = USD_FORMATS
+#: what is said of a library that defines no material (a note: nothing is written, nothing failed)
+NO_MATERIAL = "the file defines no material: nothing written"
 __all__ = ["FORMATS", "TEXTURE_MODES", "Result", "Task", "convert_one", "default_jobs", "plan", "run"]
 
 
@@ -41,6 +43,7 @@ class Result:
     ok: bool
     messages: list = field(default_factory=list)  # Diagnostics: errors, warnings, notes
     wrote: bool = False  # the output was written although the input had errors (ok is False)
+    empty: bool = False  # nothing to write: a library that defines no material (ok, and said in a note)
 
 
 def plan(files: list[str], outdir: str, opts: ConvertOptions = ConvertOptions()) -> tuple[list[Task], list, list]:
@@ -110,8 +113,8 @@ def _writer(task: Task):
     errors = [replace(d, path=path) for d in diags if d.is_error]
     if doc.binary_at is not None:
         return None, [], Result(task, False, errors)
-    if not doc.materials:
-        return None, [], Result(task, False, errors + [dg.about_file(dg.ERROR, "the file defines no material", path)])
+    if not doc.materials:  # (Blender 4 writes header-only libraries): not an error, nothing to write
+        return None, [], Result(task, not errors, errors + [dg.about_file(dg.NOTE, NO_MATERIAL, path)], empty=True)
     resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=o.allow_outside)
     return (lambda target: convert_document(doc, path, target, resolver=resolver, roughness=o.roughness,
                                             usdz=usdz, textures=o.textures, force=o.force,
@@ -253,7 +256,7 @@ def convert_batch(inputs: list[str], outdir: str, opts: ConvertOptions, *, repor
     for res in results:
         for m in res.messages:
             report.add(m)
-        if res.ok or res.wrote:  # (a library with errors is written from what could be read, and fails)
+        if (res.ok and not res.empty) or res.wrote:  # (a library with errors is written from what it can read)
             written.append(res.task.out)
         failed += not res.ok
     return BatchResult(written, report.items, failed)

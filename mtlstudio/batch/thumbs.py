@@ -71,8 +71,9 @@ def plan(files: list[str], outdir: str, opts: ThumbnailOptions):
             problems[path] = errors
             if doc.binary_at is not None:
                 continue
-        if not doc.materials:
-            problems[path] = [dg.about_file(dg.ERROR, "the file defines no material", path)]
+        if not doc.materials:  # (Blender 4 writes header-only libraries): not an error, nothing to draw
+            if not errors:
+                notes.append(dg.about_file(dg.NOTE, "the file defines no material: no thumbnails", path))
             continue
         names, collisions = unique_names([m.name for m in doc.materials])
         notes += [Diagnostic(dg.WARNING, "", c, 0, 0, path) for c in collisions]

@@ -13,6 +13,7 @@ are skipped.  Like the MTL parser it never opens a file itself.
 from __future__ import annotations
 
 from mtlstudio.geometry.obj_careful import parse_careful
+from mtlstudio.mtl.lines import argument
 from mtlstudio.geometry.obj_fast import NATIVE, parse_fast
 from mtlstudio.geometry.obj_model import Irregular, ObjError, ObjModel, ObjPart, smooth_normals
 
@@ -44,7 +45,7 @@ def scan_statements(data: bytes, keyword: bytes) -> list[str]:
         end = at + len(keyword)
         if data[head:at].strip(b" \t") == b"" and data[end:end + 1] in (b" ", b"\t"):
             stop = data.find(b"\n", end)
-            rest = data[end:stop if stop >= 0 else len(data)].decode("utf-8", "surrogateescape").strip()
+            rest = argument(data[end:stop if stop >= 0 else len(data)].decode("utf-8", "surrogateescape").strip())
             if rest:
                 out.append(rest)
         at = data.find(keyword, end)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from mtlstudio.geometry.obj_model import ObjError, ObjModel, ObjPart, smoothing_id
+from mtlstudio.mtl.lines import argument
 
 
 def _num(tok, lineno, col):
@@ -51,8 +52,8 @@ def parse_careful(data: bytes) -> ObjModel:
             continue
         kw = line.split(None, 1)[0]
         rest = line[len(kw):].strip()
-        if kw in ("v", "vt", "vn", "f") and "#" in rest:  # a comment after the numbers
-            rest = rest.split("#", 1)[0].strip()
+        if "#" in rest:  # a comment after the numbers; a name statement's (a '#' after a blank)
+            rest = rest.split("#", 1)[0].strip() if kw in ("v", "vt", "vn", "f") else argument(rest)
         if kw in ("v", "vn"):
             t = rest.split()
             col = len(kw) + 2  # the first number's column

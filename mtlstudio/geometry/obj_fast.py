@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from mtlstudio.geometry.obj_model import Irregular, ObjModel, ObjPart, smoothing_id
+from mtlstudio.mtl.lines import argument
 
 try:  # the native number scanner (setup.py builds it where a C compiler is found)
     from mtlstudio.geometry import native_scan
@@ -53,7 +54,7 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
     for r, text in state_lines:
         line = text.decode("utf-8", "surrogateescape").strip()
         kw = line.split(None, 1)[0] if line else ""
-        rest = line[len(kw):].strip()
+        rest = argument(line[len(kw):].strip())  # (without an inline comment)
         if kw == "usemtl":
             name = rest  # ("" is a name, as in the careful parser)
             if name not in mat_index:

@@ -38,6 +38,7 @@ CODES: dict[str, tuple[str, str]] = {
     "option-not-for-map": (WARNING, "a texture option that the spec does not list for this map"),
     "d-and-tr": (WARNING, "both d and Tr are given; d wins"),
     "tr-opaque": (WARNING, "Tr 1 on an opaque illum model: read as opaque (the MeshLab / 3ds Max convention)"),
+    "d-opaque": (WARNING, "d 0 on an opaque illum model (0-2, or none): read as opaque, as Tr 1 is"),
     "invisible": (WARNING, "the material's effective opacity is 0"),
     "texture-missing": (WARNING, "a texture file that does not exist"),
     "texture-outside": (WARNING, "a texture path that leaves the MTL's folder (absolute or ../); not read"),

@@ -12,6 +12,7 @@ import os
 import re
 
 from mtlstudio.mtl.document import Document, display_text, parse
+from mtlstudio.mtl.lines import argument
 from mtlstudio.mtl.resolver import MISSING, NOT_FILE, OK, OUTSIDE, FileResolver, read_input
 
 _UNREAD = {MISSING: "cannot read (No such file or directory)", NOT_FILE: "cannot read (not a regular file)",
@@ -81,5 +82,5 @@ def usemtl_lines(data: bytes) -> list[tuple[int, str]]:
     for n, raw in enumerate(data.split(b"\n"), 1):
         line = raw.strip().decode("utf-8", "surrogateescape")
         if line.startswith("usemtl") and (len(line) == 6 or line[6] in " \t"):
-            out.append((n, line[6:].strip()))
+            out.append((n, argument(line[6:].strip())))
     return out

@@ -107,6 +107,13 @@ def split_comment(content: str):
     return body, content[len(body):]
 
 
+def argument(rest: str) -> str:
+    """The argument of a name statement (``usemtl``, ``mtllib``, ``o``, ``g``, ``s`` of an OBJ):
+    the rest of the line without an inline comment (a ``#`` at the start or after a blank, as in
+    MTL), stripped; ``usemtl Red # base`` names ``Red``, ``usemtl Red#1`` names ``Red#1``."""
+    return split_comment(rest)[0].strip(WS) if "#" in rest else rest
+
+
 def physical_lines(text: str) -> list[str]:
     if "\r" not in text:
         parts = text.split("\n")

@@ -7,7 +7,8 @@ The rules (also in ``docs/mtl-semantics.md``):
   wins, with a ``d-and-tr`` warning.
 * ``Tr 1`` (or more) without ``d`` on an opaque illum model (0-2, or no
   illum) is the MeshLab / 3ds Max convention, where ``Tr`` means ``d``: it is
-  read as opaque, with a ``tr-opaque`` warning.  A material is never made
+  read as opaque, with a ``tr-opaque`` warning.  ``d 0`` on such a model is
+  read the same way (opaque, ``d-opaque``).  A material is never made
   invisible silently: an effective opacity of 0 gives an ``invisible``
   warning.
 """
@@ -47,14 +48,20 @@ def effective_opacity(mat) -> tuple[float, list[tuple[str, str, object]]]:
     tr_line = mat.find_line("Tr")
     d = d_line.value if d_line is not None else None
     tr = tr_line.value if tr_line is not None else None
-    if d is not None:
+    illum = mat.get("illum")
+    opaque_model = illum is None or 0 <= illum <= 2  # (no transparency in these illumination models)
+    if d is not None and d.factor <= 0.0 and opaque_model:
+        opacity = 1.0  # an exporter's d 0 on an opaque model (read as Tr 1 is)
+        notes.append(("d-opaque", f"d {d.factor:g} on illum {illum if illum is not None else '(none)'} read as "
+                                  "opaque (the illumination model has no transparency; an exporter wrote d 0 for "
+                                  "opaque); use illum 4 with d 0 for an invisible material", d_line))
+    elif d is not None:
         opacity = _clamp01(d.factor)
         if tr is not None and abs(d.factor - (1.0 - tr)) > 1e-6:  # (3ds Max writes both, agreeing: no word)
             notes.append(("d-and-tr", f"material '{mat.display_name}' has both d ({d.factor:g}) and Tr ({tr:g}), "
                                       f"which disagree; d wins", tr_line))
     elif tr is not None:
-        illum = mat.get("illum")
-        if tr >= 1.0 and (illum is None or 0 <= illum <= 2):
+        if tr >= 1.0 and opaque_model:
             opacity = 1.0
             notes.append(("tr-opaque", f"Tr {tr:g} on illum {illum if illum is not None else '(none)'} "
                                        "read as opaque (the MeshLab / 3ds Max convention, Tr = d); "

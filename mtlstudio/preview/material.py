@@ -171,6 +171,10 @@ def misleading(ns: float, ks, lighting: int, opacity: float) -> list[str]:
         notes.append("Ns 0 (written, or by default) with Ks above 0: Blinn-Phong with exponent 0 spreads the "
                      "highlight over the whole lit side (a flat white look); exporters (Blender, MeshLab) write Ns 0 "
                      "for a rough surface, which the USD export reads as roughness 1")
+    elif lighting >= 2 and max(ks) > 0 and ns < 1.0:  # (looks the same: one real library writes Ns 0.5 174 times)
+        notes.append(f"Ns {ns:g} (below 1) with Ks above 0: Blinn-Phong with an exponent under 1 spreads the "
+                     "highlight over the whole lit side, as Ns 0 does (a flat white look); the USD export reads it "
+                     "as nearly roughness 1")
     if opacity <= 0.0:
         notes.append("the material is invisible (opacity 0: d 0, or Tr 1 on a transparent illum); the preview "
                      "shows nothing")

@@ -248,10 +248,14 @@ class Network:
             return
         opacity = effective_opacity(self.mat)[0]
         self.used.update(k for k in ("d", "Tr") if k in self.values)
-        if get("Tr") is not None:  # USD -> MTL writes d from opacity: Tr as it was, while opacity is unchanged
+        # USD -> MTL writes d from opacity: Tr, and a d read otherwise than it says (d 0 on an opaque
+        # illum), come back as they were while opacity is unchanged
+        reread = get("d") is not None and f32(get("d").factor) != f32(opacity)
+        if get("Tr") is not None or reread:
             if get("d") is not None:
                 self.kept["d_value"] = float(get("d").factor)
-            self.kept["Tr_value"] = float(get("Tr"))
+            if get("Tr") is not None:
+                self.kept["Tr_value"] = float(get("Tr"))
             self.kept["opacity_value"] = f32(opacity)
         dmap = get("map_d")
         chan = None
