@@ -151,10 +151,49 @@ def test_check_of_an_obj_checks_its_libraries_and_usemtl_names(tmp_path, capsys)
                     b"usemtl ghost\nf 1 2 3\n")
     assert main(["check", str(obj)]) == 1  # the library's error
     out = capsys.readouterr().out.splitlines()
+    # the unread library at its line and column, with the usemtl names it leaves unbound (ghost may be in it)
     assert out == [f"{tmp_path / 'lib.mtl'}:2:4: error: Kd expects 1 or 3 numbers, got 2 [arity]",
-                   f"{obj}:1:1: warning: mtllib 'none.mtl': cannot read (No such file or directory) [mtllib-unread]",
-                   f"{obj}:8:1: warning: usemtl 'ghost' names no material of the OBJ's libraries [usemtl-unknown]"]
+                   f"{obj}:2:8: warning: mtllib 'none.mtl': cannot read (No such file or directory): 1 usemtl "
+                   "name(s) left unbound [mtllib-unread]"]
+    obj.write_bytes(b"mtllib lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\nusemtl ghost\nf 1 2 3\n")
+    assert main(["check", str(obj)]) == 1
+    assert capsys.readouterr().out.splitlines()[1:] == [
+        f"{obj}:7:1: warning: usemtl 'ghost' names no material of the OBJ's libraries [usemtl-unknown]"]
     bad = tmp_path / "bad.obj"
     bad.write_bytes(b"v 0 0\n")
     assert main(["check", str(bad)]) == 1
     assert capsys.readouterr().out == f"{bad}:1:3: error: v expects 3 numbers, got 2 [obj-error]\n"
+
+
+def test_one_missing_library_is_one_line_and_libraries_are_named_as_the_obj_was(tmp_path, monkeypatch, capsys):
+    """A missing library with 253 usemtl lines is one finding, not 254; the libraries of an OBJ named
+    relatively are named relatively (issue: real-world files, round three)."""
+    from mtlstudio.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "sub").mkdir()
+    faces = b"".join(b"usemtl m%d\nf 1 2 3\n" % k for k in range(253))
+    (tmp_path / "sub" / "big.obj").write_bytes(b"# made by hand\n  mtllib\tgone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n" + faces)
+    assert main(["check", "sub/big.obj"]) == 0
+    assert capsys.readouterr().out.splitlines() == [
+        "sub/big.obj:2:10: warning: mtllib 'gone.mtl': cannot read (No such file or directory): 253 usemtl name(s) "
+        "left unbound [mtllib-unread]"]
+    (tmp_path / "sub" / "lib.mtl").write_bytes(b"newmtl m0\nKd 1 1\n")
+    (tmp_path / "sub" / "two.obj").write_bytes(b"mtllib lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m0\nf 1 2 3\n")
+    assert main(["check", "sub/two.obj"]) == 1
+    assert capsys.readouterr().out.startswith(os.path.join("sub", "lib.mtl") + ":2:4: error:")
+
+
+@pytest.mark.parametrize("files, line, read", [
+    (["my lib.mtl"], "my lib.mtl", ["my lib.mtl"]), (["a.mtl", "b.mtl"], "a.mtl b.mtl", ["a.mtl", "b.mtl"]),
+    (["a.mtl"], "c.mtl a.mtl", ["a.mtl"]), (["box mtllib red.mtl"], "box mtllib red.mtl", ["box mtllib red.mtl"]),
+    (["a b.mtl", "c.mtl"], "a b.mtl c.mtl", ["a b.mtl", "c.mtl"]), ([], "x y z.mtl", []),
+])
+def test_mtllib_names_with_spaces_are_split_where_files_are(tmp_path, files, line, read):
+    from mtlstudio.mtl.library import library_paths
+
+    for f in files:
+        (tmp_path / f).write_bytes(b"newmtl a\n")
+    got = library_paths(str(tmp_path / "m.obj"), [line])
+    assert [os.path.basename(p) for _, p, _ in got if p is not None] == read
+    assert sum(p is None for _, p, _ in got) <= 1  # what names nothing is one name, not one per word

@@ -317,3 +317,22 @@ def test_a_library_without_materials_is_a_note_not_a_failure(tmp_path, capsys, d
     assert f"{lib}: note: the file defines no material: nothing written" in captured.err
     assert "0 file(s) written" in captured.out and not (tmp_path / "u" / "empty.usda").exists()
     assert main(["check", str(lib)]) == 0
+
+
+def test_a_missing_library_is_one_line_in_thumbs_and_convert(tmp_path, capsys):
+    """253 usemtl names of a library that is not there: one warning that counts them, not 254."""
+    faces = b"".join(b"usemtl m%d\nf 1 2 3\n" % k for k in range(253))
+    obj = tmp_path / "big.obj"
+    obj.write_bytes(b"mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n" + faces)
+    assert run(str(obj), "-o", str(tmp_path / "t"), "--size", "16") == 0
+    said = [ln for ln in capsys.readouterr().err.splitlines() if "warning" in ln]
+    assert said == [f"{obj}: warning: big.png: mtllib 'gone.mtl': cannot read (No such file or directory); default "
+                    "material used (253 usemtl name(s) left unbound)"]
+    assert main(["convert", str(obj), "-o", str(tmp_path / "u")]) == 0
+    said = [ln for ln in capsys.readouterr().err.splitlines() if "warning" in ln]
+    assert said == [f"{obj}: warning: mtllib 'gone.mtl': cannot read (No such file or directory) (253 usemtl "
+                    "name(s) left unbound)"]
+    (tmp_path / "gone.mtl").write_bytes(b"newmtl m0\nKd 1 0 0\n")  # now found: the names it lacks, each said
+    assert main(["convert", str(obj), "-o", str(tmp_path / "u"), "--force"]) == 0
+    said = [ln for ln in capsys.readouterr().err.splitlines() if "warning" in ln]
+    assert len(said) == 252 and said[0].endswith("usemtl 'm1' is not in any mtllib: faces left unbound")

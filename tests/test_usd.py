@@ -660,3 +660,22 @@ def test_convert_validates_the_layer_it_wrote_in_memory(tmp_path, monkeypatch, c
     err = capsys.readouterr().err
     assert f"{tmp_path / 'cli' / 'studio.usda'}: error: " in err and "upAxis" in err and "[usd-validation]" in err
     assert ".studio.usda." not in err  # (the temporary file's name)
+
+
+def test_the_customdata_note_is_one_short_line_however_many_materials(tmp_path, capsys):
+    lib = tmp_path / "cad.mtl"
+    lib.write_bytes(b"".join(b"newmtl App%d\nKa 0.2 0.2 0.2\nKd 0.5 0.5 0.5\nillum 2\n" % k for k in range(207)) +
+                    b"newmtl glass\nTf 0.5 0.5 0.5\n")
+    assert main(["convert", str(lib), "-o", str(tmp_path / "o")]) == 0
+    (note,) = [ln for ln in capsys.readouterr().err.splitlines() if ": note: " in ln]
+    assert note == (f"{lib}: note: kept in customData (UsdPreviewSurface has no input for them): Ka (207 materials, "
+                    "first: App0); illum (207 materials, first: App0); Tf (glass)")
+
+
+def test_a_warning_of_the_usd_look_names_its_material_once(tmp_path, capsys):
+    lib = tmp_path / "f.mtl"
+    lib.write_bytes(b"newmtl Floor\nKd 0.5 0.5 0.5\nmap_Kd gone.png\n")
+    assert main(["render", str(lib), "-o", str(tmp_path / "x.png"), "--size", "8", "--model", "usdpreviewsurface"]) == 0
+    err = capsys.readouterr().err
+    assert f"{lib}: warning: material 'Floor': map_Kd 'gone.png': missing" in err
+    assert "material 'Floor': material 'Floor'" not in err

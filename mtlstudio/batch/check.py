@@ -30,33 +30,42 @@ def check_path(path: str, *, allow_outside: bool = False) -> list[Diagnostic]:
 
 def check_obj(path: str, *, allow_outside: bool = False) -> list[Diagnostic]:
     """An OBJ's findings: each library's first (its path as the OBJ names it, relative to the OBJ's
-    folder), then the OBJ's own (libraries not read, ``usemtl`` names none of them defines)."""
+    folder), then the OBJ's own: each library not read, at its ``mtllib`` line and column, and the
+    ``usemtl`` names none of the libraries defines (when a library could not be read, one count on
+    its line instead of a warning per ``usemtl``: the names may well be in it)."""
     from mtlstudio.geometry.obj import ObjError, parse_obj
     from mtlstudio.mtl.check import check_file
-    from mtlstudio.mtl.library import library_paths, usemtl_lines, why_unread
+    from mtlstudio.mtl.library import library_paths, mtllib_lines, usemtl_lines, why_unread
     from mtlstudio.mtl.resolver import read_input
 
     data = read_input(path)
     try:
-        model = parse_obj(data)
+        parse_obj(data)  # (the geometry must read)
     except ObjError as e:
         return [replace(dg.make("obj-error", e.message, e.line, e.col), path=path)]
-    found, own, names = [], [], set()
-    for name, lib, why in library_paths(path, model.mtllibs, allow_outside=allow_outside):
-        if lib is None:
-            own.append(dg.make("mtllib-unread", f"mtllib '{display_text(name)}': {why_unread(why)}", 1))
-            continue
-        try:
-            doc, diags = check_file(lib, allow_outside=allow_outside)
-        except OSError as e:
-            own.append(dg.make("mtllib-unread", f"mtllib '{display_text(name)}': {e.strerror or e}", 1))
-            continue
-        names |= {m.name for m in doc.materials}
-        found += [replace(d, path=lib) for d in diags]
-    for line, name in usemtl_lines(data):
-        if name and name not in names:
-            own.append(dg.make("usemtl-unknown", f"usemtl '{display_text(name)}' names no material of the OBJ's "
-                                                 "libraries", line))
+    found, unread, names = [], [], set()
+    for line, col, text in mtllib_lines(data):
+        for name, lib, why in library_paths(path, [text], allow_outside=allow_outside):
+            problem = why_unread(why) if lib is None else None
+            if problem is None:
+                try:
+                    doc, diags = check_file(lib, allow_outside=allow_outside)
+                except OSError as e:
+                    problem = e.strerror or str(e)
+                else:
+                    names |= {m.name for m in doc.materials}
+                    found += [replace(d, path=lib) for d in diags]
+            if problem is not None:
+                unread.append((line, col, f"mtllib '{display_text(name)}': {problem}"))
+    unknown = [(line, name) for line, name in usemtl_lines(data) if name and name not in names]
+    own = []
+    for k, (line, col, message) in enumerate(unread):
+        left = len({n for _, n in unknown})
+        more = f": {left} usemtl name(s) left unbound" if k == 0 and left else ""
+        own.append(dg.make("mtllib-unread", message + more, line, col))
+    if not unread:
+        own += [dg.make("usemtl-unknown", f"usemtl '{display_text(name)}' names no material of the OBJ's libraries",
+                        line) for line, name in unknown]
     return found + [replace(d, path=path) for d in own]
 
 

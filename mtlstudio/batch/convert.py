@@ -21,7 +21,7 @@ from mtlstudio.options import TEXTURE_MODES, USD_FORMATS, ConvertOptions
 FORMATS = USD_FORMATS
 #: what is said of a library that defines no material (a note: nothing is written, nothing failed)
 NO_MATERIAL = "the file defines no material: nothing written"
-__all__ = ["FORMATS", "TEXTURE_MODES", "Result", "Task", "convert_one", "default_jobs", "plan", "run"]
+__all__ = ["FORMATS", "TEXTURE_MODES", "Result", "Task", "convert_one", "default_jobs", "kept_summary", "plan", "run"]
 
 
 @dataclass(frozen=True)
@@ -157,13 +157,28 @@ def convert_one(task: Task) -> Result:
     msgs = [dg.about_file(dg.WARNING, w, src) for w in report.warnings]
     kept = {k: v for k, v in report.kept.items() if v}
     if kept:
-        msgs.append(dg.about_file(dg.NOTE, "kept in customData (UsdPreviewSurface has no input for them): " + "; ".join(
-            f"{m}: {', '.join(v)}" for m, v in kept.items()), src))
+        msgs.append(dg.about_file(dg.NOTE, "kept in customData (UsdPreviewSurface has no input for them): "
+                                  + kept_summary(kept), src))
     if problems:
         return Result(task, False, msgs + [dg.about_file(dg.ERROR, p, task.out, "usd-validation") for p in problems])
     if errors:  # written, from the statements that could be read; the input still counts as failed
         return Result(task, False, errors + msgs, wrote=True)
     return Result(task, True, msgs)
+
+
+def kept_summary(kept: dict) -> str:
+    """What the materials keep in customData, one entry per statement however many materials keep
+    it: ``Ka (matte_clay, glossy_plastic); illum (12 materials, first: matte_clay)``; a library of
+    207 materials is one short line, not 2,000 characters."""
+    by_key: dict = {}
+    for material, keys in kept.items():
+        for key in keys:
+            by_key.setdefault(key, []).append(material)
+    parts = []
+    for key, materials in by_key.items():
+        who = ", ".join(materials) if len(materials) <= 3 else f"{len(materials)} materials, first: {materials[0]}"
+        parts.append(f"{key} ({who})")
+    return "; ".join(parts)
 
 
 def default_jobs(files: list[str]) -> int:

@@ -180,14 +180,16 @@ def _pool():
 
 
 def _model_materials(obj_path: str, libs: list[str]):
-    """``({name: (PreviewMaterial, material, library folder)}, warnings)`` of an OBJ's libraries;
-    the first library that defines a name wins."""
+    """``({name: (PreviewMaterial, material, library folder)}, unread, warnings)`` of an OBJ's
+    libraries (``unread``: what is said of the libraries not read); the first library that defines
+    a name wins."""
     from mtlstudio.mtl.check import check_document
     from mtlstudio.mtl.library import read_mtllibs
     from mtlstudio.preview.pipeline import prepare_material
 
-    docs, warnings = read_mtllibs(obj_path, libs, allow_outside=current().opts.allow_outside)
-    warnings = [f"{w}; default material used" for w in warnings]
+    docs, unread = read_mtllibs(obj_path, libs, allow_outside=current().opts.allow_outside)
+    unread = [f"{w}; default material used" for w in unread]
+    warnings = []
     materials = {}
     for doc, path in docs:
         errors = [d for d in check_document(doc) if d.is_error]
@@ -197,7 +199,7 @@ def _model_materials(obj_path: str, libs: list[str]):
         for m in doc.materials:
             if m.name not in materials:
                 materials[m.name] = (prepare_material(m)[0], m, os.path.dirname(path))
-    return materials, warnings
+    return materials, unread, warnings
 
 
 def _model_job(job: Job) -> Result:
@@ -207,6 +209,7 @@ def _model_job(job: Job) -> Result:
     from mtlstudio.preview.scene import Settings
     from mtlstudio.preview.features import used_maps
     from mtlstudio.geometry.model import load_model
+    from mtlstudio.mtl.library import unbound_words
 
     opts = current().opts
     r = shared_gpu_renderer()
@@ -215,7 +218,7 @@ def _model_job(job: Job) -> Result:
     data = read_input(job.source)
     # a quick look at the mtllib / usemtl lines, to read the textures while the geometry is parsed
     libs = scan_statements(data, b"mtllib")
-    materials, lib_warnings = _model_materials(job.source, libs)
+    materials, unread, lib_warnings = _model_materials(job.source, libs)
     used = set(scan_statements(data, b"usemtl"))
     wanted: dict = {}  # library folder -> its texture slots (names are relative to the library's folder)
     for name, (pm, _, mfolder) in materials.items():
@@ -226,9 +229,9 @@ def _model_job(job: Job) -> Result:
         _loader(mfolder).prefetch(slots, _pool())
     model = load_model(job.source, data=data)
     if model.mtllibs != libs:  # the look ahead missed something (a continued line): read them again
-        materials, lib_warnings = _model_materials(job.source, model.mtllibs)
-    warnings = list(model.warnings) + lib_warnings
-    parts = []
+        materials, unread, lib_warnings = _model_materials(job.source, model.mtllibs)
+    warnings = list(model.warnings)
+    parts, unbound = [], []
     notes: dict = {}  # note -> the materials it is about (said once, naming the first and how many more)
     for name, mesh in model.parts:
         if name in materials:
@@ -237,9 +240,10 @@ def _model_job(job: Job) -> Result:
                 notes.setdefault(n, []).append(m.display_name)
             parts.append((pm, mesh, _loader(mfolder)))
         else:
-            if name is not None:
-                warnings.append(f"usemtl '{display_text(name)}' is not in any mtllib; default material used")
+            if name is not None and name not in unbound:
+                unbound.append(name)
             parts.append((PreviewMaterial(), mesh, _loader(folder)))
+    warnings += unbound_words(unread, unbound, "is not in any mtllib; default material used") + lib_warnings
     for n, names in notes.items():
         names = list(dict.fromkeys(names))
         more = f" (and {len(names) - 1} more)" if len(names) > 1 else ""

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from mtlstudio.fileio import atomic_output
 from mtlstudio.usd.draft import Draft
+from mtlstudio.mtl.library import unbound_words
 from mtlstudio.usd.mapping import identifier, ns_from_roughness, roughness_from_ns, stem
 from mtlstudio.usd.network import Author
 from mtlstudio.usd.package import package_usdz, validate, validate_layer
@@ -28,6 +29,7 @@ class Report:
     materials: int = 0
     warnings: list[str] = field(default_factory=list)
     kept: dict = field(default_factory=dict)  # material -> [statements kept in customData]
+    unbound: list[str] = field(default_factory=list)  # usemtl names no library defines
     errors: list[str] = field(default_factory=list)
     #: usd-core's validation errors of the file written (``check=True``), else None
     problems: list[str] | None = None
@@ -127,7 +129,13 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str | None = None, a
     resolvers = [by_folder[os.path.dirname(lib)] for doc, lib in docs for _ in doc.materials]
     draft, root, scope, author = begin(out_path, report, FileResolver(folder, allow_outside=allow_outside),
                                        roughness, usdz, textures, force, convention)
+    unread = len(report.warnings)  # (the libraries not read, said first: the unbound names may be theirs)
     paths = write_materials(materials, scope, author, report, resolvers)
     write_meshes(model, root, paths, report)
+    said = unbound_words(report.warnings[:unread], report.unbound, "is not in any mtllib: faces left unbound")
+    if unread:
+        report.warnings[:unread] = said
+    else:
+        report.warnings += said
     save(draft, out_path, report if check else None)
     return report

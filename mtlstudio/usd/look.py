@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 
+from mtlstudio.mtl.document import display_text
 from mtlstudio.preview.surface import SurfaceInputs
 from mtlstudio.usd.surface_network import read_surface
 
@@ -31,7 +32,11 @@ def surface_of_material(mat, folder: str, scratch: str, *, convention: str = "au
     stage = Usd.Stage.Open(draft.layer())
     shader = UsdShade.Material(stage.GetPrimAtPath(prim.path)).ComputeSurfaceSource()[0]
     surf = read_surface(shader, scratch, getattr(mat, "display_name", "surface"))
-    return SurfaceInputs(surf.name, surf.values, surf.textures, tuple(report.warnings))
+    # the export's warnings name the material; the notes of one material's look do not (whoever
+    # shows them names it once: no "material 'x': material 'x':")
+    own = f"material '{display_text(mat.name)}': "
+    notes = tuple(w[len(own):] if w.startswith(own) else w for w in report.warnings)
+    return SurfaceInputs(surf.name, surf.values, surf.textures, notes)
 
 
 def usd_surfaces(path: str):

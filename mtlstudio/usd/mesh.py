@@ -176,8 +176,8 @@ class _MeshWriter:
         mname = self.model.parts[k].material
         if mname in self.paths:
             return self.paths[mname]
-        if mname is not None:
-            self.report.warnings.append(f"usemtl '{display_text(mname)}' is not in any mtllib: faces left unbound")
+        if mname is not None and mname not in self.report.unbound:
+            self.report.unbound.append(mname)  # (said by convert_obj: one line when a library was not read)
         return None
 
     def mesh(self, geom, name: str, arr: MeshArrays, k: int):
