@@ -36,7 +36,7 @@ TEXT_CASES = {
     "map-not-file": (b"newmtl a\nrefl 0.4 0.4 0.4\n", 2, 6),
     "integral-float": (b"newmtl a\nillum 0.0\n", 2, 7),
 }
-FILE_CASES = ("texture-missing", "texture-outside", "texture-not-file", "texture-case")
+FILE_CASES = ("texture-missing", "texture-outside", "texture-not-file", "texture-case", "texture-beside", "texture-uri")
 #: codes about an OBJ (check model.obj): test_check_of_an_obj_checks_its_libraries_and_usemtl_names
 OBJ_CASES = ("obj-error", "mtllib-unread", "usemtl-unknown")
 #: codes about a file's kind: tests/test_kinds.py
@@ -113,19 +113,37 @@ def folder(tmp_path):
     (tmp_path / "adir").mkdir()
     os.symlink("/dev/null", tmp_path / "dev.png")
     os.symlink("/etc/hostname", tmp_path / "escape.png")
+    (tmp_path / "bark.png").write_bytes(b"x")
     return tmp_path
 
 
 @pytest.mark.parametrize("name, code", [
     ("tex/ok.png", None), ("tex\\ok.png", None), (".\\tex\\ok.png", None), ("tex/missing.png", "texture-missing"),
-    ("../secret.png", "texture-outside"), ("/etc/passwd", "texture-outside"), ("C:\\tex\\ok.png", "texture-outside"),
-    ("tex/../../x.png", "texture-outside"), ("escape.png", "texture-outside"), ("dev.png", "texture-outside"),
+    # a path that leaves the folder and names nothing there is missing (allowing reads outside would not help)
+    ("../secret.png", "texture-missing"), ("/etc/passwd", "texture-outside"), ("tex/../../x.png", "texture-missing"),
+    ("escape.png", "texture-outside"), ("dev.png", "texture-outside"),
+    # the author's path, not here, while the file of that name is beside the MTL (or in the folder it names)
+    ("C:\\tex\\ok.png", "texture-beside"), ("C:\\Users\\me\\mesh\\bark.png", "texture-beside"),
+    ("/Users/me/tree.fbm/bark.png", "texture-beside"), ("resources/textures/bark.png", "texture-beside"),
+    ("model://tree/materials/bark.png", "texture-beside"), ("model://tree/materials/none.png", "texture-uri"),
     ("adir", "texture-not-file"), ("tex/upper.png", "texture-case"), ("TEX/OK.PNG", "texture-case"),
 ])
 def test_texture_resolution(folder, name, code):
     doc = parse(f"newmtl a\nmap_Kd {name}\n".encode())
     found = [d.code for d in check_textures(doc, FileResolver(str(folder)))]
     assert found == ([] if code is None else [code])
+
+
+def test_the_file_beside_is_used_only_where_the_path_names_nothing_and_can_be_turned_off(folder, monkeypatch):
+    (folder / "tex" / "bark.png").write_bytes(b"y")
+    r = FileResolver(str(folder))
+    assert r.resolve("tex/bark.png").status == "ok"  # (where the path says: that one, not the one beside)
+    hit = r.resolve("C:\\Users\\me\\tex\\bark.png")
+    assert hit.status == "beside" and hit.path == os.path.realpath(folder / "tex" / "bark.png")  # its folder first
+    assert FileResolver(str(folder), exact=True).resolve("/Users/me/bark.png").status == "missing"
+    monkeypatch.setenv("MTLSTUDIO_EXACT_PATHS", "1")
+    assert FileResolver(str(folder)).resolve("resources/textures/bark.png").status == "missing"
+    assert FileResolver(str(folder)).resolve("model://tree/bark.png").status == "uri"
 
 
 def test_device_files_are_never_opened(folder):

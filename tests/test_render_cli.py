@@ -170,3 +170,25 @@ def test_one_bad_statement_never_makes_a_file_unusable(tmp_path, capsys):
     assert "other" in (tmp_path / "u" / "odd.usda").read_text()
     err = capsys.readouterr().err
     assert err.count(f"{p}:3:4: error: Ks expects 1 or 3 numbers, got 2 [arity]") == 3 and "skipped" not in err
+
+
+def test_a_texture_named_by_the_authors_absolute_path_is_found_beside_the_mtl(tmp_path, capsys):
+    """``map_Kd C:\\Users\\...\\tex_0.png`` (as exporters write it) with tex_0.png beside the MTL: the
+    preview and the export use that file and say so once each; check warns [texture-beside]."""
+    from mtlstudio.images import read_image, write_image
+
+    red = np.zeros((4, 4, 4), np.float32)
+    red[..., 0] = red[..., 3] = 1.0
+    write_image(str(tmp_path / "tex_0.png"), red)
+    mtl = tmp_path / "m.mtl"
+    mtl.write_bytes(b"newmtl m\nKd 1 1 1\nKs 0 0 0\nmap_Kd C:\\Users\\me\\mesh\\tex_0.png\n")
+    assert main(["render", str(mtl), "-o", str(tmp_path / "x.png"), "--size", "32"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("not where the path says; the file of that name beside the MTL is used") == 1
+    px = read_image(str(tmp_path / "x.png")).pixels[16, 16]
+    assert px[0] > 3 * max(px[1], px[2])  # red: the texture was read
+    assert main(["convert", str(mtl), "-o", str(tmp_path / "u")]) == 0
+    assert "beside the MTL is used (tex_0.png)" in capsys.readouterr().err
+    assert "tex_0.png" in (tmp_path / "u" / "m.usda").read_text()
+    assert main(["check", str(mtl)]) == 0
+    assert "[texture-beside]" in capsys.readouterr().out

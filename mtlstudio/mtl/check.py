@@ -91,6 +91,10 @@ _MESSAGES = {
                                     "(--allow-outside reads it)"),
     rs.NOT_FILE: ("texture-not-file", "texture path '{}' is not a regular file"),
     rs.CASE: ("texture-case", "texture file '{}' exists only with different letter case"),
+    rs.BESIDE: ("texture-beside", "texture '{}' is not where the path says; the file of that name beside the MTL "
+                                  "is used (MTLSTUDIO_EXACT_PATHS=1 turns this off)"),
+    rs.URI: ("texture-uri", "texture '{}' is a Gazebo model:// URI (Gazebo finds it along GAZEBO_MODEL_PATH); "
+                            "no file of that name beside the MTL; not read"),
 }
 
 

@@ -45,6 +45,9 @@ CODES: dict[str, tuple[str, str]] = {
     "texture-not-file": (WARNING, "a texture path that names a folder or a device, not a regular file"),
     "wrong-kind": (ERROR, "a file of a kind the command does not take (thumbs given a USD file, check an image)"),
     "texture-case": (WARNING, "a texture file found only with different letter case"),
+    "texture-beside": (WARNING, "a texture named by a path that is not there (the author's absolute path, a folder "
+                                "that is not here), found by its name beside the MTL and used"),
+    "texture-uri": (WARNING, "a texture named by a URI (Gazebo's model://) with no file of that name beside the MTL"),
 }
 
 

@@ -21,6 +21,10 @@ import stat
 from dataclasses import dataclass
 
 OK, MISSING, OUTSIDE, NOT_FILE, CASE = "ok", "missing", "outside", "not-file", "case"
+BESIDE, URI = "beside", "uri"  # a file of that name found beside the MTL; a URI no file system holds
+#: ``MTLSTUDIO_EXACT_PATHS=1``: a texture named by a path that is not there is not looked for beside
+#: the MTL (where Blender's, assimp's and obj2gltf's importers look for it)
+EXACT_PATHS_ENV = "MTLSTUDIO_EXACT_PATHS"
 
 #: the largest input file mtlstudio reads (MTL, OBJ, a library): a sane default against /dev/zero and
 #: runaway files; ``MTLSTUDIO_MAX_FILE_MB`` in the environment raises it
@@ -43,7 +47,8 @@ def read_input(path: str) -> bytes:
 
 #: what a status means, in a few words (for messages)
 STATUS_TEXT = {MISSING: "file not found", OUTSIDE: "path leaves the MTL's folder (not read)",
-               NOT_FILE: "not a regular file"}
+               NOT_FILE: "not a regular file",
+               URI: "a Gazebo model:// URI (Gazebo finds it along GAZEBO_MODEL_PATH; not read)"}
 
 _DRIVE = re.compile(r"[A-Za-z]:[/\\]")
 
@@ -56,16 +61,17 @@ class Resolution:
 
     @property
     def found(self) -> bool:
-        return self.status in (OK, CASE)
+        return self.status in (OK, CASE, BESIDE)
 
 
 class FileResolver:
     """Resolve texture names against a folder (the MTL's folder)."""
 
-    def __init__(self, root: str, *, allow_outside: bool = False):
+    def __init__(self, root: str, *, allow_outside: bool = False, exact: bool | None = None):
         self.root = os.path.abspath(root)
         self.real_root = os.path.realpath(self.root)
         self.allow_outside = allow_outside
+        self.exact = os.environ.get(EXACT_PATHS_ENV, "") not in ("", "0") if exact is None else exact
         self._cache: dict[str, Resolution] = {}
         self._listing: dict[str, dict[str, str]] = {}
 
@@ -87,6 +93,43 @@ class FileResolver:
         return real == self.real_root or real.startswith(self.real_root.rstrip(os.sep) + os.sep)
 
     def _resolve(self, name: str) -> Resolution:
+        if name.lower().startswith("model://"):  # (Gazebo's: a model folder along its search path)
+            found = None if self.exact else self._beside(name[len("model://"):])
+            return Resolution(BESIDE, name, found) if found else Resolution(URI, name, None)
+        r = self._as_written(name)
+        if r.status in (MISSING, OUTSIDE) and not self.exact:
+            # the author's absolute path, or a relative one that is not there, while a file of that
+            # name lies beside the MTL (or in the folder the path names, beside it): that file
+            found = self._beside(name)
+            if found is not None:
+                return Resolution(BESIDE, name, found)
+        if r.status == OUTSIDE and not self._exists_outside(name):
+            return Resolution(MISSING, name, None)  # (allowing reads outside would not find it either)
+        return r
+
+    def _beside(self, name: str) -> str | None:
+        """The file beside the MTL that a path names by its last folder and name, or by its name."""
+        parts = [p for p in name.replace("\\", "/").split("/")
+                 if p not in ("", ".", "..") and not _DRIVE.match(p + "/")]
+        for k in (2, 1):
+            if len(parts) >= k:
+                cand = os.path.join(self.root, *parts[-k:])
+                status, path = self._stat(cand)
+                if status == OK:
+                    return path
+                ci = self._case_insensitive("/".join(parts[-k:]))
+                if ci is not None and self._stat(ci)[0] == OK:
+                    return self._stat(ci)[1]
+        return None
+
+    def _exists_outside(self, name: str) -> bool:
+        """Whether a path that leaves the folder names anything (only looked at, never opened)."""
+        rel = name.replace("\\", "/")
+        if _DRIVE.match(name):
+            return os.name == "nt" and os.path.lexists(name)
+        return os.path.lexists(rel if rel.startswith("/") else os.path.join(self.root, rel))
+
+    def _as_written(self, name: str) -> Resolution:
         rel = name.replace("\\", "/")
         absolute = rel.startswith("/") or bool(_DRIVE.match(name))
         if absolute:

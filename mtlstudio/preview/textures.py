@@ -13,7 +13,7 @@ import numpy as np
 
 from mtlstudio.images import TextureImage, read_image
 from mtlstudio.mtl import statements as st
-from mtlstudio.mtl.resolver import STATUS_TEXT
+from mtlstudio.mtl.resolver import BESIDE, STATUS_TEXT
 
 FALLBACK_SIZE = 8
 
@@ -94,13 +94,16 @@ class TextureLoader:
             hit = self._cache[slot.path] = fut.result() if fut is not None else self._load(slot.path)
         if isinstance(hit, str):
             return fallback(slot.key, slot.srgb), f"{slot.key} '{slot.path}': {hit}; using a fallback"
+        note = None
+        if self.resolver is not None and self.resolver.resolve(slot.path).status == BESIDE:
+            note = f"{slot.key} '{slot.path}': not where the path says; the file of that name beside the MTL is used"
         remap = getattr(slot, "remap", None)
         if remap is not None:
             key = (slot.path, remap)
             if key not in self._cache:
                 self._cache[key] = remapped(hit, remap)
-            return self._cache[key], None
-        return hit, None
+            return self._cache[key], note
+        return hit, note
 
     def _load(self, name: str):
         if self.resolver is None:

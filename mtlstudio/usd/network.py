@@ -14,6 +14,7 @@ import os
 from mtlstudio.fileio import next_free
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
+from mtlstudio.mtl.resolver import BESIDE
 from mtlstudio.mtl.semantics import convention as convention_of
 from mtlstudio.mtl.semantics import effective_opacity, map_factor
 from mtlstudio.usd.draft import T
@@ -365,6 +366,9 @@ class Network:
             status = r.status if not r.found else "an empty file" if os.path.getsize(r.path) == 0 else None
             if status is not None:
                 return self.not_connected(key, status)
+            if r.status == BESIDE:
+                self.warn(f"{key} '{display_text(tmap.path)}': not where the path says; the file of that name "
+                          f"beside the MTL is used ({os.path.basename(r.path)})")
             file_path, baked = r.path, False
         else:
             baked = True
