@@ -454,6 +454,10 @@ class ConvertOptions(Options):
     scheduler: str | None = _scheduler()
     allow_outside: bool = option(False, "--allow-outside", "use textures outside an MTL's folder", kind="bool",
                                  doc="use textures outside the input's folder")
+    single_sided: bool = option(False, "--single-sided", "OBJ meshes are written one-sided (default: doubleSided = "
+                                "true, as OBJ has no sides and real files are wound both ways)", kind="bool",
+                                doc="write OBJ meshes without `doubleSided = true` (by default every mesh is "
+                                    "double-sided: OBJ has no sides, and real files are wound both ways)")
     textures: str = option("reference", "--textures", "reference: the layer names the textures where they lie "
                            "(default); copy: they are copied into OUTDIR/<stem>_textures/ so the output folder can be "
                            "moved (usdz packs them anyway)", choices=TEXTURE_MODES,

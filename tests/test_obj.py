@@ -29,6 +29,8 @@ def same(a, b):
     for pa, pb in zip(a.parts, b.parts):
         assert np.array_equal(pa.positions, pb.positions)
         assert (pa.uvs is None) == (pb.uvs is None) and (pa.uvs is None or np.array_equal(pa.uvs, pb.uvs))
+        assert (pa.uv_known is None) == (pb.uv_known is None)
+        assert pa.uv_known is None or np.array_equal(pa.uv_known, pb.uv_known)
         assert (pa.normals is None) == (pb.normals is None)
         if pa.normals is not None:
             assert np.array_equal(pa.normals, pb.normals)

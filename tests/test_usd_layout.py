@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
-from helpers import corpus_params, per_corner
+from helpers import SAMPLES, corpus_params, per_corner
 
 from mtlstudio.batch.convert import Task, convert_one
 
@@ -144,3 +146,35 @@ def test_every_corpus_mesh_says_the_reader_s_normals_and_st_exactly(tmp_path, ob
         assert np.array_equal(n, arr.normals[c0:c1], equal_nan=True) and not np.signbit(n[n == 0]).any()
         if uv is not None:
             assert np.array_equal(uv, arr.uvs[c0:c1], equal_nan=True)
+
+
+def test_a_mesh_without_vt_gets_no_st_though_its_materials_other_mesh_has_them(tmp_path):
+    """st is decided per mesh: an object whose faces have no vt writes no primvars:st even when
+    another object with the same material has uvs (the decision was per material)."""
+    from pxr import Usd, UsdGeom
+
+    (tmp_path / "a.mtl").write_bytes(b"newmtl wood\nKd 1 1 1\n")
+    (tmp_path / "a.obj").write_bytes(b"mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                                     b"o With\nusemtl wood\nf 1/1 2/2 3/3\no Without\nusemtl wood\nf 1 2 3\n")
+    out = tmp_path / "a.usda"
+    assert convert_one(Task.of(str(tmp_path / "a.obj"), str(out))).ok
+    stage = Usd.Stage.Open(str(out))
+    st = {p.GetName(): UsdGeom.PrimvarsAPI(p).HasPrimvar("st") for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)}
+    assert st == {"With": True, "Without": False}
+
+
+def test_obj_meshes_are_double_sided_unless_asked(tmp_path):
+    """OBJ has no sides and real files are wound both ways (the sample's pyramid inside out): every
+    mesh says doubleSided = true, and --single-sided leaves it out."""
+    from pxr import Usd, UsdGeom
+
+    from mtlstudio.cli import main
+
+    scene = os.path.join(SAMPLES, "studio_scene.obj")
+    for flags, want in (([], True), (["--single-sided"], False)):
+        out = tmp_path / ("one" if flags else "two")
+        assert main(["convert", scene, "-o", str(out), *flags]) == 0
+        stage = Usd.Stage.Open(str(out / "studio_scene.usda"))
+        sides = {UsdGeom.Mesh(p).GetDoubleSidedAttr().Get() for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)}
+        assert sides == {want}
+        assert main(["check", str(out / "studio_scene.usda")]) == 0

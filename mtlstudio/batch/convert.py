@@ -104,7 +104,8 @@ def _writer(task: Task):
     if task.kind == kinds.OBJ:
         return (lambda target: convert_obj(path, target, roughness=o.roughness, allow_outside=o.allow_outside,
                                            usdz=usdz, textures=o.textures, force=o.force,
-                                           convention=o.convention, check=check)), [], None
+                                           convention=o.convention, check=check,
+                                           single_sided=o.single_sided)), [], None
     try:
         doc, diags = check_file(path, allow_outside=o.allow_outside)
     except OSError as e:

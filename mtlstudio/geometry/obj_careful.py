@@ -149,6 +149,9 @@ def _parts(order, corners, groups, tri_groups, starts, vertices, vt, vn) -> list
         nrm = nrm_all[np.maximum(c[:, 2], 0)] if (c[:, 2] >= 0).any() else None
         if nrm is not None and (c[:, 2] < 0).any():
             nrm = None  # mixed: recompute all of them
-        parts.append(ObjPart(mat, pos, uv, nrm, c[:, 0], groups[mat], np.asarray(tri_groups[mat], np.int64),
-                             np.asarray(starts[mat], bool)))
+        part = ObjPart(mat, pos, uv, nrm, c[:, 0], groups[mat], np.asarray(tri_groups[mat], np.int64),
+                       np.asarray(starts[mat], bool))
+        if uv is not None and (c[:, 1] < 0).any():
+            part.uv_known = c[:, 1] >= 0
+        parts.append(part)
     return parts

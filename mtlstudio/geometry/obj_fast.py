@@ -108,6 +108,7 @@ def _assemble(v, vt, vn, corners, counts, face_rows, state_lines) -> ObjModel:
         gids = sorted(set(np.take(fgrp, rows).tolist()) - {-1})
         parts.append(ObjPart(mats[m] if m >= 0 else None, np.take(v, pv, axis=0), uv, nrm, pv,
                              list(dict.fromkeys(groups[g] for g in gids)), np.take(fgrp, rows), np.take(kk == 1, rows),
-                             None if fsmooth is None else np.take(fsmooth, rows)))
+                             None if fsmooth is None else np.take(fsmooth, rows),
+                             pt >= 0 if uv is not None and (pt < 0).any() else None))
     warnings = [] if parts else [(0, "the OBJ has no faces")]
     return ObjModel(mtllibs, parts, v, warnings, objects, kinds)

@@ -30,6 +30,8 @@ class ObjPart:
     # (t,) the smoothing group in force at each triangle (the ``s`` statement): 0 where none, or
     # ``s off`` / ``s 0`` (flat), else a number > 0 per group name; None: every triangle is 0
     smoothing: np.ndarray | None = None
+    # (3t,) True where a corner has a vt (uvs is 0 0 where not), None: every corner has one
+    uv_known: np.ndarray | None = None
 
 
 @dataclass

@@ -20,7 +20,7 @@ from __future__ import annotations
 import re
 
 #: the usda type names the exporter uses (``Sdf.ValueTypeNames`` spelled as in the text)
-TOKEN, STRING, ASSET, INT, FLOAT = "token", "string", "asset", "int", "float"
+TOKEN, STRING, ASSET, INT, FLOAT, BOOL = "token", "string", "asset", "int", "float", "bool"
 FLOAT2, FLOAT3, FLOAT4, COLOR3F, NORMAL3F = "float2", "float3", "float4", "color3f", "normal3f"
 INT_ARRAY, FLOAT3_ARRAY, POINT3F_ARRAY = "int[]", "float3[]", "point3f[]"
 NORMAL3F_ARRAY, TEXCOORD2F_ARRAY = "normal3f[]", "texCoord2f[]"
@@ -29,7 +29,7 @@ NORMAL3F_ARRAY, TEXCOORD2F_ARRAY = "normal3f[]", "texCoord2f[]"
 
 class T:
     """The type names by their ``Sdf.ValueTypeNames`` names (what the exporter's code reads)."""
-    Token, String, Asset, Int, Float = TOKEN, STRING, ASSET, INT, FLOAT
+    Token, String, Asset, Int, Float, Bool = TOKEN, STRING, ASSET, INT, FLOAT, BOOL
     Float2, Float3, Float4, Color3f, Normal3f = FLOAT2, FLOAT3, FLOAT4, COLOR3F, NORMAL3F
     IntArray, Float3Array, Point3fArray = INT_ARRAY, FLOAT3_ARRAY, POINT3F_ARRAY
     Normal3fArray, TexCoord2fArray = NORMAL3F_ARRAY, TEXCOORD2F_ARRAY
@@ -88,6 +88,8 @@ def _value(type_name: str, value) -> str | None:
         return number(value)
     if type_name == INT:
         return str(int(value))
+    if type_name == BOOL:
+        return "true" if value else "false"
     if type_name in _VECTORS:
         return "(" + ", ".join(number(c) for c in value) + ")"
     if type_name == INT_ARRAY and hasattr(value, "tolist") and len(value) <= INLINE_INTS:

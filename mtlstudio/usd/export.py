@@ -85,7 +85,7 @@ def save(draft: Draft, out_path: str, report: Report | None = None) -> None:
 
 def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None = None, resolver=None,
                      usdz: bool = False, textures: str = "reference", force: bool = True,
-                     convention: str = "auto", check: bool = False) -> Report:
+                     convention: str = "auto", check: bool = False, single_sided: bool = False) -> Report:
     """Write the MTL document's materials to a USD file (usda or usdc by extension), atomically.
     ``usdz``: the file will be packaged; textures in other formats than PNG / JPEG / EXR become PNG.
     ``textures``: ``reference`` names the texture files where they lie (relative to the output);
@@ -107,7 +107,7 @@ def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None
 
 def convert_obj(obj_path: str, out_path: str, *, roughness: str | None = None, allow_outside: bool = False,
                 usdz: bool = False, textures: str = "reference", force: bool = True,
-                convention: str = "auto", check: bool = False) -> Report:
+                convention: str = "auto", check: bool = False, single_sided: bool = False) -> Report:
     """An OBJ asset: a Mesh per object (its polygons and shared points as in the file, normals and
     st in the fewest values: ``mesh.compact``), GeomSubsets per material with MaterialBindingAPI
     and per ``g`` group, and the materials of its mtllibs (``textures`` as for
@@ -131,7 +131,7 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str | None = None, a
                                        roughness, usdz, textures, force, convention)
     unread = len(report.warnings)  # (the libraries not read, said first: the unbound names may be theirs)
     paths = write_materials(materials, scope, author, report, resolvers)
-    write_meshes(model, root, paths, report)
+    write_meshes(model, root, paths, report, double_sided=not single_sided)
     said = unbound_words(report.warnings[:unread], report.unbound, "is not in any mtllib: faces left unbound")
     if unread:
         report.warnings[:unread] = said

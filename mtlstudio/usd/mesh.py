@@ -41,7 +41,7 @@ class MeshArrays:
     points: np.ndarray  # float32
     normals: np.ndarray  # float32, face-varying
     uvs: np.ndarray  # float32, face-varying
-    uv_parts: list  # whether each part has uvs
+    uv_known: np.ndarray  # bool, face-varying: whether the corner has a vt (a mesh without any gets no st)
 
 
 def mesh_arrays(model, report) -> MeshArrays:
@@ -54,9 +54,10 @@ def mesh_arrays(model, report) -> MeshArrays:
     all_pidx = np.concatenate([p.position_index for p in parts]) if parts else np.zeros(0, np.int64)
     all_start = np.concatenate([p.face_start for p in parts]) if parts else np.zeros(0, bool)
     all_nrm = np.vstack([p.normals for p in parts]) if parts else np.zeros((0, 3))
-    uv_parts = [p.uvs is not None for p in parts]
     all_uv = np.vstack([p.uvs if p.uvs is not None else np.zeros((len(p.positions), 2)) for p in parts]) \
         if parts else np.zeros((0, 2))
+    all_known = np.concatenate([np.full(len(p.positions), p.uvs is not None) if p.uv_known is None else p.uv_known
+                                for p in parts]) if parts else np.zeros(0, bool)
     owner = np.asarray(model.object_of_group() + [-1], np.int64)  # (index -1 -> the -1 at the end)
     tri_obj = owner[tri_group]
     order = np.argsort(tri_obj, kind="stable")
@@ -93,7 +94,7 @@ def mesh_arrays(model, report) -> MeshArrays:
         P, N, UV = (np.clip(a, -FLT_MAX, FLT_MAX) for a in (P, N, UV))
     P32, N32, UV32 = (np.ascontiguousarray(a, np.float32) for a in (P, N, UV))
     return MeshArrays(groups.tolist(), corner_at, face_at, starts.tolist(), stops.tolist(), point_at, counts_all,
-                      fvi_all, face_part, face_group, P32, N32, UV32, uv_parts)
+                      fvi_all, face_part, face_group, P32, N32, UV32, np.take(all_known, corners))
 
 
 def compact(corner_values: np.ndarray, fvi: np.ndarray, face_starts: np.ndarray, n_points: int):
@@ -157,8 +158,9 @@ def indexed(values: np.ndarray):
 class _MeshWriter:
     """Authors the meshes of one OBJ under ``/<Asset>/Geom``."""
 
-    def __init__(self, model, paths: dict, report):
+    def __init__(self, model, paths: dict, report, double_sided: bool = True):
         self.model, self.paths, self.report = model, paths, report
+        self.double_sided = double_sided
 
     @staticmethod
     def attr(prim, name, type_name, value, *, uniform=False, interpolation=None):
@@ -187,10 +189,13 @@ class _MeshWriter:
         f0, f1 = int(arr.face_at[a]), int(arr.face_at[b])
         p0, p1 = int(arr.point_at[k]), int(arr.point_at[k + 1])
         counts, fvi, M = arr.counts[f0:f1], arr.indices[c0:c1], arr.face_part[f0:f1]
-        has_uv = any(arr.uv_parts[j] for j in set(M.tolist()))
+        # (per mesh, not per material: a mesh without vt gets no st though its material's other meshes have uvs)
+        has_uv = bool(arr.uv_known[c0:c1].any())
         P = arr.points[p0:p1]
         mesh = Prim(geom, name, "Mesh")
         self.attr(mesh, "subdivisionScheme", T.Token, "none", uniform=True)
+        if self.double_sided:  # (OBJ has no sides, and real files are wound both ways)
+            self.attr(mesh, "doubleSided", T.Bool, True, uniform=True)
         self.attr(mesh, "points", T.Point3fArray, P)
         self.attr(mesh, "faceVertexCounts", T.IntArray, counts)
         self.attr(mesh, "faceVertexIndices", T.IntArray, fvi)
@@ -243,11 +248,11 @@ class _MeshWriter:
             self.subset(mesh, objects[g], "group", G == g, names)
 
 
-def write_meshes(model, root, paths: dict, report) -> None:
+def write_meshes(model, root, paths: dict, report, *, double_sided: bool = True) -> None:
     """Every mesh of ``model`` under ``root``/Geom, bound to the material prims of ``paths``
-    (MTL name -> prim path)."""
+    (MTL name -> prim path); ``double_sided``: ``doubleSided = true`` on each (an OBJ has no sides)."""
     arr = mesh_arrays(model, report)
-    writer = _MeshWriter(model, paths, report)
+    writer = _MeshWriter(model, paths, report, double_sided)
     used: set = set()
     geom = Prim(root, "Geom", "Scope")
     for k, g in enumerate(arr.groups):
