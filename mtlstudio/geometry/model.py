@@ -9,6 +9,7 @@ import numpy as np
 
 from mtlstudio.geometry.obj import parse_obj, smooth_normals
 from mtlstudio.geometry.meshes import Mesh, cube, plane, sphere
+from mtlstudio.geometry.triangulate import triangles
 
 
 @dataclass
@@ -60,7 +61,7 @@ def load_model(path: str, *, fit: bool = True, data: bytes | None = None) -> Mod
         for p in model.parts:
             pos = (p.positions - centre) / radius
             uvs = p.uvs if p.uvs is not None else np.zeros((len(pos), 2))
-            idx = np.arange(len(pos)).reshape(-1, 3)
+            idx, _ = triangles(pos, p.face_start)  # (concave faces ear-clipped, not fanned)
             parts.append((p.material, Mesh(pos, p.normals, uvs, None, idx,
                                            f"{os.path.basename(path)}:{p.material}")))
     return Model(parts, model.mtllibs, warnings)
@@ -73,8 +74,9 @@ def load_obj(path: str, *, fit: bool = True) -> Mesh:
     if not parts:
         raise ValueError(f"{path}: the OBJ has no faces")
     pos = np.vstack([m.positions for m in parts])
+    offsets = np.cumsum([0] + [len(m.positions) for m in parts[:-1]])
     return Mesh(pos, np.vstack([m.normals for m in parts]), np.vstack([m.uvs for m in parts]), None,
-                np.arange(len(pos)).reshape(-1, 3), path)
+                np.vstack([m.indices + k for m, k in zip(parts, offsets)]), path)
 
 
 def builtin(name: str) -> Mesh:
