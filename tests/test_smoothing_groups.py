@@ -98,3 +98,46 @@ def test_every_geometry_reader_gets_the_rule(tmp_path):
     meshes = [UsdGeom.Mesh(p) for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)]
     got = np.vstack([per_corner(m)[0] for m in meshes])
     assert len(got) == 12 and np.allclose(got[:8], [0.0, 0.0, 1.0]) and np.allclose(got[8:], [0.0, -1.0, 0.0])
+
+
+def _cube_obj() -> bytes:
+    v = b"".join(b"v %d %d %d\n" % (x, y, z) for x in (-1, 1) for y in (-1, 1) for z in (-1, 1))
+    quads = [(1, 2, 4, 3), (5, 7, 8, 6), (1, 5, 6, 2), (3, 4, 8, 7), (1, 3, 7, 5), (2, 6, 8, 4)]
+    return v + b"s 1\n" + b"".join(b"f %d %d %d %d\n" % q for q in quads)
+
+
+def test_a_cube_in_one_smoothing_group_is_exact_at_every_corner():
+    """Each quad counts once at each corner, weighted by its angle there (the fan counted two of
+    its four corners twice: 19.5 degrees off)."""
+    model = parse_obj(_cube_obj())
+    smooth_normals(model)
+    (part,) = model.parts
+    want = part.positions / np.linalg.norm(part.positions, axis=1, keepdims=True)
+    off = np.degrees(np.arccos(np.clip((part.normals * want).sum(axis=1), -1, 1)))
+    assert off.max() < 1e-4  # (degrees: float rounding near arccos(1))
+
+
+def test_a_cylinder_is_exact_on_its_side():
+    n = 16
+    a = np.arange(n) * 2 * np.pi / n
+    v = b"".join(b"v %r %r %r\n" % (float(np.cos(t)), float(y), float(np.sin(t))) for y in (0, 1) for t in a)
+    sides = b"".join(b"f %d %d %d %d\n" % (k + 1, (k + 1) % n + 1, (k + 1) % n + 1 + n, k + 1 + n) for k in range(n))
+    model = parse_obj(v + b"s 1\n" + sides)
+    smooth_normals(model)
+    (part,) = model.parts
+    radial = part.positions * np.array([1, 0, 1])
+    radial /= np.linalg.norm(radial, axis=1, keepdims=True)
+    assert np.degrees(np.arccos(np.clip(np.abs((part.normals * radial).sum(axis=1)), -1, 1))).max() < 1e-4
+
+
+def test_no_corner_is_left_without_a_normal():
+    """A zero-length vn from the file and a face of no area (alone in its group) get a normal."""
+    data = (b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 2 2\nvn 0 0 0\nvn 0 0 1\n"
+            b"f 1//1 2//2 3//2\n")
+    model = parse_obj(data)
+    smooth_normals(model)
+    (part,) = model.parts
+    assert np.allclose(part.normals, [(0, 0, 1)] * 3)
+    flat = parse_obj(b"v 0 0 0\nv 1 0 0\nv 2 0 0\ns 1\nf 1 2 3\n")  # (collinear: no area)
+    smooth_normals(flat)
+    assert (np.abs(flat.parts[0].normals).sum(axis=1) > 0).all()

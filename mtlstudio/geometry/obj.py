@@ -15,7 +15,8 @@ from __future__ import annotations
 from mtlstudio.geometry.obj_careful import parse_careful
 from mtlstudio.mtl.lines import argument
 from mtlstudio.geometry.obj_fast import NATIVE, parse_fast
-from mtlstudio.geometry.obj_model import Irregular, ObjError, ObjModel, ObjPart, smooth_normals
+from mtlstudio.geometry.normals import smooth_normals
+from mtlstudio.geometry.obj_model import Irregular, ObjError, ObjModel, ObjPart
 
 __all__ = ["NATIVE", "ObjError", "ObjModel", "ObjPart", "parse_obj", "scan_statements", "smooth_normals"]
 

@@ -66,33 +66,6 @@ def smoothing_id(arg: str, ids: dict) -> int:
     return ids.setdefault(arg, len(ids) + 1)
 
 
-def smooth_normals(model: ObjModel) -> None:
-    """Fill missing normals by the OBJ's smoothing groups: a triangle in no group (no ``s``, or
-    ``s off`` / ``s 0``) gets its face normal (flat), a triangle in group N the area-weighted
-    normal of the triangles of group N that share its vertex, across parts (materials)."""
-    if all(part.normals is not None for part in model.parts):
-        return
-    big = max(float(np.abs(part.positions).max(initial=0.0)) for part in model.parts)
-    # one uniform scale for every part (the area weights stay comparable): 1e300 coordinates would
-    # overflow in the cross products, and the normals' directions do not change with it
-    k = 2.0 ** -int(np.frexp(big)[1]) if big > 1e150 else 1.0
-    todo = [part for part in model.parts if part.normals is None]
-    face = _face_normals(np.concatenate([part.positions for part in todo]), k)  # (one cross product for all)
-    group = np.concatenate([np.repeat(_smoothing(part), 3) for part in todo])
-    normals = _unit(face)  # flat: the face normal
-    if group.any():
-        # one key per (vertex, group): corners of one group meeting at a vertex share a normal
-        vertex = np.concatenate([part.position_index for part in todo]).astype(np.int64)
-        key = vertex * (int(group.max()) + 1) + group
-        uniq, inverse = unique_inverse(key)
-        acc = np.stack([np.bincount(inverse, face[:, j], minlength=len(uniq)) for j in range(3)], axis=1)
-        smooth = np.take(_unit(acc), inverse, axis=0)
-        normals = np.where((group > 0)[:, None], smooth, normals)
-    at = 0
-    for part in todo:
-        part.normals, at = normals[at:at + len(part.position_index)], at + len(part.position_index)
-
-
 def unique_inverse(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``np.unique(x, return_inverse=True)`` for a 1-D integer array, without ``np.unique``, whose
     first call imports ``numpy.ma`` (a share of a short conversion's start-up; docs/benchmarks.md)."""
@@ -113,18 +86,7 @@ def sorted_unique_index(xs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return xs[starts], starts
 
 
-def _smoothing(part: ObjPart) -> np.ndarray:
-    t = len(part.position_index) // 3
-    return np.zeros(t, np.int64) if part.smoothing is None else np.asarray(part.smoothing, np.int64)
-
-
-def _face_normals(positions: np.ndarray, k: float) -> np.ndarray:
-    """Each corner's (unnormalised, area-weighted) face normal, for triangles' corners (3 a row)."""
-    p = positions.reshape(-1, 3, 3) * k
-    return np.repeat(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), 3, axis=0)
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
+def unit_rows(v: np.ndarray) -> np.ndarray:
     """Rows of ``v`` made unit length (zero rows stay zero); column by column (numpy's reductions
     and broadcasts over rows of three are slower: docs/benchmarks.md), the same numbers as
     ``np.linalg.norm``."""

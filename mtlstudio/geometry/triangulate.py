@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 
-def _newell(p: np.ndarray) -> np.ndarray:
+def newell(p: np.ndarray) -> np.ndarray:
     """The Newell normal of polygons ``p`` (..., n, 3): its length is twice the area."""
     q = np.roll(p, -1, axis=-2)
     return np.stack([((p[..., 1] - q[..., 1]) * (p[..., 2] + q[..., 2])).sum(-1),
@@ -24,11 +24,25 @@ def _newell(p: np.ndarray) -> np.ndarray:
 
 def _convex(p: np.ndarray) -> np.ndarray:
     """Whether each polygon of ``p`` (f, n, 3) turns the same way at every corner (about its normal)."""
-    nrm = _newell(p)
+    nrm = newell(p)
     e = np.roll(p, -1, axis=1) - p
     turn = np.einsum("fkj,fj->fk", np.cross(e, np.roll(e, -1, axis=1)), nrm)
     scale = np.maximum(np.abs(turn).max(axis=1, keepdims=True), 1e-300)
     return (turn >= -1e-9 * scale).all(axis=1)
+
+
+def polygons(face_start: np.ndarray | None, t: int):
+    """The faces of a part of ``t`` fan triangles, by size: ``[(n, first triangles (f,), corner rows
+    (f, n))]``, each face's polygon corners 0..n-1 as rows of the part's corner arrays."""
+    if face_start is None or face_start.all():
+        return [(3, np.arange(t), np.arange(3 * t).reshape(-1, 3))] if t else []
+    starts = np.flatnonzero(face_start)
+    sizes = np.diff(np.r_[starts, t]) + 2
+    out = []
+    for n in np.unique(sizes).tolist():
+        firsts = starts[sizes == n]
+        out.append((n, firsts, firsts[:, None] * 3 + _corner_rows(0, n)[None, :]))
+    return out
 
 
 def _corner_rows(t0: int, n: int) -> np.ndarray:
@@ -43,7 +57,7 @@ def _earcut(p: np.ndarray) -> np.ndarray | None:
     """Triangles (n-2, 3) of polygon corners for one polygon (n, 3), or None where earcut fails."""
     import mapbox_earcut
 
-    nrm = _newell(p)
+    nrm = newell(p)
     axis = int(np.argmax(np.abs(nrm)))
     if not np.isfinite(nrm).all() or nrm[axis] == 0.0:
         return None
@@ -67,14 +81,11 @@ def triangles(positions: np.ndarray, face_start: np.ndarray | None) -> tuple[np.
     idx = np.arange(3 * t, dtype=np.int64).reshape(-1, 3)
     if face_start is None or t == 0 or face_start.all():
         return idx, 0  # (triangles only)
-    starts = np.flatnonzero(face_start)
-    sizes = np.diff(np.r_[starts, t]) + 2  # corners of each face
     done = 0
-    for n in np.unique(sizes[sizes > 3]).tolist():
-        firsts = starts[sizes == n]
-        rows = firsts[:, None] * 3 + _corner_rows(0, n)[None, :]  # (f, n) corner rows of each face
-        concave = firsts[~_convex(positions[rows])]
-        for t0 in concave.tolist():
+    for n, firsts, rows in polygons(face_start, t):
+        if n == 3:
+            continue
+        for t0 in firsts[~_convex(positions[rows])].tolist():
             corner = _corner_rows(t0, n)
             tri = _earcut(positions[corner])
             if tri is not None:
