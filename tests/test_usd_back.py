@@ -11,7 +11,7 @@ import zlib
 
 import pytest
 
-from helpers import corpus_files
+from helpers import SAMPLES, corpus_files
 from mtlstudio.batch.convert import Task, convert_one
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import parse
@@ -188,3 +188,35 @@ def test_d_0_on_an_opaque_illum_is_exported_opaque_and_comes_back_as_written(tmp
     assert shader.GetInput("opacity").Get() == opacity
     assert convert_one(Task.of(str(usd), str(back))).ok
     assert parse(back.read_bytes()).materials[0].get("d").factor == 0.0
+
+
+def test_usd_back_to_mtl_gives_back_what_went_in(tmp_path):
+    """Maya's Kd 0 0 0 beside map_Kd, the nameless material, Kt (not Tf), map_d without d (no d 1
+    added), map_Kd without Kd (no Kd 1 1 1 added), -imfchan r, Tr beside d under Blender's header, and
+    maps that point outside or at nothing, rebased to the new folder."""
+    lib = tmp_path / "lib"
+    lib.mkdir()
+    shutil.copyfile(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), lib / "tex.png")
+    shutil.copyfile(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), tmp_path / "cube.png")
+    src = lib / "a.mtl"
+    src.write_bytes(b"newmtl maya\nKd 0 0 0\nmap_Kd tex.png\nnewmtl\nKd 0.5 0.5 0.5\nnewmtl kt\nKt 0.5 0.5 0.5\n"
+                    b"newmtl md\nmap_d gone.png\nnewmtl chan\nmap_d -imfchan r tex.png\nnewmtl alone\nmap_Kd tex.png\n"
+                    b"newmtl out\nmap_Kd ../cube.png\nnewmtl both\nd 0.5\nTr 0.5\n")
+    usd = tmp_path / "usd" / "a.usda"
+    usd.parent.mkdir()
+    back = tmp_path / "back" / "deeper" / "a.mtl"
+    back.parent.mkdir(parents=True)
+    assert convert_one(Task.of(str(src), str(usd))).ok is not None
+    assert convert_one(Task.of(str(usd), str(back))).ok
+    doc = parse(back.read_bytes())
+    text = {m.display_name: [(ln.keyword, ln.text) for ln in m.lines if ln.key is not None and ln.key != "newmtl"]
+            for m in doc.materials}
+    assert text["maya"] == [("Kd", "0 0 0"), ("map_Kd", "../../lib/tex.png")]
+    assert [m.name for m in doc.materials][1] == "" and text[""] == [("Kd", "0.5 0.5 0.5")]
+    assert text["kt"] == [("Kt", "0.5 0.5 0.5")]
+    assert text["md"] == [("map_d", "gone.png")]  # (missing: as written)
+    assert text["chan"] == [("map_d", "-imfchan r ../../lib/tex.png")]
+    assert text["alone"] == [("map_Kd", "../../lib/tex.png")]
+    assert text["out"] == [("map_Kd", "../../cube.png")]
+    assert (back.parent / "../../cube.png").resolve() == (tmp_path / "cube.png").resolve()
+    assert text["both"] == [("d", "0.5"), ("Tr", "0.5")]

@@ -11,10 +11,10 @@ import os
 from mtlstudio.kinds import is_package
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
+from mtlstudio.usd.mapping import (FORMULA_RULES, GENERIC_RULES, IMPORT_INPUTS, ns_from_roughness, number_word,
+                                   option_words, round7, rows_for, unkept_bytes)
 from mtlstudio.usd.surface_network import connected_texture, st_transform
 from mtlstudio.usd.surface_network import get as _get
-from mtlstudio.usd.mapping import (FORMULA_RULES, GENERIC_RULES, IMPORT_INPUTS, ns_from_roughness, number_word, option_words, round7,
-                                   rows_for, unkept_bytes)
 
 
 def _texture(shader_input, fileless: list | None = None):
@@ -210,6 +210,36 @@ def _as_written(maps: dict, assets: dict, kept: dict, usd_path: str, out_dir: st
         maps[key] = _rebased(key, kept[key + "_written"], kept.get(key + "_file"), usd_path, out_dir)
 
 
+def _respell(m, key: str, spelling) -> None:
+    """The statement ``key`` written with the keyword the MTL had (``Kt`` for ``Tf``), where that is
+    a spelling of the same statement (customData is anybody's text: anything else is ignored)."""
+    row = st.BY_KEYWORD.get(key)
+    ln = m.find_line(key) if row is not None else None
+    if ln is None or not isinstance(spelling, str) or st.lookup(spelling) is not row or spelling == ln.keyword \
+            or any(c.isspace() for c in spelling):
+        return
+    text = ln.text
+    m.remove(key)
+    m.append_verbatim(f"{spelling} {text}" if text else spelling)
+
+
+def _factors_as_written(values: dict, maps: dict, kept: dict) -> None:
+    """A map's factor statement as the MTL had it, where the texture's scale is still the one the
+    export gave it (1): none when the MTL had none (map_Kd alone, map_d without d), 0 0 0 where it
+    was black (Maya writes Kd 0 0 0 beside map_Kd)."""
+    for key in [k[: -len("_factor")] for k in kept if k.endswith("_factor")]:
+        how = kept.pop(key + "_factor")
+        v = values.get(key)
+        one = v == (1.0, 1.0, 1.0) or v == 1.0
+        if not one or not any(st.BY_KEYWORD[m].usd.factor == key or (key == "d" and m == "map_d") for m in maps
+                              if st.BY_KEYWORD.get(m) is not None):
+            continue  # (changed in USD since, or the map is gone: what USD says wins)
+        if how == "absent":
+            values.pop(key, None)
+        elif how == "black":
+            values[key] = (0.0, 0.0, 0.0) if isinstance(v, tuple) else 0.0
+
+
 def _values_as_written(values: dict, surface, kept: dict) -> None:
     """Statements the export turned into an input by a formula (Ns -> roughness, d and Tr ->
     opacity) back as written, where the input still has the value the export gave it (the
@@ -243,9 +273,9 @@ def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_path: s
         except (EditError, TypeError, ValueError) as e:
             warnings.append(f"material '{display_text(name)}': {key} not written: {display_text(str(e))}")
 
-    doc = parse(b"")
+    doc = parse(b"newmtl\n" if name == "" else b"")  # (a nameless material, as Blender writes `newmtl `)
     try:
-        m = doc.add_material(name)
+        m = doc.materials[0] if name == "" else doc.add_material(name)
     except EditError as e:
         warnings.append(f"a material not written: {display_text(str(e))}")
         return b""
@@ -263,7 +293,8 @@ def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_path: s
             values.setdefault(key, tuple(v) if hasattr(v, "__len__") and not isinstance(v, str) else v)
     for key, v in kept.items():
         if key.endswith("_missing") and isinstance(v, str):
-            maps.setdefault(key[: -len("_missing")], v)
+            k = key[: -len("_missing")]
+            maps.setdefault(k, _rebased(k, v, kept.get(k + "_file"), usd_path, out_dir))
     for row in st.STATEMENTS:
         if row.keyword in values and row.form != st.MAP:
             put(m.set, row.keyword, round7(values[row.keyword]))
@@ -271,6 +302,8 @@ def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_path: s
             put(lambda k, t: m.set_text(k, t, as_written=True), row.keyword, spelled[row.keyword])
     for key, text in maps.items():
         put(lambda k, t: m.set_text(k, t, as_written=True), key, text)
+    for key in [k[: -len("_keyword")] for k in kept if k.endswith("_keyword")]:
+        _respell(m, key, kept[key + "_keyword"])
     for line in kept.get("unknown", ()):
         put(lambda _, text: m.append_verbatim(text), "an unknown statement", line)
     return doc.write()
@@ -336,7 +369,9 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
         surface = UsdShade.Material(prim).ComputeSurfaceSource()[0]
         kept = unkept_bytes(dict(prim.GetCustomData().get("mtlstudio", {})))
         blender |= kept.pop("convention", None) == "blender"
-        name = kept.pop("mtl_name", None) or prim.GetDisplayName() or prim.GetName()
+        name = kept.pop("mtl_name", None)
+        if not isinstance(name, (str, bytes)):  # ('' is a name: Blender's nameless material comes back nameless)
+            name = prim.GetDisplayName() or prim.GetName()
         values, maps = {}, {}
         if not surface or surface.GetIdAttr().Get() != "UsdPreviewSurface":
             warnings.append(f"{prim.GetPath()}: no UsdPreviewSurface; written without values")
@@ -349,6 +384,7 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
                 del values["Ks"]  # the export's black specularColor for illum 0 / 1: not a statement of the MTL
             _as_written(maps, assets, kept, usd_path, out_dir)
             _values_as_written(values, surface, kept)
+            _factors_as_written(values, maps, kept)
         material = _material_bytes(name, values, maps, kept, usd_path, out_dir, warnings)
         if material:
             parts.append(b"\n" + material)

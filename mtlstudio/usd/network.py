@@ -1,9 +1,10 @@
-"""One MTL material as a UsdPreviewSurface network in a drafted layer (``draft.py``), by the statement table's USD column.
+"""One MTL material as a UsdPreviewSurface network in a drafted layer (``draft.py``), by the
+statement table's USD column.
 
 Per material: a ``Material`` prim, one ``UsdPreviewSurface`` wired to ``outputs:surface`` and one
-``UsdPrimvarReader_float2`` reading ``st``; each input of ``mapping.EXPORT_INPUTS`` (walked through ``export_plan``) gets the
-statements the table maps to it: a value (``colour``, ``float``), a ``UsdUVTexture`` (``texture``,
-scaled by its ``factor`` statement), or a formula (``ns``, ``opacity``, ``displacement``,
+``UsdPrimvarReader_float2`` reading ``st``; each input of ``mapping.EXPORT_INPUTS`` (walked through
+``export_plan``) gets the statements the table maps to it: a value (``colour``, ``float``), a
+``UsdUVTexture`` (``texture``, scaled by its ``factor`` statement), or a formula (``ns``, ``opacity``, ``displacement``,
 ``normal``).  Everything else is kept in the prim's ``customData`` (``mtlstudio`` dictionary).
 """
 
@@ -11,21 +12,15 @@ from __future__ import annotations
 
 import os
 
-from mtlstudio.fileio import next_free
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
-from mtlstudio.mtl.resolver import BESIDE
+from mtlstudio.mtl.resolver import BESIDE, OUTSIDE
 from mtlstudio.mtl.semantics import convention as convention_of
 from mtlstudio.mtl.semantics import effective_opacity, map_factor
 from mtlstudio.usd.draft import T
-from mtlstudio.usd.mapping import (FLT_MAX, FORMULA_RULES, USDZ_IMAGE_FORMATS, export_plan, f32, file_ident, float32,
-                                   keep_bytes, metallic_workflow, ns_from_roughness, number_word, numbers, option_words,
-                                   plain, rgb, round7, roughness_from_ns, stem, usd_values, workflow_rows)
-
-
-def _inside(path: str, folder: str) -> bool:
-    folder = os.path.abspath(folder)
-    return os.path.abspath(path).startswith(folder.rstrip(os.sep) + os.sep)
+from mtlstudio.usd.mapping import (FLT_MAX, FORMULA_RULES, export_plan, f32, float32, keep_bytes, metallic_workflow,
+                                   ns_from_roughness, number_word, numbers, option_words, plain, rgb, round7,
+                                   roughness_from_ns, stem, usd_values, workflow_rows)
 
 
 class Author:
@@ -57,42 +52,10 @@ class Author:
 
     # -- textures ---------------------------------------------------------------------------
     def asset(self, path: str) -> str:
-        """The asset path to write for a texture file: relative to the output's folder.  For a usdz
-        package the file is staged as ``textures/<name>`` beside the layer (so the package holds it
-        under that name and USD has nothing to relocate), with ``--textures copy`` as
-        ``<stem>_textures/<name>``; formats the usdz spec does not allow (TGA, BMP, TIFF, DDS...)
-        are converted to PNG on the way."""
-        hit = self.assets.get(path)
-        if hit is None:
-            staged = path
-            # a file name that is not UTF-8 (Latin-1 bytes) cannot be written as a USD asset path
-            foreign = display_text(path) != path
-            if foreign or (self.stage_dir is not None and not _inside(path, self.out_dir)):
-                folder = self.stage_dir or os.path.join(self.out_dir, f"{stem(self.out_name)}_textures")
-                os.makedirs(folder, exist_ok=True)
-                ext = os.path.splitext(path)[1].lower()
-                convert = ext not in USDZ_IMAGE_FORMATS
-                ext = ".png" if convert else ext
-                name = next_free(file_ident(stem(path)), self.staged_stems)
-                self.staged_stems.add(name.lower())
-                staged = os.path.join(folder, name + ext)
-                if convert:
-                    from mtlstudio.images import convert_to_png
+        """The asset path to write for a texture file (``staging.asset_path``)."""
+        from mtlstudio.usd.staging import asset_path
 
-                    convert_to_png(path, staged)
-                    self.report.warnings.append(f"texture '{display_text(os.path.basename(path))}' converted to PNG "
-                                                f"({'for the usdz package' if self.usdz else 'USD readers take PNG'})")
-                else:
-                    import shutil
-
-                    shutil.copyfile(path, staged)
-                if foreign and self.stage_dir is None:
-                    self.report.warnings.append(
-                        f"texture '{display_text(os.path.basename(path))}': its name is not UTF-8, which a USD "
-                        f"asset path must be; copied as {os.path.relpath(staged, self.out_dir)}")
-            hit = self.assets[path] = os.path.relpath(staged, self.out_dir).replace(os.sep, "/")
-        return hit
-
+        return asset_path(self, path)
 
 
 class Network:
@@ -264,6 +227,10 @@ class Network:
             c = dmap.options.get("imfchan")
             chan = "a" if c == "m" else "r" if c in ("l", "r", "g", "b", "z") else None
         tex = self.texture("map_d", dmap, "raw", chan or "auto", scale=(opacity,) * 3)
+        if get("d") is None and get("Tr") is None:
+            if tex is None:
+                return  # (a map_d that cannot be used, and no opacity written: nothing to say)
+            self.kept["d_factor"] = "absent"  # (the texture alone: USD -> MTL writes no d 1)
         a = self.attr(self.shader, "inputs:opacity", self.T.Float)
         if tex is not None:
             self.connect(a, tex)
@@ -303,6 +270,9 @@ class Network:
                 self.keep_text(key + "_written", lines[key].text)
                 kept[key + "_asset"] = asset
                 self.keep_file(key)
+        for key, ln in lines.items():  # a keyword written another way (Kt for Tf, map_bump): back as written
+            if ln.keyword != key:
+                kept[key + "_keyword"] = display_text(ln.keyword)
         if self.blender:
             kept["convention"] = "blender"  # (USD -> MTL says so in the header, so the MTL reads the same)
         unknown = [display_text(ln.text and f"{ln.keyword} {ln.text}" or ln.keyword)
@@ -312,7 +282,7 @@ class Network:
         self.m.info["customData"] = {"mtlstudio": usd_values(kept)}
         self.report.kept[display_text(self.mat.name)] = sorted(
             k for k in kept if k not in ("mtl_name", "no_highlight", "convention")
-            and not k.endswith(("_file", "_bytes", "_written", "_asset", "_value")))
+            and not k.endswith(("_file", "_bytes", "_written", "_asset", "_value", "_factor", "_keyword")))
 
     def keep_text(self, key: str, text: str):
         self.kept[key] = display_text(text)
@@ -321,7 +291,11 @@ class Network:
     def keep_file(self, key: str):
         """Where a kept map's file is, relative to the output (in a usdz: packed with it)."""
         r = self.resolver.resolve(self.values[key].path)
-        if not r.found:
+        if not r.found:  # a file outside, not read: where a relative name points (a missing one
+            name = self.values[key].path.replace("\\", "/")  # comes back as written)
+            if r.status == OUTSIDE and not self.stage_dir and not name.startswith("/") and ":" not in name:
+                where = os.path.normpath(os.path.join(self.resolver.root, name))
+                self.kept[key + "_file"] = os.path.relpath(where, self.out_dir).replace(os.sep, "/")
             return
         try:
             self.kept[key + "_file"] = self.asset(r.path) if self.stage_dir else \
@@ -336,6 +310,8 @@ class Network:
         self.warn(f"{key} '{display_text(self.values[key].path)}': {why}; not connected (kept in customData)")
         self.used.add(key)
         self.keep_text(f"{key}_missing", self.lines[key].text)
+        if self.resolver.resolve(self.values[key].path).status == OUTSIDE:
+            self.keep_file(key)  # (where it is: USD -> MTL rebases the name to the new folder)
 
     def read_back_as_written(self, key: str, channel: str) -> bool:
         """Whether USD -> MTL gives this connected map's options back as they are written (the file
@@ -383,6 +359,9 @@ class Network:
             scale, replaced = map_factor(scale)
             if replaced:
                 self.warn(f"{factor_key} is 0 0 0 next to {key}: texture scale 1")
+                self.kept[factor_key + "_factor"] = "black"  # (USD -> MTL gives back the 0 0 0 written)
+            elif factor_key not in self.values:
+                self.kept[factor_key + "_factor"] = "absent"  # (and writes no factor the MTL did not have)
         try:
             asset = self.asset(file_path)  # (a copy, or a PNG made of it, where the output needs one)
         except OSError as e:
