@@ -32,6 +32,7 @@ USD_FORMATS = ("usda", "usdc", "usdz")
 TEXTURE_MODES = ("reference", "copy")
 CONVENTIONS = ("auto", "spec", "blender")
 ROUGHNESS_MODES = ("beckmann", "blender", "adobe")
+UP_CHOICES = ("auto", "y", "z")  # (geometry.model.up_of: how auto decides)
 LIGHT_SYNTAX = ("directional:X,Y,Z[:R,G,B] | point:X,Y,Z[:R,G,B[:KC,KL,KQ]] | "
                 "spot:X,Y,Z:DX,DY,DZ[:R,G,B[:INNER,OUTER[:KC,KL,KQ]]], each optionally :id=F:is=F")
 
@@ -383,6 +384,11 @@ class RenderOptions(Options):
                                      doc="multiply the specular term by (Ns + 8) / (8π)")
     msaa: int = _msaa("samples per pixel (default 1)", "samples per pixel (clamped to what the GPU offers, with a "
                       "warning)")
+    up: str = option("auto", "--up", "which axis of an OBJ points up: y, z, or auto (default: the file's own hints: "
+                     "a comment saying Z-up, a Gazebo/SDF model folder; else y)", choices=UP_CHOICES,
+                     doc="which axis of an OBJ points up (a Z-up model is turned upright): `auto` reads the file's "
+                         "own hints, a comment in its first lines saying Z-up / Y-up or a Gazebo / SDF model folder "
+                         "(`model.sdf`, `model.config`), else y; see [mtl-semantics.md](mtl-semantics.md)")
     filter: str = option("trilinear", "--filter", "texture filtering (default trilinear, mipmapped)",
                          choices=("nearest", "bilinear", "trilinear"), doc="texture filtering")
     reference: bool = option(False, "--reference", "render with the float64 numpy reference", kind="bool",
@@ -424,6 +430,11 @@ class ThumbnailOptions(Options):
     msaa: int = _msaa("samples per pixel (default 1; 4 gives smoother edges at about 2.5x the time)",
                       "samples per pixel")
     allow_outside: bool = option(False, "--allow-outside", "read textures outside an MTL's folder", kind="bool")
+    up: str = option("auto", "--up", "which axis of an OBJ points up: y, z, or auto (default: the file's own hints: "
+                     "a comment saying Z-up, a Gazebo/SDF model folder; else y)", choices=UP_CHOICES,
+                     doc="which axis of an OBJ points up (a Z-up model is turned upright): `auto` reads the file's "
+                         "own hints, a comment in its first lines saying Z-up / Y-up or a Gazebo / SDF model folder "
+                         "(`model.sdf`, `model.config`), else y; see [mtl-semantics.md](mtl-semantics.md)")
     model: str = option("blinn-phong", "--model", "material thumbnails with the Blinn-Phong preview (default) or as "
                         "the exported USD looks (usdpreviewsurface); model thumbnails use Blinn-Phong",
                         choices=("blinn-phong", "usdpreviewsurface"),

@@ -339,7 +339,7 @@ def test_dropping_files_on_the_window(lib, tmp_path, monkeypatch):
 def test_a_z_up_model_is_turned_upright():
     import numpy as np
 
-    from mtlstudio.app.viewport import z_up_to_y_up
+    from mtlstudio.geometry.model import z_up_to_y_up
     from mtlstudio.geometry.meshes import Mesh
 
     m = Mesh(np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]), np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]),

@@ -297,12 +297,14 @@ def status_line(st, dirty: bool | None = None) -> str:
 
 
 def run(path: str | None = None, *, screenshot: str | None = None, frames: int | None = None,
-        size=(1280, 800), register_tests=None, seconds: float | None = None) -> Editor:
+        size=(1280, 800), register_tests=None, seconds: float | None = None, up: str = "auto") -> Editor:
     """The editor window; ``frames`` / ``seconds``: close after that many frames / that long
     (benchmarks, screenshots; with ``seconds`` the window idles as an artist's would)."""
     from imgui_bundle import hello_imgui, imgui
 
     state = AppState.open(path)
+    if up != "auto":
+        state.view.up_axis = up.upper()
     ed = Editor(state, frames=frames if frames is not None else (3 if screenshot else None), screenshot=screenshot,
                 seconds=seconds)
     rp = hello_imgui.RunnerParams()

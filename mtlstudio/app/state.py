@@ -97,10 +97,14 @@ class AppState:
             from mtlstudio.geometry.obj import parse_obj
             from mtlstudio.mtl.library import library_paths
 
-            obj = parse_obj(read_input(path))
+            from mtlstudio.geometry.model import up_of
+
+            data = read_input(path)
+            obj = parse_obj(data)
             found = [p for _, p, _ in library_paths(path, obj.mtllibs) if p is not None]
             st = cls(Library(found[0] if found else None))
             st.view.model = st.view.mesh = os.path.abspath(path)
+            st.view.up_axis = up_of(path, data).upper()  # (the file's own hints; the View menu changes it)
             if found:
                 st.load()
             else:

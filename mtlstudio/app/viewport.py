@@ -194,8 +194,7 @@ class Viewport:
 
         key = ("model", path, up)
         if key not in self.meshes:
-            parts = load_model(path).parts
-            self.meshes[key] = [(name, z_up_to_y_up(mesh)) for name, mesh in parts] if up == "Z" else parts
+            self.meshes[key] = load_model(path, up=up.lower()).parts
         return self.meshes[key]
 
     def panel_texture(self, k, tex):
@@ -273,19 +272,6 @@ def draw_background(dl, pos, size: int, kind: str, squares: int = 16) -> None:
         for j in range(i % 2, squares, 2):
             x, y = pos.x + j * step, pos.y + i * step
             dl.add_rect_filled(imgui.ImVec2(x, y), imgui.ImVec2(x + step, y + step), b)
-
-
-def z_up_to_y_up(mesh):
-    """A Z-up mesh turned -90 degrees about X (z -> y, y -> -z): positions, normals, tangents."""
-    import numpy as np
-
-    from mtlstudio.geometry.meshes import Mesh
-
-    def turn(v):
-        return None if v is None else np.stack([v[:, 0], v[:, 2], -v[:, 1]], axis=1)
-
-    tangents = None if mesh.tangents is None else np.hstack([turn(mesh.tangents[:, :3]), mesh.tangents[:, 3:]])
-    return Mesh(turn(mesh.positions), turn(mesh.normals), mesh.uvs, tangents, mesh.indices, mesh.name)
 
 
 def light_marks(scene, size: int) -> list:

@@ -134,7 +134,7 @@ def _material_job(job: Job) -> Result:
     mesh = meshes.get(opts.mesh)
     if mesh is None:
         mesh = meshes[opts.mesh] = thumbnail_sphere(opts.size) if opts.mesh == "sphere" else \
-            get_mesh(opts.mesh)
+            get_mesh(opts.mesh, up=opts.up)
     r = shared_gpu_renderer()
     folder = os.path.dirname(os.path.abspath(job.source))
     if opts.model == "usdpreviewsurface":
@@ -227,7 +227,7 @@ def _model_job(job: Job) -> Result:
                                                   if key in pm.maps)
     for mfolder, slots in wanted.items():
         _loader(mfolder).prefetch(slots, _pool())
-    model = load_model(job.source, data=data)
+    model = load_model(job.source, data=data, up=opts.up)
     if model.mtllibs != libs:  # the look ahead missed something (a continued line): read them again
         materials, unread, lib_warnings = _model_materials(job.source, model.mtllibs)
     warnings = list(model.warnings)

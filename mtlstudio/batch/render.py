@@ -89,7 +89,7 @@ def draw(source: Source, opts: RenderOptions) -> tuple:
     from mtlstudio.preview.scene import DEFAULT_LIGHTS, Camera, Scene, Settings
 
     try:
-        mesh = get_mesh(opts.mesh)
+        mesh = get_mesh(opts.mesh, up=opts.up)
     except (OSError, ValueError) as e:
         raise OptionError("mesh", "--mesh", f"{opts.mesh}: {e}") from None
     except Exception as e:  # trimesh raises many kinds on a broken OBJ

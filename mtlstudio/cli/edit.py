@@ -16,6 +16,8 @@ def add_parser(sub):
     e.add_argument("file", nargs="?", metavar="FILE.mtl|FILE.obj")
     e.add_argument("--screenshot", metavar="OUT.png", help="run --frames frames, save the window, exit")
     e.add_argument("--frames", type=int, default=None, help="frames to run before exiting (with --screenshot: 3)")
+    e.add_argument("--up", choices=("auto", "y", "z"), default="auto",
+                   help="which axis of an OBJ points up (default auto: the file's own hints, else y)")
     return e
 
 
@@ -41,7 +43,7 @@ def run(args) -> int:
               "run it under Xvfb: xvfb-run -a mtlstudio edit ...", file=sys.stderr)
         return 1
     try:
-        run_editor(args.file, screenshot=args.screenshot, frames=args.frames)
+        run_editor(args.file, screenshot=args.screenshot, frames=args.frames, up=args.up)
     except (OSError, ValueError) as e:
         print(f"mtlstudio edit: error: {display_text(str(e))}", file=sys.stderr)
         return 1

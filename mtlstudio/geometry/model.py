@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,14 +37,52 @@ def _tame(model) -> None:
             p.normals = np.divide(n, ln, out=np.zeros_like(n), where=ln > 0)
 
 
-def load_model(path: str, *, fit: bool = True, data: bytes | None = None) -> Model:
+_SAYS_Z_UP = re.compile(rb"\bz[ _-]?up\b|\bup[ _-]?axis\W{0,3}z\b|\+z\s+(is\s+)?up\b", re.I)
+_SAYS_Y_UP = re.compile(rb"\by[ _-]?up\b|\bup[ _-]?axis\W{0,3}y\b|\+y\s+(is\s+)?up\b", re.I)
+_SDF_FILES = ("model.sdf", "model.config")
+
+
+def up_of(path: str, data: bytes, up: str = "auto") -> str:
+    """Which axis of an OBJ points up: ``y`` (OBJ's usual) or ``z``.  ``auto`` reads the file's own
+    hints, nothing else: a comment in its first 20 lines that says so (``# Z-up``, ``# up axis: Z``,
+    ``# Y up``), else a Gazebo / SDF model layout (``model.sdf`` or ``model.config`` in the OBJ's
+    folder or one or two above it: SDF is Z-up); otherwise ``y``.  The model's shape is never used:
+    a door standing in a Y-up file is thin along Z like a Z-up car, and must not flip."""
+    if up != "auto":
+        return up
+    head = [ln for ln in data[:8192].split(b"\n")[:20] if ln.lstrip().startswith(b"#")]
+    for ln in head:
+        if _SAYS_Z_UP.search(ln):
+            return "z"
+        if _SAYS_Y_UP.search(ln):
+            return "y"
+    folder = os.path.dirname(os.path.abspath(path))
+    for _ in range(3):
+        if any(os.path.isfile(os.path.join(folder, f)) for f in _SDF_FILES):
+            return "z"
+        folder = os.path.dirname(folder)
+    return "y"
+
+
+def z_up_to_y_up(mesh: Mesh) -> Mesh:
+    """A Z-up mesh turned -90 degrees about X (z -> y, y -> -z): positions, normals, tangents."""
+    def turn(v):
+        return None if v is None else np.stack([v[:, 0], v[:, 2], -v[:, 1]], axis=1)
+
+    tangents = None if mesh.tangents is None else np.hstack([turn(mesh.tangents[:, :3]), mesh.tangents[:, 3:]])
+    return Mesh(turn(mesh.positions), turn(mesh.normals), mesh.uvs, tangents, mesh.indices, mesh.name)
+
+
+def load_model(path: str, *, fit: bool = True, data: bytes | None = None, up: str = "y") -> Model:
     """Read an OBJ file (or its ``data``, already read) into one mesh per material; with ``fit``,
-    centre the whole model and scale it into the unit sphere (so the default camera frames it).
-    Raises ``ObjError``."""
+    centre the whole model and scale it into the unit sphere (so the default camera frames it);
+    ``up``: y, z or auto (``up_of``) -- a Z-up model is turned so that its +Z is up.  Raises
+    ``ObjError``."""
     if data is None:
         from mtlstudio.mtl.resolver import read_input
 
         data = read_input(path)
+    turned = up_of(path, data, up) == "z"
     model = parse_obj(data)
     _tame(model)
     smooth_normals(model)
@@ -62,15 +101,16 @@ def load_model(path: str, *, fit: bool = True, data: bytes | None = None) -> Mod
             pos = (p.positions - centre) / radius
             uvs = p.uvs if p.uvs is not None else np.zeros((len(pos), 2))
             idx, _ = triangles(pos, p.face_start)  # (concave faces ear-clipped, not fanned)
-            parts.append((p.material, Mesh(pos, p.normals, uvs, None, idx,
-                                           f"{os.path.basename(path)}:{p.material}")))
+            mesh = Mesh(pos, p.normals, uvs, None, idx, f"{os.path.basename(path)}:{p.material}")
+            parts.append((p.material, z_up_to_y_up(mesh) if turned else mesh))
     return Model(parts, model.mtllibs, warnings)
 
 
-def load_obj(path: str, *, fit: bool = True) -> Mesh:
+def load_obj(path: str, *, fit: bool = True, up: str = "y") -> Mesh:
     """Read an OBJ file (all its objects and materials as one mesh) with mtlstudio's OBJ reader;
-    with ``fit``, centre it and scale it into the unit sphere.  Raises ``ObjError``."""
-    parts = [m for _, m in load_model(path, fit=fit).parts]
+    with ``fit``, centre it and scale it into the unit sphere; ``up`` as for ``load_model``.
+    Raises ``ObjError``."""
+    parts = [m for _, m in load_model(path, fit=fit, up=up).parts]
     if not parts:
         raise ValueError(f"{path}: the OBJ has no faces")
     pos = np.vstack([m.positions for m in parts])
@@ -86,7 +126,8 @@ def builtin(name: str) -> Mesh:
         raise ValueError(f"unknown mesh '{name}': sphere, cube, plane or a path to an .obj") from None
 
 
-def get_mesh(spec: str) -> Mesh:
+def get_mesh(spec: str, up: str = "y") -> Mesh:
+    """A built-in mesh by name, or an OBJ file (``up``: its up axis, y, z or auto)."""
     if spec in ("sphere", "cube", "plane"):
         return builtin(spec)
-    return load_obj(spec)
+    return load_obj(spec, up=up)
