@@ -52,23 +52,34 @@ class OptionError(MtlstudioError, ValueError):
         return f"{self.flag}{self.problem}" if self.problem.startswith(":") else f"{self.flag} {self.problem}"
 
 
-@dataclass(frozen=True)
 class Opt:
-    """What a field is to the command line, the API and the docs."""
+    """What a field is to the command line, the API and the docs.  (A plain class, not a
+    dataclass: dozens of them are made at import, and a dataclass's generated methods cost a CLI
+    start-up milliseconds.)"""
 
-    flag: str  # "--size"
-    help: str  # the line of --help
-    kind: str = "str"  # str | int | float | bool | vec3 | lights
-    short: str | None = None  # "-m"
-    metavar: str | None = None
-    choices: tuple | None = None
-    bounds: tuple | None = None  # (low, high), inclusive; None: open on that side
-    open_bounds: bool = False  # (low, high) exclusive
-    unit: str = ""  # " degrees": said after the bounds
-    required: bool = False  # on the command line (the API takes it as an argument)
-    doc: str | None = None  # docs/cli.md's meaning (default: the help)
-    doc_default: str | None = None  # docs/cli.md's default (default: the value)
-    doc_flag: str | None = None  # docs/cli.md's first column (default: from flag, choices, metavar)
+    __slots__ = ("flag", "help", "kind", "short", "metavar", "choices", "bounds", "open_bounds", "unit", "required",
+                 "doc", "doc_default", "doc_flag")
+
+    def __init__(self, flag: str, help: str, kind: str = "str", short: str | None = None, metavar: str | None = None,
+                 choices: tuple | None = None, bounds: tuple | None = None, open_bounds: bool = False, unit: str = "",
+                 required: bool = False, doc: str | None = None, doc_default: str | None = None,
+                 doc_flag: str | None = None):
+        self.flag = flag  # "--size"
+        self.help = help  # the line of --help
+        self.kind = kind  # str | int | float | bool | vec3 | lights
+        self.short = short  # "-m"
+        self.metavar = metavar
+        self.choices = choices
+        self.bounds = bounds  # (low, high), inclusive; None: open on that side
+        self.open_bounds = open_bounds  # (low, high) exclusive
+        self.unit = unit  # " degrees": said after the bounds
+        self.required = required  # on the command line (the API takes it as an argument)
+        self.doc = doc  # docs/cli.md's meaning (default: the help)
+        self.doc_default = doc_default  # docs/cli.md's default (default: the value)
+        self.doc_flag = doc_flag  # docs/cli.md's first column (default: from flag, choices, metavar)
+
+    def __repr__(self) -> str:
+        return f"Opt({self.flag!r})"
 
 
 def option(default, flag: str, help: str, **opt):
