@@ -13,16 +13,15 @@ from __future__ import annotations
 
 import os
 import stat
-from dataclasses import dataclass
+from typing import NamedTuple
 
 MTL, OBJ, USD, IMAGE = "mtl", "obj", "usd", "image"
 
 
-@dataclass(frozen=True)
-class Kind:
+class Kind(NamedTuple):
     name: str
     label: str  # "a USD file": how a message names one
-    plural: str  # ".mtl files", "USD files": how a message names the kind in a list
+    plural: str  # ".mtl", "USD": how a message names the kind in a list
     suffixes: tuple[str, ...]
 
 

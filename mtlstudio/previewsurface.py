@@ -1,15 +1,14 @@
 """UsdPreviewSurface's schema, as plain data: every input's type, default, texturability, colour
 space and the order the exporter writes and the importer reads it.  The preview's reader
 (``usd/surface_network.py``), the preview itself (``preview/surface.py``), the exporter and the
-importer (``usd/mapping.py``) all read this one table.  Nothing here imports anything."""
+importer (``usd/mapping.py``) all read this one table.  Nothing here imports the rest of the package."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 
-@dataclass(frozen=True)
-class SurfaceInput:
+class SurfaceInput(NamedTuple):
     """One input of UsdPreviewSurface (the specification, openusd.org "UsdPreviewSurface
     Specification"): its type and default; whether a texture may feed it, reading ``rgb`` (a colour)
     or one channel; whether ``sourceColorSpace = auto`` reads its texture as sRGB; whether the

@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 
 from mtlstudio.fileio import atomic_output
 from mtlstudio.usd.draft import Draft
-from mtlstudio.mtl.library import unbound_words
 from mtlstudio.usd.mapping import identifier, ns_from_roughness, roughness_from_ns, stem
 from mtlstudio.usd.network import Author
 from mtlstudio.usd.package import package_usdz, validate, validate_layer
@@ -113,7 +112,7 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str | None = None, a
     and per ``g`` group, and the materials of its mtllibs (``textures`` as for
     ``convert_document``).  Raises ``ObjError``."""
     from mtlstudio.geometry.obj import parse_obj, smooth_normals
-    from mtlstudio.mtl.library import read_mtllibs
+    from mtlstudio.mtl.library import read_mtllibs, unbound_words
     from mtlstudio.mtl.resolver import FileResolver, read_input
     from mtlstudio.usd.mesh import write_meshes
 
