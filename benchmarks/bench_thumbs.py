@@ -158,6 +158,54 @@ def bench_sheet(n: int, size: int, repeat: int) -> tuple[float, float]:
     return best[False], best[True]
 
 
+_LARGE = """
+import sys, time
+import OpenImageIO as oiio
+from mtlstudio.cli import main
+t = time.perf_counter()
+if sys.argv[1] == "decode":  # (else a thumbnail of the library sys.argv[3])
+    inp = oiio.ImageInput.open(sys.argv[2]); inp.read_image(0, 0, 0, 4, oiio.UINT8); inp.close()
+else:
+    assert main(["thumbs", sys.argv[3], "-o", sys.argv[4], "--size", "128", "--jobs", "1"]) == 0
+# (the high-water mark of this process's own memory: ru_maxrss would carry the parent's over from fork)
+hwm = next(int(ln.split()[1]) for ln in open("/proc/self/status") if ln.startswith("VmHWM:"))
+print(time.perf_counter() - t, hwm / 1024)
+"""
+
+
+def bench_large_texture(n: int = 8192, repeat: int = 3) -> tuple[float, float, float, float]:
+    """A 128-pixel thumbnail of a material whose map_Kd is an n x n PNG, against OpenImageIO decoding
+    that file (each in a fresh process, alternating, best of ``repeat``): ``(thumb s, decode s,
+    thumb peak MB, decode peak MB)``."""
+    import numpy as np
+
+    from mtlstudio.images import write_png8
+
+    with tempfile.TemporaryDirectory() as tmp:
+        y, x = np.mgrid[0:n, 0:n]
+        px = np.empty((n, n, 4), np.uint8)
+        px[..., 0], px[..., 1], px[..., 2], px[..., 3] = x * 255 // n, y * 255 // n, (x ^ y) & 255, 255
+        png = os.path.join(tmp, "big.png")
+        write_png8(png, px)
+        del px, x, y
+        write_png8(os.path.join(tmp, "small.png"), np.full((64, 64, 4), 200, np.uint8))
+        libs = {}
+        for what, tex in (("thumb", "big.png"), ("small", "small.png")):
+            libs[what] = os.path.join(tmp, f"{what}.mtl")
+            with open(libs[what], "w") as f:
+                f.write(f"newmtl m\nKd 1 1 1\nmap_Kd {tex}\n")
+        best = {"thumb": (1e9, 0.0), "decode": (1e9, 0.0), "small": (1e9, 0.0)}
+        for k in range(repeat):
+            for what in ("thumb", "decode", "small"):
+                r = subprocess.run([sys.executable, "-c", _LARGE, what, png, libs.get(what, ""),
+                                    os.path.join(tmp, f"o{what}{k}")], capture_output=True, text=True, check=True)
+                t, mb = map(float, r.stdout.split()[-2:])
+                best[what] = min(best[what], (t, mb))
+    # the texture's share of the peak: over the same thumbnail with a 64 x 64 texture (the GL context
+    # and libraries alone are ~150 MB of any thumbnail process here)
+    return best["thumb"][0], best["decode"][0], best["thumb"][1] - best["small"][1], best["decode"][1]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--corpus", default=os.path.join(os.path.dirname(ROOT), "shared", "corpus"))
@@ -193,6 +241,11 @@ def main():
         print(line)
     else:
         sys.exit(f"no OBJ files under {args.corpus}: give --corpus (the shared corpus is ../shared/corpus)")
+    thumb, decode, thumb_mb, decode_mb = bench_large_texture()
+    print(f"128-px thumbnail (whole process) of a material with an 8192x8192 PNG: {thumb:.2f} s, the texture's share "
+          f"of its peak {thumb_mb:+.0f} MB; decoding the file alone {decode:.2f} s, {decode_mb:.0f} MB peak: "
+          f"{thumb / decode:.2f}x (goal <= 1.3x and <= 150 MB: "
+          f"{'met' if thumb / decode <= 1.3 and thumb_mb <= 150 else 'NOT met'})")
     plain, with_sheet = bench_sheet(150, 128, 3)
     extra = with_sheet / plain - 1
     print(f"150 materials at 128x128, one process, whole command: {plain:.2f} s, with --sheet {with_sheet:.2f} s: "

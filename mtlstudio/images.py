@@ -245,19 +245,65 @@ def read_image(path: str, max_size: int | None = None) -> TextureImage:
         _check_pixels(spec.width, spec.height)  # before any pixel is decoded
         is_float = spec.format.basetype in (oiio.FLOAT, oiio.HALF, oiio.DOUBLE)
         eight_bit = spec.format.basetype in (oiio.UINT8, oiio.INT8)
-        px = inp.read_image(0, 0, 0, spec.nchannels, oiio.UINT8 if eight_bit else oiio.FLOAT)
-        if px is None:
-            raise OSError(inp.geterror() or f"cannot read {path}")
+        k = halvings(spec.width, spec.height, max_size)
+        if k and spec.tile_width == 0:  # reduced as it is read: never the whole image in memory
+            px = _read_reduced(inp, spec, k, eight_bit, path)
+        else:
+            px = inp.read_image(0, 0, 0, spec.nchannels, oiio.UINT8 if eight_bit else oiio.FLOAT)
+            if px is None:
+                raise OSError(inp.geterror() or f"cannot read {path}")
+            px = _clean(np.asarray(px).reshape(spec.height, spec.width, spec.nchannels), eight_bit, is_float)
+            for _ in range(k):
+                px = halve(px)
     finally:
         inp.close()
-    px = np.asarray(px).reshape(spec.height, spec.width, spec.nchannels)
-    if not eight_bit:
-        px = np.nan_to_num(px.astype(np.float32), nan=0.0, posinf=65504.0, neginf=0.0)
-        if not is_float:  # 16-bit integer data: keep it as floats in [0, 1], sRGB-encoded like 8-bit
-            px = np.clip(px, 0.0, 1.0)
-    while max_size and max(px.shape[:2]) > max_size and min(px.shape[:2]) >= 2:
-        px = halve(px)
+    if not eight_bit and not is_float:  # 16-bit integer data: floats in [0, 1], sRGB-encoded like 8-bit
+        px = np.clip(px, 0.0, 1.0)
     return TextureImage(_expand(px), bool(is_float), int(spec.nchannels))
+
+
+def halvings(width: int, height: int, max_size: int | None) -> int:
+    """How many 2 x 2 reductions bring an image within ``max_size`` (none below 1 pixel a side)."""
+    k = 0
+    while max_size and max(width, height) > max_size and min(width, height) >= 2:
+        width, height, k = width // 2, height // 2, k + 1
+    return k
+
+
+def _clean(px: np.ndarray, eight_bit: bool, is_float: bool) -> np.ndarray:
+    if eight_bit:
+        return px
+    return np.nan_to_num(px.astype(np.float32), nan=0.0, posinf=65504.0, neginf=0.0)
+
+
+#: rows of source pixels decoded at a time by ``_read_reduced`` (about this many bytes a band)
+BAND_BYTES = 4 * 2 ** 20
+
+
+def _read_reduced(inp, spec, k: int, eight_bit: bool, path: str) -> np.ndarray:
+    """A scanline image read a band of rows at a time and each band box-filtered by 2^k at once
+    (what ``k`` halvings give, one rounding instead of k): memory is one band and the result,
+    whatever the image's size (an 8192 x 8192 PNG for a 128-pixel thumbnail)."""
+    import OpenImageIO as oiio
+
+    f = 1 << k
+    c, w_out, h_out = spec.nchannels, spec.width >> k, spec.height >> k
+    per_row = spec.width * c * (1 if eight_bit else 4)
+    rows = max(1, BAND_BYTES // max(1, per_row * f)) * f  # (whole blocks of f rows a band)
+    out = np.empty((h_out, w_out, c), np.uint8 if eight_bit else np.float32)
+    wide = np.uint32 if eight_bit else np.float64
+    for y0 in range(0, h_out * f, rows):
+        y1 = min(y0 + rows, h_out * f)
+        band = inp.read_scanlines(0, 0, y0, y1, 0, 0, c, oiio.UINT8 if eight_bit else oiio.FLOAT)
+        if band is None:
+            raise OSError(inp.geterror() or f"cannot read {path}")
+        band = _clean(np.asarray(band).reshape(y1 - y0, spec.width, c)[:, :w_out * f], eight_bit, False)
+        # rows first, then columns: each sum over a contiguous axis (summing both axes at once is ~9x slower)
+        tall = band.reshape((y1 - y0) // f, f, w_out * f * c).sum(axis=1, dtype=wide)
+        sums = tall.reshape(-1, w_out, f, c).sum(axis=2)
+        n = f * f
+        out[y0 // f:y1 // f] = ((sums + n // 2) // n).astype(np.uint8) if eight_bit else (sums / n)
+    return out
 
 
 def write_png8(path: str, px: np.ndarray) -> None:

@@ -90,3 +90,36 @@ def test_fallbacks_are_shared_and_read_only():
     a, b = fallback("map_Kd", True), fallback("map_Kd", True)
     assert a is b and not a.pixels.flags.writeable
     assert fallback("norm", False).pixels[0, 0].tolist() == [0.5, 0.5, 1.0, 1.0]
+
+
+@pytest.mark.parametrize("shape, fmt", [((517, 1030, 4), "uint8"), ((300, 257, 3), "uint8"), ((130, 700, 1), "uint8"),
+                                        ((260, 520, 4), "float"), ((200, 600, 3), "uint16")])
+def test_a_large_texture_is_reduced_as_it_is_read(tmp_path, shape, fmt):
+    """Read a band at a time and box-filtered by 2^k at once: the same picture as decoding it whole
+    and halving k times (within one rounding), for 8-bit, 16-bit and float files, odd sizes too."""
+    import OpenImageIO as oiio
+
+    from mtlstudio import images
+
+    rng = np.random.default_rng(5)
+    h, w, c = shape
+    path = str(tmp_path / ("t.exr" if fmt == "float" else "t.png"))
+    if fmt == "uint8":
+        data, kind = rng.integers(0, 256, shape, dtype=np.uint8), oiio.UINT8
+    elif fmt == "uint16":
+        data, kind = rng.integers(0, 65536, shape, dtype=np.uint16), oiio.UINT16
+    else:
+        data, kind = (rng.random(shape) * 4).astype(np.float32), oiio.FLOAT
+    out = oiio.ImageOutput.create(path)
+    out.open(path, oiio.ImageSpec(w, h, c, kind))
+    out.write_image(data)
+    out.close()
+    small = images.read_image(path, 64)
+    full = images.read_image(path, None).pixels[::-1]
+    ref = full.copy()
+    for _ in range(images.halvings(w, h, 64)):
+        ref = images.halve(ref)
+    got = small.pixels[::-1]
+    assert got.shape == ref.shape and max(got.shape[:2]) <= 64
+    tol = 1 if fmt == "uint8" else 2e-6 * 4
+    assert np.abs(got.astype(np.float64) - ref.astype(np.float64)).max() <= tol
