@@ -220,3 +220,13 @@ def test_usd_back_to_mtl_gives_back_what_went_in(tmp_path):
     assert text["out"] == [("map_Kd", "../../cube.png")]
     assert (back.parent / "../../cube.png").resolve() == (tmp_path / "cube.png").resolve()
     assert text["both"] == [("d", "0.5"), ("Tr", "0.5")]
+
+
+def test_tr_beside_d_comes_back_under_the_blender_convention_too(tmp_path):
+    src = tmp_path / "bl.mtl"
+    src.write_bytes(b"# Blender 4.2.0 MTL File: 'None'\nnewmtl m\nKd 0.8 0.8 0.8\nd 0.5\nTr 0.5\nNs 250\n")
+    usd, back = tmp_path / "bl.usda", tmp_path / "back" / "bl.mtl"
+    back.parent.mkdir()
+    assert convert_one(Task.of(str(src), str(usd))).ok and convert_one(Task.of(str(usd), str(back))).ok
+    mat = parse(back.read_bytes()).materials[0]
+    assert (mat.get("d").factor, mat.get("Tr"), mat.get("Ns")) == (0.5, 0.5, 250.0)
