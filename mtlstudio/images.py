@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mtlstudio.fileio import atomic_output
+from mtlstudio.mtl.resolver import limit_from_env
 
 FORMATS = {".png": "png", ".exr": "exr", ".jpg": "jpg", ".jpeg": "jpg", ".tif": "tif", ".tiff": "tif"}
 
@@ -199,10 +200,12 @@ def _read_jpeg(data: bytes, max_size: int) -> TextureImage | None:
 
 #: the largest texture read, in pixels (16k x 16k): a 420 KB PNG can declare 12000 x 12000 pixels
 #: and take gigabytes; ``MTLSTUDIO_MAX_TEXTURE_PIXELS`` in the environment changes it
-MAX_TEXTURE_PIXELS = int(os.environ.get("MTLSTUDIO_MAX_TEXTURE_PIXELS", str(16384 * 16384)))
+MAX_TEXTURE_PIXELS, PIXELS_PROBLEM = limit_from_env("MTLSTUDIO_MAX_TEXTURE_PIXELS", 16384 * 16384, 1, 2.0 ** 40)
 
 
 def _check_pixels(width: int, height: int) -> None:
+    if PIXELS_PROBLEM is not None:
+        raise OSError(22, PIXELS_PROBLEM)
     if width * height > MAX_TEXTURE_PIXELS:
         raise OSError(27, f"{width} x {height} pixels is over the texture limit of {MAX_TEXTURE_PIXELS} pixels "
                           "(MTLSTUDIO_MAX_TEXTURE_PIXELS raises it)")

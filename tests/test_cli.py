@@ -249,3 +249,28 @@ def test_set_keeps_an_unknown_texture_option_as_written(capsys, lib):
     """tinyobjloader's -colorspace: a warning when read, kept verbatim when set (the map is used)."""
     assert run(capsys, "set", str(lib), "red", "map_Kd", "-colorspace", "sRGB", "-s", "2", "2", "x.png")[0] == 0
     assert b"map_Kd -colorspace sRGB -s 2 2 x.png\n" in lib.read_bytes()
+
+
+@pytest.mark.parametrize("name, value", [("MTLSTUDIO_MAX_FILE_MB", "abc"), ("MTLSTUDIO_MAX_FILE_MB", ""),
+                                         ("MTLSTUDIO_MAX_FILE_MB", "nan"), ("MTLSTUDIO_MAX_FILE_MB", "inf"),
+                                         ("MTLSTUDIO_MAX_FILE_MB", "1e99"), ("MTLSTUDIO_MAX_TEXTURE_PIXELS", "abc")])
+def test_a_limit_in_the_environment_that_is_not_a_size_is_one_clear_error(tmp_path, name, value):
+    """Not an error at import (the API stays importable), one line and exit 2 on the command line,
+    a clear OSError where the API reads a file (hardening, E1)."""
+    env = dict(os.environ, **{name: value})
+    r = subprocess.run([sys.executable, "-m", "mtlstudio", "check", STUDIO], capture_output=True, text=True, env=env)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert r.stderr.strip() == f"mtlstudio: error: {name} must be a number above 0 and at most " \
+        f"{2 ** 30 if name.endswith('MB') else 2 ** 40}, got {value!r}"
+    code = ("import mtlstudio\ntry:\n    mtlstudio.check(%r)\nexcept OSError as e:\n    print('refused:', e)\n"
+            "else:\n    print('read')\n" % STUDIO)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stderr[-1000:]
+    assert ("refused:" in r.stdout) == name.endswith("MB")  # (pixels: only where a texture is decoded)
+
+
+@pytest.mark.parametrize("value", ["abc", "0", "-1", "nan", "inf", "1e99"])
+def test_a_bad_max_file_mb_is_a_usage_error_without_the_usage_of_set(value, capsys):
+    assert main(["--max-file-mb", value, "check", STUDIO]) == 2
+    err = capsys.readouterr().err
+    assert "--max-file-mb needs a size in MB" in err and "mtlstudio set" not in err

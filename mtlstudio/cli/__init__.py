@@ -112,18 +112,23 @@ def _limits(argv: list[str]) -> list[str]:
         value = word.split("=", 1)[1] if "=" in word else (argv.pop(0) if argv else "")
         try:
             mb = float(value)
-            if not mb > 0:
+            if not 0 < mb <= 2 ** 30:  # (nan, inf and 1e99 too)
                 raise ValueError
         except ValueError:
-            raise UsageError(f"--max-file-mb needs a size in MB, got {value!r}") from None
+            raise UsageError(f"--max-file-mb needs a size in MB above 0 and at most {2 ** 30}, got {value!r}") from None
         os.environ["MTLSTUDIO_MAX_FILE_MB"] = value
-        resolver.MAX_FILE_BYTES = int(mb * 2 ** 20)
+        resolver.MAX_FILE_BYTES, resolver.LIMIT_PROBLEM = int(mb * 2 ** 20), None
+    # a limit set in the environment that is not a number: said once, before any work
+    problem = resolver.LIMIT_PROBLEM or resolver.limit_from_env("MTLSTUDIO_MAX_TEXTURE_PIXELS", 1, 1, 2.0 ** 40)[1]
+    if problem:
+        raise UsageError(problem)
     return argv
 
 
 def _main(argv: list[str]) -> int:
     from mtlstudio.cli.set import SET_USAGE
 
+    command = next((w for w in argv if not w.startswith("-")), None)
     try:
         argv = _limits(argv)
         if argv and argv[0] == "set":  # read by hand: its values may start with a dash
@@ -134,8 +139,8 @@ def _main(argv: list[str]) -> int:
             parser.print_help()
             return 2
         return _command(args.command).run(args)
-    except UsageError as e:
-        print(f"mtlstudio: error: {e}\n{SET_USAGE}", file=sys.stderr)
+    except UsageError as e:  # (the usage of set after its own errors only)
+        print(f"mtlstudio: error: {e}" + (f"\n{SET_USAGE}" if command == "set" else ""), file=sys.stderr)
         return 2
     except SystemExit as e:
         return e.code if isinstance(e.code, int) else (0 if e.code is None else 2)

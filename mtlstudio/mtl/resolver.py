@@ -28,12 +28,31 @@ EXACT_PATHS_ENV = "MTLSTUDIO_EXACT_PATHS"
 
 #: the largest input file mtlstudio reads (MTL, OBJ, a library): a sane default against /dev/zero and
 #: runaway files; ``MTLSTUDIO_MAX_FILE_MB`` in the environment raises it
-MAX_FILE_BYTES = int(float(os.environ.get("MTLSTUDIO_MAX_FILE_MB", "512")) * 2 ** 20)
+def limit_from_env(name: str, default: float, unit: float, largest: float) -> tuple[int, str | None]:
+    """``(limit, problem)`` from an environment variable: a positive finite number of units
+    at most ``largest``; anything else (``abc``, empty, ``nan``, ``inf``, ``1e99``) gives the
+    default and says what was wrong (the command line reports it; never an error at import)."""
+    text = os.environ.get(name)
+    if text is None:
+        return int(default * unit), None
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not (0 < value <= largest):  # (nan fails both)
+        return int(default * unit), f"{name} must be a number above 0 and at most {largest:.0f}, got {text!r}"
+    return int(value * unit), None
+
+
+MAX_FILE_BYTES, LIMIT_PROBLEM = limit_from_env("MTLSTUDIO_MAX_FILE_MB", 512, 2 ** 20, 2 ** 30)
 
 
 def read_input(path: str) -> bytes:
     """The bytes of an input file: a regular file (never a FIFO, device or folder, which could hang
-    or never end) of at most ``MAX_FILE_BYTES``.  Raises ``OSError`` saying which limit it hit."""
+    or never end) of at most ``MAX_FILE_BYTES``.  Raises ``OSError`` saying which limit it hit (or
+    that ``MTLSTUDIO_MAX_FILE_MB`` is not a size)."""
+    if LIMIT_PROBLEM is not None:
+        raise OSError(22, LIMIT_PROBLEM)
     fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)  # (a FIFO opened to be looked at, not waited on)
     with os.fdopen(fd, "rb") as f:
         st = os.fstat(fd)
