@@ -274,3 +274,13 @@ def test_a_bad_max_file_mb_is_a_usage_error_without_the_usage_of_set(value, caps
     assert main(["--max-file-mb", value, "check", STUDIO]) == 2
     err = capsys.readouterr().err
     assert "--max-file-mb needs a size in MB" in err and "mtlstudio set" not in err
+
+
+def test_a_folder_where_a_file_is_expected_says_so(tmp_path, capsys):
+    """--mesh FOLDER said 'Is a directory: 3' and edit FOLDER 'no such file' (hardening, F5)."""
+    assert main(["render", STUDIO, "-o", str(tmp_path / "x.png"), "--mesh", str(tmp_path)]) == 1
+    assert f"--mesh {tmp_path}: a folder, not a file" in capsys.readouterr().err
+    assert main(["check", str(tmp_path)]) == 1
+    assert f"{tmp_path}:1:1: error: cannot read the file: a folder, not a file [io-error]" in capsys.readouterr().out
+    assert main(["edit", str(tmp_path)]) == 1
+    assert "a folder, not a library or an OBJ" in capsys.readouterr().err

@@ -91,7 +91,8 @@ def draw(source: Source, opts: RenderOptions) -> tuple:
     try:
         mesh = get_mesh(opts.mesh, up=opts.up)
     except (OSError, ValueError) as e:
-        raise OptionError("mesh", "--mesh", f"{opts.mesh}: {e}") from None
+        said = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+        raise OptionError("mesh", "--mesh", f"{opts.mesh}: {said}") from None
     except Exception as e:  # trimesh raises many kinds on a broken OBJ
         raise OptionError("mesh", "--mesh", f"{opts.mesh}: cannot read the mesh ({type(e).__name__}: {e})") from None
     settings = Settings(size=opts.size, shading=opts.shading, model=source.model, msaa=opts.msaa,

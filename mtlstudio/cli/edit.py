@@ -36,7 +36,8 @@ def run(args) -> int:
         new_library = not os.path.exists(args.file) and kinds.suffix_kind(args.file) == kinds.MTL and \
             os.path.isdir(folder)
         if not new_library:  # (a new .mtl opens empty; a missing OBJ, a folder or a missing folder is an error)
-            print(f"mtlstudio edit: error: {display_text(args.file)}: no such file", file=sys.stderr)
+            why = "a folder, not a library or an OBJ" if os.path.isdir(args.file) else "no such file"
+            print(f"mtlstudio edit: error: {display_text(args.file)}: {why}", file=sys.stderr)
             return 1
     if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         print("mtlstudio edit: error: no display to open a window on (DISPLAY is not set); on a server "

@@ -40,7 +40,7 @@ def run(args) -> int:
     try:
         get_mesh(opts.mesh)
     except Exception as e:
-        return fail(f"--mesh {opts.mesh}: {e}")
+        return fail(f"--mesh {opts.mesh}: {e.strerror if isinstance(e, OSError) and e.strerror else e}")
     try:
         result = run_batch(args.inputs, args.outdir, opts, opts.jobs, report=Report(sys.stderr),
                            scheduler=scheduler_address(opts.scheduler))

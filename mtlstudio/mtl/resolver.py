@@ -54,10 +54,13 @@ def read_input(path: str) -> bytes:
     if LIMIT_PROBLEM is not None:
         raise OSError(22, LIMIT_PROBLEM)
     fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)  # (a FIFO opened to be looked at, not waited on)
+    st = os.fstat(fd)
+    if not stat.S_ISREG(st.st_mode):  # (before fdopen: a folder's would say "Is a directory: 3")
+        os.close(fd)
+        if stat.S_ISDIR(st.st_mode):
+            raise OSError(21, "a folder, not a file")
+        raise OSError(22, "not a regular file (a FIFO or device): not read")
     with os.fdopen(fd, "rb") as f:
-        st = os.fstat(fd)
-        if not stat.S_ISREG(st.st_mode):
-            raise OSError(22, "not a regular file (a folder, FIFO or device): not read")
         if st.st_size > MAX_FILE_BYTES:
             raise OSError(27, f"{st.st_size / 2 ** 20:.1f} MB is over the {MAX_FILE_BYTES / 2 ** 20:g} MB limit "
                               "(MTLSTUDIO_MAX_FILE_MB raises it)")
