@@ -143,3 +143,13 @@ def test_the_api_takes_a_scheduler(tmp_path, scheduler):
     assert sorted(os.path.basename(p) for p in written) == ["lib000.usda", "lib001.usda"]
     pngs = mtlstudio.thumbnails(lib[:1], tmp_path / "th", size=16, scheduler=scheduler)
     assert len(pngs) == 60
+
+
+@pytest.mark.parametrize("value, want", [("inf", "3600.0s"), ("1e308", "3600.0s"), ("nan", "20.0s"), ("abc", "20.0s"),
+                                         ("-5", "0.1s"), ("7.5", "7.5s")])
+def test_the_scheduler_timeout_is_always_a_finite_wait(monkeypatch, value, want):
+    """(hardening, D4: inf was a KeyError inside dask, 1e308 a wait for ever)"""
+    from mtlstudio.batch import cluster
+
+    monkeypatch.setenv("MTLSTUDIO_SCHEDULER_TIMEOUT", value)
+    assert cluster._connect_timeout() == want  # (the one function that reads it)

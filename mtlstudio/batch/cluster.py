@@ -20,12 +20,23 @@ from mtlstudio.options import SCHEDULER_ENV as ENVIRONMENT
 RETRIES = 2
 
 
+#: the longest wait for a scheduler that MTLSTUDIO_SCHEDULER_TIMEOUT may ask for (an hour)
+MAX_TIMEOUT_S = 3600.0
+
+
 def _connect_timeout() -> str:
-    """How long to wait for a scheduler (``MTLSTUDIO_SCHEDULER_TIMEOUT`` seconds, default 20)."""
+    """How long to wait for a scheduler (``MTLSTUDIO_SCHEDULER_TIMEOUT`` seconds, default 20,
+    within 0.1 s .. an hour: ``inf`` was a KeyError inside dask and ``1e308`` a wait for ever;
+    what is not a number is the default)."""
+    import math
+
     try:
-        return f"{max(0.1, float(os.environ.get('MTLSTUDIO_SCHEDULER_TIMEOUT', '20')))}s"
+        value = float(os.environ.get("MTLSTUDIO_SCHEDULER_TIMEOUT", "20"))
     except ValueError:
-        return "20s"
+        value = 20.0
+    if not math.isfinite(value):
+        value = 20.0 if math.isnan(value) else MAX_TIMEOUT_S
+    return f"{min(MAX_TIMEOUT_S, max(0.1, value))}s"
 
 
 class ClusterError(Exception):
