@@ -145,7 +145,7 @@ def _lights(value, name: str, flag: str) -> tuple:
     return tuple(out)
 
 
-def _text(value, name: str, flag: str, optional: bool) -> str | None:
+def _text(value, name: str, flag: str) -> str:
     if hasattr(value, "__fspath__"):
         import os
 
@@ -187,7 +187,7 @@ def coerce(name: str, o: Opt, value, none_ok: bool = False):
     elif o.kind == "float":
         value = _number(value, name, o.flag)
     else:
-        value = _text(value, name, o.flag, False)
+        value = _text(value, name, o.flag)
     if o.choices is not None and value not in o.choices:
         raise OptionError(name, o.flag, f"must be one of {', '.join(map(str, o.choices))}, got {value!r}")
     if o.bounds is not None:

@@ -11,10 +11,3 @@ class UsageError(Exception):
 
 def read_error(path: str, e: OSError) -> str:
     return f"{display_text(path)}:1:1: error: cannot read the file: {e.strerror or e} [io-error]"
-
-
-def add_options(parser, cls) -> None:
-    """A command's options, declared from the options model (``mtlstudio.options``)."""
-    from mtlstudio.options import add_arguments
-
-    add_arguments(parser, cls)

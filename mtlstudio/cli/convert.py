@@ -8,14 +8,13 @@ import sys
 
 
 def add_parser(sub):
-    from mtlstudio.cli.common import add_options
-    from mtlstudio.options import ConvertOptions
+    from mtlstudio.options import ConvertOptions, add_arguments
 
     c = sub.add_parser("convert", help="convert MTL libraries to USD UsdPreviewSurface materials (usda/usdc/usdz)",
                        description="Write OUTDIR/<input stem>.<format> for each .mtl input (files, folders, globs).")
     c.add_argument("inputs", nargs="+", metavar="INPUT")
     c.add_argument("-o", "--output", dest="outdir", required=True, metavar="OUTDIR")
-    add_options(c, ConvertOptions)
+    add_arguments(c, ConvertOptions)
     return c
 
 

@@ -9,13 +9,12 @@ from mtlstudio.mtl.document import display_text
 
 
 def add_parser(sub):
-    from mtlstudio.cli.common import add_options
-    from mtlstudio.options import RenderOptions
+    from mtlstudio.options import RenderOptions, add_arguments
 
     r = sub.add_parser("render", help="render one material to an image (PNG, EXR, JPEG, TIFF)",
                        description="Render a material of an MTL file with the Blinn-Phong preview.")
     r.add_argument("path", metavar="FILE.mtl")
-    add_options(r, RenderOptions)
+    add_arguments(r, RenderOptions)
     return r
 
 

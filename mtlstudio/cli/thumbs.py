@@ -7,15 +7,14 @@ import sys
 
 
 def add_parser(sub):
-    from mtlstudio.cli.common import add_options
-    from mtlstudio.options import ThumbnailOptions
+    from mtlstudio.options import ThumbnailOptions, add_arguments
 
     t = sub.add_parser("thumbs", help="batch thumbnails of materials (.mtl) and models (.obj), contact sheets",
                        description="One image per material of each .mtl (OUTDIR/<stem>/<material>.<ext>), one "
                                    "image per .obj with its own materials (OUTDIR/<stem>.<ext>).")
     t.add_argument("inputs", nargs="+", metavar="INPUT", help=".mtl or .obj files, folders or globs")
     t.add_argument("-o", "--output", dest="outdir", required=True, metavar="OUTDIR")
-    add_options(t, ThumbnailOptions)
+    add_arguments(t, ThumbnailOptions)
     return t
 
 

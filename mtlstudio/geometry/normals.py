@@ -54,18 +54,13 @@ def _face_normals(positions: np.ndarray, k: float) -> np.ndarray:
     return np.repeat(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), 3, axis=0)
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    ln = np.sqrt((v * v).sum(axis=-1, keepdims=True))
-    return np.divide(v, ln, out=np.zeros_like(v), where=ln > 0)
-
-
 def _weighted(p: np.ndarray) -> np.ndarray:
     """Each corner's share of polygons ``p`` (f, n, 3): the polygon's unit normal times its
     interior angle at the corner (f, n, 3)."""
     a = np.roll(p, 1, axis=1) - p
     b = np.roll(p, -1, axis=1) - p
     angle = np.arctan2(np.sqrt((np.cross(a, b) ** 2).sum(-1)), (a * b).sum(-1))
-    return angle[..., None] * _unit(newell(p))[:, None, :]
+    return angle[..., None] * unit_rows(newell(p))[:, None, :]
 
 
 def angle_weighted(parts, group: np.ndarray, k: float) -> np.ndarray:
@@ -87,7 +82,7 @@ def angle_weighted(parts, group: np.ndarray, k: float) -> np.ndarray:
     share = np.concatenate(shares)
     of = inverse[len(key_rows):]
     acc = np.stack([np.bincount(of, share[:, j], minlength=len(uniq)) for j in range(3)], axis=1)
-    return np.where((group > 0)[:, None], _unit(acc)[inverse[:len(key_rows)]], 0.0)
+    return np.where((group > 0)[:, None], unit_rows(acc)[inverse[:len(key_rows)]], 0.0)
 
 
 def fill_zero(part) -> None:
@@ -98,6 +93,6 @@ def fill_zero(part) -> None:
     if not bad.any():
         return
     p = part.positions.reshape(-1, 3, 3)
-    face = np.repeat(_unit(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])), 3, axis=0)
+    face = np.repeat(unit_rows(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])), 3, axis=0)
     face[~face.any(axis=1)] = (0.0, 0.0, 1.0)
     part.normals = np.where(bad[:, None], face, n)
