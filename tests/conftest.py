@@ -1,7 +1,10 @@
 import os
 import sys
+import tempfile
 
 sys.path.insert(0, os.path.dirname(__file__))
+# prefiltered environments are cached on disk: the tests' cache is their own
+os.environ.setdefault("MTLSTUDIO_CACHE_DIR", tempfile.mkdtemp(prefix="mtlstudio-test-cache-"))
 
 
 def pytest_addoption(parser):

@@ -12,7 +12,7 @@ PACKAGE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 
 #: the floors, lowest first: a module may import its own floor and the ones below it, never above
 LAYERS = ("samples", "version", "errors", "kinds", "previewsurface", "resources", "mtl", "fileio", "geometry", "images", "preview", "usd",
-          "options", "batch", "app",
+          "optionkit", "options", "batch", "app",
           "docgen", "api", "cli", "__main__")
 MAX_MODULE_LINES = 500
 MAX_FUNCTION_LINES = 80

@@ -116,18 +116,26 @@ def _materials(path: str) -> list:
     return mats
 
 
-def _scene(camera):
+def _scene(camera, usd_model: bool = False):
+    from mtlstudio.batch.render import scene_of
     from mtlstudio.preview.pipeline import prepare_scene
-    from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Camera, Scene
+    from mtlstudio.preview.scene import Camera
 
     opts = current().opts  # (the options have checked the light specs: nothing to warn about)
-    return prepare_scene(Scene(opts.lights or DEFAULT_LIGHTS, opts.ambient or DEFAULT_AMBIENT, Camera(camera)))[0]
+    return prepare_scene(scene_of(opts, Camera(camera), usd_model=usd_model))[0]
+
+
+def _settings(**kw):
+    from mtlstudio.batch.render import background_of
+    from mtlstudio.preview.scene import Settings
+
+    opts = current().opts
+    return Settings(size=opts.size, msaa=opts.msaa, background=background_of(opts), **kw)
 
 
 def _material_job(job: Job) -> Result:
     from mtlstudio.geometry.model import get_mesh
     from mtlstudio.preview.pipeline import prepare_material, shared_gpu_renderer
-    from mtlstudio.preview.scene import Settings
 
     opts, meshes = current().opts, current().meshes
     mat = _materials(job.source)[job.index]
@@ -141,8 +149,7 @@ def _material_job(job: Job) -> Result:
         img, warnings = _surface_image(mat, folder, mesh, r)
         return _finish(job, img, warnings + r.warnings, r)
     pm, warnings = prepare_material(mat)
-    img = r.render(pm, _scene((0.0, 0.0, 3.0)), mesh, Settings(size=opts.size, msaa=opts.msaa),
-                   _loader(folder), read=opts.format == "exr")
+    img = r.render(pm, _scene((0.0, 0.0, 3.0)), mesh, _settings(), _loader(folder), read=opts.format == "exr")
     return _finish(job, img, warnings + r.warnings, r)
 
 
@@ -152,7 +159,6 @@ def _surface_image(mat, folder: str, mesh, renderer):
     import tempfile
 
     from mtlstudio.mtl.resolver import FileResolver
-    from mtlstudio.preview.scene import Settings
     from mtlstudio.preview.textures import TextureLoader
     from mtlstudio.usd.look import surface_of_material
 
@@ -161,9 +167,8 @@ def _surface_image(mat, folder: str, mesh, renderer):
         surf = surface_of_material(mat, folder, scratch, allow_outside=opts.allow_outside)
         # (the export kept the textures inside the folder unless allowed; the baked ones are in scratch)
         loader = TextureLoader(FileResolver(folder, allow_outside=True), max_size=max(256, 2 * opts.size))
-        img = renderer.render(surf, _scene((0.0, 0.0, 3.0)), mesh,
-                              Settings(size=opts.size, msaa=opts.msaa, model="usdpreviewsurface"), loader,
-                              read=opts.format == "exr")
+        img = renderer.render(surf, _scene((0.0, 0.0, 3.0), usd_model=True), mesh, _settings(model="usdpreviewsurface"),
+                              loader, read=opts.format == "exr")
     return img, list(surf.notes)
 
 
@@ -206,14 +211,13 @@ def _model_job(job: Job) -> Result:
     from mtlstudio.geometry.obj import scan_statements
     from mtlstudio.preview.material import PreviewMaterial
     from mtlstudio.preview.pipeline import shared_gpu_renderer
-    from mtlstudio.preview.scene import Settings
     from mtlstudio.preview.features import used_maps
     from mtlstudio.geometry.model import load_model
     from mtlstudio.mtl.library import unbound_words
 
     opts = current().opts
     r = shared_gpu_renderer()
-    scene, settings = _scene(MODEL_CAMERA), Settings(size=opts.size, msaa=opts.msaa)
+    scene, settings = _scene(MODEL_CAMERA), _settings()
     folder = os.path.dirname(os.path.abspath(job.source))
     data = read_input(job.source)
     # a quick look at the mtllib / usemtl lines, to read the textures while the geometry is parsed

@@ -86,7 +86,7 @@ def draw(source: Source, opts: RenderOptions) -> tuple:
     """``(image, warnings)`` of a source read by ``read_source``."""
     from mtlstudio.geometry.model import get_mesh
     from mtlstudio.preview.pipeline import render_material, render_surface
-    from mtlstudio.preview.scene import DEFAULT_LIGHTS, Camera, Scene, Settings
+    from mtlstudio.preview.scene import Camera, Settings
 
     try:
         mesh = get_mesh(opts.mesh, up=opts.up)
@@ -95,9 +95,10 @@ def draw(source: Source, opts: RenderOptions) -> tuple:
         raise OptionError("mesh", "--mesh", f"{opts.mesh}: {said}") from None
     except Exception as e:  # trimesh raises many kinds on a broken OBJ
         raise OptionError("mesh", "--mesh", f"{opts.mesh}: cannot read the mesh ({type(e).__name__}: {e})") from None
+    scene = scene_of(opts, Camera(opts.camera, (0.0, 0.0, 0.0), opts.fov), usd_model=source.model == USD_MODEL)
     settings = Settings(size=opts.size, shading=opts.shading, model=source.model, msaa=opts.msaa,
-                        energy_normalized=opts.energy_normalized, scale=opts.scale, filtering=opts.filter)
-    scene = Scene(opts.lights or DEFAULT_LIGHTS, opts.ambient, Camera(opts.camera, (0.0, 0.0, 0.0), opts.fov))
+                        energy_normalized=opts.energy_normalized, scale=opts.scale, filtering=opts.filter,
+                        background=background_of(opts))
     folder = os.path.dirname(os.path.abspath(source.path))
     try:
         if source.usd:
@@ -112,6 +113,47 @@ def draw(source: Source, opts: RenderOptions) -> tuple:
         raise MtlstudioError(str(e)) from None
     except RuntimeError as e:  # no GL context
         raise MtlstudioError(f"{e}; --reference renders without OpenGL") from None
+
+
+_ENVIRONMENTS: dict = {}  # (env, rotate, intensity) -> Environment: a batch reads a file once
+
+
+def scene_of(opts, camera, *, usd_model: bool = False):
+    """The ``Scene`` render and thumbs options ask for: the lights (the studio rig unless given;
+    ``none``: no direct light), the ambient light (``env``: the environment's irradiance, which the
+    UsdPreviewSurface model has anyway, so there it is 0) and the environment (``OptionError``
+    when its file cannot be read)."""
+    from mtlstudio.preview.environment import environment_of
+    from mtlstudio.preview.scene import DEFAULT_LIGHTS, Scene
+
+    key = (opts.env, opts.env_rotate, opts.env_intensity)
+    env = _ENVIRONMENTS.get(key)
+    if env is None and opts.env != "none":
+        try:
+            env = environment_of(opts.env, opts.env_rotate, opts.env_intensity)
+        except (OSError, ValueError) as e:
+            said = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+            raise OptionError("env", "--env", f": {display_text(opts.env)}: {said.replace(opts.env + ': ', '')}") \
+                from None
+        if len(_ENVIRONMENTS) > 4:
+            _ENVIRONMENTS.clear()
+        _ENVIRONMENTS[key] = env
+    ambient_env = opts.ambient == "env"
+    if ambient_env and env is None:
+        raise OptionError("ambient", "--ambient", "env needs an environment (the environment is none)")
+    if background_of(opts) == "env" and env is None:
+        raise OptionError("background", "--background", "env needs an environment (the environment is none)")
+    lights = DEFAULT_LIGHTS if opts.lights is None else opts.lights
+    ambient = (0.0, 0.0, 0.0) if ambient_env else opts.ambient
+    return Scene(lights, ambient, camera, env, ambient_env and not usd_model)
+
+
+def background_of(opts):
+    """``Settings.background`` of ``--background``: None (transparent), a linear colour, or "env"."""
+    from mtlstudio.preview.scene import GREY
+
+    bg = opts.background
+    return None if bg == "transparent" else GREY if bg == "grey" else bg
 
 
 def render_file(path: str, opts: RenderOptions) -> Rendered:

@@ -21,7 +21,15 @@ keeps the features compiles nothing.
 ``HAS_NORM``       a tangent-space normal map (not in Gouraud mode)
 ``HAS_BUMP``       a height map (not in Gouraud mode; ``norm`` wins over ``bump``)
 ``HAS_ALPHA``      opacity < 1 or map_d
+``HAS_REFLECTION`` illum 3-9 with Ks, and something to reflect: the material's ``refl``
+                   maps or the scene's environment (``Ks x Ir``)
+``REFL_FRESNEL``   illum 5 and 7: the reflection with Schlick's Fresnel on Ks
+``AMBIENT_ENV``    ``--ambient env``: Ia is the environment's irradiance
+``HAS_ENV``        (UsdPreviewSurface) the scene has an environment: the split sum
 =================  ==========================================================
+
+The environment is a feature of the scene: a material with no reflection term under Blinn-Phong
+compiles to exactly the program it has without an environment.
 
 ``ALL_FEATURES`` is the program with every material and light feature
 compiled in, driven by uniforms; tests check that each variant matches it.
@@ -82,9 +90,22 @@ def _terms(mat, lights, ambient) -> set[str]:
     return f
 
 
-def scene_features(mat, lights, ambient, settings) -> frozenset[str]:
-    """The features that this material under these lights needs: its terms, and each map of the
-    statement table's preview column whose term is on (``Preview.needs``), unless it works per
+def _environment_terms(mat, environment, ambient_env: bool) -> set[str]:
+    """The terms the environment (or the material's refl maps) adds to a lit material."""
+    f = set()
+    if mat.reflection and max(mat.Ks) > 0 and (mat.refl or environment is not None):
+        f.add("HAS_REFLECTION")
+        if mat.reflection == 2:
+            f.add("REFL_FRESNEL")
+    if ambient_env and environment is not None and max(mat.Ka) > 0:
+        f |= {"HAS_AMBIENT", "AMBIENT_ENV"}
+    return f
+
+
+def scene_features(mat, lights, ambient, settings, *, environment=None, ambient_env=False) -> frozenset[str]:
+    """The features that this material under these lights (and this environment) needs: its
+    terms, and each map of the statement table's preview column whose term is on
+    (``Preview.needs``; the reflection needs ``Ks`` as the highlight does), unless it works per
     pixel in Gouraud mode or unlit, or yields to another map the material has."""
     f = settings_features(settings) | _terms(mat, lights, ambient)
     unlit = mat.lighting == 0
@@ -93,9 +114,11 @@ def scene_features(mat, lights, ambient, settings) -> frozenset[str]:
     else:
         counts = {t: sum(1 for lt in lights if lt.type == t) for t in (DIRECTIONAL, POINT, SPOT)}
         f |= {f"NUM_DIR={counts[DIRECTIONAL]}", f"NUM_POINT={counts[POINT]}", f"NUM_SPOT={counts[SPOT]}"}
+        f |= _environment_terms(mat, environment, ambient_env)
     for row in preview_map_rows():
         p = row.preview
-        if row.keyword not in mat.maps or (p.needs and p.needs not in f) or (p.yields_to in mat.maps):
+        needed = p.needs and p.needs not in f and not (p.needs == "HAS_SPECULAR" and "HAS_REFLECTION" in f)
+        if row.keyword not in mat.maps or needed or (p.yields_to in mat.maps):
             continue
         if p.per_pixel and (unlit or settings.shading == "gouraud"):
             continue

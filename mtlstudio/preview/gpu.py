@@ -15,7 +15,7 @@ from mtlstudio.mtl import statements as st
 from mtlstudio.preview import features as ft
 from mtlstudio.preview.caches import ObjectCache
 from mtlstudio.preview.programs import ProgramCache
-from mtlstudio.preview.scene import DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
+from mtlstudio.preview.scene import BACKGROUND_LOD, DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
 from mtlstudio.preview.surface import SurfaceInputs, neutral_input, surface_features
 from mtlstudio.preview.textures import TextureImage, TextureLoader, fallback, neutral_texel
 from mtlstudio.previewsurface import DEFAULTS as SURFACE_DEFAULTS
@@ -104,6 +104,7 @@ class GLRenderer:
         self._members_of = ObjectCache("program members")  # (program) -> {name: uniform or attribute}
         self._fbos: dict = {}  # (size, samples) -> framebuffers
         self._neutral: dict = {}  # map -> its 1 x 1 neutral texture
+        self._environments = None  # env_gpu.EnvironmentTextures, made when a scene first has one
         self.warnings: list[str] = []
         self.target = None  # the framebuffer of the last render
 
@@ -181,8 +182,9 @@ class GLRenderer:
     # -- rendering ----------------------------------------------------------
     def features_for(self, mat, scene, settings) -> frozenset:
         if isinstance(mat, SurfaceInputs):
-            return surface_features(mat, scene.lights, settings)
-        return ft.scene_features(mat, scene.lights, scene.ambient, settings)
+            return surface_features(mat, scene.lights, settings, scene.environment)
+        return ft.scene_features(mat, scene.lights, scene.ambient, settings, environment=scene.environment,
+                                 ambient_env=scene.ambient_env)
 
     def render(self, mat, scene, mesh, settings, textures: TextureLoader | None = None, *,
                all_features=False, read=True) -> np.ndarray | None:
@@ -206,7 +208,13 @@ class GLRenderer:
             fbo, target = self._fbo(settings.size, samples)
             fbo.use()
             ctx.viewport = (0, 0, settings.size, settings.size)
-            fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+            bg = settings.background
+            if isinstance(bg, tuple):
+                fbo.clear(*bg, 1.0, depth=1.0)
+            else:
+                fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+                if bg == "env" and scene.environment is not None:
+                    self._draw_background(scene, settings)
             ctx.enable(ctx.DEPTH_TEST)
             # a part may bring its own texture loader (materials of libraries in other folders)
             drawn = [(self.features_for(p[0], scene, settings), p[0], p[1], p[2] if len(p) > 2 else textures)
@@ -214,7 +222,7 @@ class GLRenderer:
             drawn.sort(key=lambda d: "HAS_ALPHA" in d[0])  # stable: opaque parts keep their order
             frame = self._frame_uniforms(scene, settings)
             for scene_feats, mat, mesh, loader in drawn:
-                self._draw(mat, mesh, frame, settings, loader, scene_feats, all_features)
+                self._draw(mat, mesh, frame, settings, loader, scene_feats, all_features, scene)
             if target is not fbo:
                 ctx.copy_framebuffer(target, fbo)
             self.target = target
@@ -236,9 +244,9 @@ class GLRenderer:
         u.update(_light_arrays(scene.lights))
         return u
 
-    def _draw(self, mat, mesh, frame, settings, textures, scene_feats, all_features):
+    def _draw(self, mat, mesh, frame, settings, textures, scene_feats, all_features, scene=None):
         if isinstance(mat, SurfaceInputs):
-            self._draw_surface(mat, mesh, frame, settings, textures, scene_feats, all_features)
+            self._draw_surface(mat, mesh, frame, settings, textures, scene_feats, all_features, scene)
             return
         feats = ft.all_features(settings) if all_features else scene_feats
         prog = self.programs.get("preview", feats)
@@ -251,9 +259,10 @@ class GLRenderer:
         for name, value in u.items():
             self._set(members, name, value)
         self._bind_maps(members, mat, textures, settings.filtering)
+        self._bind_environment(members, mat, scene, textures, feats, settings)
         self._submit(vao, "HAS_ALPHA" in feats)
 
-    def _draw_surface(self, surf, mesh, frame, settings, textures, feats, all_features=False):
+    def _draw_surface(self, surf, mesh, frame, settings, textures, feats, all_features=False, scene=None):
         """One UsdPreviewSurface (``surface.SurfaceInputs``): its values and textures as uniforms.
         ``all_features``: every input through a texture (an untextured one reads a neutral texel
         scaled by 0 with its value as the bias): tests check the variants against it."""
@@ -285,7 +294,50 @@ class GLRenderer:
             self._set(members, f"u_scale_{key}", tin.scale)
             self._set(members, f"u_bias_{key}", tin.bias)
             self._set(members, f"u_ch_{key}", tin.channel_weights())
+        self._bind_environment(members, surf, scene, textures, feats, settings)
         self._submit(vao, "HAS_ALPHA" in feats)
+
+    def _bind_environment(self, members, mat, scene, textures, feats, settings) -> None:
+        """The scene's environment maps (HAS_ENV, AMBIENT_ENV) and what a reflection shows
+        (HAS_REFLECTION: the material's refl maps, else the scene's environment)."""
+        if scene is None or not ({"HAS_ENV", "AMBIENT_ENV", "HAS_REFLECTION"} & feats):
+            return
+        from mtlstudio.preview.env_gpu import EnvironmentTextures
+        from mtlstudio.preview.reflmaps import reflection_of, sharpness_roughness
+
+        if self._environments is None:
+            self._environments = EnvironmentTextures(self.ctx)
+        envs = self._environments
+        if scene.environment is not None:
+            envs.bind_scene(members, self._set, scene.environment, settings.env_knobs)
+        if "HAS_REFLECTION" in feats:
+            own, warnings = reflection_of(mat, textures, envs.refl_envs)
+            for w in warnings:
+                self._warn(w)
+            envs.bind_reflection(members, self._set, own or scene.environment, sharpness_roughness(mat.sharpness),
+                                 settings.env_knobs)
+
+    def _draw_background(self, scene, settings) -> None:
+        """The environment behind everything (``--background env``), at ``BACKGROUND_LOD``."""
+        from mtlstudio.preview.env_gpu import EnvironmentTextures
+
+        prog = self.programs.get("background", frozenset({"HAS_ENV"}))
+        members = self._members(prog)
+        if self._environments is None:
+            self._environments = EnvironmentTextures(self.ctx)
+        self._environments.bind_scene(members, self._set, scene.environment, settings.env_knobs)
+        cam = scene.camera
+        vp = perspective(cam.fov_deg) @ look_at(cam.position, cam.target)
+        self._set(members, "u_inv_view_proj", np.linalg.inv(vp).T)
+        self._set(members, "u_bg_lod", BACKGROUND_LOD)
+        vao = self._vaos.get((prog,))
+        if vao is None:
+            vao = self._vaos.put((prog,), (), self.ctx.vertex_array(prog, []))
+        self.ctx.disable(self.ctx.DEPTH_TEST)
+        self.ctx.disable(self.ctx.BLEND)
+        import moderngl
+
+        vao.render(moderngl.TRIANGLES, vertices=3)
 
     def _submit(self, vao, alpha: bool):
         """Draw: opaque as it is; translucent blended (premultiplied), back faces then front faces."""
@@ -430,5 +482,7 @@ class GLRenderer:
         with self.ctx:
             for vao in self._vaos.values():
                 vao.release()
+            if self._environments is not None:
+                self._environments.release()
             self.programs.release()
         self.ctx.release()

@@ -66,13 +66,28 @@ class PreviewMaterial:
     Ke: tuple = (0.0, 0.0, 0.0)
     Ns: float = 0.0
     opacity: float = 1.0
-    illum: int = 2  # 0 unlit, 1 no specular, 2 full (3..10 fall back to 2)
+    illum: int = 2  # 0 unlit, 1 no specular, 2 full; 3..9 add reflection (REFLECTION), 10 is read as 2
     maps: dict = field(default_factory=dict)  # key -> MapSlot
     notes: tuple = ()  # warnings from reading it
+    refl: tuple = ()  # ((type, MapSlot), ...): the refl statements (-type sphere, or cube_top ... cube_right)
+    sharpness: float = 60.0
 
     @property
     def lighting(self) -> int:
         return min(self.illum, 2)
+
+    @property
+    def reflection(self) -> int:
+        """0: no reflection term; 1: Ks x Ir; 2: with Fresnel (illum 5 and 7)."""
+        return REFLECTION.get(self.illum, 0)
+
+
+#: illum -> its reflection term (MTL spec: "reflection on" for 3 to 9, "Fresnel on" for 5 and 7)
+REFLECTION = {3: 1, 4: 1, 5: 2, 6: 1, 7: 2, 8: 1, 9: 1}
+#: what the preview still approximates of an illum model that reflects
+APPROXIMATED = {4: "glass transparency", 6: "refraction", 7: "refraction", 9: "glass transparency",
+                10: "shadows cast onto invisible surfaces"}
+REFL_TYPES = ("sphere", "cube_top", "cube_bottom", "cube_front", "cube_back", "cube_left", "cube_right")
 
 
 #: the largest colour component, Ns and texture-option magnitude the preview uses: beyond them a
@@ -156,12 +171,36 @@ def preview_material(mat, convention: str = "auto") -> PreviewMaterial:
     if illum < 0:
         notes.append(f"illum {illum} read as 0")
         illum = 0
-    if illum > 2:
-        notes.append(f"illum {illum} needs ray tracing: the preview shows it as illum 2")
+    if illum in APPROXIMATED:
+        notes.append(f"illum {illum}: {APPROXIMATED[illum]} is not simulated"
+                     + (" (the reflection is)" if illum in REFLECTION else ": the preview shows it as illum 2"))
+    elif illum > 10:
+        notes.append(f"illum {illum} is not an MTL illumination model: the preview shows it as illum 2")
     opacity, _ = effective_opacity(mat)
     notes += misleading(float(ns), colours["Ks"], min(int(illum), 2), float(opacity))
+    sharp = get("sharpness")
+    sharp = 60.0 if sharp is None or not math.isfinite(sharp) else min(max(float(sharp), 0.0), 1000.0)
     return PreviewMaterial(mat.display_name, colours["Ka"], colours["Kd"], colours["Ks"], colours["Ke"], float(ns),
-                           float(opacity), int(illum), maps, tuple(notes))
+                           float(opacity), int(illum), maps, tuple(notes), refl_slots(mat, notes), sharp)
+
+
+def refl_slots(mat, notes: list) -> tuple:
+    """The material's ``refl`` statements as ``(type, MapSlot)``: one sphere map, or cube faces
+    (the last statement of each type wins; a ``refl`` without ``-type`` is a sphere map)."""
+    found = {}
+    for ln in mat.lines:
+        if ln.key != "refl" or ln.value is None:
+            continue
+        tm = ln.value
+        kind = str(tm.options.get("type") or "sphere").lower()
+        if kind not in REFL_TYPES:
+            notes.append(f"refl -type {kind}: not a reflection map type (sphere, cube_top ... cube_right); left out")
+            continue
+        found[kind] = MapSlot("refl", tm.path, True, clamp=True)
+    if "sphere" in found and len(found) > 1:
+        notes.append("refl: a sphere map and cube faces; the sphere map is used")
+        return (("sphere", found["sphere"]),)
+    return tuple(found.items())
 
 
 def misleading(ns: float, ks, lighting: int, opacity: float) -> list[str]:

@@ -10,6 +10,7 @@ accuracy report) prepares its material and scene here, so each gets the same cla
 from __future__ import annotations
 
 import os
+from dataclasses import replace
 
 from mtlstudio.preview.material import PreviewMaterial, preview_material, sanitize_material
 from mtlstudio.preview.scene import Scene, sanitize_light
@@ -45,7 +46,10 @@ def prepare_scene(scene: Scene) -> tuple[Scene, list[str]]:
         warnings += notes
     if min(scene.ambient) < 0:
         warnings.append("negative ambient light clamped to 0")
-    return Scene(tuple(lights), tuple(max(0.0, a) for a in scene.ambient), scene.camera), warnings
+    env = scene.environment
+    if env is not None:
+        warnings += [f"environment {env.name}: {n}" for n in env.notes]
+    return replace(scene, lights=tuple(lights), ambient=tuple(max(0.0, a) for a in scene.ambient)), warnings
 
 
 def render_material(material, folder: str, mesh, scene: Scene, settings, *, reference: bool = False,

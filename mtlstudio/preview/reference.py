@@ -18,11 +18,13 @@ import numpy as np
 
 from mtlstudio.images import srgb_to_linear
 from mtlstudio.preview.features import feature_maps
+from mtlstudio.preview import environment64 as env64
 from mtlstudio.preview import lighting64 as lg
 from mtlstudio.preview import surface64 as s64
 from mtlstudio.preview.surface import SurfaceInputs, surface_features
 from mtlstudio.previewsurface import COLOUR_INPUTS
 from mtlstudio.preview.textures import TextureImage, fallback
+from mtlstudio.preview.scene import BACKGROUND_LOD
 from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, scale_matrix
 
 BUMP_SCALE = 0.05  # as in preview.frag
@@ -112,12 +114,40 @@ def _rasterize(win, depth, tris, size, keep):
     return hit, best_tri[hit], best_bary[hit]
 
 
+def background(scene, settings, size: int, vp) -> np.ndarray:
+    """What is behind the object, (size * size, 4) premultiplied, rows from the bottom: nothing,
+    a colour, or the environment along each pixel's view ray at ``BACKGROUND_LOD`` (the same
+    prefiltered chain the GPU draws)."""
+    bg = settings.background
+    out = np.zeros((size * size, 4))
+    if isinstance(bg, tuple):
+        out[:] = (*bg, 1.0)
+    elif bg == "env" and scene.environment is not None:
+        from mtlstudio.preview.prefilter import DEFAULT_KNOBS, prefiltered, split_sum
+
+        env = scene.environment
+        pref = prefiltered(env, settings.env_knobs or DEFAULT_KNOBS)
+        c = (np.arange(size) + 0.5) / size * 2.0 - 1.0
+        x, y = np.meshgrid(c, c)
+        inv = np.linalg.inv(vp)
+        ends = []
+        for z in (1.0, -1.0):
+            p = np.stack([x.ravel(), y.ravel(), np.full(x.size, z), np.ones(x.size)], axis=1) @ inv.T
+            ends.append(p[:, :3] / p[:, 3:4])
+        d = lg.safe_normalize(ends[0] - ends[1]) @ env.rotation().T
+        n = len(pref.levels)
+        out[:, :3] = split_sum(pref, d, BACKGROUND_LOD / max(n - 1, 1)) * env.intensity
+        out[:, 3] = 1.0
+    return out
+
+
 class ReferenceRenderer:
     """``render(...)`` has the signature and output of ``GLRenderer.render``, in float64."""
 
     def __init__(self):
         self.warnings: list[str] = []
         self._samplers: dict = {}
+        self._refl_envs: dict = {}  # (reflmaps.reflection_of's cache)
 
     def _sampler(self, key, slot, textures):
         if slot is None:
@@ -146,8 +176,9 @@ class ReferenceRenderer:
         from mtlstudio.preview.features import scene_features
 
         surface = isinstance(mat, SurfaceInputs)
-        feats = surface_features(mat, scene.lights, settings) if surface else \
-            scene_features(mat, scene.lights, scene.ambient, settings)
+        feats = surface_features(mat, scene.lights, settings, scene.environment) if surface else \
+            scene_features(mat, scene.lights, scene.ambient, settings, environment=scene.environment,
+                           ambient_env=scene.ambient_env)
         if settings.shading == "flat":
             mesh = mesh.flat()
         cam = scene.camera
@@ -183,7 +214,7 @@ class ReferenceRenderer:
         ctx = dict(mat=mat, scene=scene, feats=feats, textures=textures, settings=settings, P=P, Nv=Nv, Tv=Tv,
                    uv=mesh.uvs, tan_w=tangents[:, 3], invw=1.0 / np.where(front_ok, w, 1.0), tris=tris,
                    gouraud=gouraud, vp=vp, size=size, win=win)
-        out = np.zeros((size * size, 4))
+        out = background(scene, settings, size, vp)
         if "HAS_ALPHA" in feats:
             layers = [keep & ~facing, keep & facing]  # back faces, then front faces over them
         else:
@@ -263,12 +294,14 @@ class ReferenceRenderer:
             N = self._tangent_normal(ctx, tri, bary, N, value("normal"))
         P = self._interp(ctx, ctx["P"], tri, bary)
         V = lg.safe_normalize(np.asarray(scene.camera.position, np.float64) - P)
-        color = s64.shade(P, N, V, scene.lights, scene.ambient, emissive=value("emissiveColor"), diffuse=diffuse,
-                          specular=value("specularColor"), metallic=np.clip(value("metallic"), 0.0, 1.0),
-                          roughness=value("roughness"), clearcoat=value("clearcoat"),
-                          clearcoat_roughness=value("clearcoatRoughness"), ior=np.full(n, surf.value("ior")),
-                          occlusion=np.clip(value("occlusion"), 0.0, 1.0),
-                          specular_workflow=np.full(n, surf.value("useSpecularWorkflow") == 1))
+        inputs = dict(diffuse=diffuse, specular=value("specularColor"), metallic=np.clip(value("metallic"), 0.0, 1.0),
+                      roughness=value("roughness"), clearcoat=value("clearcoat"),
+                      clearcoat_roughness=value("clearcoatRoughness"), ior=np.full(n, surf.value("ior")),
+                      occlusion=np.clip(value("occlusion"), 0.0, 1.0),
+                      specular_workflow=np.full(n, surf.value("useSpecularWorkflow") == 1))
+        color = s64.shade(P, N, V, scene.lights, scene.ambient, emissive=value("emissiveColor"), **inputs)
+        if "HAS_ENV" in feats:
+            color = color + env64.usd_surface(N, V, scene.environment, **inputs)
         color = np.maximum(color, 0.0)
         return np.concatenate([color * alpha[:, None], alpha[:, None]], axis=1)
 
@@ -301,7 +334,11 @@ class ReferenceRenderer:
                 Ka = np.broadcast_to(np.asarray(mat.Ka, np.float64), (n, 3)).copy()
                 if "HAS_MAP_KA" in feats:
                     Ka *= self._map(ctx, "HAS_MAP_KA", uv)[0][:, :3]
-                color += Ka * np.asarray(scene.ambient, np.float64)
+                if "AMBIENT_ENV" in feats:
+                    N0 = self._normal(ctx, pix, tri, bary, front, self._interp(ctx, ctx["P"], tri, bary), uv)
+                    color += Ka * env64.irradiance(scene.environment, N0)
+                else:
+                    color += Ka * np.asarray(scene.ambient, np.float64)
             if ctx["gouraud"] is not None:
                 diffuse = self._interp(ctx, ctx["gouraud"][0], tri, bary)
                 specular = self._interp(ctx, ctx["gouraud"][1], tri, bary)
@@ -317,13 +354,35 @@ class ReferenceRenderer:
                                                          specular="HAS_SPECULAR" in feats, model=settings.model,
                                                          energy=settings.energy_normalized)
             color += Kd * diffuse
+            Ks = np.broadcast_to(np.asarray(mat.Ks, np.float64), (n, 3)).copy()
+            if "HAS_MAP_KS" in feats:
+                Ks *= self._map(ctx, "HAS_MAP_KS", uv)[0][:, :3]
             if "HAS_SPECULAR" in feats:
-                Ks = np.broadcast_to(np.asarray(mat.Ks, np.float64), (n, 3)).copy()
-                if "HAS_MAP_KS" in feats:
-                    Ks *= self._map(ctx, "HAS_MAP_KS", uv)[0][:, :3]
                 color += Ks * specular
+            if "HAS_REFLECTION" in feats:
+                color += self._reflection(ctx, pix, tri, bary, front, uv, Ks)
         color = np.maximum(color, 0.0)
         return np.concatenate([color * alpha[:, None], alpha[:, None]], axis=1)
+
+    def _reflection(self, ctx, pix, tri, bary, front, uv, Ks):
+        """Ks' Ir(R): the material's refl maps (else the scene's environment) about the mirror
+        direction, blurred as sharpness asks (the Monte-Carlo prefilter integral)."""
+        from mtlstudio.preview.reflmaps import reflection_of, sharpness_roughness
+
+        mat, scene = ctx["mat"], ctx["scene"]
+        own, warnings = reflection_of(mat, ctx["textures"], self._refl_envs)
+        self.warnings += [w for w in warnings if w not in self.warnings]
+        env = own or scene.environment
+        if env is None:
+            return np.zeros_like(Ks)
+        P = self._interp(ctx, ctx["P"], tri, bary)
+        N = self._normal(ctx, pix, tri, bary, front, P, uv)
+        V = lg.safe_normalize(np.asarray(scene.camera.position, np.float64) - P)
+        Kr = Ks
+        if "REFL_FRESNEL" in ctx["feats"]:
+            m = np.clip(1.0 - lg.dot(N, V), 0.0, 1.0)[:, None]
+            Kr = Ks + (1.0 - Ks) * m ** 5
+        return Kr * env64.prefiltered(env, lg.reflect(-V, N), sharpness_roughness(mat.sharpness))
 
     def _tangent_normal(self, ctx, tri, bary, N, tn):
         """A tangent-space normal ``tn`` in the world, through the pixel's tangent frame (N kept

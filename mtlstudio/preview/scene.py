@@ -74,13 +74,21 @@ class Settings:
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
     filtering: str = "trilinear"  # nearest | bilinear | trilinear (mipmapped); the reference is bilinear
     precision: str = "highp"  # highp | mediump (fragment shader; honoured only where the driver does)
+    env_knobs: object = None  # prefilter.EnvKnobs of the environment maps (None: the defaults)
+    background: object = None  # None: transparent; (r, g, b): that linear colour; "env": the environment
 
 
 @dataclass(frozen=True)
 class Scene:
+    """What lights a frame: direct lights, the ambient light and the environment
+    (``environment.Environment``, or None); ``ambient_env``: Ia is the environment's irradiance
+    (``--ambient env``) instead of ``ambient``."""
+
     lights: tuple[Light, ...]
     ambient: tuple[float, float, float] = (0.1, 0.1, 0.1)
     camera: Camera = field(default_factory=Camera)
+    environment: object = None
+    ambient_env: bool = False
 
 
 #: with no --light: a key light from the upper right front, a dim fill from the
@@ -91,6 +99,10 @@ DEFAULT_LIGHTS: tuple[Light, ...] = (
     Light(DIRECTIONAL, (0.0, 1.0, -1.5), (1.0, 1.0, 1.0), diffuse=0.4, specular=0.5),
 )
 DEFAULT_AMBIENT = (0.1, 0.1, 0.1)
+#: what ``--background grey`` is: linear 0.18, a photographer's mid grey
+GREY = (0.18, 0.18, 0.18)
+#: the prefiltered level an environment background is drawn at (a little blurred)
+BACKGROUND_LOD = 1.0
 
 
 def replace_settings(settings: Settings, **changes) -> Settings:

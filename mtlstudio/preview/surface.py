@@ -59,8 +59,9 @@ def neutral_input(surf: SurfaceInputs, key: str) -> TextureInput:
     return TextureInput(key, "", "rgb" if key in COLOUR_INPUTS else "r", False, (0.0, 0.0, 0.0, 0.0), bias)
 
 
-def surface_features(surf: SurfaceInputs, lights, settings) -> frozenset:
-    """The feature set of the UsdPreviewSurface program for this surface and these lights."""
+def surface_features(surf: SurfaceInputs, lights, settings, environment=None) -> frozenset:
+    """The feature set of the UsdPreviewSurface program for this surface, these lights and this
+    environment (``HAS_ENV``: the split sum)."""
     from mtlstudio.preview.scene import DIRECTIONAL, POINT, SPOT
 
     f = {"SHADING_FLAT" if settings.shading == "flat" else "SHADING_PHONG"}
@@ -75,4 +76,6 @@ def surface_features(surf: SurfaceInputs, lights, settings) -> frozenset:
     if surf.value("opacityThreshold") > 0.0:
         f.add("HAS_THRESHOLD")
     f |= {f"TEX_{k.upper()}" for k in surf.textures}
+    if environment is not None:
+        f.add("HAS_ENV")
     return frozenset(f)

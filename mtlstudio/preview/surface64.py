@@ -12,6 +12,7 @@ from mtlstudio.preview.lighting64 import dot, light_ray, safe_normalize
 
 ROUGHNESS_MIN = 0.02
 CLEARCOAT_F0 = 0.04
+F90_GAIN = 50.0 * 0.33  # F90 = clamp(F90_GAIN (F0.r + F0.g + F0.b), 0, 1): no specular at all where F0 is 0
 
 
 def schlick(EdotH):
@@ -44,7 +45,7 @@ def fresnel_colors(diffuse, specular, metallic, ior, specular_workflow):
     R = (1.0 - ior) / (1.0 + ior)
     sw = np.asarray(specular_workflow, bool)[..., None]
     F0 = np.where(sw, np.asarray(specular, np.float64), R * R + (diffuse - R * R) * metallic)
-    F90 = np.ones_like(F0)
+    F90 = np.broadcast_to(np.clip(F90_GAIN * np.sum(F0, axis=-1, keepdims=True), 0.0, 1.0), F0.shape)
     return F0, F90
 
 

@@ -2,6 +2,10 @@
 //   C = Ke + Ka Ia + sum_lights att [ Kd Id max(N.L, 0) + (N.L > 0 ? Ks Is spec : 0) ]
 // with the maps multiplying their factors (map_Kd x Kd, map_Ks x Ks, map_Ns x Ns, map_d x d);
 // see lighting.glsl for the equations, their references and their guards.
+// Reflection (HAS_REFLECTION: illum 3-9 with Ks, the MTL spec's "Ks x Ir"): + Ks' Ir(R), R = reflect(-V, N),
+// Ir from the material's refl map or the scene's environment, blurred by sharpness (a mip level);
+// Ks' = Ks, or with Fresnel (REFL_FRESNEL: illum 5, 7) Ks + (1 - Ks)(1 - N.V)^5.  With --ambient env
+// (AMBIENT_ENV) Ia is the environment's irradiance E/pi(N) instead of the constant u_ambient.
 // Output is premultiplied: (C * alpha, alpha), alpha = d x map_d (1 without HAS_ALPHA).
 
 #if defined(PRECISION_MEDIUMP)
@@ -10,6 +14,7 @@ precision mediump float;  // honoured by GLES drivers; desktop GL (and llvmpipe)
 
 #include "lighting.glsl"
 #include "lights.glsl"
+#include "environment.glsl"
 
 #define BUMP_SCALE 0.05   // world units per unit of height map value, times -bm
 
@@ -107,6 +112,14 @@ vec3 shaded_normal() {
     return N;
 }
 
+vec3 specular_color() {
+    vec3 Ks = u_Ks;
+#if defined(HAS_MAP_KS)
+    Ks *= texture(u_map_Ks, map_uv(u_xf_Ks)).rgb;
+#endif
+    return Ks;
+}
+
 vec3 lit_color(vec3 Kd) {
     vec3 color = vec3(0.0);
 #if defined(HAS_EMISSIVE)
@@ -121,7 +134,11 @@ vec3 lit_color(vec3 Kd) {
 #if defined(HAS_MAP_KA)
     Ka *= texture(u_map_Ka, map_uv(u_xf_Ka)).rgb;
 #endif
+#if defined(AMBIENT_ENV)
+    color += Ka * env_irradiance(shaded_normal());
+#else
     color += Ka * u_ambient;
+#endif
 #endif
 #if defined(SHADING_GOURAUD)
     vec3 diffuse = v_diffuse;
@@ -139,11 +156,17 @@ vec3 lit_color(vec3 Kd) {
 #endif
     color += Kd * diffuse;
 #if defined(HAS_SPECULAR)
-    vec3 Ks = u_Ks;
-#if defined(HAS_MAP_KS)
-    Ks *= texture(u_map_Ks, map_uv(u_xf_Ks)).rgb;
+    color += specular_color() * specular;
 #endif
-    color += Ks * specular;
+#if defined(HAS_REFLECTION)
+    vec3 Nr = shaded_normal();
+    vec3 Vr = safe_normalize(u_camera - v_pos);
+    vec3 Kr = specular_color();
+#if defined(REFL_FRESNEL)
+    float m = clamp(1.0 - dot(Nr, Vr), 0.0, 1.0);
+    Kr = Kr + (vec3(1.0) - Kr) * (m * m * m * m * m);
+#endif
+    color += Kr * refl_radiance(reflect(-Vr, Nr));
 #endif
     return color;
 }

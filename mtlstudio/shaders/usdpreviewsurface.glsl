@@ -15,6 +15,8 @@
 //      diffused); occlusion scales every term.
 //  [3] B. Walter et al., "Microfacet models for refraction through rough surfaces", EGSR 2007 (GGX).
 //  [4] C. Schlick, "An inexpensive BRDF model for physically-based rendering", 1994.
+//  [5] R. Guy, M. Agopian, "Physically Based Rendering in Filament" (google.github.io/filament),
+//      section 4.4.2 "Specular occlusion" / f90 from f0 (after Schüler, ShaderX7, 2009).
 //
 // Light units: the light's colour is the radiance a white Lambertian surface facing it reflects,
 // so that diffuseColor 0.5 under a white light along the normal (specularColor 0, roughness 1)
@@ -35,11 +37,15 @@
 //    F90 = 1: the specification says "when metallic is 1.0, the specular color is the diffuseColor"
 //    (Storm scales a metal's F0 by R^2 as well, F0 = R^2 mix(1, diffuseColor, metallic), so that a
 //    copper of ior 1.5 reflects 4 % of its colour head-on and looks nearly black);
+//  * F90 = clamp(16.5 (F0.r + F0.g + F0.b), 0, 1) (Storm: 1), Filament's rule [5]: 1 for every F0 of
+//    2 % or more, 0 where F0 is 0, so that specularColor 0 (an MTL's Ks 0) has no specular at all,
+//    not a Fresnel rim the Blinn-Phong preview does not have (nor a white furnace's lost energy);
 //  * the clearcoat lobe has F0 = 0.04 (ior 1.5) and F90 = 1, as the specification describes it
 //    (Storm uses a white F0 = F90, a mirror at full strength).
 
 #define ROUGHNESS_MIN 0.02
 #define CLEARCOAT_F0 0.04
+#define F90_GAIN 16.5
 
 struct UsdSurface {
     vec3 diffuse;       // diffuseColor
@@ -82,12 +88,11 @@ float usd_visibility(float roughness, float NdotL, float NdotE) {
 void usd_fresnel_colors(UsdSurface s, out vec3 F0, out vec3 F90) {
     if (s.specular_workflow) {
         F0 = s.specular;
-        F90 = vec3(1.0);
     } else {
         float R = (1.0 - s.ior) / (1.0 + s.ior);
         F0 = mix(vec3(R * R), s.diffuse, s.metallic);
-        F90 = vec3(1.0);
     }
+    F90 = vec3(clamp(F90_GAIN * (F0.r + F0.g + F0.b), 0.0, 1.0));
 }
 
 // What one light of colour 1 along L gives toward E (times pi: see "Light units"), as its

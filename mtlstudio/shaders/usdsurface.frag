@@ -3,6 +3,9 @@
 // translation, one channel or rgb), lit by the scene's lights with the BRDF of
 // usdpreviewsurface.glsl (references and light units there):
 //   C = emissiveColor + Ia diffuseColor (1 - metallic) occlusion + sum_lights att [Id diffuse + Is specular]
+// With an environment (HAS_ENV) the split sum of environment.glsl adds, for each pixel,
+//   occlusion [ diffuse keep (1 - mix(F0, F90, C)) E/pi(N) + radiance(R, roughness) (F0 A + F90 B)
+//               + clearcoat radiance(R, clearcoatRoughness) (0.04 A' + B') ]
 // Output is premultiplied: (C * alpha, alpha); alpha = opacity, or with opacityThreshold > 0,
 // 1 where opacity >= threshold and nothing drawn where it is below (a cut-out).
 
@@ -12,6 +15,7 @@ precision mediump float;  // honoured by GLES drivers; desktop GL (and llvmpipe)
 
 #include "lighting.glsl"
 #include "usdpreviewsurface.glsl"
+#include "environment.glsl"
 
 in vec3 v_pos;
 in vec3 v_normal;
@@ -85,6 +89,26 @@ TEXTURED(normal)
 #endif
 
 out vec4 f_color;
+
+#if defined(HAS_ENV)
+vec3 usd_environment(vec3 N, vec3 V, UsdSurface s) {
+    float NdotV = clamp(dot(N, V), 0.0, 1.0);
+    vec3 F0;
+    vec3 F90;
+    usd_fresnel_colors(s, F0, F90);
+    vec3 dfg = env_dfg(NdotV, s.roughness);
+    vec3 R = reflect(-V, N);
+    vec3 spec = env_radiance(dominant_direction(N, R, s.roughness), s.roughness) * (F0 * dfg.x + F90 * dfg.y);
+    vec3 keep = s.diffuse * (s.specular_workflow ? 1.0 : 1.0 - s.metallic);
+    vec3 diff = keep * (vec3(1.0) - mix(F0, F90, dfg.z)) * env_irradiance(N);
+    if (s.clearcoat > 0.0) {
+        vec3 c = env_dfg(NdotV, s.clearcoat_roughness);
+        spec += s.clearcoat * env_radiance(dominant_direction(N, R, s.clearcoat_roughness), s.clearcoat_roughness)
+            * (CLEARCOAT_F0 * c.x + c.y);
+    }
+    return s.occlusion * (diff + spec);
+}
+#endif
 
 // In the program that reads every input through a texture (ALL_INPUTS, which tests compare the
 // variants with) the normal texture is switched by a uniform: a material without one keeps its
@@ -168,6 +192,9 @@ void main() {
     accumulate_lights(v_pos, N, V, 0.0, d, s);
     float keep = g_surface.specular_workflow ? 1.0 : 1.0 - g_surface.metallic;
     vec3 color = emissive + u_ambient * diffuse * keep * g_surface.occlusion + d + s;
+#if defined(HAS_ENV)
+    color += usd_environment(N, V, g_surface);
+#endif
     color = max(color, vec3(0.0));
     f_color = vec4(color * alpha, alpha);
 }
