@@ -137,6 +137,42 @@ def bench_materials(n, size, jobs):
     return n / dt, dt
 
 
+def bench_environment(n: int = 100, size: int = 128, repeat: int = 3) -> dict:
+    """Whole ``thumbs`` commands over ``n`` materials (a quarter of them illum 3, so that Blinn-Phong
+    reflects too) with ``--env studio`` and ``--env none``, alternating, best of ``repeat``; per
+    model.  The prefiltered studio is on disk after the first run (a batch's workers and later runs
+    read it: that is the cost measured)."""
+    lib = io.StringIO()
+    with open(os.path.join(ROOT, "samples", "studio.mtl"), encoding="utf-8") as f:
+        lib.write(f.read())
+    for i in range(n - 12):
+        lib.write(f"\nnewmtl gen_{i:05d}\nKa 0.05 0.05 0.05\nKd {(i % 7) / 7:.3f} {(i % 5) / 5:.3f} 0.4\n"
+                  f"Ks 0.5 0.5 0.5\nNs {8 + i % 300}\nillum {3 if i % 4 == 0 else 2}\n")
+        if i % 3 == 0:
+            lib.write("map_Kd textures/checker_diffuse.png\n")
+    path = os.path.join(ROOT, "samples", ".bench_env_library.mtl")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(lib.getvalue())
+    best: dict = {}
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            for _ in range(repeat + 1):  # (the first round warms the cache and is not counted)
+                for model in ("blinn-phong", "usdpreviewsurface"):
+                    for env in ("studio", "none"):
+                        out = os.path.join(tmp, f"{model}-{env}")
+                        shutil.rmtree(out, ignore_errors=True)
+                        t = time.perf_counter()
+                        subprocess.run([sys.executable, "-m", "mtlstudio", "thumbs", path, "-o", out, "--size",
+                                        str(size), "--env", env, "--model", model], check=True,
+                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                        dt = time.perf_counter() - t
+                        if _ > 0:
+                            best[model, env] = min(best.get((model, env), dt), dt)
+    finally:
+        os.unlink(path)
+    return best
+
+
 def bench_sheet(n: int, size: int, repeat: int) -> tuple[float, float]:
     """``(seconds without --sheet, seconds with it)``: ``mtlstudio thumbs`` of an ``n``-material
     library at ``size`` pixels, one process, whole command, alternating, best of ``repeat``."""
@@ -246,6 +282,12 @@ def main():
           f"of its peak {thumb_mb:+.0f} MB; decoding the file alone {decode:.2f} s, {decode_mb:.0f} MB peak: "
           f"{thumb / decode:.2f}x (goal <= 1.3x and <= 150 MB: "
           f"{'met' if thumb / decode <= 1.3 and thumb_mb <= 150 else 'NOT met'})")
+    env = bench_environment()
+    for model in ("blinn-phong", "usdpreviewsurface"):
+        on, off = env[model, "studio"], env[model, "none"]
+        print(f"thumbs of 100 materials at 128x128, --model {model}, whole command, best of 3 (alternating): "
+              f"--env studio {on:.2f} s, --env none {off:.2f} s: {on / off:.2f}x "
+              f"(goal <= 1.3x: {'met' if on / off <= 1.3 else 'NOT met'})")
     plain, with_sheet = bench_sheet(150, 128, 3)
     extra = with_sheet / plain - 1
     print(f"150 materials at 128x128, one process, whole command: {plain:.2f} s, with --sheet {with_sheet:.2f} s: "

@@ -61,8 +61,9 @@ def _ambient(help: str):
 
 
 def _env():
-    return option("studio", "--env", "the environment light: studio (made in code), none, or an equirectangular "
-                  ".hdr/.exr file (default studio)", metavar="studio|none|PATH",
+    return option(None, "--env", "the environment light: studio (made in code), none, or an equirectangular "
+                  ".hdr/.exr file (default studio; a USD file's own DomeLight where it has lights)",
+                  metavar="studio|none|PATH", doc_default="studio (a USD file's own lights where it has them)",
                   doc="the environment light: `studio` (a procedural studio: gradient dome, floor, three softboxes), "
                       "`none`, or a lat-long `.hdr` / `.exr` file. The UsdPreviewSurface model is lit by it "
                       "(image-based lighting); Blinn-Phong only where a material reflects (illum 3-9) or with "

@@ -56,13 +56,27 @@ def test_studio_is_deterministic_finite_and_lit_from_above():
     assert a.pixels.max() > 2.0  # softboxes
 
 
+def test_studio_pixels_are_cached_and_checked(tmp_path, monkeypatch):
+    monkeypatch.setenv(E.CACHE_ENV, str(tmp_path))
+    monkeypatch.setattr(E, "_STUDIO", None)
+    made = E.studio()
+    cached = tmp_path / f"studio-v{E.STUDIO_VERSION}.npy"
+    assert cached.is_file()
+    monkeypatch.setattr(E, "_STUDIO", None)
+    assert np.array_equal(E.studio().pixels, made.pixels)  # read back
+    np.save(cached, np.full((4, 8, 3), np.nan, np.float32))  # a damaged or foreign file: made again
+    monkeypatch.setattr(E, "_STUDIO", None)
+    assert np.array_equal(E.studio().pixels, made.pixels)
+
+
 def test_lat_long_directions_round_trip():
     d = E.directions(64, 32).reshape(-1, 3)
     uv = E.uv_of(d)
     assert np.allclose(uv, np.stack(np.meshgrid((np.arange(64) + 0.5) / 64, (np.arange(32) + 0.5) / 32), -1)
                        .reshape(-1, 2))
-    assert np.allclose(E.uv_of(np.array([[0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])),
-                       [[0.5, 0.5], [0.75, 0.5], [0.5, 0.0]])
+    # OpenEXR's lat-long orientation: the centre looks along +Z, a quarter across along +X
+    assert np.allclose(E.uv_of(np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]])),
+                       [[0.5, 0.5], [0.25, 0.5], [0.5, 0.0], [0.5, 1.0]])
     assert np.isclose(E.texel_solid_angles(64, 32).sum() * 64, 4 * math.pi)
 
 
@@ -97,7 +111,7 @@ def test_read_environment_files(tmp_path):
 
 
 def test_prefiltered_maps_are_cached_on_disk(tmp_path, monkeypatch):
-    monkeypatch.setenv(P.CACHE_ENV, str(tmp_path))
+    monkeypatch.setenv(E.CACHE_ENV, str(tmp_path))
     env = E.Environment(E.studio_environment(64).pixels * 1.5, "cached")
     knobs = P.EnvKnobs(size=32, levels=3, samples=8, irradiance=16)
     first = P.prefiltered(env, knobs)
@@ -110,7 +124,7 @@ def test_prefiltered_maps_are_cached_on_disk(tmp_path, monkeypatch):
     P._MEMORY.clear()
     next(tmp_path.iterdir()).write_bytes(b"not an npz")
     monkeypatch.undo()
-    monkeypatch.setenv(P.CACHE_ENV, str(tmp_path))
+    monkeypatch.setenv(E.CACHE_ENV, str(tmp_path))
     assert np.array_equal(P.prefiltered(env, knobs).irradiance, first.irradiance)
 
 
@@ -216,7 +230,7 @@ def test_grazing_angles_and_a_single_bright_texel_stay_finite():
 
 def test_environment_rotation_turns_the_lighting():
     px = np.zeros((32, 64, 3), np.float32)
-    px[:, 40:56] = 4.0  # a bright band on the +X side (u about 0.7)
+    px[:, 8:24] = 4.0  # a bright band on the +X side (u about 0.25)
     env = E.Environment(px, "band")
     left_right = []
     for rotate in (0.0, 180.0):
@@ -418,3 +432,98 @@ def test_ambient_env_uses_the_irradiance(capsys, tmp_path):
         img = read_image(str(out)).pixels
         cov = img[..., 3] > 0.999
         assert np.abs(img[cov, :3] - (0.0, 0.0, 1.0)).max() < 0.01
+
+
+# -- a USD file's own lights --------------------------------------------------------------------------------
+DOME_USDA = """#usda 1.0
+(
+    defaultPrim = "World"
+    upAxis = "Y"
+)
+def Xform "World"
+{
+    def DomeLight "Sky"
+    {
+        asset inputs:texture:file = @blue.exr@
+        float inputs:intensity = 1
+    }
+    def Material "White"
+    {
+        token outputs:surface.connect = </World/White/Surface.outputs:surface>
+        def Shader "Surface"
+        {
+            uniform token info:id = "UsdPreviewSurface"
+            color3f inputs:diffuseColor = (1, 1, 1)
+            color3f inputs:specularColor = (0, 0, 0)
+            int inputs:useSpecularWorkflow = 1
+            token outputs:surface
+        }
+    }
+    %s
+}
+"""
+
+
+def blue_sky(folder):
+    px = np.zeros((32, 64, 4), np.float32)
+    px[..., 2] = px[..., 3] = 1.0
+    write_image(str(folder / "blue.exr"), px)
+
+
+@pytest.mark.parametrize("reference", [False, True])
+def test_a_dome_light_lights_a_usd_file(capsys, tmp_path, reference):
+    gpu()
+    blue_sky(tmp_path)
+    usda = tmp_path / "dome.usda"
+    usda.write_text(DOME_USDA % "")
+    out = tmp_path / "dome.exr"
+    code, err = render(capsys, str(usda), "--size", "32", "-o", str(out), *(("--reference",) if reference else ()))
+    assert code == 0, err
+    px = read_image(str(out)).pixels
+    cov = px[..., 3] > 0.999
+    assert np.abs(px[cov, :3] - (0.0, 0.0, 1.0)).max() < 0.01  # no rig, no ambient: the dome alone
+
+
+def test_usd_lights_replace_the_rig(capsys, tmp_path):
+    gpu()
+    blue_sky(tmp_path)
+    usda = tmp_path / "lit.usda"
+    usda.write_text(DOME_USDA % '''def DistantLight "Sun" (
+        prepend apiSchemas = ["ShadowAPI"]
+    )
+    {
+        float inputs:intensity = 2
+        color3f inputs:color = (1, 0, 0)
+        double3 xformOp:rotateXYZ = (0, 90, 0)
+        uniform token[] xformOpOrder = ["xformOp:rotateXYZ"]
+    }
+    def CylinderLight "Tube"
+    {
+    }''')
+    from mtlstudio.usd.lights import stage_lights
+
+    lights = stage_lights(str(usda))
+    (sun,) = lights.lights
+    assert sun.type == "directional" and np.allclose(sun.vector, (1.0, 0.0, 0.0), atol=1e-9)
+    assert sun.color == (2.0, 0.0, 0.0) and lights.dome is not None
+    assert any("CylinderLight" in n for n in lights.notes)
+    out = tmp_path / "lit.exr"
+    code, err = render(capsys, str(usda), "--size", "32", "-o", str(out))
+    assert code == 0 and "CylinderLight /World/Tube: not a light the preview has" in err
+    px = read_image(str(out)).pixels
+    right, left = px[16, 28], px[16, 3]
+    assert right[0] > 1.0 and left[0] < 0.05  # red from +X: the sun; blue all round: the dome
+    assert left[2] > 0.5
+    # --env none and --light flags still win over the file's own
+    code, _ = render(capsys, str(usda), "--size", "32", "--env", "none", "--light", "none", "-o", str(out))
+    px = read_image(str(out)).pixels
+    assert code == 0 and px[..., :3].max() < 1e-6
+
+
+def test_a_dome_texture_outside_the_folder_is_not_read(capsys, tmp_path):
+    (tmp_path / "inner").mkdir()
+    blue_sky(tmp_path)
+    usda = tmp_path / "inner" / "dome.usda"
+    usda.write_text((DOME_USDA % "").replace("@blue.exr@", "@../blue.exr@"))
+    code, err = render(capsys, str(usda), "--size", "16", "--reference", "-o", str(tmp_path / "o.exr"))
+    assert code == 0 and "leaves the file's folder" in err

@@ -29,6 +29,7 @@ class Source:
     usd: bool = False
     errors: list = field(default_factory=list)  # Diagnostics of the MTL (their statements skipped)
     notes: list = field(default_factory=list)  # warnings found while reading (USD textures left out)
+    stage: object = None  # a USD file's own lights (usd.lights.StageLights)
 
     @property
     def name(self) -> str:
@@ -68,8 +69,8 @@ def read_source(path: str, opts: RenderOptions, scratch: str) -> Source:
     if usd and model != USD_MODEL:
         raise MtlstudioError(f"{where}: a USD material renders with --model usdpreviewsurface, not {model}")
     if usd:
-        surface, notes = _usd_material(path, opts, scratch)
-        return Source(path, surface, model, True, notes=notes)
+        surface, notes, stage = _usd_material(path, opts, scratch)
+        return Source(path, surface, model, True, notes=notes + stage.notes, stage=stage)
     from mtlstudio.mtl.check import check_file
 
     try:
@@ -95,7 +96,8 @@ def draw(source: Source, opts: RenderOptions) -> tuple:
         raise OptionError("mesh", "--mesh", f"{opts.mesh}: {said}") from None
     except Exception as e:  # trimesh raises many kinds on a broken OBJ
         raise OptionError("mesh", "--mesh", f"{opts.mesh}: cannot read the mesh ({type(e).__name__}: {e})") from None
-    scene = scene_of(opts, Camera(opts.camera, (0.0, 0.0, 0.0), opts.fov), usd_model=source.model == USD_MODEL)
+    scene = scene_of(opts, Camera(opts.camera, (0.0, 0.0, 0.0), opts.fov), usd_model=source.model == USD_MODEL,
+                     stage=source.stage)
     settings = Settings(size=opts.size, shading=opts.shading, model=source.model, msaa=opts.msaa,
                         energy_normalized=opts.energy_normalized, scale=opts.scale, filtering=opts.filter,
                         background=background_of(opts))
@@ -118,22 +120,28 @@ def draw(source: Source, opts: RenderOptions) -> tuple:
 _ENVIRONMENTS: dict = {}  # (env, rotate, intensity) -> Environment: a batch reads a file once
 
 
-def scene_of(opts, camera, *, usd_model: bool = False):
+def scene_of(opts, camera, *, usd_model: bool = False, stage=None):
     """The ``Scene`` render and thumbs options ask for: the lights (the studio rig unless given;
     ``none``: no direct light), the ambient light (``env``: the environment's irradiance, which the
     UsdPreviewSurface model has anyway, so there it is 0) and the environment (``OptionError``
-    when its file cannot be read)."""
+    when its file cannot be read).  A USD file's own lights (``stage``, ``usd.lights``) replace the
+    rig, and its DomeLight the studio, where it has any and the options do not name others."""
     from mtlstudio.preview.environment import environment_of
-    from mtlstudio.preview.scene import DEFAULT_LIGHTS, Scene
+    from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, Scene
 
-    key = (opts.env, opts.env_rotate, opts.env_intensity)
+    spec = opts.env or "studio"
+    own = stage is not None and stage.any
+    key = (spec, opts.env_rotate, opts.env_intensity)
     env = _ENVIRONMENTS.get(key)
-    if env is None and opts.env != "none":
+    if own and opts.env is None:
+        env = stage.dome.placed(stage.dome.rotate + opts.env_rotate, stage.dome.intensity * opts.env_intensity) \
+            if stage.dome is not None else None
+    elif env is None and spec != "none":
         try:
-            env = environment_of(opts.env, opts.env_rotate, opts.env_intensity)
+            env = environment_of(spec, opts.env_rotate, opts.env_intensity)
         except (OSError, ValueError) as e:
             said = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
-            raise OptionError("env", "--env", f": {display_text(opts.env)}: {said.replace(opts.env + ': ', '')}") \
+            raise OptionError("env", "--env", f": {display_text(spec)}: {said.replace(spec + ': ', '')}") \
                 from None
         if len(_ENVIRONMENTS) > 4:
             _ENVIRONMENTS.clear()
@@ -143,8 +151,9 @@ def scene_of(opts, camera, *, usd_model: bool = False):
         raise OptionError("ambient", "--ambient", "env needs an environment (the environment is none)")
     if background_of(opts) == "env" and env is None:
         raise OptionError("background", "--background", "env needs an environment (the environment is none)")
-    lights = DEFAULT_LIGHTS if opts.lights is None else opts.lights
-    ambient = (0.0, 0.0, 0.0) if ambient_env else opts.ambient
+    lights = opts.lights if opts.lights is not None else tuple(stage.lights) if own else DEFAULT_LIGHTS
+    # (a USD file's own lights are all its light: the default ambient light is not added to them)
+    ambient = (0.0, 0.0, 0.0) if ambient_env or (own and opts.ambient == DEFAULT_AMBIENT) else opts.ambient
     return Scene(lights, ambient, camera, env, ambient_env and not usd_model)
 
 
@@ -169,10 +178,11 @@ def render_file(path: str, opts: RenderOptions) -> Rendered:
 
 
 def _usd_material(path: str, opts: RenderOptions, scratch: str):
-    """``(SurfaceInputs, notes)`` of a USD file's UsdPreviewSurface material."""
+    """``(SurfaceInputs, notes, StageLights)`` of a USD file's UsdPreviewSurface material."""
     from mtlstudio.mtl.resolver import read_input
     from mtlstudio.preview.surface import SurfaceInputs
     from mtlstudio.usd.importer import CompositionError, check_composition, unpacked
+    from mtlstudio.usd.lights import stage_lights
     from mtlstudio.usd.look import usd_surfaces
 
     where = display_text(path)
@@ -180,6 +190,7 @@ def _usd_material(path: str, opts: RenderOptions, scratch: str):
     try:
         check_composition(path, allow_outside=opts.allow_outside)
         found = usd_surfaces(path)
+        stage = stage_lights(path, allow_outside=opts.allow_outside, scratch=scratch)
     except CompositionError as e:
         raise MtlstudioError(str(e)) from None
     except Exception as e:  # USD raises Tf errors of many kinds
@@ -202,4 +213,4 @@ def _usd_material(path: str, opts: RenderOptions, scratch: str):
         else:
             notes.append(f"{key} texture '{display_text(t.path)}' leaves the file's folder; it is not read "
                          "(use --allow-outside to read it)")
-    return SurfaceInputs(surf.name, surf.values, kept), notes
+    return SurfaceInputs(surf.name, surf.values, kept), notes, stage

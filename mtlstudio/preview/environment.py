@@ -1,12 +1,14 @@
 """Environment light as plain data: an equirectangular (lat-long) HDR image of the radiance that
 reaches the object from every direction, with its rotation about +Y and its intensity.
 
-Directions are world space, +Y up.  A lat-long image has ``u`` (columns) going once round the
-horizon and ``v`` (rows, row 0 at the top) from the zenith (+Y) to the nadir (-Y); the image's
-centre column looks along -Z (what the default camera, at +Z, sees behind the object) and the
-column three quarters across along +X::
+Directions are world space, +Y up, as the OpenEXR specification's latitude-longitude maps (and
+so UsdLux's DomeLight, Blender and usdview) have them: ``u`` (columns) goes once round the horizon
+with longitude pi at the left edge, 0 at the centre (+Z) and pi/2 a quarter across (+X); ``v``
+(rows, row 0 at the top) from the zenith (+Y) to the nadir (-Y)::
 
-    d(u, v) = (sin(theta) sin(phi), cos(theta), -sin(theta) cos(phi)),  phi = 2 pi (u - 1/2), theta = pi v
+    d(u, v) = (sin(theta) sin(lon), cos(theta), sin(theta) cos(lon)),  lon = pi (1 - 2u), theta = pi v
+
+The default camera (at +Z) sees the image's left and right edges behind the object.
 
 ``studio_environment()`` is made in code (a soft gradient dome, a floor bounce and three softboxes
 placed like the studio rig's key, fill and rim lights: deterministic, no file); ``read_environment``
@@ -74,11 +76,11 @@ def directions(width: int, height: int) -> np.ndarray:
     """The world direction of every texel centre of a (height, width) lat-long image: (h, w, 3)."""
     u = (np.arange(width) + 0.5) / width
     v = (np.arange(height) + 0.5) / height
-    phi = 2.0 * math.pi * (u - 0.5)
+    lon = math.pi * (1.0 - 2.0 * u)
     theta = math.pi * v
     st, ct = np.sin(theta)[:, None], np.cos(theta)[:, None]
-    return np.stack([st * np.sin(phi)[None, :], np.broadcast_to(ct, (height, width)),
-                     -st * np.cos(phi)[None, :]], axis=-1)
+    return np.stack([st * np.sin(lon)[None, :], np.broadcast_to(ct, (height, width)),
+                     st * np.cos(lon)[None, :]], axis=-1)
 
 
 def texel_solid_angles(width: int, height: int) -> np.ndarray:
@@ -92,7 +94,7 @@ def uv_of(d) -> np.ndarray:
     d = np.asarray(d, np.float64)
     x, y, z = d[..., 0], d[..., 1], d[..., 2]
     flat = np.abs(x) + np.abs(z) < 1e-12
-    u = 0.5 + np.where(flat, 0.0, np.arctan2(x, -z)) / (2.0 * math.pi)
+    u = 0.5 - np.where(flat, 0.0, np.arctan2(x, z)) / (2.0 * math.pi)
     v = np.arccos(np.clip(y, -1.0, 1.0)) / math.pi
     return np.stack([u, v], axis=-1)
 
@@ -232,11 +234,52 @@ def environment_of(spec, rotate: float = 0.0, intensity: float = 1.0) -> Environ
 
 
 _STUDIO = None
+#: change when the studio's design changes (its cached pixels are then made again)
+STUDIO_VERSION = 2
+CACHE_ENV = "MTLSTUDIO_CACHE_DIR"
+
+
+def cache_dir() -> str:
+    """Where environments and their prefiltered maps are cached: ``$MTLSTUDIO_CACHE_DIR``, else
+    ``$XDG_CACHE_HOME/mtlstudio``, else ``~/.cache/mtlstudio``."""
+    d = os.environ.get(CACHE_ENV)
+    if d:
+        return d
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return os.path.join(base, "mtlstudio")
+
+
+def write_cache(path: str, write) -> None:
+    """``write(file)`` into a temporary name renamed to ``path``; a cache that cannot be written is
+    no error (a read-only home, a full disk)."""
+    tmp = f"{path}.{os.getpid()}.tmp"
+    try:
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        with open(tmp, "wb") as f:
+            write(f)
+        os.replace(tmp, path)
+    except OSError:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
 
 
 def studio() -> Environment:
-    """The studio environment, made once per process."""
+    """The studio environment, made once (about a second) and cached on disk; then read (milliseconds)."""
     global _STUDIO
     if _STUDIO is None:
-        _STUDIO = studio_environment()
+        path = os.path.join(cache_dir(), f"studio-v{STUDIO_VERSION}.npy")
+        px = None
+        try:
+            if os.path.isfile(path) and os.path.getsize(path) < 8 * 2 ** 20:
+                px = np.load(path, allow_pickle=False)
+                if px.shape != (256, 512, 3) or px.dtype != np.float32 or not np.isfinite(px).all():
+                    px = None
+        except (OSError, ValueError):
+            px = None
+        if px is None:
+            px = studio_environment().pixels
+            write_cache(path, lambda f: np.save(f, px))
+        _STUDIO = Environment(np.ascontiguousarray(px), STUDIO)
     return _STUDIO

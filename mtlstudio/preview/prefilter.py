@@ -28,11 +28,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from mtlstudio.preview.environment import Environment, bilinear, directions, texel_solid_angles, uv_of
+from mtlstudio.preview.environment import Environment, bilinear, cache_dir, directions, texel_solid_angles, uv_of
+from mtlstudio.preview.environment import write_cache
 from mtlstudio.preview.surface64 import ROUGHNESS_MIN, visibility
 
-CACHE_ENV = "MTLSTUDIO_CACHE_DIR"
-CACHE_VERSION = 2
+CACHE_VERSION = 3
 #: added to the filtered-importance-sampling level (Krivanek and Colbert suggest 1; measured against
 #: the Monte-Carlo truth over the studio environment, 0 is closer at every roughness)
 LOD_BIAS = 0.0
@@ -204,15 +204,6 @@ def prefiltered(env: Environment, knobs: EnvKnobs = DEFAULT_KNOBS) -> Prefiltere
     return hit
 
 
-def cache_dir() -> str:
-    """``$MTLSTUDIO_CACHE_DIR``, else ``$XDG_CACHE_HOME/mtlstudio``, else ``~/.cache/mtlstudio``."""
-    d = os.environ.get(CACHE_ENV)
-    if d:
-        return d
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return os.path.join(base, "mtlstudio")
-
-
 def _cache_path(digest: str, k: EnvKnobs) -> str:
     name = f"env-v{CACHE_VERSION}-{digest}-{k.size}-{k.levels}-{k.samples}-{k.irradiance}.npz"
     return os.path.join(cache_dir(), name)
@@ -237,19 +228,8 @@ def _load(digest: str, k: EnvKnobs) -> Prefiltered | None:
 
 
 def _store(p: Prefiltered) -> None:
-    """Written to a temporary name and renamed; a cache that cannot be written is no error."""
-    path = _cache_path(p.digest, p.knobs)
-    tmp = f"{path}.{os.getpid()}.tmp"
-    try:
-        os.makedirs(os.path.dirname(path), exist_ok=True)
-        with open(tmp, "wb") as f:
-            np.savez(f, irradiance=p.irradiance, **{f"level{i}": lv for i, lv in enumerate(p.levels)})
-        os.replace(tmp, path)
-    except OSError:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
+    write_cache(_cache_path(p.digest, p.knobs),
+                lambda f: np.savez(f, irradiance=p.irradiance, **{f"level{i}": lv for i, lv in enumerate(p.levels)}))
 
 
 @lru_cache(maxsize=8)

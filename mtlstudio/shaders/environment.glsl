@@ -14,13 +14,14 @@
 //      prefiltered map is read there (without it a rough metal glows on the side turned away from
 //      a bright light).
 //
-// Directions: d(u, v) = (sin(pi v) sin(phi), cos(pi v), -sin(pi v) cos(phi)), phi = 2 pi (u - 1/2),
-// row 0 (v = 0) at +Y; the maps repeat in u and clamp in v.  Mip levels are chosen explicitly
+// Directions (OpenEXR's latitude-longitude maps, as UsdLux's DomeLight reads them):
+// d(u, v) = (sin(pi v) sin(lon), cos(pi v), sin(pi v) cos(lon)), lon = pi (1 - 2u), row 0 (v = 0) at +Y;
+// the maps repeat in u and clamp in v.  Mip levels are chosen explicitly
 // (textureLod), so the seam at u = 0 has no derivative jump.
 
 vec2 latlong_uv(vec3 d) {
     float flat_ = abs(d.x) + abs(d.z);
-    float u = 0.5 + (flat_ > 1e-12 ? atan(d.x, -d.z) : 0.0) / (2.0 * PI);
+    float u = 0.5 - (flat_ > 1e-12 ? atan(d.x, d.z) : 0.0) / (2.0 * PI);
     float v = acos(clamp(d.y, -1.0, 1.0)) / PI;
     return vec2(u, v);
 }
