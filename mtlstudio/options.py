@@ -32,6 +32,7 @@ USD_FORMATS = ("usda", "usdc", "usdz")
 TEXTURE_MODES = ("reference", "copy")
 CONVENTIONS = ("auto", "spec", "blender")
 ROUGHNESS_MODES = ("beckmann", "blender", "adobe")
+SPECULAR_MODES = ("fitted", "literal")  # (usd.mapping.SPECULAR_MODES: the formulas)
 UP_CHOICES = ("auto", "y", "z")  # (geometry.model.up_of: how auto decides)
 
 
@@ -233,6 +234,12 @@ class ConvertOptions(Options):
                                    doc="Ns to roughness (and back)")
     convention: str = _convention("how the maps are meant; see "
                                   "[Conventions](mtl-semantics.md#conventions-spec-and-blender)")
+    specular: str = option("fitted", "--specular", "how Ks becomes specularColor: fitted (default: the USD looks "
+                           "like the Blinn-Phong preview) or literal (specularColor = Ks)", choices=SPECULAR_MODES,
+                           doc="Ks to specularColor: `fitted`, min(1, 4.47 Ks roughness^5), chosen by measurement "
+                               "so that the exported USD looks like the Blinn-Phong preview (its error: "
+                               "[usd-mapping.md](usd-mapping.md#ks-and-specularcolor)); `literal`, specularColor "
+                               "= Ks. Under `--convention blender` Ks is Blender's Specular: 0.08 Ks")
     scheduler: str | None = _scheduler()
     allow_outside: bool = option(False, "--allow-outside", "use textures outside an MTL's folder", kind="bool",
                                  doc="use textures outside the input's folder")

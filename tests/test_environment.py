@@ -193,28 +193,13 @@ def quadrature(surf, env, mesh_pixels):
     return out
 
 
-def sphere_pixels(size):
-    """World normals and view directions at each covered pixel of the unit sphere seen from (0, 0, 3)."""
-    from mtlstudio.preview.transforms import look_at, perspective
-
-    inv = np.linalg.inv(perspective(45.0) @ look_at((0.0, 0.0, 3.0)))
-    c = (np.arange(size) + 0.5) / size * 2 - 1
-    x, y = np.meshgrid(c, c[::-1])
-    ends = [np.stack([x.ravel(), y.ravel(), np.full(x.size, z), np.ones(x.size)], 1) @ inv.T for z in (-1.0, 1.0)]
-    o, f = (e[:, :3] / e[:, 3:] for e in ends)
-    d = (f - o) / np.linalg.norm(f - o, axis=1, keepdims=True)
-    b = np.sum(o * d, axis=1)
-    disc = b * b - (np.sum(o * o, axis=1) - 1.0)
-    t = -b - np.sqrt(np.maximum(disc, 0.0))
-    P = o + d * t[:, None]
-    return P, -d, disc > 0
-
-
 def test_grazing_angles_and_a_single_bright_texel_stay_finite():
     px = np.zeros((32, 64, 3), np.float32)
     px[16, 40] = 5000.0  # one texel: the sun
     env = E.Environment(px, "sun")
-    P_, V, hit = sphere_pixels(USD.size)
+    from mtlstudio.preview.appearance import sphere_samples
+
+    _, N, V = sphere_samples(USD.size)
     for values in (dict(metallic=1.0, roughness=0.0), dict(metallic=1.0, roughness=1.0), dict(roughness=0.5),
                    dict(metallic=1.0, roughness=0.5)):
         g, r, cov = both(surface(**values), env)
@@ -224,7 +209,7 @@ def test_grazing_angles_and_a_single_bright_texel_stay_finite():
             # the energy of the one texel arrives: the mean over the sphere near what the exact quadrature
             # says (a point of light is the split sum's worst case: measured 23 % at roughness 0.5 and 1, 44 %
             # for a rough dielectric, whose lobe the prefilter's N = V = R spreads most; docs/accuracy.md)
-            truth = quadrature(surface(**values), env, (P_[hit], V[hit])).mean()
+            truth = quadrature(surface(**values), env, (N, V)).mean()
             assert abs(g[cov, :3].mean() - truth) < 0.5 * truth, (values, g[cov, :3].mean(), truth)
 
 

@@ -204,14 +204,16 @@ def test_bad_values_are_clamped_with_warnings():
     assert any("ambient" in w for w in warnings)
 
 
-def test_missing_texture_gives_a_warning_and_a_visible_fallback(tmp_path):
-    doc = parse(b"newmtl m\nKd 1 1 1\nmap_Kd nowhere.png\nillum 0\n")
+def test_missing_texture_gives_a_warning_and_the_factor_alone(tmp_path):
+    """Kd x map_Kd with the map missing is Kd (as the MTL means it, and as the exported USD's
+    fallback shows it), with a warning naming the file."""
+    doc = parse(b"newmtl m\nKd 0.25 0.5 1\nmap_Kd nowhere.png\nillum 0\n")
     for reference in (False, True):
         img, warnings = render_material(doc.material("m"), str(tmp_path), plane(), Scene(()),
                                         Settings(size=32, filtering="nearest"), reference=reference)
         assert any("nowhere.png" in w for w in warnings)
         colours = {tuple(np.round(p[:3], 3)) for p in img.reshape(-1, 4) if p[3] == 1}
-        assert (1.0, 0.0, 1.0) in colours  # magenta checker
+        assert colours == {(0.25, 0.5, 1.0)}
 
 
 # -- the contract, against an independent ray-cast of the exact sphere -------------

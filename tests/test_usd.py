@@ -78,7 +78,9 @@ def test_colours_and_scalars(tmp_path):
     stage, _ = convert(tmp_path, b"newmtl m\nKd 0.5\nKs 0.2 0.3 0.4\nKe 1 0.5 0\nNs 64\nNi 1.5\nd 0.25\nPc 0.3\n"
                                  b"Pcr 0.2\nKa 0.1 0.1 0.1\nTf 1 0.9 0.8\nsharpness 200\nillum 2\nfoo bar\n")
     assert tuple(value(stage, "m", "diffuseColor")) == pytest.approx((0.5, 0.5, 0.5))
-    assert tuple(value(stage, "m", "specularColor")) == pytest.approx((0.2, 0.3, 0.4))
+    r = (2 / 66) ** 0.25  # (Ns 64)
+    assert tuple(value(stage, "m", "specularColor")) == pytest.approx(tuple(4.47 * k * r ** 5 for k in (0.2, 0.3, 0.4)),
+                                                                      rel=1e-6)
     assert value(stage, "m", "useSpecularWorkflow") == 1
     assert tuple(value(stage, "m", "emissiveColor")) == pytest.approx((1, 0.5, 0))
     assert value(stage, "m", "roughness") == pytest.approx((2 / 66) ** 0.25, rel=1e-6)
@@ -88,6 +90,35 @@ def test_colours_and_scalars(tmp_path):
     kept = stage.GetPrimAtPath("/lib/Materials/m").GetCustomData()["mtlstudio"]
     assert tuple(kept["Ka"]) == pytest.approx((0.1, 0.1, 0.1)) and kept["sharpness"] == 200
     assert list(kept["unknown"]) == ["foo bar"] and kept["illum"] == 2
+
+
+@pytest.mark.parametrize("mtl, specular, expect", [
+    (b"Ks 0.5 0.5 0.5\nNs 96\n", "fitted", 4.47 * 0.5 * (2 / 98) ** 1.25),  # Blender's usual material
+    (b"Ks 0.5 0.5 0.5\nNs 96\n", "literal", 0.5),
+    (b"Ks 1 1 1\nNs 1\n", "fitted", 1.0),  # (a very wide lobe: clamped to 1)
+    (b"Ks 0.5 0.5 0.5\n", "fitted", 4.47 * 0.5 * 0.5 ** 5),  # no Ns: USD's roughness 0.5
+])
+def test_ks_to_specular_color(tmp_path, mtl, specular, expect):
+    stage, _ = convert(tmp_path, b"newmtl m\n" + mtl, specular=specular)
+    assert tuple(value(stage, "m", "specularColor")) == pytest.approx((expect,) * 3, rel=1e-6)
+
+
+def test_blender_specular_is_f0_over_0_08(tmp_path):
+    text = b"# Blender 4.2.0 MTL File: 'x.blend'\nnewmtl m\nKs 0.5 0.5 0.5\nNs 250\nillum 2\n"
+    stage, _ = convert(tmp_path, text)
+    assert tuple(value(stage, "m", "specularColor")) == pytest.approx((0.04,) * 3, rel=1e-6)
+    (tmp_path / "b").mkdir()
+    stage, _ = convert(tmp_path / "b", text, specular="literal")  # (a layer of its own: USD caches layers)
+    assert tuple(value(stage, "m", "specularColor")) == pytest.approx((0.5,) * 3, rel=1e-6)
+
+
+def test_a_ks_map_is_scaled_by_the_fitted_specular(tmp_path):
+    stage, _ = convert(tmp_path, b"newmtl m\nKs 0.4 0.2 0.1\nNs 30\nmap_Ks checker_diffuse.png\n",
+                       textures=["checker_diffuse.png"])
+    tex = UsdShade.Shader(stage.GetPrimAtPath("/lib/Materials/m/specularTexture"))
+    r = (2 / 32) ** 0.25
+    assert tuple(tex.GetInput("scale").Get())[:3] == pytest.approx(tuple(4.47 * k * r ** 5 for k in (0.4, 0.2, 0.1)),
+                                                                   rel=1e-6)
 
 
 def test_tr_one_is_opaque(tmp_path):

@@ -230,3 +230,27 @@ def test_tr_beside_d_comes_back_under_the_blender_convention_too(tmp_path):
     assert convert_one(Task.of(str(src), str(usd))).ok and convert_one(Task.of(str(usd), str(back))).ok
     mat = parse(back.read_bytes()).materials[0]
     assert (mat.get("d").factor, mat.get("Tr"), mat.get("Ns")) == (0.5, 0.5, 250.0)
+
+
+def test_a_specular_color_changed_in_usd_comes_back_through_the_formula(tmp_path):
+    """Ks comes back as written while USD still has the export's specularColor; after an edit in
+    USD, as the fitted formula's inverse of the new value at the roughness the layer has."""
+    from pxr import Gf, Usd, UsdShade
+
+    from mtlstudio.cli import main
+    from mtlstudio.usd.mapping import ks_from_specular
+
+    src = tmp_path / "s.mtl"
+    src.write_bytes(b"newmtl m\nKd 0.5 0.5 0.5\nKs 0.3 0.2 0.1\nNs 40\n")
+    usda = tmp_path / "usd" / "s.usda"
+    assert main(["convert", str(src), "-o", str(usda.parent)]) == 0
+    assert main(["convert", str(usda), "-o", str(tmp_path / "back")]) == 0
+    assert b"Ks 0.3 0.2 0.1\n" in (tmp_path / "back" / "s.mtl").read_bytes()
+    stage = Usd.Stage.Open(str(usda))
+    sh = UsdShade.Shader(stage.GetPrimAtPath("/s/Materials/m/PreviewSurface"))
+    sh.GetInput("specularColor").Set(Gf.Vec3f(0.02, 0.02, 0.02))
+    stage.GetRootLayer().Save()
+    rough = sh.GetInput("roughness").Get()
+    assert main(["convert", str(usda), "-o", str(tmp_path / "back2")]) == 0
+    ks = parse((tmp_path / "back2" / "s.mtl").read_bytes()).materials[0]["Ks"]
+    assert tuple(ks.rgb) == pytest.approx(ks_from_specular((0.02,) * 3, rough), rel=1e-5)

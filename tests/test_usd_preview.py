@@ -174,3 +174,35 @@ def test_the_api_renders_the_usd_preview():
     usd = mtlstudio.render(STUDIO, "pbr_copper", size=32, model="usdpreviewsurface")
     bp = mtlstudio.render(STUDIO, "pbr_copper", size=32)
     assert usd.shape == (32, 32, 4) and np.all(np.isfinite(usd)) and np.abs(usd - bp).max() > 0.01
+
+
+def test_a_texture_gone_missing_shows_its_factor_as_usd_viewers_do(tmp_path, capsys):
+    """The export writes each UsdUVTexture's inputs:fallback (white: the output is then its scale,
+    the factor), so a viewer that cannot find the file shows Kd; the preview reads it the same way.
+    A texture without a fallback reads USD's own (0, 0, 0, 1): black."""
+    import numpy as np
+
+    from gl_helpers import gpu
+    from mtlstudio.cli import main
+    from mtlstudio.images import read_image, write_image
+
+    gpu()
+    tex = np.ones((4, 4, 4), np.float32)
+    write_image(str(tmp_path / "wood.png"), tex)
+    (tmp_path / "m.mtl").write_text("newmtl m\nKd 0.2 0.4 0.6\nmap_Kd wood.png\nillum 1\n")
+    assert main(["convert", str(tmp_path / "m.mtl"), "-o", str(tmp_path)]) == 0
+    usda = tmp_path / "m.usda"
+    text = usda.read_text()
+    assert "float4 inputs:fallback = (1, 1, 1, 1)" in text
+    (tmp_path / "wood.png").unlink()
+    for name, layer in (("with", text), ("without", text.replace("float4 inputs:fallback = (1, 1, 1, 1)", ""))):
+        usda.write_text(layer)
+        out = tmp_path / f"{name}.exr"
+        code = main(["render", str(usda), "--size", "16", "--env", "none", "--light", "none", "--ambient", "1,1,1",
+                     "-o", str(out)])
+        capsys.readouterr()
+        assert code == 0
+        px = read_image(str(out)).pixels
+        centre = px[8, 8, :3]
+        expect = (0.2, 0.4, 0.6) if name == "with" else (0.0, 0.0, 0.0)
+        assert np.allclose(centre, expect, atol=1e-3), (name, centre)

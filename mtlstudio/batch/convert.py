@@ -105,7 +105,7 @@ def _writer(task: Task):
         return (lambda target: convert_obj(path, target, roughness=o.roughness, allow_outside=o.allow_outside,
                                            usdz=usdz, textures=o.textures, force=o.force,
                                            convention=o.convention, check=check,
-                                           single_sided=o.single_sided)), [], None
+                                           single_sided=o.single_sided, specular=o.specular)), [], None
     try:
         doc, diags = check_file(path, allow_outside=o.allow_outside)
     except OSError as e:
@@ -119,7 +119,7 @@ def _writer(task: Task):
     resolver = FileResolver(os.path.dirname(os.path.abspath(path)), allow_outside=o.allow_outside)
     return (lambda target: convert_document(doc, path, target, resolver=resolver, roughness=o.roughness,
                                             usdz=usdz, textures=o.textures, force=o.force,
-                                            convention=o.convention, check=check)), errors, None
+                                            convention=o.convention, check=check, specular=o.specular)), errors, None
 
 
 def convert_one(task: Task) -> Result:

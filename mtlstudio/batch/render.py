@@ -212,5 +212,6 @@ def _usd_material(path: str, opts: RenderOptions, scratch: str):
             kept[key] = t
         else:
             notes.append(f"{key} texture '{display_text(t.path)}' leaves the file's folder; it is not read "
-                         "(use --allow-outside to read it)")
+                         "(use --allow-outside to read it): its fallback is shown")
+            kept[key] = replace(t, path="")  # (as a viewer that cannot read it: the texture's fallback)
     return SurfaceInputs(surf.name, surf.values, kept), notes, stage

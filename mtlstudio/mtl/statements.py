@@ -80,7 +80,8 @@ class Usd:
     ``rule``: ``colour`` / ``float`` (the input's value, as is), ``texture`` (a ``UsdUVTexture``
     named ``prim`` on ``input``, reading ``channel`` in ``colorspace``, scaled by the statement
     ``factor``), ``kept`` (in the Material's ``customData``, back as written), or one of the
-    rules with a formula (``ns``: Ns to roughness; ``opacity``; ``normal``; ``displacement``).
+    rules with a formula (``specular``: Ks to specularColor, with ``specular-map``; ``ns``: Ns to
+    roughness; ``opacity``; ``normal``; ``displacement``).
     ``workflow``: only in that workflow (``specular`` or ``metallic``); otherwise kept.  ``how``:
     the docs' words (``docs/usd-mapping.md``)."""
 
@@ -245,8 +246,11 @@ STATEMENTS: tuple[Statement, ...] = (
               usd=Usd("colour", "diffuseColor", how="linear colour")),
     Statement("Ks", COLOR, "Specular", default=_c(0.0), valid=(0.0, INF), group="colour",
               doc="Specular reflectivity (Phong / Blinn-Phong highlight colour).", widget=COLOUR_UI,
-              preview=_value("Ks"), usd=Usd("colour", "specularColor", workflow="specular",
-                                            how="with useSpecularWorkflow = 1 (unless Pm or Pr is given)")),
+              preview=_value("Ks"), usd=Usd("specular", "specularColor", workflow="specular",
+                                            how="min(1, 4.47 Ks roughness^5), fitted so that the USD looks like the "
+                                                "Blinn-Phong preview (--specular fitted); Ks as is (literal); 0.08 Ks "
+                                                "(--convention blender: Blender's Specular); with useSpecularWorkflow "
+                                                "= 1 (unless Pm or Pr is given)")),
     Statement("Ke", COLOR, "Emissive", default=_c(0.0), valid=(0.0, INF), group="colour",
               doc="Emissive colour, added unlit.", widget=COLOUR_UI, preview=_value("Ke"),
               usd=Usd("colour", "emissiveColor", how="linear colour")),
@@ -284,8 +288,8 @@ STATEMENTS: tuple[Statement, ...] = (
                        "a warning when Kd is missing or 0 0 0)", factor="Kd")),
     Statement("map_Ks", MAP, "Specular map", colorspace="srgb", options=_COMMON, group="map",
               doc="Specular colour map; multiplies Ks.", widget=MAP_UI, preview=_map("Ks", 2, "HAS_SPECULAR"),
-              usd=_tex("specularColor", "specularTexture", "rgb", "sRGB", "UsdUVTexture .rgb, sRGB, scale = Ks",
-                       factor="Ks", workflow="specular")),
+              usd=Usd("specular-map", "specularColor", "rgb", "sRGB", "Ks", "specularTexture", "specular",
+                      "UsdUVTexture .rgb, sRGB, scale = the specularColor Ks gives")),
     Statement("map_Ke", MAP, "Emissive map", colorspace="srgb", options=_COMMON, group="map", doc="Multiplies Ke.",
               widget=MAP_UI, preview=_map("Ke", 3, "HAS_EMISSIVE"),
               usd=_tex("emissiveColor", "emissiveTexture", "rgb", "sRGB", "UsdUVTexture .rgb, sRGB, scale = Ke (or 1)",

@@ -17,7 +17,7 @@ from mtlstudio.preview.caches import ObjectCache
 from mtlstudio.preview.programs import ProgramCache
 from mtlstudio.preview.scene import BACKGROUND_LOD, DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
 from mtlstudio.preview.surface import SurfaceInputs, neutral_input, surface_features
-from mtlstudio.preview.textures import TextureImage, TextureLoader, fallback, neutral_texel
+from mtlstudio.preview.textures import TextureImage, TextureLoader, fallback, missing, neutral_texel
 from mtlstudio.previewsurface import DEFAULTS as SURFACE_DEFAULTS
 from mtlstudio.previewsurface import TEXTURED as SURFACE_TEXTURED
 from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, safe_unit, scale_matrix
@@ -282,11 +282,11 @@ class GLRenderer:
             if tin.path:
                 image, warning = textures.load(tin) if textures is not None else (None, f"{key}: no texture loader")
             else:
-                image, warning = fallback("", False), None  # (white: the neutral texel of all_features)
+                image, warning = missing(tin), None  # (its fallback texel; white: the neutral one of all_features)
             if warning:
                 self._warn(warning)
             if image is None:
-                image = fallback(key, tin.srgb)
+                image = missing(tin)
             self.texture(image, tin.srgb and not image.is_float, tin.clamp, settings.filtering).use(unit)
             if f"u_tex_{key}" in members:
                 members[f"u_tex_{key}"].value = unit

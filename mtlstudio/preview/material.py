@@ -48,6 +48,9 @@ class MapSlot:
     # how the texels are read before use: None as they are; "roughness": a roughness texture
     # (Blender's map_Ns) turned into the Ns multiplier (1 - t)^2 of Blender's Ns = 1000 (1 - r)^2
     remap: str | None = None
+    # the factor statement was 0 0 0 (the map is used at full strength): when the file is missing
+    # the factor as written (black) shows, as in the exported USD, not the map's neutral texel
+    factor_black: bool = False
 
     def channel_weights(self, n_channels: int) -> tuple[float, float, float, float]:
         if self.channel is not None:
@@ -154,6 +157,7 @@ def preview_material(mat, convention: str = "auto") -> PreviewMaterial:
             c, replaced = map_factor(c if v is not None else None)
             if replaced:
                 notes.append(f"{key} is 0 0 0 next to {mkey}: the map is used at full strength")
+                maps[mkey] = replace(maps[mkey], factor_black=True)
         colours[key] = c
     ns = get("Ns")
     ns = st.BY_KEYWORD["Ns"].default if ns is None else ns

@@ -23,7 +23,7 @@ from mtlstudio.preview import lighting64 as lg
 from mtlstudio.preview import surface64 as s64
 from mtlstudio.preview.surface import SurfaceInputs, surface_features
 from mtlstudio.previewsurface import COLOUR_INPUTS
-from mtlstudio.preview.textures import TextureImage, fallback
+from mtlstudio.preview.textures import TextureImage, missing
 from mtlstudio.preview.scene import BACKGROUND_LOD
 from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, scale_matrix
 
@@ -155,11 +155,12 @@ class ReferenceRenderer:
         ck = (slot.path, slot.srgb, slot.clamp)
         s = self._samplers.get(ck)
         if s is None:
-            image, warning = (textures.load(slot) if textures is not None else (None, "no texture loader"))
+            image, warning = (textures.load(slot) if textures is not None and slot.path else
+                              (None, None) if not slot.path else (None, "no texture loader"))
             if warning and warning not in self.warnings:
                 self.warnings.append(warning)
             if image is None:
-                image = fallback(key, slot.srgb)
+                image = missing(slot)
             s = self._samplers[ck] = (_Sampler(image, slot.srgb and not image.is_float, slot.clamp), image.channels)
         return s
 

@@ -31,6 +31,7 @@ class TextureInput:
     st_offset: tuple = (0.0, 0.0)
     clamp: bool = False
     remap: None = None  # (what TextureLoader asks of a slot)
+    fallback: tuple | None = None  # the texel when the file cannot be read (UsdUVTexture inputs:fallback)
 
     def channel_weights(self, n_channels: int = 4) -> tuple:
         return _CHANNEL_WEIGHTS[self.channel]

@@ -1,8 +1,9 @@
 """Texture images for the preview, read through ``images.read_image`` and a ``FileResolver``.
 
-A missing or unreadable texture gives a warning and a fallback: a
-magenta / black checker for colour maps (visible on purpose), a neutral
-value for scalar maps (flat normal, zero height, opaque, x1).
+A missing or unreadable texture gives a warning and a fallback: the map's neutral texel (white
+for colour maps, so that Kd x map_Kd with the map missing is Kd, as the MTL means it and as the
+exported USD's ``inputs:fallback`` shows it; a flat normal, no height, opaque, x1), or for a
+UsdUVTexture its own ``inputs:fallback`` (``missing``).
 """
 
 from __future__ import annotations
@@ -29,17 +30,24 @@ def neutral_texel(key: str) -> tuple:
 def fallback(key: str, srgb: bool) -> TextureImage:
     """The stand-in for a texture that cannot be read (one shared image per kind, so the GPU
     copy is made once per batch)."""
-    n = FALLBACK_SIZE
-    if srgb:
-        y, x = np.mgrid[0:n, 0:n]
-        on = ((x // 2 + y // 2) % 2 == 0)[..., None]
-        px = np.where(on, np.array([1.0, 0.0, 1.0, 1.0], np.float32), np.array([0.0, 0.0, 0.0, 1.0], np.float32))
-    else:
-        value = neutral_texel(key)
-        px = np.tile(np.array(value, np.float32), (n, n, 1))
-    px = px.astype(np.float32)
+    return constant(neutral_texel(key))
+
+
+@functools.lru_cache(maxsize=64)
+def constant(texel: tuple) -> TextureImage:
+    """A small float image of one texel value (shared: made once per value)."""
+    px = np.tile(np.array(texel, np.float32), (FALLBACK_SIZE, FALLBACK_SIZE, 1))
     px.setflags(write=False)  # shared by every use
     return TextureImage(px, True, 4, fallback=True)
+
+
+def missing(slot) -> TextureImage:
+    """What a texture that cannot be read is drawn as: a UsdUVTexture's ``fallback`` texel where it
+    has one (``surface.TextureInput``), else the map's neutral texel (``fallback``)."""
+    fb = getattr(slot, "fallback", None)
+    if getattr(slot, "factor_black", False):  # (the factor as written: 0 0 0, as the export shows it)
+        return constant((0.0, 0.0, 0.0, 1.0))
+    return constant(tuple(float(x) for x in fb)) if fb is not None else fallback(slot.key, slot.srgb)
 
 
 def remapped(image: TextureImage, how: str) -> TextureImage:
@@ -93,7 +101,7 @@ class TextureLoader:
             fut = self._pending.pop(slot.path, None)
             hit = self._cache[slot.path] = fut.result() if fut is not None else self._load(slot.path)
         if isinstance(hit, str):
-            return fallback(slot.key, slot.srgb), f"{slot.key} '{slot.path}': {hit}; using a fallback"
+            return missing(slot), f"{slot.key} '{slot.path}': {hit}; using a fallback"
         note = None
         if self.resolver is not None and self.resolver.resolve(slot.path).status == BESIDE:
             note = f"{slot.key} '{slot.path}': not where the path says; the file of that name beside the MTL is used"

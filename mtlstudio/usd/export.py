@@ -35,12 +35,12 @@ class Report:
 
 
 def begin(out_path: str, report: Report, resolver, roughness: str | None, usdz: bool = False,
-          textures: str = "reference", force: bool = True, convention: str = "auto"):
+          textures: str = "reference", force: bool = True, convention: str = "auto", specular: str = "fitted"):
     """A new draft with the root Xform and its Materials scope, and the author for materials."""
     draft = Draft()
     asset = identifier(stem(out_path), set()) or "Asset"
     author = Author(draft, out_path, resolver, report, roughness, usdz=usdz, textures=textures, force=force,
-                    convention=convention)
+                    convention=convention, specular=specular)
     draft.metadata.update(defaultPrim=asset, metersPerUnit=1.0, upAxis="Y")
     root = draft.prim(None, asset, "Xform")
     root.info["kind"] = "component"
@@ -84,7 +84,8 @@ def save(draft: Draft, out_path: str, report: Report | None = None) -> None:
 
 def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None = None, resolver=None,
                      usdz: bool = False, textures: str = "reference", force: bool = True,
-                     convention: str = "auto", check: bool = False, single_sided: bool = False) -> Report:
+                     convention: str = "auto", check: bool = False, single_sided: bool = False,
+                     specular: str = "fitted") -> Report:
     """Write the MTL document's materials to a USD file (usda or usdc by extension), atomically.
     ``usdz``: the file will be packaged; textures in other formats than PNG / JPEG / EXR become PNG.
     ``textures``: ``reference`` names the texture files where they lie (relative to the output);
@@ -92,13 +93,14 @@ def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None
     needs it) and names the copies, so the output folder can be moved on its own.  ``force``: a
     texture baked next to the output may replace an existing file of its name.  ``convention``:
     ``spec``, ``blender`` or ``auto`` (``mtl.semantics.convention``); ``roughness``: the Ns formula
-    (None: beckmann, blender's for a Blender file).  ``check``: validate what was written
+    (None: beckmann, blender's for a Blender file); ``specular``: the Ks formula (``fitted`` or
+    ``literal``, ``mapping.SPECULAR_MODES``).  ``check``: validate what was written
     (``report.problems``)."""
     from mtlstudio.mtl.resolver import FileResolver
 
     report = Report()
     resolver = resolver or FileResolver(os.path.dirname(os.path.abspath(src_path)))
-    draft, _, scope, author = begin(out_path, report, resolver, roughness, usdz, textures, force, convention)
+    draft, _, scope, author = begin(out_path, report, resolver, roughness, usdz, textures, force, convention, specular)
     write_materials(doc.materials, scope, author, report)
     save(draft, out_path, report if check else None)
     return report
@@ -106,7 +108,8 @@ def convert_document(doc, src_path: str, out_path: str, *, roughness: str | None
 
 def convert_obj(obj_path: str, out_path: str, *, roughness: str | None = None, allow_outside: bool = False,
                 usdz: bool = False, textures: str = "reference", force: bool = True,
-                convention: str = "auto", check: bool = False, single_sided: bool = False) -> Report:
+                convention: str = "auto", check: bool = False, single_sided: bool = False,
+                specular: str = "fitted") -> Report:
     """An OBJ asset: a Mesh per object (its polygons and shared points as in the file, normals and
     st in the fewest values: ``mesh.compact``), GeomSubsets per material with MaterialBindingAPI
     and per ``g`` group, and the materials of its mtllibs (``textures`` as for
@@ -127,7 +130,7 @@ def convert_obj(obj_path: str, out_path: str, *, roughness: str | None = None, a
                  for _, lib in docs}
     resolvers = [by_folder[os.path.dirname(lib)] for doc, lib in docs for _ in doc.materials]
     draft, root, scope, author = begin(out_path, report, FileResolver(folder, allow_outside=allow_outside),
-                                       roughness, usdz, textures, force, convention)
+                                       roughness, usdz, textures, force, convention, specular)
     unread = len(report.warnings)  # (the libraries not read, said first: the unbound names may be theirs)
     paths = write_materials(materials, scope, author, report, resolvers)
     write_meshes(model, root, paths, report, double_sided=not single_sided)

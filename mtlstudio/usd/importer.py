@@ -158,6 +158,17 @@ class _Reader:
             return
         self.values[value_row.keyword] = tuple(value) if value_row.usd.rule == "colour" else float(value)
 
+    def specular_to_ks(self):
+        """specularColor (and its texture) as Ks as it is; ``_specular_as_written`` then undoes the
+        export's formula where the layer says which it was."""
+        tex, _ = self.texture("specularColor")
+        if tex is not None:
+            self.maps["map_Ks"] = self.map_text(tex, key="map_Ks")
+            scale = _get(tex, "scale")
+            self.values["Ks"] = tuple(scale)[:3] if scale is not None else (1.0, 1.0, 1.0)
+        elif _get(self.sh, "specularColor") is not None:
+            self.values["Ks"] = tuple(float(c) for c in _get(self.sh, "specularColor"))
+
     def roughness_to_ns(self):
         tex, _ = self.texture("roughness")
         if tex is not None:
@@ -221,6 +232,26 @@ def _respell(m, key: str, spelling) -> None:
     text = ln.text
     m.remove(key)
     m.append_verbatim(f"{spelling} {text}" if text else spelling)
+
+
+def _specular_as_written(values: dict, surface, kept: dict) -> None:
+    """Ks as the MTL had it, where the layer says the export's Ks formula (``specular_mapping``):
+    the kept Ks where specularColor (or its texture's scale) is still what the export wrote, else
+    the formula's inverse of what USD says now, at the roughness it has now."""
+    from mtlstudio.usd.mapping import f32, ks_from_specular
+
+    mode = kept.pop("specular_mapping", None)
+    written = kept.pop("specularColor_value", None)
+    original = kept.pop("Ks_value", None)
+    if mode is None or "Ks" not in values:
+        return
+    now = values["Ks"]
+    if written is not None and all(f32(float(a)) == f32(float(b)) for a, b in zip(now, written)):
+        values["Ks"] = tuple(float(c) for c in original) if original is not None else (1.0, 1.0, 1.0)
+        return
+    rough = _get(surface, "roughness")
+    values["Ks"] = ks_from_specular(now, 0.5 if rough is None else float(rough), "fitted" if mode != "literal"
+                                    else "literal", blender=mode == "blender")
 
 
 def _factors_as_written(values: dict, maps: dict, kept: dict) -> None:
@@ -384,6 +415,7 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
                 del values["Ks"]  # the export's black specularColor for illum 0 / 1: not a statement of the MTL
             _as_written(maps, assets, kept, usd_path, out_dir)
             _values_as_written(values, surface, kept)
+            _specular_as_written(values, surface, kept)
             _factors_as_written(values, maps, kept)
         material = _material_bytes(name, values, maps, kept, usd_path, out_dir, warnings)
         if material:

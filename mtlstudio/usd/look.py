@@ -16,7 +16,7 @@ from mtlstudio.usd.surface_network import read_surface
 
 
 def surface_of_material(mat, folder: str, scratch: str, *, convention: str = "auto",
-                        allow_outside: bool = False) -> SurfaceInputs:
+                        allow_outside: bool = False, specular: str = "fitted") -> SurfaceInputs:
     """An MTL material as the USD export writes it: through ``usd.network.Author`` into a layer in
     memory (baked textures go to ``scratch``, a folder the caller removes), read back."""
     from pxr import Usd, UsdShade
@@ -27,7 +27,7 @@ def surface_of_material(mat, folder: str, scratch: str, *, convention: str = "au
     out = os.path.join(scratch, "preview.usda")
     report = Report()
     draft, _, scope, author = begin(out, report, FileResolver(folder, allow_outside=allow_outside), None,
-                                    convention=convention)
+                                    convention=convention, specular=specular)
     prim = author.material(scope, "Preview", mat)
     stage = Usd.Stage.Open(draft.layer())
     shader = UsdShade.Material(stage.GetPrimAtPath(prim.path)).ComputeSurfaceSource()[0]
@@ -58,7 +58,7 @@ def usd_surfaces(path: str):
 
 
 def render_surface_of(material, folder: str, mesh, scene, settings, *, reference: bool = False, renderer=None,
-                      allow_outside: bool = False, convention: str = "auto"):
+                      allow_outside: bool = False, convention: str = "auto", specular: str = "fitted"):
     """An MTL material under the UsdPreviewSurface preview: ``(image, warnings)`` (baked textures
     in a scratch folder, removed after)."""
     import tempfile
@@ -67,8 +67,9 @@ def render_surface_of(material, folder: str, mesh, scene, settings, *, reference
 
     with tempfile.TemporaryDirectory(prefix="mtlstudio-surface-") as scratch:
         surf = surface_of_material(material, os.path.abspath(folder), scratch, convention=convention,
-                                   allow_outside=allow_outside)
+                                   allow_outside=allow_outside, specular=specular)
         # (the exporter kept every texture inside the folder unless allowed; what it baked lies in
         # the scratch folder)
         return render_surface(surf, folder, mesh, scene, settings, reference=reference, renderer=renderer,
                               allow_outside=True)
+

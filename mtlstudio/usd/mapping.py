@@ -70,13 +70,14 @@ GENERIC_RULES = ("colour", "float", "texture")
 #: (``network.Network`` writes, ``importer._Reader`` reads); ``ns-map`` and ``opacity-map`` are the
 #: textures the ``ns`` and ``opacity`` methods write and read with their values
 FORMULA_RULES = {
+    "specular": ("specular_color", "specular_to_ks"),
     "ns": ("roughness_from_ns", "roughness_to_ns"),
     "opacity": ("opacity", "opacity"),
     "displacement": ("displacement", "displacement"),
     "normal": ("normal", "normal"),
 }
 #: every rule a row of the statement table may name (tests/test_statements.py checks the table)
-RULES = (*GENERIC_RULES, *FORMULA_RULES, "ns-map", "opacity-map", "kept")
+RULES = (*GENERIC_RULES, *FORMULA_RULES, "specular-map", "ns-map", "opacity-map", "kept")
 
 
 def export_plan(workflow: str) -> tuple:
@@ -133,6 +134,45 @@ def ns_from_roughness(r: float, mode: str = "beckmann", ks=(1.0, 1.0, 1.0)) -> f
     if mode == "adobe":
         return (2.0 / (r * r) - 2.0) / max(luminance(ks), 1e-6)
     return 2.0 / r ** 4 - 2.0
+
+
+# -- Ks <-> specularColor -----------------------------------------------------------------------
+#: ``--specular``: ``fitted`` (the default: chosen by measurement, benchmarks/fit_specular.py) or
+#: ``literal`` (specularColor = Ks, as before)
+SPECULAR_MODES = ("fitted", "literal")
+#: the fitted mapping, specularColor = min(1, SPECULAR_GAIN Ks roughness^SPECULAR_EXPONENT): the
+#: F0 whose GGX highlight (of the exported roughness) looks like Blinn-Phong's Ks (N.H)^Ns under the
+#: studio rig; docs/usd-mapping.md gives its error
+SPECULAR_GAIN = 4.47
+SPECULAR_EXPONENT = 5.0
+#: Blender's Principled "Specular" is its OBJ exporter's Ks: F0 = 0.08 x Specular
+BLENDER_SPECULAR_F0 = 0.08
+
+
+def specular_factor(roughness: float, mode: str = "fitted", blender: bool = False) -> float:
+    """specularColor / Ks under a mapping (before the clamp to 1): ``blender`` 0.08, ``literal`` 1,
+    ``fitted`` SPECULAR_GAIN roughness^SPECULAR_EXPONENT (roughness: as exported, 0.5 when the MTL
+    has no Ns, USD's default)."""
+    if blender:
+        return BLENDER_SPECULAR_F0
+    if mode == "literal":
+        return 1.0
+    r = min(max(float(roughness), 0.0), 1.0)
+    return SPECULAR_GAIN * r ** SPECULAR_EXPONENT
+
+
+def specular_from_ks(ks, roughness: float, mode: str = "fitted", blender: bool = False) -> tuple:
+    """The specularColor written for Ks (each channel; at most 1 unless literal)."""
+    k = specular_factor(roughness, mode, blender)
+    if mode == "literal" and not blender:
+        return tuple(float(c) for c in ks)
+    return tuple(min(1.0, float(c) * k) for c in ks)
+
+
+def ks_from_specular(f0, roughness: float, mode: str = "fitted", blender: bool = False) -> tuple:
+    """The inverse of ``specular_from_ks`` (where it was not clamped)."""
+    k = specular_factor(roughness, mode, blender)
+    return tuple(float(c) / k if k > 0 else float(c) for c in f0)
 
 
 # -- values -------------------------------------------------------------------------------------

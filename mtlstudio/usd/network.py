@@ -14,13 +14,14 @@ import os
 
 from mtlstudio.mtl import statements as st
 from mtlstudio.mtl.document import display_text
-from mtlstudio.mtl.resolver import BESIDE, OUTSIDE
+from mtlstudio.mtl.resolver import OUTSIDE
 from mtlstudio.mtl.semantics import convention as convention_of
 from mtlstudio.mtl.semantics import effective_opacity, map_factor
 from mtlstudio.usd.draft import T
+from mtlstudio.usd.network_textures import NetworkTextures
 from mtlstudio.usd.mapping import (FLT_MAX, FORMULA_RULES, export_plan, f32, float32, keep_bytes, metallic_workflow,
                                    ns_from_roughness, number_word, numbers, option_words, plain, rgb, round7,
-                                   roughness_from_ns, stem, usd_values, workflow_rows)
+                                   roughness_from_ns, specular_from_ks, stem, usd_values, workflow_rows)
 
 
 class Author:
@@ -29,7 +30,8 @@ class Author:
     convention found per document); each material's own state is its ``Network``'s."""
 
     def __init__(self, draft, out_path: str, resolver, report, roughness: str | None, *, usdz: bool = False,
-                 textures: str = "reference", force: bool = True, convention: str = "auto"):
+                 textures: str = "reference", force: bool = True, convention: str = "auto",
+                 specular: str = "fitted"):
         from pxr import Gf
 
         self.Gf, self.T = Gf, T
@@ -38,6 +40,7 @@ class Author:
         self.usdz, self.force = usdz, force
         # the Ns -> roughness formula asked for (None: beckmann, or blender's for a Blender file)
         self.asked_roughness = roughness
+        self.specular = specular  # the Ks -> specularColor formula (mapping.SPECULAR_MODES)
         self.convention, self.conventions = convention, {}  # id(doc) -> "spec" / "blender"
         # where texture files are copied to, named relative to the layer: a usdz package's
         # textures/, or with --textures copy <stem>_textures/ (the output folder moves on its own)
@@ -58,7 +61,7 @@ class Author:
         return asset_path(self, path)
 
 
-class Network:
+class Network(NetworkTextures):
     """One material's network, written once (``write``): what the material says (its lines and
     values, its convention and workflow) and what its network has so far (the prims, what was used,
     connected and kept).  The layer's shared parts (the draft, the resolver, the report, the staged
@@ -182,10 +185,46 @@ class Network:
         if tmap is None:
             return False
         chan = {"g": "g", "b": "b", "m": "a"}.get(tmap.options.get("imfchan"), "r")
-        tex = self.texture(key, tmap, "raw", chan, prim=f"{inp}Texture")
+        tex = self.texture(key, tmap, "raw", chan, prim=f"{inp}Texture", fallback=None)
         if tex is not None:
             self.connect(self.attr(self.shader, f"inputs:{inp}", self.T.Float), tex)
         return tex is not None
+
+    def specular_color(self):
+        """Ks and map_Ks as specularColor, through the formula asked for (``mapping.specular_from_ks``,
+        of the roughness the export writes); the values written are kept, so that USD -> MTL gives
+        Ks back as it was."""
+        get = self.values.get
+        ks, tmap = rgb(get("Ks")), get("map_Ks")
+        ns = get("Ns")
+        rough = float32(roughness_from_ns(ns, self.roughness, ks or (1.0, 1.0, 1.0))) if ns is not None else 0.5
+        mode = self.author.specular
+        blender = self.blender and mode == "fitted"  # (Blender's Specular, unless --specular literal)
+        mode = "blender" if blender else mode
+        tex = None
+        if tmap is not None:
+            strength, replaced = map_factor(ks)  # (what the map is multiplied by)
+            written = specular_from_ks(strength, rough, mode, blender)
+            tex = self.texture("map_Ks", tmap, "sRGB", "rgb", scale=written)
+            if tex is not None and replaced:
+                self.warn("Ks is 0 0 0 next to map_Ks: the map at full strength")
+                self.kept["Ks_factor"] = "black"
+            elif tex is not None and ks is None:
+                self.kept["Ks_factor"] = "absent"
+        if tex is None and ks is None:
+            return
+        if tex is None:
+            written = specular_from_ks(ks, rough, mode, blender)
+        self.used.update(k for k in ("Ks", "map_Ks") if k in self.values and (k == "Ks" or tex is not None))
+        a = self.attr(self.shader, "inputs:specularColor", self.T.Color3f)
+        if tex is not None:
+            self.connect(a, tex)
+        else:
+            a.default = self.Gf.Vec3f(*(f32(c) for c in written))
+        if mode != "literal":
+            self.kept.update(specular_mapping=mode, specularColor_value=[float(float32(c)) for c in written])
+            if ks is not None:
+                self.kept["Ks_value"] = [float(c) for c in ks]
 
     def roughness_from_ns(self):
         get = self.values.get
@@ -241,7 +280,7 @@ class Network:
         disp = self.values.get("disp")
         if disp is not None:
             base, gain = (f32(x) for x in disp.option("mm"))
-            tex = self.texture("disp", disp, "raw", "r", scale=(gain,) * 3, bias=(base,) * 3)
+            tex = self.texture("disp", disp, "raw", "r", scale=(gain,) * 3, bias=(base,) * 3, fallback=None)
             if tex is not None:
                 self.connect(self.attr(self.shader, "inputs:displacement", self.T.Float), tex)
 
@@ -281,7 +320,7 @@ class Network:
             kept["unknown"] = unknown
         self.m.info["customData"] = {"mtlstudio": usd_values(kept)}
         self.report.kept[display_text(self.mat.name)] = sorted(
-            k for k in kept if k not in ("mtl_name", "no_highlight", "convention")
+            k for k in kept if k not in ("mtl_name", "no_highlight", "convention", "specular_mapping")
             and not k.endswith(("_file", "_bytes", "_written", "_asset", "_value", "_factor", "_keyword")))
 
     def keep_text(self, key: str, text: str):
@@ -330,106 +369,6 @@ class Network:
         want = " ".join(option_words(extra, tmap.option("s"), tmap.option("o"), bool(tmap.option("clamp"))))
         return words == want.split() and text.endswith(tmap.path)
 
-    # -- textures ---------------------------------------------------------------------------
-    def texture(self, key, tmap, colorspace, channel, *, scale=None, bias=None, factor_key=None, file_path=None,
-                prim=None):
-        """A UsdUVTexture for ``tmap`` (or an already baked ``file_path``); its output attribute, or None."""
-        Gf, T = self.Gf, self.T
-        if tmap is None:
-            return None
-        if file_path is None:
-            r = self.resolver.resolve(tmap.path)
-            status = r.status if not r.found else "an empty file" if os.path.getsize(r.path) == 0 else None
-            if status is not None:
-                return self.not_connected(key, status)
-            if r.status == BESIDE:
-                self.warn(f"{key} '{display_text(tmap.path)}': not where the path says; the file of that name "
-                          f"beside the MTL is used ({os.path.basename(r.path)})")
-            file_path, baked = r.path, False
-        else:
-            baked = True
-        if channel == "auto":  # (alpha when the image has it, else red: the file must be read)
-            from mtlstudio.images import channel_count
-
-            try:
-                channel = "a" if channel_count(file_path) in (2, 4) else "r"
-            except OSError as e:
-                return self.not_connected(key, f"cannot read the texture ({display_text(str(e))})")
-        if factor_key is not None:
-            scale, replaced = map_factor(scale)
-            if replaced:
-                self.warn(f"{factor_key} is 0 0 0 next to {key}: texture scale 1")
-                self.kept[factor_key + "_factor"] = "black"  # (USD -> MTL gives back the 0 0 0 written)
-            elif factor_key not in self.values:
-                self.kept[factor_key + "_factor"] = "absent"  # (and writes no factor the MTL did not have)
-        try:
-            asset = self.asset(file_path)  # (a copy, or a PNG made of it, where the output needs one)
-        except OSError as e:
-            return self.not_connected(key, display_text(str(e)))
-        tex = self.prim(self.m, prim or st.BY_KEYWORD[key].usd.prim, "Shader")
-        self.attr(tex, "info:id", T.Token, "UsdUVTexture", uniform=True)
-        self.attr(tex, "inputs:file", T.Asset, asset)
-        self.used.add(key)
-        self.connected[key] = (asset, baked, channel)
-        self.attr(tex, "inputs:sourceColorSpace", T.Token, colorspace)
-        wrap = "clamp" if tmap.option("clamp") else "repeat"
-        self.attr(tex, "inputs:wrapS", T.Token, wrap)
-        self.attr(tex, "inputs:wrapT", T.Token, wrap)
-        if scale is not None and tuple(scale) != (1.0, 1.0, 1.0):
-            self.attr(tex, "inputs:scale", T.Float4, Gf.Vec4f(*scale, 1.0))
-        if bias is not None and tuple(bias) != (0.0, 0.0, 0.0):
-            self.attr(tex, "inputs:bias", T.Float4, Gf.Vec4f(*bias, 0.0))
-        self.texture_coordinates(tex, tmap)
-        if channel == "rgb":
-            return self.attr(tex, "outputs:rgb", T.Float3)
-        return self.attr(tex, f"outputs:{channel}", T.Float)
-
-    def texture_coordinates(self, tex, tmap):
-        """``st`` straight from the reader, or through a ``UsdTransform2d`` for ``-s`` / ``-o``."""
-        Gf, T = self.Gf, self.T
-        st_in = self.attr(tex, "inputs:st", T.Float2)
-        s, o = [f32(x) for x in tmap.option("s")], [f32(x) for x in tmap.option("o")]
-        if (s[0], s[1]) == (1.0, 1.0) and (o[0], o[1]) == (0.0, 0.0):
-            self.connect(st_in, self.st_out)
-            return
-        xf = self.prim(self.m, tex.name + "Transform", "Shader")
-        self.attr(xf, "info:id", T.Token, "UsdTransform2d", uniform=True)
-        self.connect(self.attr(xf, "inputs:in", T.Float2), self.st_out)
-        if (s[0], s[1]) != (1.0, 1.0):
-            self.attr(xf, "inputs:scale", T.Float2, Gf.Vec2f(s[0], s[1]))
-        if (o[0], o[1]) != (0.0, 0.0):
-            self.attr(xf, "inputs:translation", T.Float2, Gf.Vec2f(o[0], o[1]))
-        self.connect(st_in, self.attr(xf, "outputs:result", T.Float2))
-
-    def baked_roughness(self, tmap, ns, ks):
-        """map_Ns baked into a roughness texture (PNG next to the output) through the roughness formula."""
-        if tmap is None:
-            return None
-        r = self.resolver.resolve(tmap.path)
-        if not r.found:
-            return self.texture("map_Ns", tmap, "raw", "r")  # reports the missing file
-        from mtlstudio.usd import bake
-
-        out = self.bake("map_Ns", tmap, "roughness", lambda target: bake.bake_roughness(
-            r.path, target, ns, ks, self.roughness, tmap.options.get("imfchan")))
-        return None if out is None else self.texture("map_Ns", tmap, "raw", "r", file_path=out)
-
-    def bake(self, key, tmap, what, write):
-        """A texture baked next to the output (``OUTDIR/<stem>_<material>_<what>.png``): written by
-        ``write(target)``; an existing one is replaced only with ``force``; a texture that cannot be
-        read is a warning, and the map is kept in customData."""
-        from mtlstudio.usd import bake
-
-        target = bake.baked_name(self.out_name, self.mat.name, what)
-        if os.path.exists(target) and not self.force:
-            raise FileExistsError(17, f"{target} exists (a texture baked for another conversion; use --force "
-                                      "to overwrite)")
-        try:
-            return write(target)
-        except OSError as e:
-            why = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-            return self.not_connected(key, f"cannot read the texture ({display_text(why)})")
-
     def normal(self):
         Gf = self.Gf
         get = self.values.get
@@ -455,7 +394,7 @@ class Network:
                     return
                 bm = 1.0
         out = self.texture(key, tmap, "raw", "rgb", scale=(2.0 * bm, 2.0 * bm, 2.0), bias=(-bm, -bm, -1.0),
-                           file_path=path)
+                           file_path=path, fallback=(0.5, 0.5, 1.0, 1.0))
         if out is None:
             return
         tex = out.prim

@@ -46,6 +46,10 @@ def st_transform(tex):
     return None, None
 
 
+#: UsdUVTexture's own fallback (the texel a viewer reads when the file cannot be read)
+USD_FALLBACK = (0.0, 0.0, 0.0, 1.0)
+
+
 def _floats(value, n: int, default: tuple) -> tuple:
     try:
         out = tuple(float(x) for x in value)
@@ -70,11 +74,12 @@ def texture_input(key: str, shader_input, anchor: str) -> TextureInput | None:
     s, t = st_transform(tex)
     st_scale = _floats(s, 2, (1.0, 1.0)) if s is not None else (1.0, 1.0)
     st_offset = _floats(t, 2, (0.0, 0.0)) if t is not None else (0.0, 0.0)
-    scale, bias = get(tex, "scale"), get(tex, "bias")
+    scale, bias, fb = get(tex, "scale"), get(tex, "bias"), get(tex, "fallback")
     return TextureInput(key, path, channel, srgb,
                         _floats(scale, 4, (1.0, 1.0, 1.0, 1.0)) if scale is not None else (1.0, 1.0, 1.0, 1.0),
                         _floats(bias, 4, (0.0, 0.0, 0.0, 0.0)) if bias is not None else (0.0, 0.0, 0.0, 0.0),
-                        st_scale, st_offset, get(tex, "wrapS") == "clamp")
+                        st_scale, st_offset, get(tex, "wrapS") == "clamp",
+                        fallback=_floats(fb, 4, USD_FALLBACK) if fb is not None else USD_FALLBACK)
 
 
 def read_surface(shader, anchor: str, name: str = "surface") -> SurfaceInputs:
