@@ -1,6 +1,8 @@
 """Editor frame time: the whole GUI with the live preview at 1280 x 800, under Xvfb on llvmpipe.
 
-Goal (issue 6): 30 fps or more with the sample library.  Runs the real window for --frames frames
+Goal (issue 6): 30 fps or more with the sample library (issue 22: with the studio environment
+on, as the editor has it by default; brushed_metal reflects it, and the split view's
+UsdPreviewSurface half is lit by it).  Runs the real window for --frames frames
 (the first 10 are warm-up) and prints the median frame time and fps, once with the sample
 library's first material and once with the split Blinn-Phong | Phong comparison.
 
@@ -26,15 +28,16 @@ from mtlstudio.app import main as app  # noqa: E402
 from mtlstudio.app import state  # noqa: E402
 
 
-def measure(frames: int, split: bool, selected: int, editing: bool, library: str | None = None) -> float:
+def measure(frames: int, split: bool, selected: int, editing: bool, library: str | None = None,
+            compare_with: str = "phong", env: str = "studio") -> float:
     """Median frame time; with ``editing``, Kd changes every frame (a slider being dragged);
-    ``library``: another file than the sample library."""
+    ``library``: another file than the sample library.  The view has its default studio environment."""
     opened = state.AppState.open
     holder = {}
 
     def open_with(path):
         st = holder["st"] = opened(path)
-        st.view.split, st.selected = split, selected
+        st.view.split, st.selected, st.view.compare_with, st.view.env = split, selected, compare_with, env
         return st
 
     app.AppState.open = open_with
@@ -88,13 +91,25 @@ def main():
         share = measure_idle(args.idle)
         print(f"{'idle, ' + str(args.idle) + ' s':38s} {share * 100:6.1f} % of a core "
               f"(goal < 15 %: {'met' if share < 0.15 else 'NOT met'})")
-    for label, split, sel, editing in (("glossy_plastic, idle", False, 1, False),
-                                       ("glossy_plastic, dragging Kd", False, 1, True),
-                                       ("checker_wood (texture), dragging Kd", False, 3, True),
-                                       ("split comparison, dragging Kd", True, 1, True)):
-        t = measure(args.frames, split, sel, editing)
+    for label, split, sel, editing, other in (("glossy_plastic, idle", False, 1, False, "phong"),
+                                              ("glossy_plastic, dragging Kd", False, 1, True, "phong"),
+                                              ("checker_wood (texture), dragging Kd", False, 3, True, "phong"),
+                                              ("split comparison, dragging Kd", True, 1, True, "phong"),
+                                              ("brushed_metal (reflects), dragging Kd", False, 2, True, "phong"),
+                                              ("split with USD + studio, dragging Kd", True, 10, True,
+                                               "usdpreviewsurface")):
+        t = measure(args.frames, split, sel, editing, compare_with=other)
         print(f"{label:38s} {t * 1e3:6.1f} ms per frame, {1 / t:5.1f} fps"
               f" (goal >= 30 fps: {'met' if 1 / t >= 30 else 'NOT met'})")
+    # what the environment costs the editor: the same drags with it and without it, alternating
+    for label, split, sel, other in (("brushed_metal", False, 2, "phong"),
+                                     ("split with UsdPreviewSurface", True, 10, "usdpreviewsurface")):
+        on, off = [], []
+        for _ in range(2):
+            on.append(measure(args.frames, split, sel, True, compare_with=other, env="studio"))
+            off.append(measure(args.frames, split, sel, True, compare_with=other, env="none"))
+        print(f"{label}, dragging Kd: studio {min(on) * 1e3:.1f} ms, none {min(off) * 1e3:.1f} ms per frame: "
+              f"{min(on) / min(off):.2f}x")
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:  # a large library: the list shows only the rows in view

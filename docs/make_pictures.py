@@ -55,22 +55,46 @@ HARD = {
 }
 
 
+def environment_pictures(gpu, env, mesh, doc, loader):
+    """The studio environment itself, copper in front of it, and sharpness blurring a reflection."""
+    import numpy as np
+
+    from mtlstudio.usd.look import render_surface_of
+
+    px = np.concatenate([env.pixels, np.ones(env.pixels.shape[:2] + (1,), np.float32)], axis=-1)
+    write_image(os.path.join(OUT, "env_studio.png"), px[::2, ::2] * np.float32(0.7))
+    scene = Scene(DEFAULT_LIGHTS, environment=env)
+    bg = Settings(size=2 * SIZE, msaa=4, model="usdpreviewsurface", background="env")
+    img, _ = render_surface_of(doc.material("pbr_copper"), os.path.join(ROOT, "samples"), mesh, scene, bg,
+                               renderer=gpu)
+    write_image(os.path.join(OUT, "env_copper.png"), img)
+    for sharp in (1000, 200, 60, 5):
+        chrome = PreviewMaterial(Kd=(0.02,) * 3, Ks=(0.9,) * 3, Ns=400.0, illum=3, sharpness=float(sharp))
+        img = gpu.render(chrome, scene, mesh, Settings(size=SIZE, msaa=4), loader)
+        write_image(os.path.join(OUT, f"refl_sharpness_{sharp}.png"), img)
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     gpu, ref = shared_gpu_renderer(), ReferenceRenderer()
     meshes = {"sphere": sphere(), "zero": _zero(), "cancel": _cancel(), "plane": plane()}
     doc = parse(open(os.path.join(ROOT, "samples", "studio.mtl"), "rb").read())
     loader = TextureLoader(FileResolver(os.path.join(ROOT, "samples")))
-    for m in doc.materials:
-        img = gpu.render(preview_material(m), Scene(DEFAULT_LIGHTS), meshes["sphere"], Settings(size=SIZE, msaa=4),
-                         loader)
-        write_image(os.path.join(OUT, f"sample_{m.name}.png"), img)
-        # and what its exported USD looks like (the UsdPreviewSurface preview, through the export)
-        from mtlstudio.usd.look import render_surface_of
+    from mtlstudio.preview.environment import studio
+    from mtlstudio.usd.look import render_surface_of
 
-        usd, _ = render_surface_of(m, os.path.join(ROOT, "samples"), meshes["sphere"], Scene(DEFAULT_LIGHTS),
-                                   Settings(size=SIZE, msaa=4, model="usdpreviewsurface"), renderer=gpu)
-        write_image(os.path.join(OUT, f"sample_usd_{m.name}.png"), usd)
+    env = studio()
+    lit = Scene(DEFAULT_LIGHTS, environment=env)  # (what render and thumbs draw by default)
+    for m in doc.materials:
+        img = gpu.render(preview_material(m), lit, meshes["sphere"], Settings(size=SIZE, msaa=4), loader)
+        write_image(os.path.join(OUT, f"sample_{m.name}.png"), img)
+        # and what its exported USD looks like (the UsdPreviewSurface preview, through the export): under
+        # the same direct light alone, and with the studio environment too
+        for name, scene in (("sample_usd", Scene(DEFAULT_LIGHTS)), ("sample_usdenv", lit)):
+            usd, _ = render_surface_of(m, os.path.join(ROOT, "samples"), meshes["sphere"], scene,
+                                       Settings(size=SIZE, msaa=4, model="usdpreviewsurface"), renderer=gpu)
+            write_image(os.path.join(OUT, f"{name}_{m.name}.png"), usd)
+    environment_pictures(gpu, env, meshes["sphere"], doc, loader)
     for key, (_, mat, lights, mesh, extra) in HARD.items():
         s = Settings(size=SIZE, **extra)
         cam_scene = Scene(lights, (0.1, 0.1, 0.1))

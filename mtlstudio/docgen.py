@@ -124,8 +124,44 @@ def usd_mapping_md() -> str:
     out += ["", "Other options are kept in the MTL only. Every texture reads `st` through the material's "
             "`UsdPrimvarReader_float2`, through a `UsdTransform2d` when `-s` or `-o` is given. A texture file "
             "that does not exist is not connected (the constant is used) and its path is kept in customData "
-            "as `<statement>_missing`."]
+            "as `<statement>_missing`. Every `UsdUVTexture` carries `inputs:fallback`, the texel a viewer "
+            "reads when it cannot find the file: white for a texture scaled by its factor (so `Kd` x "
+            "`map_Kd` with the map missing shows `Kd`, as the MTL means it), a flat normal for normal maps, "
+            "the roughness of `Ns` for a baked roughness texture."]
+    out += ["", *specular_section()]
     return "\n".join(out) + "\n"
+
+
+def specular_section() -> list[str]:
+    """docs/usd-mapping.md's account of the Ks -> specularColor formula and what it was fitted to."""
+    from mtlstudio.usd.mapping import BLENDER_SPECULAR_F0, SPECULAR_EXPONENT, SPECULAR_GAIN
+
+    return [
+        "## Ks and specularColor", "",
+        "UsdPreviewSurface's `specularColor` is the Fresnel reflectance at normal incidence (F0), not "
+        "a highlight colour: written as Ks, the most common real material (Blender's `Ks 0.5`, `Ns 96`) "
+        "becomes a 50 % mirror and its diffuse colour is dimmed by 1 − F. `convert` therefore writes, "
+        f"by default (`--specular fitted`), **specularColor = min(1, {SPECULAR_GAIN:g} Ks "
+        f"roughness^{SPECULAR_EXPONENT:g})** with the roughness it writes for Ns: the F0 whose GGX "
+        "highlight looks like the Blinn-Phong highlight Ks (N·H)^Ns under the studio rig. The formula "
+        "was chosen by measurement, not by hand: `benchmarks/fit_specular.py` shades a grid of "
+        "126 materials (Ks 0.04–1, Ns 1–900, Kd 0.05–0.8) with both float64 renderers at the pixels of "
+        "a material thumbnail and minimises the mean CIE76 ΔE of the two pictures over the gain and "
+        "the exponent (the roughness exponent was searched too: keeping the Beckmann-equivalent 1/4 "
+        "costs 0.04 ΔE).", "",
+        "| mapping | mean ΔE | median | 95th percentile | worst (Ns 1–3: a lobe wider than GGX can be) |",
+        "|---|---:|---:|---:|---:|",
+        "| fitted (default) | 5.6 | 1.5 | 31 | 40 |",
+        "| literal (specularColor = Ks) | 12.6 | 8.5 | 35 | 65 |", "",
+        "Over real files (`benchmarks/bench_appearance.py`: every non-PBR material of `samples/` and the "
+        "shared corpus with Ns ≥ 1, 96 × 96 thumbnails of both models under the studio rig, no "
+        "environment, no ambient light): **median ΔE 0.21, 95th percentile 3.6** fitted; median 0.98, "
+        "95th percentile 23.6 literal (goal: 3 and 10). The worst are `illum 0` (UsdPreviewSurface is "
+        "always lit) and a baked bump map. `--specular literal` writes specularColor = Ks as before; "
+        f"under `--convention blender` (and `auto` on Blender-written files) Ks is Blender's Principled "
+        f"*Specular*, F0 = {BLENDER_SPECULAR_F0:g} × Ks. The layer keeps the Ks it was made from, so USD → "
+        "MTL gives Ks back as written; a specularColor edited in USD comes back through the formula's "
+        "inverse at the roughness the layer then has."]
 
 
 _BLOCK = re.compile(r"(<!-- options: (\w+) -->\n)(.*?)(<!-- /options -->)", re.S)

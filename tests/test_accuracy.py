@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import math
 
 import numpy as np
 import pytest
@@ -67,7 +68,8 @@ def test_cli_report(tmp_path):
     assert table[0][:6] == ["knob", "setting", "ms_per_frame", "rmse", "max_err", "psnr_db"]
     knobs = [r[0] for r in table[1:]]
     assert list(dict.fromkeys(knobs)) == ["shading", "tessellation", "msaa", "precision", "specular", "filtering",
-                                          "usd tessellation", "usd precision"]
+                                          "usd tessellation", "usd precision", "env samples", "env levels",
+                                          "env map size", "env irradiance", "env lut"]
     assert [r[1] for r in table[1:] if r[0] == "shading"] == ["flat", "gouraud", "phong"]
     for r in table[1:]:
         assert float(r[2]) > 0 and float(r[3]) >= 0
@@ -90,3 +92,20 @@ def test_the_usd_preview_knobs_against_the_ground_truth_of_its_brdf():
     highp, ref = (r for r in by(rows, "usd precision") if "mediump" not in r.setting)
     assert abs(highp.rmse - ref.rmse) < 2e-3  # float32 is as close to the truth as float64 (rasterisation aside)
     assert np.all(np.isfinite(truths["usd"]))
+
+
+def test_environment_knobs_against_the_monte_carlo_truth():
+    """More prefilter samples, levels and irradiance texels never cost accuracy much and the
+    coarsest settings are measurably worse; every error finite."""
+    from mtlstudio.preview.accuracy_env import KNOBS
+
+    gpu()
+    rows, truths = accuracy.run(48, quick=True, ss=8, frames=1, knobs=tuple(KNOBS))
+    by = {}
+    for r in rows:
+        by.setdefault(r.knob, []).append(r)
+        assert math.isfinite(r.rmse) and r.rmse < 0.1, (r.knob, r.setting, r.rmse)
+    assert set(by) == set(KNOBS)
+    assert by["env levels"][0].rmse > 1.2 * by["env levels"][3].rmse  # 3 levels against the default 6
+    assert by["env irradiance"][0].rmse > 2 * by["env irradiance"][2].rmse  # 8 texels wide against 32
+    assert by["env samples"][-1].rmse <= by["env samples"][0].rmse * 1.05

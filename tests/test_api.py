@@ -13,6 +13,7 @@ import warnings
 import numpy as np
 import pytest
 
+import mtlstudio
 from helpers import ROOT, SAMPLES
 
 DOC = os.path.join(ROOT, "docs", "api.md")
@@ -156,3 +157,43 @@ def test_help_lists_the_api():
     text = pydoc.render_doc(mtlstudio, renderer=pydoc.plaintext)
     for name in ("load", "check", "render", "to_usd", "from_usd", "thumbnails", "Library", "Diagnostic"):
         assert name in text
+
+
+STUDIO_MTL = os.path.join(SAMPLES, "studio.mtl")
+
+
+def test_the_environment_keywords_are_the_flags(tmp_path):
+    """env=, env_rotate=, env_intensity=, background=, lights=[] and ambient="env" in the API give what
+    the command line's flags give (same pixels)."""
+    from gl_helpers import gpu
+    from mtlstudio.cli import main
+    from mtlstudio.images import read_image
+
+    gpu()
+    kw = dict(size=32, model="usdpreviewsurface", env="studio", env_rotate=45.0, env_intensity=0.5,
+              background="grey", lights=[])
+    img = mtlstudio.render(STUDIO_MTL, "pbr_copper", **kw)
+    out = tmp_path / "c.exr"
+    assert main(["render", STUDIO_MTL, "-m", "pbr_copper", "--size", "32", "--model",
+                 "usdpreviewsurface", "--env", "studio", "--env-rotate", "45", "--env-intensity", "0.5",
+                 "--background", "grey", "--light", "none", "-o", str(out)]) == 0
+    assert np.array_equal(img, read_image(str(out)).pixels[::-1])
+    assert np.allclose(img[0, 0], (0.18, 0.18, 0.18, 1.0))
+    dark = mtlstudio.render(STUDIO_MTL, "pbr_copper", size=32, model="usdpreviewsurface", env="none",
+                            lights=[], ambient=(0.0, 0.0, 0.0))
+    assert dark[..., :3].max() == 0.0  # no light at all
+    with pytest.raises(mtlstudio.OptionError, match="background"):
+        mtlstudio.render(STUDIO_MTL, background="purple")
+    amb = mtlstudio.render(STUDIO_MTL, "matte_clay", size=16, ambient="env", lights=[])
+    assert amb[8, 8, :3].max() > 0.0
+
+
+def test_the_specular_keyword(tmp_path):
+    from pxr import Usd, UsdShade
+
+    for mode, expect in (("fitted", 4.47 * 0.6 * (2 / 98) ** 1.25), ("literal", 0.6)):
+        out = mtlstudio.to_usd([STUDIO_MTL], str(tmp_path / mode), specular=mode)
+        assert out
+        stage = Usd.Stage.Open(out[0])
+        sh = UsdShade.Shader(stage.GetPrimAtPath("/studio/Materials/glossy_plastic/PreviewSurface"))
+        assert sh.GetInput("specularColor").Get()[0] == pytest.approx(expect, rel=1e-5)

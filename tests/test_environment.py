@@ -512,3 +512,27 @@ def test_a_dome_texture_outside_the_folder_is_not_read(capsys, tmp_path):
     usda.write_text((DOME_USDA % "").replace("@blue.exr@", "@../blue.exr@"))
     code, err = render(capsys, str(usda), "--size", "16", "--reference", "-o", str(tmp_path / "o.exr"))
     assert code == 0 and "leaves the file's folder" in err
+
+
+def test_cube_faces_and_blender_refl():
+    """Six cube faces become one environment (each face where its direction is); a missing face
+    reads black with a warning; under Blender's convention refl is its metallic texture, not a map."""
+    from mtlstudio.mtl.document import parse
+    from mtlstudio.preview import reflmaps
+    from mtlstudio.preview.material import preview_material
+
+    faces = {name: np.full((4, 4, 3), k + 1.0) for k, name in enumerate(reflmaps.CUBE_FACES)}
+    px = reflmaps.cube_to_latlong(faces, 64)
+    env = E.Environment(px.astype(np.float32), "cube")
+    looks = {"cube_front": (0.0, 0.0, -1.0), "cube_back": (0.0, 0.0, 1.0), "cube_right": (1.0, 0.0, 0.0),
+             "cube_left": (-1.0, 0.0, 0.0), "cube_top": (0.0, 1.0, 0.0), "cube_bottom": (0.0, -1.0, 0.0)}
+    for k, name in enumerate(reflmaps.CUBE_FACES):
+        assert np.allclose(E.radiance(env, np.array([looks[name]])), k + 1.0), name
+    doc = parse(b"newmtl m\nKs 1 1 1\nillum 3\nrefl -type cube_top top.png\nrefl -type cube_front front.png\n"
+                b"refl -type wavy w.png\n")
+    pm = preview_material(doc.materials[0])
+    assert [k for k, _ in pm.refl] == ["cube_top", "cube_front"]  # (-type wavy: an error of the line, skipped)
+    blender = parse(b"# Blender 4.2.0 MTL File: 'x.blend'\nnewmtl m\nKs 1 1 1\nillum 3\nrefl metal.png\n")
+    assert preview_material(blender.materials[0]).refl == ()
+    assert reflmaps.sharpness_roughness(1000) == 0.0 and reflmaps.sharpness_roughness(0) == 1.0
+    assert 0.3 < reflmaps.sharpness_roughness(60) < 0.5

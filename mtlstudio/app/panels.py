@@ -314,6 +314,7 @@ def draw_lights(state: AppState, ui=None) -> None:
         state.snapshot()
     if changed:
         state.view.ambient = tuple(f32(a) for a in amb)
+    draw_environment(state)
     for kind in ("directional", "point", "spot"):
         if imgui.button(f"+ {kind}"):
             state.add_light(kind)
@@ -333,6 +334,31 @@ def draw_lights(state: AppState, ui=None) -> None:
         if kw:
             state.set_light(i, replace(lt, **kw))
         imgui.pop_id()
+
+
+ENVIRONMENTS = ("studio", "none")
+
+
+def draw_environment(state: AppState) -> None:
+    """The environment light: studio or none, its turn about +Y and its intensity (what metals and
+    illum 3-9 reflect, and what lights the UsdPreviewSurface view besides the lights)."""
+    from imgui_bundle import imgui
+
+    view = state.view
+    c, i = imgui.combo("environment", ENVIRONMENTS.index(view.env) if view.env in ENVIRONMENTS else 0,
+                       ["studio (softboxes, dome, floor)", "none"])
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("reflected by metals and by illum 3-9 (Ks x reflection); lights the UsdPreviewSurface "
+                          "view (image-based lighting). The command line's --env")
+    if c:
+        view.env = ENVIRONMENTS[i]
+    if view.env != "none":
+        c, v = imgui.slider_float("turn (deg)", view.env_rotate, -180.0, 180.0)
+        if c:
+            view.env_rotate = float(v)
+        c, v = imgui.slider_float("intensity", view.env_intensity, 0.0, 4.0)
+        if c:
+            view.env_intensity = max(0.0, float(v))
 
 
 def draw_settings(state: AppState, ui=None) -> None:

@@ -62,6 +62,9 @@ class View:
 
     lights: list = field(default_factory=lambda: list(DEFAULT_LIGHTS))
     ambient: tuple = DEFAULT_AMBIENT
+    env: str = "studio"  # the environment light: studio or none (preview/environment.py)
+    env_rotate: float = 0.0  # degrees about +Y
+    env_intensity: float = 1.0
     settings: Settings = field(default_factory=lambda: Settings(size=512, msaa=1))
     mesh: str = "sphere"
     yaw: float = 0.0  # orbit camera, degrees

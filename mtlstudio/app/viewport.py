@@ -79,7 +79,11 @@ class Viewport:
         size = int(max(64, min(avail.x / per_row - (8 if state.view.split else 0), avail.y - 30, 1024)))
         loader = self.textures_for(state.folder)
         pm = prepare_material(state.material)[0]
-        scene = prepare_scene(Scene(tuple(state.view.lights), state.view.ambient, state.camera()))[0]
+        from mtlstudio.preview.environment import environment_of
+
+        view = state.view
+        env = environment_of(view.env, view.env_rotate, view.env_intensity)
+        scene = prepare_scene(Scene(tuple(view.lights), view.ambient, state.camera(), environment=env))[0]
         settings = replace_settings(state.view.settings, size=size)
         on_model = state.view.model is not None and state.view.mesh == state.view.model
         model_parts = state.model_parts(self.model(state.view.model, state.view.up_axis)) if on_model else None
@@ -146,7 +150,8 @@ class Viewport:
         shown_lines = tuple(ln.raw for ln in state.material.lines) + (state.material.head.raw,)
         if model_parts is not None and state.view.own_materials:  # every part's material can change (undo, reload)
             shown_lines = tuple(ln.raw for m in state.materials for ln in m.lines)
-        key = (shown_lines, tuple(state.view.lights), state.view.ambient, settings, scene.camera, state.view.mesh,
+        key = (shown_lines, tuple(state.view.lights), state.view.ambient,
+               (state.view.env, state.view.env_rotate, state.view.env_intensity), settings, scene.camera, state.view.mesh,
                state.view.own_materials, models, state.view.up_axis, state.view.highlight, state.selected)
         changed = key != self.last_key
         self.last_key = key

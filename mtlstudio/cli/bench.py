@@ -11,8 +11,10 @@ def add_parser(sub):
     bs = b.add_subparsers(dest="bench", metavar="REPORT", required=True)
     a = bs.add_parser("accuracy", help="what each preview setting costs in time and buys in accuracy",
                       description="Measure shading, tessellation, MSAA, precision, specular model and texture "
-                                  "filtering against an analytic supersampled ground truth; write "
-                                  "DIR/accuracy.csv, DIR/accuracy.md and plots.")
+                                  "filtering against an analytic supersampled ground truth, and the environment "
+                                  "light's prefilter samples, roughness levels, map size, irradiance map size and "
+                                  "DFG table size against a Monte-Carlo ground truth; write DIR/accuracy.csv, "
+                                  "DIR/accuracy.md and plots.")
     a.add_argument("--out", required=True, metavar="DIR")
     a.add_argument("--quick", action="store_true", help="fewer frames and a smaller default size (under 2 minutes)")
     a.add_argument("--size", type=int, default=None, help="image size (default 256, 128 with --quick)")

@@ -221,8 +221,11 @@ def run(size: int = 256, *, quick: bool = False, ss: int = 8, frames: int | None
     truth = ground_truth(GLOSSY, scene, size, ss)
     truths = {"default": truth}
     rows: list[Row] = []
+    from mtlstudio.preview.accuracy_env import KNOBS as ENV_KNOBS
+    from mtlstudio.preview.accuracy_env import environment_knobs
+
     wanted = set(knobs or ("shading", "tessellation", "msaa", "precision", "specular", "filtering",
-                           "usd tessellation", "usd precision"))
+                           "usd tessellation", "usd precision", *ENV_KNOBS))
 
     band = silhouette_band(truth)
     interior = (truth[..., 3] == 1.0) & ~band
@@ -269,6 +272,8 @@ def run(size: int = 256, *, quick: bool = False, ss: int = 8, frames: int | None
                 gt=tex_truth)
     if wanted & {"usd tessellation", "usd precision"}:
         _usd_knobs(gpu, scene, base, meshes, wanted, truths, size, ss, add)
+    if wanted & set(ENV_KNOBS):
+        environment_knobs(gpu, base, base_mesh, wanted, truths, add, log)
     return rows, truths
 
 

@@ -161,7 +161,8 @@ def preview_material(mat, convention: str = "auto") -> PreviewMaterial:
         colours[key] = c
     ns = get("Ns")
     ns = st.BY_KEYWORD["Ns"].default if ns is None else ns
-    if "map_Ns" in maps and convention_of(getattr(mat, "doc", None), convention) == "blender":
+    blender = convention_of(getattr(mat, "doc", None), convention) == "blender"
+    if "map_Ns" in maps and blender:
         maps["map_Ns"] = replace(maps["map_Ns"], remap="roughness")
         ns = BLENDER_NS_MAX  # (Blender wrote Ns from the same roughness: the texture says it per texel)
     if not math.isfinite(ns) or ns < 0:
@@ -185,7 +186,8 @@ def preview_material(mat, convention: str = "auto") -> PreviewMaterial:
     sharp = get("sharpness")
     sharp = 60.0 if sharp is None or not math.isfinite(sharp) else min(max(float(sharp), 0.0), 1000.0)
     return PreviewMaterial(mat.display_name, colours["Ka"], colours["Kd"], colours["Ks"], colours["Ke"], float(ns),
-                           float(opacity), int(illum), maps, tuple(notes), refl_slots(mat, notes), sharp)
+                           float(opacity), int(illum), maps, tuple(notes),
+                           () if blender else refl_slots(mat, notes), sharp)  # (Blender's refl: metallic)
 
 
 def refl_slots(mat, notes: list) -> tuple:

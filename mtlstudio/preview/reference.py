@@ -148,6 +148,7 @@ class ReferenceRenderer:
         self.warnings: list[str] = []
         self._samplers: dict = {}
         self._refl_envs: dict = {}  # (reflmaps.reflection_of's cache)
+        self.env_samples = env64.SAMPLES  # Monte-Carlo samples per pixel and lobe of environment light
 
     def _sampler(self, key, slot, textures):
         if slot is None:
@@ -302,7 +303,7 @@ class ReferenceRenderer:
                       specular_workflow=np.full(n, surf.value("useSpecularWorkflow") == 1))
         color = s64.shade(P, N, V, scene.lights, scene.ambient, emissive=value("emissiveColor"), **inputs)
         if "HAS_ENV" in feats:
-            color = color + env64.usd_surface(N, V, scene.environment, **inputs)
+            color = color + env64.usd_surface(N, V, scene.environment, samples=self.env_samples, **inputs)
         color = np.maximum(color, 0.0)
         return np.concatenate([color * alpha[:, None], alpha[:, None]], axis=1)
 
