@@ -167,6 +167,7 @@ class RenderOptions(Options):
                                   "[Conventions](mtl-semantics.md#conventions-spec-and-blender)")
 
     def check(self) -> None:
+        check_environment(self)
         if self.output is not None:
             import os
 
@@ -213,6 +214,16 @@ class ThumbnailOptions(Options):
                         doc="material thumbnails as the Blinn-Phong preview or as the exported USD looks (model "
                             "thumbnails use Blinn-Phong)")
     scheduler: str | None = _scheduler()
+
+    def check(self) -> None:
+        check_environment(self)
+
+
+def check_environment(opts) -> None:
+    """``--ambient env`` and ``--background env`` need an environment."""
+    for name, flag in (("ambient", "--ambient"), ("background", "--background")):
+        if opts.env == "none" and getattr(opts, name) == "env":
+            raise OptionError(name, flag, "env needs an environment (the environment is none)")
 
 
 @dataclass(frozen=True)

@@ -336,3 +336,24 @@ def test_a_missing_library_is_one_line_in_thumbs_and_convert(tmp_path, capsys):
     assert main(["convert", str(obj), "-o", str(tmp_path / "u"), "--force"]) == 0
     said = [ln for ln in capsys.readouterr().err.splitlines() if "warning" in ln]
     assert len(said) == 252 and said[0].endswith("usemtl 'm1' is not in any mtllib: faces left unbound")
+
+
+def test_environment_flags(tmp_path):
+    """--env, --env-rotate, --env-intensity, --background and --light none on thumbs: the studio is
+    what brushed_metal (illum 3) reflects, none leaves it unreflected; the background fills the corners."""
+    import numpy as np
+
+    from mtlstudio.images import read_image
+
+    outs = {}
+    for name, extra in (("studio", ()), ("none", ("--env", "none")),
+                        ("turned", ("--env-rotate", "90", "--env-intensity", "2", "--background", "grey",
+                                    "--light", "none"))):
+        out = tmp_path / name
+        assert run(STUDIO, "-o", str(out), "--size", "32", "--format", "exr", *extra) == 0
+        outs[name] = read_image(str(out / "studio" / "brushed_metal.exr")).pixels
+    assert np.abs(outs["studio"] - outs["none"]).max() > 0.05  # the reflection
+    matte = [read_image(str(tmp_path / n / "studio" / "matte_clay.exr")).pixels for n in ("studio", "none")]
+    assert np.array_equal(matte[0], matte[1])  # illum 1: no reflection, the same program and picture
+    assert np.allclose(outs["turned"][0, 0], (0.18, 0.18, 0.18, 1.0))
+    assert run(STUDIO, "-o", str(tmp_path / "bad"), "--ambient", "env", "--env", "none") == 2  # (a usage error, once)
