@@ -57,7 +57,10 @@ class LevelUploader:
         if not self.ok:
             return False
         levels = chain(pixels, width, height, srgb)
-        tex.use(0)  # glTexImage2D defines levels of the texture bound to the active unit
+        # glTexImage2D defines levels of the texture bound to the active unit: the one moderngl itself
+        # binds to when it makes a texture, which no program samples (unit 0 would replace a map the
+        # draw has bound there: the wrong texture shown when a material has two maps)
+        tex.use(tex.ctx.default_texture_unit)
         w, h = width, height
         for i, data in enumerate(levels, 1):
             w, h = max(1, w // 2), max(1, h // 2)
