@@ -45,10 +45,8 @@ def driven(tmp_path_factory):
 def test_dragging_changes_the_model_and_the_preview_and_compiles_nothing(driven):
     assert driven["selected"] == "glossy_plastic"
     assert driven["ns_before"] < driven["ns_after"] < 2 * driven["ns_before"]  # 60 px: sane, not tenfold
-    from mtlstudio.app.colours import from_display
-
-    # 0.9 typed in the picker is what the swatch shows (sRGB): stored linear
-    assert driven["kd_after"][0] == pytest.approx(from_display([0.9])[0]) == pytest.approx(0.78741)
+    # 0.9 typed in the number field is what the file holds (linear, as Blender's fields are)
+    assert driven["kd_after"][0] == pytest.approx(0.9)
     assert driven["preview_changed"] > 0
     assert driven["compiled_during_edits"] == 0
 
@@ -66,7 +64,7 @@ def test_save_writes_the_minimal_diff(driven):
     from mtlstudio.mtl.values import format_number
 
     ns = format_number(float(str(__import__("numpy").float32(driven["ns_after"]))))
-    assert sorted(changed) == sorted(["-Kd 0.1 0.3 0.8", "+Kd 0.78741 0.3 0.8", "-Ns 96", f"+Ns {ns}"]), changed
+    assert sorted(changed) == sorted(["-Kd 0.1 0.3 0.8", "+Kd 0.9 0.3 0.8", "-Ns 96", f"+Ns {ns}"]), changed
 
 
 def test_the_texture_picker_sets_the_map(driven):
@@ -161,10 +159,8 @@ def test_a_checker_background_shows_transparency(tmp_path):
 
 
 def test_one_typed_colour_is_one_undo_step_and_redo_gives_it_back(driven):
-    from mtlstudio.app.colours import from_display
-
     before, typed = driven["kd_before_typing"], driven["kd_typed"]
-    assert typed[1] == pytest.approx(from_display([0.5])[0]) and typed != before
+    assert typed[1] == pytest.approx(0.5) and typed != before
     assert driven["kd_after_one_undo"] == before  # the first Ctrl+Z, not the second
     assert driven["kd_after_redo"] == typed  # Ctrl+Shift+Z
 

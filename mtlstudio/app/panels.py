@@ -12,7 +12,7 @@ import os
 
 from mtlstudio import kinds
 from mtlstudio.app.colours import TOOLTIP as COLOUR_TOOLTIP
-from mtlstudio.app.colours import from_display, to_display
+from mtlstudio.app.colours import from_display, rounded, to_display
 from mtlstudio.app.state import AppState
 from mtlstudio.mtl import statements as st
 from mtlstudio.preview.scene import replace_settings
@@ -125,10 +125,9 @@ def _value_widget(state: AppState, row: st.Statement) -> None:
     unset = key not in mat
     if unset:  # not in the file: its default, dimmed (editing it adds the statement; "+" adds it as it is)
         imgui.push_style_var(imgui.StyleVar_.alpha, 0.55)
+    activated = False
     if w.kind == "colour":
-        rgb = list(v.rgb) if v is not None else list(row.default)
-        changed, shown = imgui.color_edit3(widget_label(row), to_display(rgb), imgui.ColorEditFlags_.float)
-        value = from_display(shown)
+        changed, value, activated = _colour_fields(row, list(v.rgb) if v is not None else list(row.default))
     elif w.kind == "log-slider":  # (Ns: a drag that moves by 1 % of the value per pixel, so 30 px is
         # about a third more, not the tenfold jump a logarithmic slider over 0..10000 made)
         x = float(v if v is not None else row.default)
@@ -146,7 +145,7 @@ def _value_widget(state: AppState, row: st.Statement) -> None:
     else:  # flag
         changed, value = imgui.checkbox(widget_label(row), bool(row.default if v is None else v))
     dragged = w.kind in ("colour", "slider", "log-slider")
-    if dragged and imgui.is_item_activated():
+    if dragged and (activated or imgui.is_item_activated()):
         state.snapshot()  # one undo step for a whole drag
     _tooltip(row)
     if unset:
@@ -154,6 +153,34 @@ def _value_widget(state: AppState, row: st.Statement) -> None:
     if changed:
         state.set_value(key, value, snapshot=not dragged)
     _set_or_unset(state, row, unset)
+
+
+def _colour_fields(row: st.Statement, rgb: list) -> tuple[bool, tuple, bool]:
+    """``(changed, linear value, a drag began)``: the three numbers as the file holds them (linear),
+    then the swatch as the colour looks (sRGB), whose click opens the picker (display terms, hex)."""
+    from imgui_bundle import imgui
+
+    label = widget_label(row)
+    flags = imgui.ColorEditFlags_.float
+    changed, typed = imgui.color_edit3(label, rgb, flags | imgui.ColorEditFlags_.no_small_preview
+                                       | imgui.ColorEditFlags_.no_label | imgui.ColorEditFlags_.no_picker
+                                       | imgui.ColorEditFlags_.no_options)
+    value, activated = tuple(rounded(max(c, 0.0)) for c in typed), imgui.is_item_activated()
+    imgui.same_line(0.0, imgui.get_style().item_inner_spacing.x)
+    shown = to_display(rgb)
+    popup = f"picker##{row.keyword}"
+    if imgui.color_button(f"##swatch{row.keyword}", imgui.ImVec4(*[min(c, 1.0) for c in shown], 1.0), flags):
+        imgui.open_popup(popup)
+    if imgui.begin_popup(popup):
+        imgui.text("as it looks on screen (sRGB)")
+        picked, shown = imgui.color_picker3(f"##{row.keyword}", shown, flags | imgui.ColorEditFlags_.display_hex)
+        activated |= imgui.is_item_activated()
+        if picked:
+            changed, value = True, from_display(shown)
+        imgui.end_popup()
+    imgui.same_line(0.0, imgui.get_style().item_inner_spacing.x)
+    imgui.text(label.split("##")[0])
+    return changed, value, activated
 
 
 def _set_or_unset(state: AppState, row: st.Statement, unset: bool) -> None:
