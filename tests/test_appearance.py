@@ -29,9 +29,9 @@ def test_delta_e_of_known_colours():
 
 def test_the_export_looks_like_the_blinn_phong_preview():
     gpu()
-    folders = [SAMPLES] + ([CORPUS] if os.path.isdir(CORPUS) else [])
-    mats, _ = materials(folders)
-    assert len(mats) >= 12
+    corpus = os.path.isdir(CORPUS)  # (without it, a fresh clone: the samples alone)
+    mats, _ = materials([SAMPLES] + ([CORPUS] if corpus else []))
+    assert len(mats) >= (20 if corpus else 10)
     fitted = [r[0] for r in measure(mats, None)]
     literal = [r[0] for r in measure(mats, None, "literal")]
     med, p95 = percentile(fitted, 50), percentile(fitted, 95)
