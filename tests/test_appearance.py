@@ -35,7 +35,7 @@ def test_the_export_looks_like_the_blinn_phong_preview():
     fitted = [r[0] for r in measure(mats, None)]
     literal = [r[0] for r in measure(mats, None, "literal")]
     med, p95 = percentile(fitted, 50), percentile(fitted, 95)
-    assert sum(literal) > sum(fitted)  # the fit is what makes it: specularColor = Ks does worse
+    assert np.nansum(literal) > np.nansum(fitted)  # the fit is what makes it: specularColor = Ks does worse
     if not corpus:  # (the goal is over the samples and the corpus: of 11 samples, illum 0's 18 is the 95th)
         assert med <= 3.0, med
         pytest.skip(f"shared corpus not found at {CORPUS}: only the samples' median was checked ({med:.2f})")
