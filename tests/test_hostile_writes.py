@@ -266,3 +266,32 @@ def test_leftovers_of_stopped_writes_go_and_nothing_else(tmp_path, monkeypatch):
     fileio.remove_leftovers([str(tmp_path / n) for n in ["a.b.png", "m1.png", "x.usdz", "m2.png"] * 500])
     monkeypatch.undo()
     assert sorted(os.listdir(tmp_path)) == sorted(keep) and len(listed) == 1
+
+
+def test_folder_inputs_do_not_follow_links_out_or_round(tmp_path, capsys):
+    """Hardening F1 / F2: two links to "." (a loop) and a linked sub-folder and file leading out of
+    the folder: convert DIR and thumbs DIR finish, each real library once, nothing outside read."""
+    import time
+
+    from mtlstudio.cli import main
+
+    lib = tmp_path / "lib"
+    (lib / "sub").mkdir(parents=True)
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    (lib / "a.mtl").write_text("newmtl a\nKd 1 0 0\n")
+    (lib / "sub" / "b.mtl").write_text("newmtl b\nKd 0 1 0\n")
+    (outside / "secret.mtl").write_text("newmtl secret\nKd 0 0 1\n")
+    os.symlink(".", lib / "loop1")
+    os.symlink("..", lib / "sub" / "loop2")
+    os.symlink(str(outside), lib / "away")
+    os.symlink(str(outside / "secret.mtl"), lib / "linked_secret.mtl")
+    os.symlink("a.mtl", lib / "again.mtl")  # (a second name of a file of the tree: one input)
+    t = time.perf_counter()
+    assert main(["convert", str(lib), "-o", str(tmp_path / "usd")]) == 0
+    capsys.readouterr()
+    assert time.perf_counter() - t < 30
+    assert sorted(p.name for p in (tmp_path / "usd").iterdir()) == ["a.usda", "b.usda"]
+    assert main(["thumbs", str(lib), "-o", str(tmp_path / "th"), "--size", "16", "--jobs", "1"]) == 0
+    capsys.readouterr()
+    assert sorted(p.name for p in (tmp_path / "th").iterdir()) == ["a", "b"]

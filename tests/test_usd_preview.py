@@ -206,3 +206,36 @@ def test_a_texture_gone_missing_shows_its_factor_as_usd_viewers_do(tmp_path, cap
         centre = px[8, 8, :3]
         expect = (0.2, 0.4, 0.6) if name == "with" else (0.0, 0.0, 0.0)
         assert np.allclose(centre, expect, atol=1e-3), (name, centre)
+
+
+def test_the_usd_preview_clamps_what_the_gpu_cannot_use(tmp_path, capsys):
+    """Hardening U12: diffuseColor 1e300 is no Inf pixel in an EXR, NaN no silent black; each says so."""
+    import numpy as np
+
+    from gl_helpers import gpu
+    from mtlstudio.cli import main
+    from mtlstudio.images import read_image
+
+    gpu()
+    for value, said in (("(1e30, 0.5, 0.5)", "clamped to 10000"), ("(nan, 0.5, 0.5)", "non-finite"),
+                        ("(-3, 0.5, 0.5)", "clamped to 0")):
+        usda = tmp_path / "m.usda"
+        usda.write_text(f"""#usda 1.0
+def Material "M"
+{{
+    token outputs:surface.connect = </M/S.outputs:surface>
+    def Shader "S"
+    {{
+        uniform token info:id = "UsdPreviewSurface"
+        color3f inputs:diffuseColor = {value}
+        float inputs:roughness = 7
+        token outputs:surface
+    }}
+}}
+""")
+        out = tmp_path / "m.exr"
+        for extra in ((), ("--reference",)):
+            code = main(["render", str(usda), "--size", "16", "-o", str(out), *extra])
+            err = capsys.readouterr().err
+            assert code == 0 and said in err and "roughness 7 clamped to 1" in err, err
+            assert np.isfinite(read_image(str(out)).pixels).all()

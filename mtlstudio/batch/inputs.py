@@ -15,8 +15,7 @@ def expand_inputs(inputs: list[str], folder_kinds: tuple[str, ...] = FOLDER_KIND
     files, missing = [], []
     for item in inputs:
         if os.path.isdir(item):
-            found = sorted(p for p in glob.glob(os.path.join(item, "**", "*"), recursive=True)
-                           if suffix_kind(p) in folder_kinds and os.path.isfile(p))
+            found = walk_folder(item, folder_kinds)
         elif any(c in item for c in "*?["):
             found = sorted(p for p in glob.glob(item, recursive=True) if os.path.isfile(p))
         else:
@@ -26,6 +25,35 @@ def expand_inputs(inputs: list[str], folder_kinds: tuple[str, ...] = FOLDER_KIND
         files += found
     seen = set()
     return [f for f in files if not (f in seen or seen.add(f))], missing
+
+
+def walk_folder(root: str, kinds: tuple[str, ...]) -> list[str]:
+    """The regular files under ``root`` whose suffix names one of ``kinds``, sorted: symlinked
+    sub-folders are not followed (a loop of links cannot hang the walk, a link cannot lead out of
+    the tree), a linked file is taken only where it lies inside the tree, and each real file once
+    (two names of one file, a hard link or a link to a file of the tree, are one input)."""
+    import stat
+
+    root_real = os.path.realpath(root)
+    found = []
+    for dirpath, dirnames, filenames in os.walk(root, followlinks=False):
+        for name in filenames:
+            path = os.path.join(dirpath, name)
+            if suffix_kind(path) not in kinds:
+                continue
+            try:
+                st = os.stat(path)
+            except OSError:  # (a dangling link)
+                continue
+            real = os.path.realpath(path)
+            if stat.S_ISREG(st.st_mode) and (real == root_real or real.startswith(root_real + os.sep)):
+                found.append((os.path.islink(path), path, (st.st_dev, st.st_ino)))
+    seen, out = set(), []
+    for _, path, key in sorted(found):  # (a file's own name before the names of links to it)
+        if key not in seen:
+            seen.add(key)
+            out.append(path)
+    return sorted(out)
 
 
 # -- the batch -----------------------------------------------------------------------------

@@ -97,7 +97,10 @@ def render_surface(surf, folder: str, mesh, scene: Scene, settings, *, reference
                    allow_outside: bool = True):
     """Render a ``surface.SurfaceInputs`` (its texture paths are absolute: ``folder`` is where the
     loader looks, ``allow_outside`` whether it may look elsewhere); ``(image, warnings)``."""
+    from mtlstudio.preview.surface import sanitize_surface
+
+    surf, clamped = sanitize_surface(surf)
     scene, warnings = prepare_scene(scene)
     renderer, loader = _renderer_and_loader(folder, settings, reference, renderer, allow_outside)
     image = renderer.render(surf, scene, mesh, settings, loader)
-    return image, list(surf.notes) + warnings + renderer.warnings
+    return image, list(surf.notes) + clamped + warnings + renderer.warnings

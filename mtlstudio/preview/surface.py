@@ -80,3 +80,58 @@ def surface_features(surf: SurfaceInputs, lights, settings, environment=None) ->
     if environment is not None:
         f.add("HAS_ENV")
     return frozenset(f)
+
+
+#: the largest colour component or texture scale / bias the preview uses (as material.COLOUR_LIMIT)
+SURFACE_LIMIT = 1e4
+#: inputs whose values mean something only within [0, 1] (the specification's ranges)
+UNIT_INPUTS = ("metallic", "roughness", "clearcoat", "clearcoatRoughness", "opacity", "opacityThreshold",
+               "occlusion")
+
+
+def _clean_number(x, low, high, what, notes) -> float:
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        notes.append(f"{what}: not a number; 0 used")
+        return 0.0
+    if x != x or x in (float("inf"), float("-inf")):
+        notes.append(f"{what}: non-finite value {x}; 0 used" if x != x else f"{what}: {x} clamped to "
+                     f"{high if x > 0 else low:g}")
+        return 0.0 if x != x else (high if x > 0 else low)
+    if not low <= x <= high:
+        notes.append(f"{what} {x:g} clamped to {min(max(x, low), high):g}")
+    return min(max(x, low), high)
+
+
+def sanitize_surface(surf: SurfaceInputs) -> tuple[SurfaceInputs, list[str]]:
+    """What the GPU cannot use clamped, with a note for each change (as the Blinn-Phong path does):
+    non-finite values, colours below 0 or above ``SURFACE_LIMIT`` (``diffuseColor 1e300`` would be
+    Inf pixels, NaN a black surface with no word), [0, 1] inputs outside it, ior outside (0, 1e4],
+    non-finite texture scales, biases and st transforms."""
+    from dataclasses import replace
+
+    notes: list[str] = []
+    values = {}
+    for key, v in surf.values.items():
+        if key not in DEFAULTS:
+            values[key] = v
+        elif isinstance(DEFAULTS[key], tuple):
+            low = -1.0 if key == "normal" else 0.0
+            values[key] = tuple(_clean_number(c, low, SURFACE_LIMIT, key, notes) for c in v)
+        elif key == "useSpecularWorkflow":
+            values[key] = v
+        elif key in UNIT_INPUTS:
+            values[key] = _clean_number(v, 0.0, 1.0, key, notes)
+        elif key == "ior":
+            values[key] = _clean_number(v, 1e-3, SURFACE_LIMIT, key, notes)
+        else:
+            values[key] = _clean_number(v, -SURFACE_LIMIT, SURFACE_LIMIT, key, notes)
+    textures = {}
+    for key, t in surf.textures.items():
+        fixed = {name: tuple(_clean_number(c, -SURFACE_LIMIT, SURFACE_LIMIT, f"{key} texture {name}", notes)
+                             for c in getattr(t, name)) for name in ("scale", "bias", "st_scale", "st_offset")}
+        textures[key] = replace(t, **fixed) if any(fixed[n] != tuple(getattr(t, n)) for n in fixed) else t
+    if not notes:
+        return surf, []
+    return SurfaceInputs(surf.name, values, textures, surf.notes), list(dict.fromkeys(notes))
