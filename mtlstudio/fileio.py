@@ -155,7 +155,20 @@ def safe_name(name: str) -> str:
     out = re.sub(r"_+", "_", out) or "material"
     if out.split(".")[0].lower() in _WINDOWS_RESERVED:
         out = "_" + out
-    return out[:120]
+    return cut_bytes(out[:120], NAME_BYTES)
+
+
+#: the longest file-name stem made from a material name, in UTF-8 bytes: file systems allow 255
+#: bytes a name, and the stem gets a "-2" suffix, an extension and a temporary prefix and suffix
+NAME_BYTES = 180
+
+
+def cut_bytes(text: str, limit: int) -> str:
+    """``text`` cut to at most ``limit`` UTF-8 bytes, never within a character."""
+    data = text.encode("utf-8", "surrogateescape")
+    if len(data) <= limit:
+        return text
+    return data[:limit].decode("utf-8", "ignore")
 
 
 def next_free(base: str, taken) -> str:

@@ -458,3 +458,24 @@ def test_one_prompt_at_a_time(lib, tmp_path):
     ed.save_and_quit()
     assert ed.prompt.kind == PATH and ed.prompt.quit_after and not quits
     assert ed.prompt.then(str(tmp_path / "new.mtl")) and (tmp_path / "new.mtl").is_file()
+
+
+def test_a_fifo_at_the_recent_list_is_not_waited_on(tmp_path, monkeypatch):
+    """Hardening E4: a FIFO (or a huge file) planted at recent.json freezes neither Open nor Save."""
+    import threading
+
+    from mtlstudio.app import recent
+
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path))
+    os.makedirs(os.path.dirname(recent.recent_file()))
+    os.mkfifo(recent.recent_file())
+    done = []
+    t = threading.Thread(target=lambda: done.append((recent.load(), recent.add(str(tmp_path / "x.mtl")))),
+                         daemon=True)
+    t.start()
+    t.join(10)
+    assert done and done[0][0] == []
+    os.unlink(recent.recent_file())
+    with open(recent.recent_file(), "w") as f:
+        f.write("[" + '"a",' * 400000 + '"b"]')  # (over 1 MB)
+    assert recent.load() == []

@@ -295,3 +295,18 @@ def test_folder_inputs_do_not_follow_links_out_or_round(tmp_path, capsys):
     assert main(["thumbs", str(lib), "-o", str(tmp_path / "th"), "--size", "16", "--jobs", "1"]) == 0
     capsys.readouterr()
     assert sorted(p.name for p in (tmp_path / "th").iterdir()) == ["a", "b"]
+
+
+def test_a_long_name_in_any_script_makes_a_file_name_that_fits(tmp_path, capsys):
+    """Hardening F3: 100 CJK characters are 300 UTF-8 bytes; the thumbnail's name is cut to fit
+    the 255-byte limit of file names, and the batch writes it."""
+    from mtlstudio.cli import main
+    from mtlstudio.fileio import safe_name
+
+    name = "漢" * 100
+    assert len(safe_name(name).encode("utf-8")) <= 180
+    (tmp_path / "cjk.mtl").write_text(f"newmtl {name}\nKd 1 0 0\n", encoding="utf-8")
+    assert main(["thumbs", str(tmp_path / "cjk.mtl"), "-o", str(tmp_path / "out"), "--size", "16"]) == 0
+    (written,) = (tmp_path / "out" / "cjk").iterdir()
+    assert len(written.name.encode("utf-8")) <= 255 and written.name.startswith("漢")
+    assert main(["convert", str(tmp_path / "cjk.mtl"), "-o", str(tmp_path / "usd")]) == 0

@@ -15,10 +15,14 @@ def recent_file() -> str:
 
 
 def load() -> list[str]:
-    """The recent files that still exist (an unreadable or odd list is no list)."""
+    """The recent files that still exist (an unreadable or odd list is no list; a FIFO or device
+    planted there is not waited on, a file over 1 MB not read)."""
+    from mtlstudio.mtl.resolver import read_input
+
     try:
-        with open(recent_file(), encoding="utf-8") as f:
-            items = json.load(f)
+        if os.path.getsize(recent_file()) > 2 ** 20:
+            return []
+        items = json.loads(read_input(recent_file()).decode("utf-8"))
     except (OSError, ValueError):
         return []
     if not isinstance(items, list):
