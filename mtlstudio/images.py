@@ -262,7 +262,19 @@ def read_image(path: str, max_size: int | None = None) -> TextureImage:
         inp.close()
     if not eight_bit and not is_float:  # 16-bit integer data: floats in [0, 1], sRGB-encoded like 8-bit
         px = np.clip(px, 0.0, 1.0)
+    while max_size and max(px.shape[:2]) > max_size:  # a strip (1 x 40000): its long side alone
+        px = halve_axis(px, 0 if px.shape[0] > px.shape[1] else 1)
     return TextureImage(_expand(px), bool(is_float), int(spec.nchannels))
+
+
+def halve_axis(px: np.ndarray, axis: int) -> np.ndarray:
+    """Pairs of pixels along one axis averaged (an odd last one dropped)."""
+    n = px.shape[axis] // 2 * 2
+    a = np.take(px, np.arange(0, n, 2), axis=axis).astype(np.uint16 if px.dtype == np.uint8 else np.float32)
+    a += np.take(px, np.arange(1, n, 2), axis=axis)
+    if px.dtype == np.uint8:
+        return ((a + 1) // 2).astype(np.uint8)
+    return a * np.float32(0.5)
 
 
 def halvings(width: int, height: int, max_size: int | None) -> int:

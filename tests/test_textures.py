@@ -123,3 +123,25 @@ def test_a_large_texture_is_reduced_as_it_is_read(tmp_path, shape, fmt):
     assert got.shape == ref.shape and max(got.shape[:2]) <= 64
     tol = 1 if fmt == "uint8" else 2e-6 * 4
     assert np.abs(got.astype(np.float64) - ref.astype(np.float64)).max() <= tol
+
+
+def test_a_strip_texture_is_reduced_along_its_long_side(tmp_path):
+    """Hardening G2: a 1 x 40000 texture (halving stops at one pixel) is reduced to the preview's size
+    along its long side, and draws (not black, no GPU size error)."""
+    import numpy as np
+
+    from mtlstudio.images import read_image, write_image
+
+    px = np.zeros((1, 40000, 4), np.float32)
+    px[..., 0] = 1.0
+    px[..., 3] = 1.0
+    write_image(str(tmp_path / "strip.png"), px)
+    img = read_image(str(tmp_path / "strip.png"), max_size=4096)
+    assert img.pixels.shape[:2] == (1, 2500) and img.pixels[0, 0, 0] == 255
+    from mtlstudio.cli import main
+
+    (tmp_path / "s.mtl").write_text("newmtl s\nKd 1 1 1\nmap_Kd strip.png\nillum 0\n")
+    out = tmp_path / "s.exr"
+    assert main(["render", str(tmp_path / "s.mtl"), "--size", "32", "-o", str(out)]) == 0
+    shown = read_image(str(out)).pixels
+    assert shown[16, 16, 0] > 0.9 and shown[16, 16, 1] < 0.05  # the strip's red, not black
