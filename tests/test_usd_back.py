@@ -254,3 +254,41 @@ def test_a_specular_color_changed_in_usd_comes_back_through_the_formula(tmp_path
     assert main(["convert", str(usda), "-o", str(tmp_path / "back2")]) == 0
     ks = parse((tmp_path / "back2" / "s.mtl").read_bytes()).materials[0]["Ks"]
     assert tuple(ks.rgb) == pytest.approx(ks_from_specular((0.02,) * 3, rough), rel=1e-5)
+
+
+@pytest.mark.parametrize("unknown, lines, warned", [
+    ('"foo bar baz"', ["foo bar baz"], None),  # a lone string: one line, not one line per character
+    ('["Kd 9 9 9", "foo 1"]', ["foo 1"], "is a Kd statement"),  # a known statement would override Kd
+])
+def test_custom_data_unknown_is_validated(tmp_path, capsys, unknown, lines, warned):
+    """Hardening I4: what comes back through customData 'unknown' is checked."""
+    from mtlstudio.cli import main
+
+    usda = tmp_path / "u.usda"
+    usda.write_text(f"""#usda 1.0
+def Material "M" (
+    customData = {{
+        dictionary mtlstudio = {{
+            string mtl_name = "m"
+            {"string[]" if unknown.startswith("[") else "string"} unknown = {unknown}
+        }}
+    }}
+)
+{{
+    token outputs:surface.connect = </M/S.outputs:surface>
+    def Shader "S"
+    {{
+        uniform token info:id = "UsdPreviewSurface"
+        color3f inputs:diffuseColor = (0.5, 0.25, 0.125)
+        token outputs:surface
+    }}
+}}
+""")
+    code = main(["convert", str(usda), "-o", str(tmp_path / "back")])
+    err = capsys.readouterr().err
+    assert code == 0
+    doc = parse((tmp_path / "back" / "u.mtl").read_bytes())
+    m = doc.materials[0]
+    assert [ln.raw.strip() for ln in m.unknown_statements()] == lines
+    assert tuple(m["Kd"].rgb) == (0.5, 0.25, 0.125)
+    assert (warned in err) if warned else "unknown" not in err

@@ -335,9 +335,39 @@ def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_path: s
         put(lambda k, t: m.set_text(k, t, as_written=True), key, text)
     for key in [k[: -len("_keyword")] for k in kept if k.endswith("_keyword")]:
         _respell(m, key, kept[key + "_keyword"])
-    for line in kept.get("unknown", ()):
+    for line in _unknown_lines(kept.get("unknown", ()), name, warnings):
         put(lambda _, text: m.append_verbatim(text), "an unknown statement", line)
     return doc.write()
+
+
+def _unknown_lines(unknown, name, warnings) -> list:
+    """customData's ``unknown`` as the statements to write back: a list of text lines, each a
+    statement mtlstudio does not know (customData is anybody's text: a lone string is one line, not
+    one line per character; an entry ``Kd 9 9 9`` would override the network's value, so it is
+    left out with a warning)."""
+    from mtlstudio.mtl.lines import make_line
+
+    if isinstance(unknown, (str, bytes)):
+        unknown = [unknown]
+    try:
+        items = list(unknown)
+    except TypeError:
+        warnings.append(f"material '{display_text(name)}': customData 'unknown' is not a list of lines; not written")
+        return []
+    out = []
+    for line in items:
+        if not isinstance(line, str):
+            warnings.append(f"material '{display_text(name)}': customData 'unknown' holds {type(line).__name__} "
+                            "entries, not lines; left out")
+            continue
+        key = make_line(line.split("\n", 1)[0] + "\n", 0).key
+        if key is not None:
+            warnings.append(f"material '{display_text(name)}': customData 'unknown' entry "
+                            f"'{display_text(line)[:80]}' is a {key} statement; left out (the network's value "
+                            "stands)")
+            continue
+        out.append(line)
+    return out
 
 
 class CompositionError(OSError):
