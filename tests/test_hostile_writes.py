@@ -4,6 +4,7 @@ keep owner and mode, refuse read-only files unless --force, and concurrent edits
 from __future__ import annotations
 
 import os
+import shutil
 import stat
 import subprocess
 import sys
@@ -310,3 +311,42 @@ def test_a_long_name_in_any_script_makes_a_file_name_that_fits(tmp_path, capsys)
     (written,) = (tmp_path / "out" / "cjk").iterdir()
     assert len(written.name.encode("utf-8")) <= 255 and written.name.startswith("漢")
     assert main(["convert", str(tmp_path / "cjk.mtl"), "-o", str(tmp_path / "usd")]) == 0
+
+
+def test_texture_copies_follow_the_rules_of_every_output(tmp_path, capsys):
+    """Hardening T2 / T4: --textures copy never replaces an existing file without --force, never
+    writes through a link planted in the textures folder or into a FIFO, and copies only regular
+    files within the size limit (a sparse 600 MB texture is not copied whole)."""
+    from mtlstudio.cli import main
+
+    src = tmp_path / "src"
+    src.mkdir()
+    from helpers import SAMPLES
+
+    shutil.copyfile(os.path.join(SAMPLES, "textures", "checker_diffuse.png"), src / "wood.png")
+    with open(src / "huge.png", "wb") as f:
+        f.truncate(600 * 2 ** 20)  # (sparse: no disk used)
+    (src / "m.mtl").write_text("newmtl a\nmap_Kd wood.png\nnewmtl b\nmap_Ke huge.png\n")
+    out = tmp_path / "out"
+    tex = out / "m_textures"
+    tex.mkdir(parents=True)
+    (tex / "wood.png").write_bytes(b"mine")
+    outside = tmp_path / "precious.png"
+    outside.write_bytes(b"precious")
+    os.symlink(str(outside), tex / "huge.png")
+    main(["convert", str(src / "m.mtl"), "-o", str(out), "--textures", "copy"])
+    err = capsys.readouterr().err
+    assert (tex / "wood.png").read_bytes() == b"mine" and "exists in the textures folder" in err
+    assert outside.read_bytes() == b"precious" and os.path.islink(tex / "huge.png")
+    assert "over the" in err or "symbolic link" in err
+    # with --force the existing copy is replaced; the link still is not written through
+    (out / "m.usda").unlink()
+    assert main(["convert", str(src / "m.mtl"), "-o", str(out), "--textures", "copy", "--force"]) == 0
+    capsys.readouterr()
+    assert (tex / "wood.png").read_bytes() == (src / "wood.png").read_bytes()
+    assert outside.read_bytes() == b"precious"
+    os.unlink(tex / "wood.png")
+    os.mkfifo(tex / "wood.png")
+    (out / "m.usda").unlink()
+    main(["convert", str(src / "m.mtl"), "-o", str(out), "--textures", "copy", "--force"])
+    assert "not a regular file" in capsys.readouterr().err

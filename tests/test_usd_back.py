@@ -258,7 +258,7 @@ def test_a_specular_color_changed_in_usd_comes_back_through_the_formula(tmp_path
 
 @pytest.mark.parametrize("unknown, lines, warned", [
     ('"foo bar baz"', ["foo bar baz"], None),  # a lone string: one line, not one line per character
-    ('["Kd 9 9 9", "foo 1"]', ["foo 1"], "is a Kd statement"),  # a known statement would override Kd
+    ('["Kd 9 9 9", "foo 1"]', ["foo 1"], "is a Kd statement: not written"),  # a known statement would override Kd
 ])
 def test_custom_data_unknown_is_validated(tmp_path, capsys, unknown, lines, warned):
     """Hardening I4: what comes back through customData 'unknown' is checked."""

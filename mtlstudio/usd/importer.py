@@ -358,13 +358,13 @@ def _unknown_lines(unknown, name, warnings) -> list:
     for line in items:
         if not isinstance(line, str):
             warnings.append(f"material '{display_text(name)}': customData 'unknown' holds {type(line).__name__} "
-                            "entries, not lines; left out")
+                            "entries, not lines: not written")
             continue
         key = make_line(line.split("\n", 1)[0] + "\n", 0).key
         if key is not None:
             warnings.append(f"material '{display_text(name)}': customData 'unknown' entry "
-                            f"'{display_text(line)[:80]}' is a {key} statement; left out (the network's value "
-                            "stands)")
+                            f"'{display_text(line)[:80]}' is a {key} statement: not written (the network's "
+                            "value stands)")
             continue
         out.append(line)
     return out

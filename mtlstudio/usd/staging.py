@@ -36,6 +36,7 @@ def asset_path(author, path: str) -> str:
             name = next_free(file_ident(stem(path)), author.staged_stems)
             author.staged_stems.add(name.lower())
             staged = os.path.join(folder, name + ext)
+            copy_allowed(staged, author.force)
             if convert:
                 from mtlstudio.images import convert_to_png
 
@@ -43,9 +44,7 @@ def asset_path(author, path: str) -> str:
                 author.report.warnings.append(f"texture '{display_text(os.path.basename(path))}' converted to PNG "
                                             f"({'for the usdz package' if author.usdz else 'USD readers take PNG'})")
             else:
-                import shutil
-
-                shutil.copyfile(path, staged)
+                copy_file(path, staged)
             if foreign and author.stage_dir is None:
                 author.report.warnings.append(
                     f"texture '{display_text(os.path.basename(path))}': its name is not UTF-8, which a USD "
@@ -55,3 +54,51 @@ def asset_path(author, path: str) -> str:
 
 
 
+
+
+def copy_allowed(target: str, force: bool) -> None:
+    """A copy may go to ``target``: nothing there, or (with ``force``) a regular file; never through a
+    link or into a FIFO, device or folder.  ``OSError`` saying why not."""
+    import stat
+
+    try:
+        st = os.lstat(target)
+    except FileNotFoundError:
+        return
+    name = os.path.basename(target)
+    if stat.S_ISLNK(st.st_mode):
+        raise OSError(1, f"{name} in the textures folder is a symbolic link: not written through")
+    if not stat.S_ISREG(st.st_mode):
+        raise OSError(1, f"{name} in the textures folder is not a regular file (a folder, FIFO or device): "
+                         "not written")
+    if not force:
+        raise OSError(17, f"{name} exists in the textures folder (use --force to replace it)")
+
+
+def copy_file(src: str, dst: str) -> None:
+    """``src`` copied to ``dst`` atomically (a temporary name renamed into place: a failed copy, a
+    full disk, leaves nothing under the final name), from a regular file within the input size
+    limit (``MTLSTUDIO_MAX_FILE_MB``), a block at a time."""
+    import stat
+
+    from mtlstudio.fileio import atomic_output
+    from mtlstudio.mtl.resolver import MAX_FILE_BYTES
+
+    fd = os.open(src, os.O_RDONLY | os.O_NONBLOCK)
+    with os.fdopen(fd, "rb") as f:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise OSError(22, f"{os.path.basename(src)} is not a regular file: not copied")
+        if st.st_size > MAX_FILE_BYTES:
+            raise OSError(27, f"{os.path.basename(src)}: {st.st_size / 2 ** 20:.1f} MB is over the "
+                              f"{MAX_FILE_BYTES / 2 ** 20:g} MB limit (MTLSTUDIO_MAX_FILE_MB raises it): not copied")
+        with atomic_output(dst) as tmp, open(tmp, "wb") as out:
+            left = MAX_FILE_BYTES
+            while True:
+                block = f.read(1 << 20)
+                if not block:
+                    break
+                left -= len(block)
+                if left < 0:
+                    raise OSError(27, f"{os.path.basename(src)} grew past the size limit while copied")
+                out.write(block)
