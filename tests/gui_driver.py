@@ -119,6 +119,26 @@ def register(ed):
         ctx.key_press(imgui.Key.escape)
         ctx.yield_(2)
         result["picker_open_after_escape"] = any_popup_open()
+        # Blender's modifiers on a drag: Shift is fine (a tenth), Ctrl (pressed once the drag began:
+        # Ctrl+click types a value) snaps to round values
+        ctx.set_ref("Inspector")
+        n0 = st.material.get("Ns")
+        ctx.key_down(imgui.Key.mod_shift)
+        ctx.item_drag_with_delta("**/Ns  Shininess", imgui.ImVec2(60, 0))
+        ctx.key_up(imgui.Key.mod_shift)
+        ctx.yield_(2)
+        n1 = st.material.get("Ns")
+        r = ctx.item_info("**/Ns  Shininess").rect_full
+        ctx.mouse_move_to_pos(imgui.ImVec2((r.min.x + r.max.x) / 2, (r.min.y + r.max.y) / 2))
+        ctx.mouse_down(0)
+        ctx.mouse_move_to_pos(imgui.ImVec2((r.min.x + r.max.x) / 2 + 10, (r.min.y + r.max.y) / 2))
+        ctx.key_down(imgui.Key.mod_ctrl)
+        ctx.mouse_move_to_pos(imgui.ImVec2((r.min.x + r.max.x) / 2 + 47, (r.min.y + r.max.y) / 2))
+        ctx.yield_(2)
+        ctx.mouse_up(0)
+        ctx.key_up(imgui.Key.mod_ctrl)
+        ctx.yield_(2)
+        result["ns_modifiers"] = [n0, n1, st.material.get("Ns")]
         # the list's preview of the edited material catches up once the edit settles
         ctx.sleep_no_skip(0.4, 0.05)
         index = st.selected

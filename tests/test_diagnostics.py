@@ -13,7 +13,8 @@ from mtlstudio.mtl.resolver import FileResolver
 
 # code -> (input, line, col); col is 1-based in the logical line
 TEXT_CASES = {
-    "binary-file": (b"newmtl a\nKd 1\x00 1 1\n", 2, 5),
+    "binary-file": (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR", 3, 1),
+    "nul-byte": (b"newmtl a\nKd 1\x00 1 1\n", 2, 5),
     "bad-number": (b"newmtl a\nKd 1 abc 1\n", 2, 6),
     "non-finite": (b"newmtl a\nNs nan\n", 2, 4),
     "bad-integer": (b"newmtl a\nillum 2.5\n", 2, 7),

@@ -181,3 +181,10 @@ def test_an_image_dropped_on_a_texture_slot_is_assigned_to_it(driven):
 def test_a_library_dropped_on_the_window_opens(driven):
     assert os.path.basename(driven["after_drop"]["path"]) == "dropped.mtl"
     assert driven["after_drop"]["materials"] == ["dropped_red"]
+
+
+def test_shift_drags_finely_and_ctrl_snaps_as_in_blender(driven):
+    n0, n1, n2 = driven["ns_modifiers"]
+    plain = driven["ns_after"] / driven["ns_before"]  # (60 px without a modifier: about 1.01^60)
+    assert n1 > n0 and (n1 / n0 - 1) < (plain - 1) / 5  # a tenth of the speed (give or take the start)
+    assert n2 != n1 and n2 == round(n2)  # snapped: a round value

@@ -86,8 +86,12 @@ def test_reload_when_the_file_changes(lib):
 
 def test_broken_file_opens_with_diagnostics(tmp_path):
     p = tmp_path / "broken.mtl"
-    p.write_bytes(b"newmtl a\nKd 1 1\nfoo\n\x00")
+    p.write_bytes(b"newmtl a\nKd 1 1\nfoo\n\x00")  # (a stray NUL: that line is skipped, the rest read)
     st = AppState.open(str(p))
+    assert [d.code for d in st.diagnostics()] == ["arity", "unknown-statement", "nul-byte"]
+    assert [m.name for m in st.materials] == ["a"]
+    p.write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00")  # (a PNG named .mtl)
+    st.load()
     assert [d.code for d in st.diagnostics()] == ["binary-file"]
     p.write_bytes(b"newmtl a\nKd 1 1\nfoo\n")
     st.load()

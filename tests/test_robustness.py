@@ -204,3 +204,20 @@ def test_a_broken_texture_is_one_warning_never_an_openimageio_pending_error(tmp_
     if name != "bad.hdr" or fmt == "usdz":  # (the HDR's header is whole: only its pixels are broken,
         # and only the usdz package, which converts it, reads them)
         assert f"map_d '{name}': cannot read the texture" in r.stderr
+
+
+def test_a_stray_nul_byte_skips_its_line_not_the_file(tmp_path):
+    """Issue 25 item 9: one NUL byte (a broken copy) makes its line an error, kept byte for byte;
+    the rest of the library is read and editable.  A file that is mostly binary stays refused."""
+    from mtlstudio.mtl.check import check_document
+    from mtlstudio.mtl.document import parse
+
+    data = b"newmtl a\nKd 1 0 0\nNs 1\x00 0\n\nnewmtl b\nKd 0 1 0\n"
+    doc = parse(data)
+    assert doc.binary_at is None and [m.name for m in doc.materials] == ["a", "b"]
+    diags = check_document(doc)
+    assert [(d.code, d.line, d.col) for d in diags] == [("nul-byte", 3, 5)]
+    doc.material("b").set("Kd", (0.0, 0.0, 1.0))
+    assert doc.write() == data.replace(b"Kd 0 1 0", b"Kd 0 0 1")  # (the NUL line as it was)
+    png = b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00\x00\x10\x00\x00\x00\x10\x08\x02\x00\x00\x00"
+    assert parse(png).binary_at is not None

@@ -112,8 +112,25 @@ def _tooltip(row: st.Statement) -> None:
         extra = f"\n{COLOUR_TOOLTIP}" if kind == "colour" else \
             "\nCtrl+click (or double-click) to type an exact value." if kind in ("slider", "log-slider") else ""
         if kind == "log-slider":
-            extra += " Dragging moves it by 1 % of its value per pixel."
+            extra += (" Dragging moves it by 1 % of its value per pixel; hold Shift for a tenth of that (fine), "
+                      "Ctrl to snap to round values (as in Blender).")
         imgui.set_tooltip(row.tooltip + extra)
+
+
+def drag_speed(x: float) -> float:
+    """A drag field's speed per pixel: 1 % of the value, a tenth of that with Shift held (Blender's
+    fine adjustment; ImGui itself makes Shift 10x faster, which this undoes and inverts)."""
+    from imgui_bundle import imgui
+
+    speed = max(0.05, abs(x) * 0.01)
+    return speed * 0.01 if imgui.get_io().key_shift else speed
+
+
+def snapped(x: float) -> float:
+    """A dragged value with Ctrl held, snapped as Blender snaps: to 1 below 100, to 10 below 1000,
+    to 100 above."""
+    step = 1.0 if abs(x) < 100 else 10.0 if abs(x) < 1000 else 100.0
+    return round(x / step) * step
 
 
 def _value_widget(state: AppState, row: st.Statement) -> None:
@@ -131,17 +148,22 @@ def _value_widget(state: AppState, row: st.Statement) -> None:
     elif w.kind == "log-slider":  # (Ns: a drag that moves by 1 % of the value per pixel, so 30 px is
         # about a third more, not the tenfold jump a logarithmic slider over 0..10000 made)
         x = float(v if v is not None else row.default)
-        changed, x = imgui.drag_float(widget_label(row), x, max(0.05, abs(x) * 0.01), w.range[0], w.range[1],
+        changed, x = imgui.drag_float(widget_label(row), x, drag_speed(x), w.range[0], w.range[1],
                                       "%.4g", imgui.SliderFlags_.always_clamp)
-        value = f32(x)
+        value = f32(snapped(x) if changed and imgui.get_io().key_ctrl else x)
     elif w.kind == "slider":
         x = v.factor if hasattr(v, "factor") else (v if v is not None else row.default)
         changed, x = imgui.slider_float(widget_label(row), float(x), w.range[0], w.range[1], "%.4g")
         value = f32(x)
     elif w.kind == "combo":
         current = row.default if v is None else v
+        models = list(st.ILLUM_MODELS)
         items = [f"{k}: {text}" for k, text in st.ILLUM_MODELS.items()]
-        changed, value = imgui.combo(key, min(max(current, 0), len(items) - 1), items)
+        if current not in st.ILLUM_MODELS:  # (illum 42: shown as it is, not as the nearest model)
+            models.append(current)
+            items.append(f"{current} (not in the spec)")
+        changed, index = imgui.combo(key, models.index(current), items)
+        value = models[index]
     else:  # flag
         changed, value = imgui.checkbox(widget_label(row), bool(row.default if v is None else v))
     dragged = w.kind in ("colour", "slider", "log-slider")

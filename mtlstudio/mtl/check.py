@@ -81,6 +81,8 @@ def check_document(doc: Document) -> list[dg.Diagnostic]:
         return [dg.make("binary-file", "the file holds NUL bytes: not a text MTL file", line, col)]
     with no_gc():
         out = _line_problems(doc) + _material_rules(doc)
+    out += [dg.make("nul-byte", "a NUL byte in the line: the line is skipped (kept as it is)", ln.lineno,
+                    ln.raw.find("\0") + 1) for ln in doc.lines if "\0" in ln.raw]
     out.sort(key=lambda d: (d.line, d.col))
     return out
 

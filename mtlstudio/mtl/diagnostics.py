@@ -15,6 +15,8 @@ NOTE = "note"  # what a batch kept or chose that is worth knowing (never a failu
 #: code -> (severity, description)
 CODES: dict[str, tuple[str, str]] = {
     "binary-file": (ERROR, "the file holds NUL bytes: it is not a text MTL file"),
+    "nul-byte": (ERROR, "a NUL byte in a line of a text file (a broken copy): that line is skipped, kept byte for "
+                        "byte; the rest of the file is read"),
     "bad-number": (ERROR, "a value that should be a number does not parse as one"),
     "non-finite": (ERROR, "a number that is NaN or infinite (nan, inf, 1.#QNAN, -nan(ind), 1e400)"),
     "bad-integer": (ERROR, "a value that should be an integer is not one"),

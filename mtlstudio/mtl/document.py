@@ -388,6 +388,19 @@ def _row(key: str) -> st.Statement:
     return row
 
 
+#: NUL bytes from which a file is binary (a PNG named .mtl), not text with a stray one (or one per
+#: thousand characters, whichever is more), or any when it starts as an image, a USD crate or a zip does
+BINARY_NULS = 8
+
+
+def _binary_head(text: str) -> bool:
+    """The file starts as an image, a USD crate or a zip does (a PNG named .mtl)."""
+    from mtlstudio import kinds
+
+    head = text[:64].encode("utf-8", "surrogateescape")
+    return head.startswith(b"PK\x03\x04") or kinds.sniff(head) in (kinds.IMAGE, kinds.USD)
+
+
 def parse(data: bytes | str) -> Document:
     """Parse MTL bytes (or text) into a lossless ``Document``.  Never raises."""
     if isinstance(data, (bytes, bytearray, memoryview)):
@@ -404,6 +417,14 @@ def parse(data: bytes | str) -> Document:
 
     binary_at = None
     nul = text.find("\0")
+    nuls = text.count("\0") if nul >= 0 else 0
+    if nuls and nuls < max(BINARY_NULS, len(text) // 1000) and not _binary_head(text):
+        # a text file with a stray NUL byte or two (a broken copy): those lines are skipped (kept)
+        lines = parse_general(physical_lines(text))
+        for ln in lines:
+            if "\0" in ln.raw:
+                ln.info = COMMENT_INFO
+        return Document(lines, bom=bom, eol=eol)
     if nul >= 0:
         # a binary file: keep the bytes, read nothing
         phys = physical_lines(text)
