@@ -710,3 +710,21 @@ def test_a_warning_of_the_usd_look_names_its_material_once(tmp_path, capsys):
     err = capsys.readouterr().err
     assert f"{lib}: warning: material 'Floor': map_Kd 'gone.png': missing" in err
     assert "material 'Floor': material 'Floor'" not in err
+
+
+def test_many_names_that_map_to_one_identifier_take_linear_work():
+    """Hardening I6: 16,000 names that all become x___ looked through x____2 ... x____k each
+    (quadratic: 74 s); the numbering now goes on where it got to."""
+    from mtlstudio.usd.mapping import UsedNames, identifier
+
+    class Counting(UsedNames):
+        looks = 0
+
+        def __contains__(self, item):
+            Counting.looks += 1
+            return super().__contains__(item)
+
+    used = Counting()
+    names = [identifier("x" + "!$%&"[i % 4] * 3, used) for i in range(2000)]
+    assert len(set(names)) == 2000 and names[:3] == ["x___", "x____2", "x____3"]
+    assert Counting.looks <= 3 * 2000

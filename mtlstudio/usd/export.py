@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 from mtlstudio.fileio import atomic_output
 from mtlstudio.usd.draft import Draft
-from mtlstudio.usd.mapping import identifier, ns_from_roughness, roughness_from_ns, stem
+from mtlstudio.usd.mapping import UsedNames, identifier, ns_from_roughness, roughness_from_ns, stem
 from mtlstudio.usd.network import Author
 from mtlstudio.usd.package import package_usdz, validate, validate_layer
 
@@ -51,7 +51,7 @@ def begin(out_path: str, report: Report, resolver, roughness: str | None, usdz: 
 def write_materials(materials, scope, author, report, resolvers=None) -> dict:
     """Author every material; returns MTL name (first definition wins) -> material prim path.
     ``resolvers``: one per material (its library's folder), else the author's own for all."""
-    used: set = set()
+    used: set = UsedNames()
     paths: dict = {}
     first: dict = {}
     for k, mat in enumerate(materials):

@@ -282,12 +282,25 @@ def identifier(name: str, used: set) -> str:
     from pxr import Tf
 
     base = Tf.MakeValidIdentifier(display_text(name)) or "material"
-    cand, k = base, 2
+    nexts = getattr(used, "nexts", None)  # (a UsedNames: where each base's numbering got to)
+    cand, k = base, nexts.get(base, 2) if nexts is not None else 2
     while cand in used:
         cand = f"{base}_{k}"
         k += 1
+    if nexts is not None:
+        nexts[base] = k
     used.add(cand)
     return cand
+
+
+class UsedNames(set):
+    """The prim names taken in one scope, and where each base name's numbering got to, so that
+    16,000 names that all map to ``x___`` take linear time, not quadratic (each would count
+    ``x____2``, ``x____3``... from the start)."""
+
+    def __init__(self, *args):
+        super().__init__(*args)
+        self.nexts: dict = {}
 
 
 def file_ident(name: str) -> str:

@@ -21,7 +21,7 @@ import numpy as np
 from mtlstudio.geometry.obj_model import sorted_unique_index, unique_inverse
 from mtlstudio.mtl.document import display_text
 from mtlstudio.usd.draft import Prim, T
-from mtlstudio.usd.mapping import FLT_MAX, identifier
+from mtlstudio.usd.mapping import FLT_MAX, UsedNames, identifier
 
 
 @dataclass
@@ -210,7 +210,7 @@ class _MeshWriter:
             self.attr(mesh, "primvars:st", T.TexCoord2fArray, values, interpolation=how)
             if index is not None:
                 self.attr(mesh, "primvars:st:indices", T.IntArray, index)
-        names: set = set()  # (the subsets' names, both families)
+        names: set = UsedNames()  # (the subsets' names, both families)
         self.bind_materials(mesh, M, names)
         self.group_subsets(mesh, arr.face_group[f0:f1], names)
 
@@ -253,7 +253,7 @@ def write_meshes(model, root, paths: dict, report, *, double_sided: bool = True)
     (MTL name -> prim path); ``double_sided``: ``doubleSided = true`` on each (an OBJ has no sides)."""
     arr = mesh_arrays(model, report)
     writer = _MeshWriter(model, paths, report, double_sided)
-    used: set = set()
+    used: set = UsedNames()
     geom = Prim(root, "Geom", "Scope")
     for k, g in enumerate(arr.groups):
         writer.mesh(geom, identifier(model.objects[g] if g >= 0 else "mesh", used), arr, k)
