@@ -153,3 +153,15 @@ def test_the_scheduler_timeout_is_always_a_finite_wait(monkeypatch, value, want)
 
     monkeypatch.setenv("MTLSTUDIO_SCHEDULER_TIMEOUT", value)
     assert cluster._connect_timeout() == want  # (the one function that reads it)
+
+
+def test_local_n_is_capped_by_cores_and_inputs():
+    """Hardening D5: local:1000 for three inputs starts three workers, never more than the cores."""
+    from mtlstudio.batch.cluster import ClusterError, local_workers
+
+    assert local_workers("local:1000", items=3, cores=16) == 3
+    assert local_workers("local:1000", items=500, cores=2) == 2
+    assert local_workers("local:2", items=500, cores=16) == 2
+    assert local_workers("tcp://h:8786", items=3) is None
+    with pytest.raises(ClusterError):
+        local_workers("local:0")

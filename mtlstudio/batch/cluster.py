@@ -49,7 +49,9 @@ def scheduler_address(arg: str | None) -> str | None:
     return value.strip() or None
 
 
-def _local_workers(address: str) -> int | None:
+def local_workers(address: str, items: int | None = None, cores: int | None = None) -> int | None:
+    """The worker processes ``local:N`` starts: N, but never more than the cores or the items
+    (``local:1000`` for three files starts three, not a thousand processes); None for an address."""
     if not address.startswith("local:"):
         return None
     try:
@@ -58,13 +60,14 @@ def _local_workers(address: str) -> int | None:
         n = 0
     if n < 1:
         raise ClusterError(f"--scheduler {address}: local:N needs a number of workers of 1 or more")
-    return n
+    return max(1, min(n, cores or os.cpu_count() or 1, items if items else n))
 
 
 @contextlib.contextmanager
-def connect(address: str):
-    """A ``distributed.Client`` for the address (``local:N`` starts the cluster and stops it after)."""
-    n = _local_workers(address)
+def connect(address: str, items: int | None = None):
+    """A ``distributed.Client`` for the address (``local:N`` starts the cluster, of at most the cores
+    and ``items`` workers, and stops it after)."""
+    n = local_workers(address, items)
     try:
         from distributed import Client, LocalCluster
     except ImportError:
@@ -146,7 +149,7 @@ def run_batch(address: str, fn, items: list, *, inputs: list[str], outdir: str, 
 
     if not items:
         return []
-    with connect(address) as client:
+    with connect(address, len(items)) as client:
         check_shared(client, inputs, outdir)
         results = run_tasks(client, fn, items, failed=failed, on_result=on_result)
     remove_leftovers(outputs)
