@@ -292,3 +292,43 @@ def Material "M" (
     assert [ln.raw.strip() for ln in m.unknown_statements()] == lines
     assert tuple(m["Kd"].rgb) == (0.5, 0.25, 0.125)
     assert (warned in err) if warned else "unknown" not in err
+
+
+def test_an_asset_path_an_mtl_cannot_hold_is_not_written_as_another(tmp_path, capsys):
+    """Hardening I3: @tex.png -bm 5@ would come back as the file tex.png with the option -bm 5
+    (MTL has no quoting): left out with a warning; a plain name with spaces still comes back."""
+    from mtlstudio.cli import main
+
+    for name in ("tex.png -bm 5", "my tex.png"):
+        (tmp_path / name).write_bytes(_png())
+    usda = tmp_path / "t.usda"
+    usda.write_text("""#usda 1.0
+def Material "M"
+{
+    token outputs:surface.connect = </M/S.outputs:surface>
+    def Shader "S"
+    {
+        uniform token info:id = "UsdPreviewSurface"
+        color3f inputs:diffuseColor.connect = </M/A.outputs:rgb>
+        color3f inputs:emissiveColor.connect = </M/B.outputs:rgb>
+        token outputs:surface
+    }
+    def Shader "A"
+    {
+        uniform token info:id = "UsdUVTexture"
+        asset inputs:file = @tex.png -bm 5@
+        float3 outputs:rgb
+    }
+    def Shader "B"
+    {
+        uniform token info:id = "UsdUVTexture"
+        asset inputs:file = @my tex.png@
+        float3 outputs:rgb
+    }
+}
+""")
+    assert main(["convert", str(usda), "-o", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    m = parse((tmp_path / "t.mtl").read_bytes()).materials[0]
+    assert m.get("map_Kd") is None and "map_Kd 'tex.png -bm 5': a file name an MTL cannot hold" in err
+    assert m.get("map_Ke").path == "my tex.png"

@@ -28,6 +28,15 @@ def _texture(shader_input, fileless: list | None = None):
     return tex, out
 
 
+def _reads_back(key: str, text: str, file: str) -> bool:
+    """Whether ``key text`` in an MTL reads back as ``file`` (a file named ``tex.png -bm 5`` would
+    read as ``tex.png`` with the option ``-bm 5``: MTL has no quoting)."""
+    from mtlstudio.mtl.document import parse
+
+    tm = parse(f"newmtl m\n{key} {text}\n".encode("utf-8", "surrogateescape")).materials[0].get(key)
+    return tm is not None and tm.path == file
+
+
 def _map_text(tex, out_dir, usd_dir, *, extra=()):
     """The value text of a map statement for a UsdUVTexture (one that names a file): options, then
     the file."""
@@ -35,8 +44,8 @@ def _map_text(tex, out_dir, usd_dir, *, extra=()):
     opts = option_words(extra, s, t, _get(tex, "wrapS") == "clamp")
     asset = _get(tex, "file")
     path = unpacked(asset.resolvedPath or os.path.join(usd_dir, asset.path), out_dir)
-    rel = os.path.relpath(path, out_dir) if os.path.isabs(path) else asset.path
-    return " ".join(opts + [rel.replace(os.sep, "/")])
+    rel = (os.path.relpath(path, out_dir) if os.path.isabs(path) else asset.path).replace(os.sep, "/")
+    return " ".join(opts + [rel]), rel
 
 
 @functools.lru_cache(maxsize=4)
@@ -120,6 +129,7 @@ class _Reader:
         self.assets: dict = {}  # map statement -> the asset path its texture names, as authored
         self.spec_wf = _get(shader, "useSpecularWorkflow")
         self.fileless: list[str] = []  # inputs fed by a UsdUVTexture that names no file (Blender's missing images)
+        self.unreadable: list = []  # (map, text): a file name that would not read back as itself
 
     def texture(self, inp: str):
         return _texture(self.sh.GetInput(inp), self.fileless)
@@ -127,7 +137,10 @@ class _Reader:
     def map_text(self, tex, extra=(), *, key):
         asset = _get(tex, "file")
         self.assets[key] = asset.path if asset is not None else None
-        return _map_text(tex, self.out_dir, self.usd_dir, extra=extra)
+        text, file = _map_text(tex, self.out_dir, self.usd_dir, extra=extra)
+        if not _reads_back(key, text, file):
+            self.unreadable.append((key, file))
+        return text
 
     def read(self):
         for inp in IMPORT_INPUTS:
@@ -139,6 +152,8 @@ class _Reader:
                 getattr(self, FORMULA_RULES[rules[0]][1])()
             else:
                 self.generic(inp, generic)
+        for key, _ in self.unreadable:
+            self.maps.pop(key, None)
         return self.values, self.maps, self.assets, self.fileless
 
     def generic(self, inp: str, rows):
@@ -437,7 +452,12 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
         if not surface or surface.GetIdAttr().Get() != "UsdPreviewSurface":
             warnings.append(f"{prim.GetPath()}: no UsdPreviewSurface; written without values")
         else:
-            values, maps, assets, fileless = _Reader(surface, out_dir, usd_dir, roughness).read()
+            reader = _Reader(surface, out_dir, usd_dir, roughness)
+            values, maps, assets, fileless = reader.read()
+            for key, file in reader.unreadable:
+                warnings.append(f"material '{display_text(name)}': {key} '{display_text(file)}': a file name an MTL "
+                                "cannot hold (it would read back as another file: words of it are texture options); "
+                                "not written")
             if fileless:
                 warnings.append(f"material '{display_text(name)}': a texture names no file (of "
                                 f"{', '.join(dict.fromkeys(fileless))}); its value is written instead")
