@@ -332,3 +332,23 @@ def Material "M"
     m = parse((tmp_path / "t.mtl").read_bytes()).materials[0]
     assert m.get("map_Kd") is None and "map_Kd 'tex.png -bm 5': a file name an MTL cannot hold" in err
     assert m.get("map_Ke").path == "my tex.png"
+
+
+def test_of_two_package_members_of_one_name_the_first_is_read(tmp_path):
+    """Hardening U10: a usdz with two members named textures/a.png: usd-core reads the first, and so
+    do the preview and USD -> MTL (Python's zipfile would give the last)."""
+    import warnings
+    import zipfile
+
+    from mtlstudio.usd.importer import unpacked
+
+    pkg = tmp_path / "dup.usdz"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # (zipfile warns of the duplicate name)
+        with zipfile.ZipFile(pkg, "w", zipfile.ZIP_STORED) as z:
+            z.writestr("dup.usda", "#usda 1.0\n")
+            z.writestr("textures/a.png", b"first")
+            z.writestr("textures/a.png", b"second")
+    out = unpacked(f"{pkg}[textures/a.png]", str(tmp_path / "out"))
+    with open(out, "rb") as f:
+        assert f.read() == b"first"

@@ -62,12 +62,12 @@ def _open_package(package: str, stamp: tuple):
 
 
 def _package_entry(zf, inner: str) -> bytes | None:
-    """An entry's bytes (at most the input size limit), or None."""
+    """An entry's bytes (at most the input size limit), or None.  Of two members of one name, the
+    first, as usd-core reads it (Python's ``getinfo`` gives the last)."""
     from mtlstudio.mtl.resolver import MAX_FILE_BYTES
 
-    try:
-        info = zf.getinfo(inner)
-    except KeyError:
+    info = next((i for i in zf.infolist() if i.filename == inner), None)
+    if info is None:
         return None
     if info.file_size > MAX_FILE_BYTES:
         return None
