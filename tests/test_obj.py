@@ -272,3 +272,15 @@ def test_a_hash_after_a_blank_starts_a_comment_on_name_lines(tmp_path, capsys):
     (tmp_path / "m.obj").write_bytes(data)
     assert main(["check", str(tmp_path / "m.obj")]) == 0
     assert "usemtl-unknown" not in capsys.readouterr().out
+
+
+def test_a_huge_usemtl_name_is_not_echoed_whole(tmp_path, capsys):
+    """Hardening O4: a 2 MB usemtl name that no library defines is quoted briefly, once."""
+    from mtlstudio.cli import main
+
+    name = "n" * 2_000_000
+    (tmp_path / "m.obj").write_text(f"v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl {name}\nf 1 2 3\n")
+    main(["convert", str(tmp_path / "m.obj"), "-o", str(tmp_path / "out")])
+    main(["thumbs", str(tmp_path / "m.obj"), "-o", str(tmp_path / "th"), "--size", "16", "--jobs", "1"])
+    err = capsys.readouterr().err
+    assert "(2000000 characters)" in err and len(err) < 5000, len(err)

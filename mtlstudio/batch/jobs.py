@@ -15,6 +15,7 @@ import numpy as np
 
 from mtlstudio.geometry.meshes import thumbnail_sphere
 from mtlstudio.mtl.document import display_text
+from mtlstudio.mtl.lines import brief
 from mtlstudio.mtl.resolver import read_input
 from mtlstudio.options import ThumbnailOptions
 
@@ -251,7 +252,7 @@ def _model_job(job: Job) -> Result:
     for n, names in notes.items():
         names = list(dict.fromkeys(names))
         more = f" (and {len(names) - 1} more)" if len(names) > 1 else ""
-        warnings.append(f"material '{names[0]}'{more}: {n}")
+        warnings.append(f"material '{brief(names[0])}'{more}: {n}")
     try:
         img = r.render_parts(parts, scene, settings, read=opts.format == "exr")
         return _finish(job, img, warnings + r.warnings, r)

@@ -12,7 +12,7 @@ import os
 import re
 
 from mtlstudio.mtl.document import Document, display_text, parse
-from mtlstudio.mtl.lines import argument
+from mtlstudio.mtl.lines import argument, brief
 from mtlstudio.mtl.resolver import MISSING, NOT_FILE, OK, OUTSIDE, FileResolver, read_input
 
 _UNREAD = {MISSING: "cannot read (No such file or directory)", NOT_FILE: "cannot read (not a regular file)",
@@ -116,7 +116,7 @@ def unbound_words(unread: list[str], unbound: list[str], each: str) -> list[str]
     if unread:
         more = f" ({len(unbound)} usemtl name(s) left unbound)" if unbound else ""
         return [unread[0] + more, *unread[1:]]
-    return [f"usemtl '{display_text(name)}' {each}" for name in unbound]
+    return [f"usemtl '{brief(display_text(name))}' {each}" for name in unbound]
 
 
 def mtllib_lines(data: bytes) -> list[tuple[int, int, str]]:

@@ -196,6 +196,16 @@ def make_line(raw: str, lineno: int) -> Line:
     return Line(raw, lineno, analyze(content_eol(raw)[0]))
 
 
+#: the most characters of a value a message quotes (a 20 MB usemtl name is not echoed whole)
+QUOTE_LIMIT = 200
+
+
+def brief(text: str, limit: int = QUOTE_LIMIT) -> str:
+    """``text`` as a message quotes it: whole up to ``limit`` characters, else its start, an ellipsis
+    and how long it was."""
+    return text if len(text) <= limit else f"{text[:limit]}… ({len(text)} characters)"
+
+
 def display_text(s: str) -> str:
     """Text for humans and JSON: bytes that are not UTF-8 are read as Latin-1."""
     if s.isascii():  # (nearly every name: no character to look at)
