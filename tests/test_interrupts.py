@@ -97,3 +97,28 @@ def _alive(pid: int) -> bool:
             return f.read().rsplit(")", 1)[1].split()[0] != "Z"
     except OSError:
         return False
+
+
+def test_workers_ignore_ctrl_c_from_their_first_instruction():
+    """Hardening (from the last review): Ctrl-C while workers still start printed a worker's
+    KeyboardInterrupt traceback; a worker started inside deaf_to_ctrl_c ignores SIGINT before any
+    of its code runs, and the parent's handler is back after."""
+    import multiprocessing as mp
+    import signal
+
+    from _signal_probe import report
+    from mtlstudio.batch.inputs import deaf_to_ctrl_c
+
+    ctx = mp.get_context("spawn")
+    q = ctx.Queue()
+    before = signal.getsignal(signal.SIGINT)
+    with deaf_to_ctrl_c():
+        p = ctx.Process(target=report, args=(q,))
+        p.start()
+    assert signal.getsignal(signal.SIGINT) is before
+    assert q.get(timeout=60) is True
+    p.join(10)
+    plain = ctx.Process(target=report, args=(q,))
+    plain.start()
+    assert q.get(timeout=60) is False  # (the check sees a difference: without it, Python's own handler)
+    plain.join(10)

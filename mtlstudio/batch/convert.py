@@ -228,9 +228,11 @@ def _run(tasks: list[Task], jobs: int, progress) -> list[Result]:
     if jobs > 1 and len(tasks) > 1:
         import multiprocessing as mp
 
-        from mtlstudio.batch.inputs import become_worker
+        from mtlstudio.batch.inputs import become_worker, deaf_to_ctrl_c
 
-        with mp.get_context("spawn").Pool(min(jobs, len(tasks)), initializer=become_worker) as pool:
+        with deaf_to_ctrl_c():
+            pool = mp.get_context("spawn").Pool(min(jobs, len(tasks)), initializer=become_worker)
+        with pool:
             for res in pool.imap(convert_one, tasks):
                 results.append(res)
                 if progress is not None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import glob
 import os
 import sys
@@ -101,6 +102,25 @@ def default_jobs(files: list[str], *, seconds_per_item: float, seconds_per_mb: f
     # than a quarter of each worker's share
     k = int(work / (4 * WORKER_START_S))
     return max(1, min(cores, len(files), k))
+
+
+@contextlib.contextmanager
+def deaf_to_ctrl_c():
+    """Start worker processes inside: they ignore Ctrl-C from their first instruction (an ignored
+    signal stays ignored across spawn's exec, and Python then installs no KeyboardInterrupt
+    handler), not only once ``become_worker`` runs, so a Ctrl-C while they start is no worker's
+    traceback; this process's own handler is back when the block ends."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
 
 
 def become_worker() -> None:

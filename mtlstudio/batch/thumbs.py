@@ -15,7 +15,7 @@ import sys
 from dataclasses import replace
 
 from mtlstudio import kinds
-from mtlstudio.batch.inputs import Progress, become_worker, expand_inputs
+from mtlstudio.batch.inputs import Progress, become_worker, deaf_to_ctrl_c, expand_inputs
 from mtlstudio.batch.jobs import Job, Result, render_asset, run_job, worker_init
 from mtlstudio.batch.report import BatchResult, Report
 from mtlstudio.batch.sheet import forget_tiles, write_sheet
@@ -131,8 +131,9 @@ def run_jobs(jobs: list, opts: ThumbnailOptions, progress, *, workers: int = 1, 
         chunk = max(1, min(8, len(jobs) // (workers * 8)))
         live = [ctx.Process(target=worker, args=(opts, workers, jobs, counter, chunk, queue), daemon=True)
                 for _ in range(workers - 1)]
-        for w in live:
-            w.start()
+        with deaf_to_ctrl_c():
+            for w in live:
+                w.start()
     procs = list(live)
     try:
         _collect(jobs, live, counter, chunk, queue, done)
