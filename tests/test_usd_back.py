@@ -352,3 +352,40 @@ def test_of_two_package_members_of_one_name_the_first_is_read(tmp_path):
     out = unpacked(f"{pkg}[textures/a.png]", str(tmp_path / "out"))
     with open(out, "rb") as f:
         assert f.read() == b"first"
+
+
+def test_materials_under_instanceable_prims_come_back(tmp_path, capsys):
+    """Hardening U14: a material that exists only inside an instanced prototype was dropped (an
+    empty MTL, rc 0); now it comes back once, and renders."""
+    from mtlstudio.cli import main
+
+    usda = tmp_path / "inst.usda"
+    usda.write_text("""#usda 1.0
+(
+    defaultPrim = "World"
+)
+class Xform "Proto"
+{
+    def Material "Red"
+    {
+        token outputs:surface.connect = </Proto/Red/S.outputs:surface>
+        def Shader "S"
+        {
+            uniform token info:id = "UsdPreviewSurface"
+            color3f inputs:diffuseColor = (1, 0, 0)
+            token outputs:surface
+        }
+    }
+}
+def Xform "World"
+{
+    def "A" (instanceable = true
+             references = </Proto>) {}
+    def "B" (instanceable = true
+             references = </Proto>) {}
+}
+""")
+    assert main(["convert", str(usda), "-o", str(tmp_path / "back")]) == 0
+    capsys.readouterr()
+    mats = parse((tmp_path / "back" / "inst.mtl").read_bytes()).materials
+    assert [m.name for m in mats] == ["Red"] and tuple(mats[0]["Kd"].rgb) == (1.0, 0.0, 0.0)

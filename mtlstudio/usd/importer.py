@@ -439,9 +439,9 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
     parts = [b"# converted from " + source + b" by mtlstudio\n"]
     warnings = []
     blender = False
-    for prim in stage.Traverse():
-        if not prim.IsA(UsdShade.Material):
-            continue
+    from mtlstudio.usd.surface_network import material_prims
+
+    for prim in material_prims(stage):  # (those only under instanceable prims too)
         surface = UsdShade.Material(prim).ComputeSurfaceSource()[0]
         kept = unkept_bytes(dict(prim.GetCustomData().get("mtlstudio", {})))
         blender |= kept.pop("convention", None) == "blender"

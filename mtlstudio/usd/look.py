@@ -47,9 +47,9 @@ def usd_surfaces(path: str):
     stage = Usd.Stage.Open(path)
     anchor = os.path.dirname(os.path.abspath(path))
     out = []
-    for prim in stage.Traverse():
-        if not prim.IsA(UsdShade.Material):
-            continue
+    from mtlstudio.usd.surface_network import material_prims
+
+    for prim in material_prims(stage):
         shader = UsdShade.Material(prim).ComputeSurfaceSource()[0]
         if shader and shader.GetIdAttr().Get() == "UsdPreviewSurface":
             name = prim.GetCustomData().get("mtlstudio", {}).get("mtl_name") or prim.GetName()

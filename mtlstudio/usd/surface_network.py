@@ -106,3 +106,18 @@ def _value(key: str, v):
         return int(v) if BY_NAME[key].type == "int" else float(v)
     except (TypeError, ValueError):
         return default
+
+
+def material_prims(stage):
+    """Every Material prim of a composed stage, those found only under instanceable prims too
+    (through their instance proxies), each prototype's material once."""
+    from pxr import Usd, UsdShade
+
+    seen = set()
+    for prim in stage.Traverse(Usd.TraverseInstanceProxies()):
+        if not prim.IsA(UsdShade.Material):
+            continue
+        key = prim.GetPrimInPrototype().GetPath() if prim.IsInstanceProxy() else prim.GetPath()
+        if key not in seen:
+            seen.add(key)
+            yield prim
