@@ -389,3 +389,33 @@ def Xform "World"
     capsys.readouterr()
     mats = parse((tmp_path / "back" / "inst.mtl").read_bytes()).materials
     assert [m.name for m in mats] == ["Red"] and tuple(mats[0]["Kd"].rgb) == (1.0, 0.0, 0.0)
+
+
+def test_array_and_wrong_typed_inputs_are_read_as_unset(tmp_path, capsys):
+    """Hardening I7 / U11: an array-valued input (color3f[] of 20,000 colours) or a float where a
+    colour belongs failed the whole file and printed the array; now one short warning, the rest read."""
+    from mtlstudio.cli import main
+
+    arr = ", ".join(["(1, 0, 0)"] * 20000)
+    usda = tmp_path / "arr.usda"
+    usda.write_text(f"""#usda 1.0
+def Material "M"
+{{
+    token outputs:surface.connect = </M/S.outputs:surface>
+    def Shader "S"
+    {{
+        uniform token info:id = "UsdPreviewSurface"
+        color3f[] inputs:diffuseColor = [{arr}]
+        float inputs:emissiveColor = 3
+        float inputs:roughness = 0.25
+        token outputs:surface
+    }}
+}}
+""")
+    assert main(["convert", str(usda), "-o", str(tmp_path / "back")]) == 0
+    err = capsys.readouterr().err
+    assert "diffuseColor (color3f[]), emissiveColor (float)" in err and len(err) < 1000
+    m = parse((tmp_path / "back" / "arr.mtl").read_bytes()).materials[0]
+    assert "Kd" not in m and "Ke" not in m and m["Ns"] == pytest.approx(2 / 0.25 ** 4 - 2, rel=1e-4)
+    assert main(["render", str(usda), "--size", "16", "-o", str(tmp_path / "a.png")]) == 0
+    assert "are not of UsdPreviewSurface's types" in capsys.readouterr().err

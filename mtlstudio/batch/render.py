@@ -214,4 +214,4 @@ def _usd_material(path: str, opts: RenderOptions, scratch: str):
             notes.append(f"{key} texture '{display_text(t.path)}' leaves the file's folder; it is not read "
                          "(use --allow-outside to read it): its fallback is shown")
             kept[key] = replace(t, path="")  # (as a viewer that cannot read it: the texture's fallback)
-    return SurfaceInputs(surf.name, surf.values, kept), notes, stage
+    return SurfaceInputs(surf.name, surf.values, kept, surf.notes), notes, stage

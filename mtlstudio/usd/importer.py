@@ -15,6 +15,7 @@ from mtlstudio.usd.mapping import (FORMULA_RULES, GENERIC_RULES, IMPORT_INPUTS, 
                                    option_words, round7, rows_for, unkept_bytes)
 from mtlstudio.usd.surface_network import connected_texture, st_transform
 from mtlstudio.usd.surface_network import get as _get
+from mtlstudio.usd.surface_network import odd_inputs
 
 
 def _texture(shader_input, fileless: list | None = None):
@@ -454,6 +455,10 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
         else:
             reader = _Reader(surface, out_dir, usd_dir, roughness)
             values, maps, assets, fileless = reader.read()
+            odd = odd_inputs(surface)
+            if odd:
+                warnings.append(f"material '{display_text(name)}': inputs {', '.join(odd)} are not of "
+                                "UsdPreviewSurface's types; read as unset")
             for key, file in reader.unreadable:
                 warnings.append(f"material '{display_text(name)}': {key} '{display_text(file)}': a file name an MTL "
                                 "cannot hold (it would read back as another file: words of it are texture options); "

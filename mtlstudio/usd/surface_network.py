@@ -15,9 +15,40 @@ from mtlstudio.previewsurface import BY_NAME, DEFAULTS, TEXTURED
 
 
 def get(shader, name: str):
-    """The value of ``inputs:<name>``, or None."""
+    """The value of ``inputs:<name>``, or None: also for an array-valued input (``color3f[]``) and,
+    for a UsdPreviewSurface input, a value of another shape than the schema's (``float
+    inputs:diffuseColor``): read as unset (``odd_inputs`` says which)."""
     i = shader.GetInput(name)
-    return i.Get() if i and i.Get() is not None else None
+    if not i:
+        return None
+    v = i.Get()
+    if v is None or _odd(name, i, v):
+        return None
+    return v
+
+
+def _odd(name: str, shader_input, value) -> bool:
+    if shader_input.GetTypeName().isArray:
+        return True
+    schema = BY_NAME.get(name)
+    if schema is None or shader_input.GetAttr().GetPrim().GetTypeName() != "Shader":
+        return False
+    vector = hasattr(value, "__len__") and not isinstance(value, str)
+    if isinstance(schema.default, tuple):
+        return not vector or len(value) != len(schema.default)
+    return vector or isinstance(value, str)
+
+
+def odd_inputs(shader) -> list[str]:
+    """The UsdPreviewSurface inputs of ``shader`` whose values are not of the schema's shape (an
+    array, a float where a colour belongs): ``name (type)`` each, for one warning."""
+    out = []
+    for i in shader.GetInputs():
+        name = i.GetBaseName()
+        v = i.Get()
+        if name in BY_NAME and v is not None and _odd(name, i, v):
+            out.append(f"{name} ({i.GetTypeName()})")
+    return out
 
 
 def connected_texture(shader_input):
@@ -94,7 +125,9 @@ def read_surface(shader, anchor: str, name: str = "surface") -> SurfaceInputs:
             t = texture_input(key, shader.GetInput(key), anchor)
             if t is not None:
                 textures[key] = t
-    return SurfaceInputs(name, values, textures)
+    odd = odd_inputs(shader)
+    notes = (f"inputs {', '.join(odd)} are not of UsdPreviewSurface's types; read as unset",) if odd else ()
+    return SurfaceInputs(name, values, textures, notes)
 
 
 def _value(key: str, v):
