@@ -72,3 +72,20 @@ def per_corner(mesh):
     uv = np.asarray(st.ComputeFlattened())[of[st.GetInterpolation()]] if st else None
     return normals, uv, mesh.GetNormalsInterpolation(), st.GetInterpolation() if st else None, \
         bool(st and st.IsIndexed())
+
+
+def preview_surface_usda(*inputs: str) -> str:
+    """A usda of one Material /M whose UsdPreviewSurface /M/S has these input lines."""
+    body = "\n".join(f"        {line}" for line in inputs)
+    return f"""#usda 1.0
+def Material "M"
+{{
+    token outputs:surface.connect = </M/S.outputs:surface>
+    def Shader "S"
+    {{
+        uniform token info:id = "UsdPreviewSurface"
+{body}
+        token outputs:surface
+    }}
+}}
+"""

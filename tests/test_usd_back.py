@@ -398,20 +398,10 @@ def test_array_and_wrong_typed_inputs_are_read_as_unset(tmp_path, capsys):
 
     arr = ", ".join(["(1, 0, 0)"] * 20000)
     usda = tmp_path / "arr.usda"
-    usda.write_text(f"""#usda 1.0
-def Material "M"
-{{
-    token outputs:surface.connect = </M/S.outputs:surface>
-    def Shader "S"
-    {{
-        uniform token info:id = "UsdPreviewSurface"
-        color3f[] inputs:diffuseColor = [{arr}]
-        float inputs:emissiveColor = 3
-        float inputs:roughness = 0.25
-        token outputs:surface
-    }}
-}}
-""")
+    from helpers import preview_surface_usda
+
+    usda.write_text(preview_surface_usda(f"color3f[] inputs:diffuseColor = [{arr}]", "float inputs:emissiveColor = 3",
+                                         "float inputs:roughness = 0.25"))
     assert main(["convert", str(usda), "-o", str(tmp_path / "back")]) == 0
     err = capsys.readouterr().err
     assert "diffuseColor (color3f[]), emissiveColor (float)" in err and len(err) < 1000

@@ -213,6 +213,7 @@ def test_the_usd_preview_clamps_what_the_gpu_cannot_use(tmp_path, capsys):
     import numpy as np
 
     from gl_helpers import gpu
+    from helpers import preview_surface_usda
     from mtlstudio.cli import main
     from mtlstudio.images import read_image
 
@@ -220,19 +221,7 @@ def test_the_usd_preview_clamps_what_the_gpu_cannot_use(tmp_path, capsys):
     for value, said in (("(1e30, 0.5, 0.5)", "clamped to 10000"), ("(nan, 0.5, 0.5)", "non-finite"),
                         ("(-3, 0.5, 0.5)", "clamped to 0")):
         usda = tmp_path / "m.usda"
-        usda.write_text(f"""#usda 1.0
-def Material "M"
-{{
-    token outputs:surface.connect = </M/S.outputs:surface>
-    def Shader "S"
-    {{
-        uniform token info:id = "UsdPreviewSurface"
-        color3f inputs:diffuseColor = {value}
-        float inputs:roughness = 7
-        token outputs:surface
-    }}
-}}
-""")
+        usda.write_text(preview_surface_usda(f"color3f inputs:diffuseColor = {value}", "float inputs:roughness = 7"))
         out = tmp_path / "m.exr"
         for extra in ((), ("--reference",)):
             code = main(["render", str(usda), "--size", "16", "-o", str(out), *extra])
