@@ -483,3 +483,16 @@ def test_a_fifo_at_the_recent_list_is_not_waited_on(tmp_path, monkeypatch):
     with open(recent.recent_file(), "w") as f:
         f.write("[" + '"a",' * 400000 + '"b"]')  # (over 1 MB)
     assert recent.load() == []
+
+
+def test_missing_textures_are_in_the_diagnostics_and_mark_the_material(tmp_path):
+    """Issue 25 item 3: what `mtlstudio check` says about textures belongs to the Diagnostics tab
+    and marks the material in the list (a library whose maps are all missing opened with none)."""
+    p = tmp_path / "lib.mtl"
+    p.write_bytes(b"newmtl fine\nKd 1 0 0\n\nnewmtl gone\nKd 1 1 1\nmap_Kd nowhere.png\n")
+    st = AppState.open(str(p))
+    assert [(d.code, d.line) for d in st.diagnostics()] == [("texture-missing", 6)]
+    assert st.flags() == {1: "warning"}
+    (tmp_path / "nowhere.png").write_bytes(b"")  # (an empty file: still not a texture, but found)
+    st.set_value("Kd", (0.5, 0.5, 0.5))  # (the document changed: checked again)
+    assert "texture-missing" not in [d.code for d in st.diagnostics()]

@@ -52,6 +52,7 @@ class Library:
     mtime: float = 0.0
     # flags(): (the document bytes checked, their flags, the bytes seen last, when, what the check cost)
     flags_for: tuple = (None, {}, None, 0.0, 0.0)
+    diagnostics_for: tuple = (None, None, [])  # (document bytes, folder, what the check said)
     views: tuple = (None, [])  # (the document's blocks, their Material views): made again after an edit
 
 
@@ -350,7 +351,21 @@ class AppState:
 
     # -- what the panels show ----------------------------------------------------------------
     def diagnostics(self):
-        return check_document(self.library.doc)
+        """Everything ``mtlstudio check`` says about the library, its textures included (missing,
+        outside the folder, other letter case...), worked out again when the document or its
+        folder changes."""
+        from mtlstudio.mtl.check import check_textures
+        from mtlstudio.mtl.resolver import FileResolver
+
+        data, folder = self.library.doc.write(), self.folder
+        seen, where, found = self.library.diagnostics_for
+        if (seen, where) != (data, folder):
+            found = check_document(self.library.doc)
+            if self.library.doc.binary_at is None:
+                found = sorted(found + check_textures(self.library.doc, FileResolver(folder)),
+                               key=lambda d: (d.line, d.col))
+            self.library.diagnostics_for = (data, folder, found)
+        return found
 
     def flags(self) -> dict:
         """Material index -> "error" or "warning" for the materials the check has something to say
@@ -371,7 +386,7 @@ class AppState:
             return found
         heads = [m.head.lineno for m in self.materials]
         found = {}
-        for d in check_document(self.library.doc):
+        for d in self.diagnostics():
             i = bisect.bisect_right(heads, d.line) - 1
             if i >= 0:
                 found[i] = "error" if d.is_error or found.get(i) == "error" else "warning"
