@@ -284,3 +284,16 @@ def test_a_folder_where_a_file_is_expected_says_so(tmp_path, capsys):
     assert f"{tmp_path}:1:1: error: cannot read the file: a folder, not a file [io-error]" in capsys.readouterr().out
     assert main(["edit", str(tmp_path)]) == 1
     assert "a folder, not a library or an OBJ" in capsys.readouterr().err
+
+
+def test_out_of_memory_is_one_clear_line(tmp_path):
+    """Hardening O6: running out of memory in check printed "MemoryError:"; now one plain line, exit 1
+    (the process's address space is limited so that reading a 300 MB library cannot fit)."""
+    big = tmp_path / "big.mtl"
+    with open(big, "wb") as f:
+        f.write(b"newmtl a\n" + b"Kd 1 1 1\n" * (300 * 2 ** 20 // 9))
+    code = ("import resource, sys; resource.setrlimit(resource.RLIMIT_AS, (900 * 2 ** 20, 900 * 2 ** 20)); "
+            "from mtlstudio.cli import main; sys.exit(main(['check', sys.argv[1]]))")
+    r = subprocess.run([sys.executable, "-c", code, str(big)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 1, r.stderr[-2000:]
+    assert "out of memory" in r.stderr and "Traceback" not in r.stderr and "MemoryError" not in r.stderr

@@ -146,6 +146,10 @@ def _main(argv: list[str]) -> int:
         return e.code if isinstance(e.code, int) else (0 if e.code is None else 2)
     except KeyboardInterrupt:
         return 130
+    except MemoryError:  # (out of memory: say it plainly, not as "MemoryError:" with an empty message)
+        print(f"mtlstudio: error: out of memory ({command or 'mtlstudio'} needed more than this machine or "
+              "its limits allow: try a smaller input, or --jobs 1)", file=sys.stderr)
+        return 1
     except BrokenPipeError:
         _quiet_stdout()
         return 0
