@@ -165,3 +165,28 @@ def test_local_n_is_capped_by_cores_and_inputs():
     assert local_workers("tcp://h:8786", items=3) is None
     with pytest.raises(ClusterError):
         local_workers("local:0")
+
+
+def test_a_silent_port_is_no_wait_for_ever(tmp_path, monkeypatch, capsys):
+    """Hardening D1: a --scheduler that accepts and never answers (an HTTP server, a silent port)
+    hung for good; it is now a clear error within MTLSTUDIO_SCHEDULER_TIMEOUT (and a few seconds)."""
+    import socket
+    import threading
+    import time
+
+    pytest.importorskip("distributed")
+    from mtlstudio.cli import main
+
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(5)
+    held = []
+    threading.Thread(target=lambda: [held.append(srv.accept()) for _ in range(5)], daemon=True).start()
+    (tmp_path / "a.mtl").write_text("newmtl a\nKd 1 0 0\n")
+    monkeypatch.setenv("MTLSTUDIO_SCHEDULER_TIMEOUT", "1")
+    t = time.perf_counter()
+    code = main(["convert", str(tmp_path / "a.mtl"), "-o", str(tmp_path / "out"), "--scheduler",
+                 f"tcp://127.0.0.1:{srv.getsockname()[1]}"])
+    err = capsys.readouterr().err
+    assert code == 1 and "cannot reach the scheduler" in err and time.perf_counter() - t < 30, err
+    srv.close()

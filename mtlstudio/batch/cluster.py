@@ -63,6 +63,31 @@ def local_workers(address: str, items: int | None = None, cores: int | None = No
     return max(1, min(n, cores or os.cpu_count() or 1, items if items else n))
 
 
+def _client_within(Client, address: str, timeout: str):
+    """``Client(address)``, or ``TimeoutError`` when it has not connected within ``timeout`` (a
+    port that accepts and never answers, an HTTP server: dask's own timeout does not cover its
+    handshake, which waited for good).  The attempt left behind runs in a daemon thread."""
+    import threading
+
+    seconds = float(timeout.rstrip("s"))
+    box: list = []
+
+    def attempt():
+        try:
+            box.append(Client(address, timeout=timeout))
+        except BaseException as e:  # (handed to the caller)
+            box.append(e)
+
+    t = threading.Thread(target=attempt, name="mtlstudio-scheduler-connect", daemon=True)
+    t.start()
+    t.join(seconds + 5.0)
+    if not box:
+        raise TimeoutError(f"no answer within {seconds:g} s (MTLSTUDIO_SCHEDULER_TIMEOUT); is it a Dask scheduler?")
+    if isinstance(box[0], BaseException):
+        raise box[0]
+    return box[0]
+
+
 @contextlib.contextmanager
 def connect(address: str, items: int | None = None):
     """A ``distributed.Client`` for the address (``local:N`` starts the cluster, of at most the cores
@@ -81,7 +106,7 @@ def connect(address: str, items: int | None = None):
                                    silence_logs=logging.ERROR)
             client = Client(cluster)
         else:
-            client = Client(address, timeout=_connect_timeout())
+            client = _client_within(Client, address, _connect_timeout())
     except (OSError, TimeoutError, ValueError) as e:
         if cluster is not None:
             cluster.close()
