@@ -190,3 +190,40 @@ def test_a_silent_port_is_no_wait_for_ever(tmp_path, monkeypatch, capsys):
     err = capsys.readouterr().err
     assert code == 1 and "cannot reach the scheduler" in err and time.perf_counter() - t < 30, err
     srv.close()
+
+
+@pytest.mark.parametrize("answer", [b"SSH-2.0-OpenSSH_8.9p1 Ubuntu-3\r\n", b"\xff" * 64, b"HTTP/1.1 400 Bad Request\r\n\r\n"])
+def test_a_scheduler_address_that_answers_something_else(tmp_path, monkeypatch, capsys, answer):
+    """Hardening D2: an SSH banner (read as a frame length: 'Unable to allocate 2.82 EiB'), garbage or
+    an HTTP answer is one line, exit 1; so is a scheme dask's client is not set up for."""
+    import socket
+    import threading
+
+    pytest.importorskip("distributed")
+    from mtlstudio.cli import main
+
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(5)
+
+    def serve():
+        for _ in range(5):
+            try:
+                c, _ = srv.accept()
+                c.sendall(answer)
+            except OSError:
+                return
+
+    threading.Thread(target=serve, daemon=True).start()
+    (tmp_path / "a.mtl").write_text("newmtl a\nKd 1 0 0\n")
+    monkeypatch.setenv("MTLSTUDIO_SCHEDULER_TIMEOUT", "1")
+    code = main(["convert", str(tmp_path / "a.mtl"), "-o", str(tmp_path / "out"), "--scheduler",
+                 f"tcp://127.0.0.1:{srv.getsockname()[1]}"])
+    err = capsys.readouterr().err
+    assert code == 1 and "cannot reach the scheduler" in err and len(err.splitlines()) == 1, err
+    assert "out of memory" not in err and "Traceback" not in err
+    srv.close()
+    for scheme in ("tls", "ws", "ucx"):
+        assert main(["convert", str(tmp_path / "a.mtl"), "-o", str(tmp_path / "out"), "--scheduler",
+                     f"{scheme}://127.0.0.1:1"]) == 1
+        assert "addresses are not supported" in capsys.readouterr().err

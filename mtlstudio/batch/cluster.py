@@ -93,6 +93,10 @@ def connect(address: str, items: int | None = None):
     """A ``distributed.Client`` for the address (``local:N`` starts the cluster, of at most the cores
     and ``items`` workers, and stops it after)."""
     n = local_workers(address, items)
+    scheme = address.split("://", 1)[0].lower() if "://" in address else "tcp"
+    if n is None and scheme != "tcp":
+        raise ClusterError(f"--scheduler {address}: {scheme}:// addresses are not supported (tcp://host:port, "
+                           "host:port or local:N)")
     try:
         from distributed import Client, LocalCluster
     except ImportError:
@@ -107,10 +111,13 @@ def connect(address: str, items: int | None = None):
             client = Client(cluster)
         else:
             client = _client_within(Client, address, _connect_timeout())
-    except (OSError, TimeoutError, ValueError) as e:
+    except Exception as e:  # (OSError, a timeout; an SSH banner read as a frame length: MemoryError...)
         if cluster is not None:
             cluster.close()
-        raise ClusterError(f"--scheduler {address}: cannot reach the scheduler ({e})") from None
+        said = str(e).strip().splitlines()[0][:200] if str(e).strip() else type(e).__name__
+        if not isinstance(e, (OSError, TimeoutError, ValueError)):
+            said = f"it does not answer as a Dask scheduler: {type(e).__name__}: {said}"
+        raise ClusterError(f"--scheduler {address}: cannot reach the scheduler ({said})") from None
     try:
         yield client
     finally:
