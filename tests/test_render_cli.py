@@ -192,3 +192,30 @@ def test_a_texture_named_by_the_authors_absolute_path_is_found_beside_the_mtl(tm
     assert "tex_0.png" in (tmp_path / "u" / "m.usda").read_text()
     assert main(["check", str(mtl)]) == 0
     assert "[texture-beside]" in capsys.readouterr().out
+
+
+def test_a_size_the_machine_cannot_draw_is_a_clear_error(capsys, monkeypatch):
+    """Hardening G5: render --size 16384 was 'internal error: the framebuffer is not complete' on
+    llvmpipe and a MemoryError with --reference; both are now one usage line, exit 1."""
+    import math
+    import os
+
+    from gl_helpers import gpu
+    from mtlstudio.cli import main
+    from mtlstudio.preview import reference
+
+    have = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    too_big = int(math.sqrt(have / reference.BYTES_PER_PIXEL)) + 64
+    with pytest.raises(ValueError, match="use a --size of"):
+        reference.check_memory(too_big)
+    reference.check_memory(512)  # (an ordinary size passes)
+    r = gpu()
+
+    def refuse(*a, **k):
+        raise RuntimeError("the framebuffer is not complete (INCOMPLETE_ATTACHMENT)")
+
+    monkeypatch.setattr(r, "_fbos", {})
+    monkeypatch.setattr(r.ctx, "framebuffer", refuse)
+    code = main(["render", STUDIO, "--size", "96", "-o", "/tmp/never-written.png"])
+    err = capsys.readouterr().err
+    assert code == 1 and "more than this GPU can draw at once" in err and "internal error" not in err

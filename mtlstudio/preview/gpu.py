@@ -170,12 +170,18 @@ class GLRenderer:
         hit = self._fbos.get(key)
         if hit is None:
             ctx = self.ctx
-            target = ctx.framebuffer(ctx.texture((size, size), 4, dtype="f4"),
-                                     ctx.depth_renderbuffer((size, size)) if samples == 1 else None)
-            draw = target
-            if samples > 1:
-                draw = ctx.framebuffer(ctx.renderbuffer((size, size), 4, samples=samples, dtype="f4"),
-                                       ctx.depth_renderbuffer((size, size), samples=samples))
+            try:
+                target = ctx.framebuffer(ctx.texture((size, size), 4, dtype="f4"),
+                                         ctx.depth_renderbuffer((size, size)) if samples == 1 else None)
+                draw = target
+                if samples > 1:
+                    draw = ctx.framebuffer(ctx.renderbuffer((size, size), 4, samples=samples, dtype="f4"),
+                                           ctx.depth_renderbuffer((size, size), samples=samples))
+            except Exception as e:  # (moderngl's Error: an incomplete framebuffer, out of GPU memory)
+                gib = size * size * 20 * samples / 2 ** 30
+                raise ValueError(f"a {size} x {size} image{f' with {samples} samples' if samples > 1 else ''} is more "
+                                 f"than this GPU can draw at once (about {gib:.1f} GiB of float framebuffer; "
+                                 f"{str(e).strip() or type(e).__name__}): use a smaller --size") from None
             hit = self._fbos[key] = (draw, target)
         return hit
 

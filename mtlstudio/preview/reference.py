@@ -141,6 +141,25 @@ def background(scene, settings, size: int, vp) -> np.ndarray:
     return out
 
 
+#: what the float64 reference holds per pixel at most (its buffers and one shading pass's arrays)
+BYTES_PER_PIXEL = 600
+
+
+def check_memory(size: int) -> None:
+    """``ValueError`` when a size x size float64 render would not fit in this machine's memory."""
+    import os
+
+    need = size * size * BYTES_PER_PIXEL
+    try:
+        have = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        return
+    if need > 0.75 * have:
+        largest = int(math.sqrt(0.75 * have / BYTES_PER_PIXEL))
+        raise ValueError(f"the float64 reference needs about {need / 2 ** 30:.0f} GiB for {size} x {size} pixels "
+                         f"(this machine has {have / 2 ** 30:.0f} GiB): use a --size of {largest} or less")
+
+
 class ReferenceRenderer:
     """``render(...)`` has the signature and output of ``GLRenderer.render``, in float64."""
 
@@ -169,6 +188,7 @@ class ReferenceRenderer:
         self.warnings = []
         self._samplers = {}
         k = max(1, math.ceil(math.sqrt(max(1, int(settings.msaa))))) if settings.msaa > 1 else 1
+        check_memory(settings.size * k)
         big = self._render(mat, scene, mesh, settings, textures, settings.size * k)
         if k > 1:
             big = big.reshape(settings.size, k, settings.size, k, 4).mean(axis=(1, 3))
