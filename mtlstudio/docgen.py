@@ -155,9 +155,9 @@ def specular_section() -> list[str]:
         "| literal (specularColor = Ks) | 12.6 | 8.5 | 35 | 65 |", "",
         "Over real files (`benchmarks/bench_appearance.py`: every non-PBR material of `samples/` and the "
         "shared corpus with Ns ≥ 1, 96 × 96 thumbnails of both models under the studio rig, no "
-        "environment, no ambient light): **median ΔE 0.21, 95th percentile 3.6** fitted; median 0.98, "
-        "95th percentile 23.6 literal (goal: 3 and 10). The worst are `illum 0` (UsdPreviewSurface is "
-        "always lit) and a baked bump map. `--specular literal` writes specularColor = Ks as before; "
+        "environment, no ambient light): **median ΔE 0.00, 95th percentile 1.8, mean 0.60** fitted; "
+        "95th percentile 23.6 and mean 6.8 literal (goal: median 3, 95th percentile 10; about half the "
+        "materials are matte and identical in both). The worst is a baked bump map (5.7). `--specular literal` writes specularColor = Ks as before; "
         f"under `--convention blender` (and `auto` on Blender-written files) Ks is Blender's Principled "
         f"*Specular*, F0 = {BLENDER_SPECULAR_F0:g} × Ks. The layer keeps the Ks it was made from, so USD → "
         "MTL gives Ks back as written; a specularColor edited in USD comes back through the formula's "

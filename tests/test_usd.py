@@ -728,3 +728,33 @@ def test_many_names_that_map_to_one_identifier_take_linear_work():
     names = [identifier("x" + "!$%&"[i % 4] * 3, used) for i in range(2000)]
     assert len(set(names)) == 2000 and names[:3] == ["x___", "x____2", "x____3"]
     assert Counting.looks <= 3 * 2000
+
+
+def test_illum_0_is_written_unlit_and_comes_back(tmp_path):
+    """illum 0 (colour only): Kd becomes emissiveColor over a black diffuseColor, so every USD
+    viewer shows the colour unlit as the MTL means it; Ke (which illum 0 does not show) is kept;
+    USD -> MTL gives Kd, Ke and illum 0 back as written."""
+    from mtlstudio.cli import main
+
+    text = b"newmtl u\nKd 1 0 1\nKe 0.5 0.5 0\nillum 0\n"
+    stage, _ = convert(tmp_path, text)
+    assert tuple(value(stage, "u", "diffuseColor")) == (0.0, 0.0, 0.0)
+    assert tuple(value(stage, "u", "emissiveColor")) == (1.0, 0.0, 1.0)
+    assert main(["convert", str(tmp_path / "out" / "lib.usda"), "-o", str(tmp_path / "back")]) == 0
+    back = (tmp_path / "back" / "lib.mtl").read_bytes()
+    assert back.endswith(text), back
+
+
+def test_illum_0_looks_the_same_in_both_models(tmp_path):
+    import numpy as np
+
+    import mtlstudio
+    from gl_helpers import gpu
+    from mtlstudio.preview.appearance import image_delta_e
+
+    gpu()
+    lib = os.path.join(SAMPLES, "studio.mtl")
+    kw = dict(size=48, env="none", ambient=(0.0, 0.0, 0.0))
+    bp = mtlstudio.render(lib, "unlit_marker", **kw)
+    usd = mtlstudio.render(lib, "unlit_marker", model="usdpreviewsurface", **kw)
+    assert image_delta_e(bp, usd) < 0.5 and np.isfinite(usd).all()

@@ -276,7 +276,9 @@ STATEMENTS: tuple[Statement, ...] = (
               usd=Usd("opacity", "opacity", how="1 - Tr when there is no d")),
     Statement("illum", INT, "Illumination model", default=2, valid=(0, 10), group="scalar",
               doc="Illumination model 0..10.", widget=Widget("combo", (0, 10)), preview=_value("lighting"),
-              usd=Usd(how="kept (UsdPreviewSurface has no illumination model)")),
+              usd=Usd(how="kept (UsdPreviewSurface has no illumination model); under illum 0 (colour only, unlit) "
+                          "Kd and map_Kd are written as emissiveColor over a black diffuseColor, so the USD shows "
+                          "the colour unlit too, and come back as Kd")),
     Statement("sharpness", SCALAR, "Reflection sharpness", default=60.0, valid=(0.0, 1000.0), group="scalar",
               doc="Sharpness of local reflections, 0..1000.", widget=Widget("slider", (0.0, 1000.0), preview=False)),
     # maps

@@ -250,6 +250,18 @@ def _respell(m, key: str, spelling) -> None:
     m.append_verbatim(f"{spelling} {text}" if text else spelling)
 
 
+def _unlit_as_written(values: dict, maps: dict, assets: dict) -> None:
+    """An ``illum 0`` material, which the export wrote as emission over a black diffuseColor: the
+    emission is its Kd (and map_Kd) again; its own Ke, if any, comes back from customData."""
+    values.pop("Kd", None)
+    if "Ke" in values:
+        values["Kd"] = values.pop("Ke")
+    if "map_Ke" in maps:
+        maps["map_Kd"] = maps.pop("map_Ke")
+        if "map_Ke" in assets:
+            assets["map_Kd"] = assets.pop("map_Ke")
+
+
 def _specular_as_written(values: dict, surface, kept: dict) -> None:
     """Ks as the MTL had it, where the layer says the export's Ks formula (``specular_mapping``):
     the kept Ks where specularColor (or its texture's scale) is still what the export wrote, else
@@ -468,6 +480,8 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
                                 f"{', '.join(dict.fromkeys(fileless))}); its value is written instead")
             if kept.pop("no_highlight", False) and values.get("Ks") == (0.0, 0.0, 0.0):
                 del values["Ks"]  # the export's black specularColor for illum 0 / 1: not a statement of the MTL
+            if kept.pop("unlit", False):
+                _unlit_as_written(values, maps, assets)
             _as_written(maps, assets, kept, usd_path, out_dir)
             _values_as_written(values, surface, kept)
             _specular_as_written(values, surface, kept)

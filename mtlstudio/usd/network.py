@@ -130,6 +130,13 @@ class Network(NetworkTextures):
             r.keyword in self.values for r in workflow_rows("specular"))
         if self.no_highlight:
             self.kept["no_highlight"] = True  # (USD -> MTL writes no Ks for the black specularColor)
+        # illum 0 is "colour on, ambient off": Kd shown as it is, unlit; UsdPreviewSurface is always
+        # lit, so its colour is written as emissiveColor over a black diffuseColor (Ke, which illum 0
+        # does not show, is kept in customData); USD -> MTL gives Kd back (``unlit`` says so)
+        self.unlit = self.workflow == "specular" and self.values.get("illum") == 0 and any(
+            k in self.values for k in ("Kd", "map_Kd"))
+        if self.unlit:
+            self.kept["unlit"] = True
         values = self.values
         for inp, value_row, tex_row, specials in export_plan(self.workflow):
             if inp == "metallic":
@@ -139,7 +146,11 @@ class Network(NetworkTextures):
                     continue
             given = (value_row is not None and value_row.keyword in values) or (tex_row is not None and
                                                                                  tex_row.keyword in values)
-            if inp == "specularColor" and self.no_highlight:
+            if self.unlit and inp in ("diffuseColor", "emissiveColor"):
+                if inp == "diffuseColor":
+                    self.generic("emissiveColor", value_row, tex_row)
+                    self.attr(self.shader, "inputs:diffuseColor", self.T.Color3f, self.Gf.Vec3f(0.0, 0.0, 0.0))
+            elif inp == "specularColor" and self.no_highlight:
                 self.attr(self.shader, "inputs:specularColor", self.T.Color3f, self.Gf.Vec3f(0.0, 0.0, 0.0))
             elif not (given and self.generic(inp, value_row, tex_row)):
                 for rule in specials:
@@ -320,7 +331,7 @@ class Network(NetworkTextures):
             kept["unknown"] = unknown
         self.m.info["customData"] = {"mtlstudio": usd_values(kept)}
         self.report.kept[display_text(self.mat.name)] = sorted(
-            k for k in kept if k not in ("mtl_name", "no_highlight", "convention", "specular_mapping")
+            k for k in kept if k not in ("mtl_name", "no_highlight", "convention", "specular_mapping", "unlit")
             and not k.endswith(("_file", "_bytes", "_written", "_asset", "_value", "_factor", "_keyword")))
 
     def keep_text(self, key: str, text: str):
