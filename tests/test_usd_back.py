@@ -409,3 +409,28 @@ def test_array_and_wrong_typed_inputs_are_read_as_unset(tmp_path, capsys):
     assert "Kd" not in m and "Ke" not in m and m["Ns"] == pytest.approx(2 / 0.25 ** 4 - 2, rel=1e-4)
     assert main(["render", str(usda), "--size", "16", "-o", str(tmp_path / "a.png")]) == 0
     assert "are not of UsdPreviewSurface's types" in capsys.readouterr().err
+
+
+def test_a_texture_scale_of_the_wrong_shape_is_read_as_unset(tmp_path, capsys):
+    """Hardening U11: a float2 inputs:scale on a UsdUVTexture is not a float4: read as no scale."""
+    from helpers import preview_surface_usda
+    from mtlstudio.cli import main
+
+    (tmp_path / "t.png").write_bytes(_png())
+    usda = tmp_path / "s.usda"
+    text = preview_surface_usda("color3f inputs:diffuseColor.connect = </M/S/T.outputs:rgb>")
+    text = text.replace('        token outputs:surface\n', '''        token outputs:surface
+        def Shader "T"
+        {
+            uniform token info:id = "UsdUVTexture"
+            asset inputs:file = @t.png@
+            float2 inputs:scale = (0.5, 0.25)
+            float3 outputs:rgb
+        }
+''', 1)
+    usda.write_text(text)
+    assert main(["convert", str(usda), "-o", str(tmp_path / "back")]) == 0
+    capsys.readouterr()
+    m = parse((tmp_path / "back" / "s.mtl").read_bytes()).materials[0]
+    assert m.get("map_Kd") is not None and tuple(m["Kd"].rgb) == (1.0, 1.0, 1.0)  # (no scale: the map alone)
+    assert main(["render", str(usda), "--size", "16", "--reference", "-o", str(tmp_path / "s.png")]) == 0

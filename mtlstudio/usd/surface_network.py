@@ -27,9 +27,24 @@ def get(shader, name: str):
     return v
 
 
+#: UsdUVTexture's vector inputs and their lengths (the specification's float4s)
+TEXTURE_VECTORS = {"scale": 4, "bias": 4, "fallback": 4}
+
+
+def _shader_id(shader_input):
+    from pxr import UsdShade
+
+    shader = UsdShade.Shader(shader_input.GetAttr().GetPrim())
+    return shader.GetIdAttr().Get() if shader else None
+
+
 def _odd(name: str, shader_input, value) -> bool:
     if shader_input.GetTypeName().isArray:
         return True
+    if name in TEXTURE_VECTORS and _shader_id(shader_input) == "UsdUVTexture":
+        # (a float2 inputs:scale: its values would be read as the wrong channels; UsdTransform2d's
+        # float2 scale is its own)
+        return not hasattr(value, "__len__") or len(value) != TEXTURE_VECTORS[name]
     schema = BY_NAME.get(name)
     if schema is None or shader_input.GetAttr().GetPrim().GetTypeName() != "Shader":
         return False
