@@ -81,6 +81,11 @@ def _env_intensity():
                   bounds=(0.0, 1e4), metavar="F", doc="multiply the environment's radiance")
 
 
+def _specular(doc: str):
+    return option("fitted", "--specular", "how Ks becomes specularColor: fitted (default: the USD looks like the "
+                  "Blinn-Phong preview) or literal (specularColor = Ks)", choices=SPECULAR_MODES, doc=doc)
+
+
 def _background(default_doc: str):
     return option("transparent", "--background", "behind the object: transparent (default), env (the environment, "
                   "blurred), grey, or a linear R,G,B", kind="background", metavar="env|grey|transparent|R,G,B",
@@ -159,6 +164,8 @@ class RenderOptions(Options):
                          "(`model.sdf`, `model.config`), else y; see [mtl-semantics.md](mtl-semantics.md)")
     filter: str = option("trilinear", "--filter", "texture filtering (default trilinear, mipmapped)",
                          choices=("nearest", "bilinear", "trilinear"), doc="texture filtering")
+    specular: str = _specular("under `--model usdpreviewsurface`, the Ks formula of the export it shows (as "
+                              "`convert --specular`)")
     reference: bool = option(False, "--reference", "render with the float64 numpy reference", kind="bool",
                              doc="render with the float64 numpy reference instead of OpenGL")
     allow_outside: bool = option(False, "--allow-outside", _ALLOW_TEXTURES, kind="bool")
@@ -213,6 +220,8 @@ class ThumbnailOptions(Options):
                         choices=("blinn-phong", "usdpreviewsurface"),
                         doc="material thumbnails as the Blinn-Phong preview or as the exported USD looks (model "
                             "thumbnails use Blinn-Phong)")
+    specular: str = _specular("under `--model usdpreviewsurface`, the Ks formula of the export it shows (as "
+                              "`convert --specular`)")
     scheduler: str | None = _scheduler()
 
     def check(self) -> None:
@@ -245,12 +254,10 @@ class ConvertOptions(Options):
                                    doc="Ns to roughness (and back)")
     convention: str = _convention("how the maps are meant; see "
                                   "[Conventions](mtl-semantics.md#conventions-spec-and-blender)")
-    specular: str = option("fitted", "--specular", "how Ks becomes specularColor: fitted (default: the USD looks "
-                           "like the Blinn-Phong preview) or literal (specularColor = Ks)", choices=SPECULAR_MODES,
-                           doc="Ks to specularColor: `fitted`, min(1, 4.47 Ks roughness^5), chosen by measurement "
-                               "so that the exported USD looks like the Blinn-Phong preview (its error: "
-                               "[usd-mapping.md](usd-mapping.md#ks-and-specularcolor)); `literal`, specularColor "
-                               "= Ks. Under `--convention blender` Ks is Blender's Specular: 0.08 Ks")
+    specular: str = _specular("Ks to specularColor: `fitted`, min(1, 4.47 Ks roughness^5), chosen by measurement "
+                              "so that the exported USD looks like the Blinn-Phong preview (its error: "
+                              "[usd-mapping.md](usd-mapping.md#ks-and-specularcolor)); `literal`, specularColor "
+                              "= Ks. Under `--convention blender` Ks is Blender's Specular: 0.08 Ks")
     scheduler: str | None = _scheduler()
     allow_outside: bool = option(False, "--allow-outside", "use textures outside an MTL's folder", kind="bool",
                                  doc="use textures outside the input's folder")

@@ -228,3 +228,23 @@ def test_the_usd_preview_clamps_what_the_gpu_cannot_use(tmp_path, capsys):
             err = capsys.readouterr().err
             assert code == 0 and said in err and "roughness 7 clamped to 1" in err, err
             assert np.isfinite(read_image(str(out)).pixels).all()
+
+
+@pytest.mark.parametrize("specular", ["fitted", "literal"])
+def test_the_usd_look_follows_the_specular_mapping_of_the_export(tmp_path, capsys, specular):
+    """render --model usdpreviewsurface --specular X is the picture of convert --specular X's USD."""
+    import numpy as np
+
+    from gl_helpers import gpu
+    from mtlstudio.cli import main
+    from mtlstudio.images import read_image
+
+    gpu()
+    lib = os.path.join(SAMPLES, "studio.mtl")
+    look, usd = tmp_path / "look.exr", tmp_path / "usd.exr"
+    flags = ["--size", "48", "--env", "none", "-m", "glossy_plastic"]
+    assert main(["render", lib, "--model", "usdpreviewsurface", "--specular", specular, *flags, "-o", str(look)]) == 0
+    assert main(["convert", lib, "-o", str(tmp_path / "out"), "--specular", specular]) == 0
+    assert main(["render", str(tmp_path / "out" / "studio.usda"), "--allow-outside", *flags, "-o", str(usd)]) == 0
+    capsys.readouterr()
+    assert np.array_equal(read_image(str(look)).pixels, read_image(str(usd)).pixels)

@@ -165,7 +165,7 @@ def _surface_image(mat, folder: str, mesh, renderer):
 
     opts = current().opts
     with tempfile.TemporaryDirectory(prefix="mtlstudio-thumb-") as scratch:  # (what the export bakes)
-        surf = surface_of_material(mat, folder, scratch, allow_outside=opts.allow_outside)
+        surf = surface_of_material(mat, folder, scratch, allow_outside=opts.allow_outside, specular=opts.specular)
         # (the export kept the textures inside the folder unless allowed; the baked ones are in scratch)
         loader = TextureLoader(FileResolver(folder, allow_outside=True), max_size=max(256, 2 * opts.size))
         img = renderer.render(surf, _scene((0.0, 0.0, 3.0), usd_model=True), mesh, _settings(model="usdpreviewsurface"),

@@ -108,9 +108,12 @@ def draw(source: Source, opts: RenderOptions) -> tuple:
             return image, source.notes + warnings
         from mtlstudio.usd.look import render_surface_of
 
-        render = render_surface_of if source.model == USD_MODEL else render_material
-        return render(source.material, folder, mesh, scene, settings, reference=opts.reference,
-                      allow_outside=opts.allow_outside, convention=opts.convention)
+        if source.model == USD_MODEL:
+            return render_surface_of(source.material, folder, mesh, scene, settings, reference=opts.reference,
+                                     allow_outside=opts.allow_outside, convention=opts.convention,
+                                     specular=opts.specular)
+        return render_material(source.material, folder, mesh, scene, settings, reference=opts.reference,
+                               allow_outside=opts.allow_outside, convention=opts.convention)
     except ValueError as e:
         raise MtlstudioError(str(e)) from None
     except RuntimeError as e:  # no GL context
