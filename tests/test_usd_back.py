@@ -434,3 +434,25 @@ def test_a_texture_scale_of_the_wrong_shape_is_read_as_unset(tmp_path, capsys):
     m = parse((tmp_path / "back" / "s.mtl").read_bytes()).materials[0]
     assert m.get("map_Kd") is not None and tuple(m["Kd"].rgb) == (1.0, 1.0, 1.0)  # (no scale: the map alone)
     assert main(["render", str(usda), "--size", "16", "--reference", "-o", str(tmp_path / "s.png")]) == 0
+
+
+def test_two_packages_of_one_name_keep_their_own_textures(tmp_path):
+    """Hardening T8 / T9: the textures of two usdz packages of one name taken out into one folder
+    stay each package's own (both MTLs pointed at the first's), and a package changed since gets
+    its new texture (the old one was kept)."""
+    import zipfile
+
+    from mtlstudio.usd.importer import unpacked
+
+    out = tmp_path / "out"
+    paths = []
+    for sub, data in (("a", b"first"), ("b", b"second"), ("a", b"first")):
+        (tmp_path / sub).mkdir(exist_ok=True)
+        pkg = tmp_path / sub / "scene.usdz"
+        with zipfile.ZipFile(pkg, "w", zipfile.ZIP_STORED) as z:
+            z.writestr("scene.usda", "#usda 1.0\n")
+            z.writestr("textures/t.png", data)
+        paths.append(unpacked(f"{pkg}[textures/t.png]", str(out)))
+    contents = [open(p, "rb").read() for p in paths]
+    assert contents == [b"first", b"second", b"first"]
+    assert paths[0] == paths[2] != paths[1]  # (the same bytes again: the same file)

@@ -87,16 +87,26 @@ def unpacked(path: str, out_dir: str) -> str:
     parts = inner.replace("\\", "/").split("/")  # (an entry named with backslashes is a path too)
     if ".." in parts or inner.startswith(("/", "\\")) or "]" in inner or not all(parts):
         return path  # an entry that would land outside the folder it is copied to: not copied
-    target = os.path.join(out_dir, os.path.splitext(os.path.basename(package))[0] + "_textures", *parts)
-    if not os.path.exists(target):
-        st = os.stat(package)
-        zf = _open_package(package, (st.st_size, st.st_mtime_ns))
-        data = _package_entry(zf, inner) if zf else None
-        if data is None:
-            return path
-        os.makedirs(os.path.dirname(target), exist_ok=True)
-        write_atomic(target, bytes(data))
-    return target
+    st = os.stat(package)
+    zf = _open_package(package, (st.st_size, st.st_mtime_ns))
+    data = _package_entry(zf, inner) if zf else None
+    if data is None:
+        return path
+    folder = os.path.splitext(os.path.basename(package))[0] + "_textures"
+    for k in range(1, 1000):
+        # the folder of this package's name; where a file of that name holds other bytes (another
+        # package of the same name, or this one changed since), the next free one: never another
+        # package's texture, never a stale one, nothing overwritten
+        target = os.path.join(out_dir, folder if k == 1 else f"{folder}-{k}", *parts)
+        if not os.path.lexists(target):
+            os.makedirs(os.path.dirname(target), exist_ok=True)
+            write_atomic(target, bytes(data))
+            return target
+        if not os.path.islink(target) and os.path.isfile(target) and os.path.getsize(target) == len(data):
+            with open(target, "rb") as f:
+                if f.read() == data:
+                    return target
+    return path
 
 
 def _rebased(key: str, text: str, file: str | None, usd_path: str, out_dir: str) -> str:
