@@ -15,6 +15,7 @@ from mtlstudio.usd.mapping import (FORMULA_RULES, GENERIC_RULES, IMPORT_INPUTS, 
                                    option_words, round7, rows_for, unkept_bytes)
 from mtlstudio.usd.surface_network import connected_texture, st_transform
 from mtlstudio.usd.surface_network import get as _get
+from mtlstudio.usd.import_checks import reads_back, unknown_lines, unlit_as_written
 from mtlstudio.usd.surface_network import odd_inputs
 
 
@@ -27,15 +28,6 @@ def _texture(shader_input, fileless: list | None = None):
             fileless.append(shader_input.GetBaseName())
         return None, None
     return tex, out
-
-
-def _reads_back(key: str, text: str, file: str) -> bool:
-    """Whether ``key text`` in an MTL reads back as ``file`` (a file named ``tex.png -bm 5`` would
-    read as ``tex.png`` with the option ``-bm 5``: MTL has no quoting)."""
-    from mtlstudio.mtl.document import parse
-
-    tm = parse(f"newmtl m\n{key} {text}\n".encode("utf-8", "surrogateescape")).materials[0].get(key)
-    return tm is not None and tm.path == file
 
 
 def _map_text(tex, out_dir, usd_dir, *, extra=()):
@@ -149,7 +141,7 @@ class _Reader:
         asset = _get(tex, "file")
         self.assets[key] = asset.path if asset is not None else None
         text, file = _map_text(tex, self.out_dir, self.usd_dir, extra=extra)
-        if not _reads_back(key, text, file):
+        if not reads_back(key, text, file):
             self.unreadable.append((key, file))
         return text
 
@@ -260,18 +252,6 @@ def _respell(m, key: str, spelling) -> None:
     m.append_verbatim(f"{spelling} {text}" if text else spelling)
 
 
-def _unlit_as_written(values: dict, maps: dict, assets: dict) -> None:
-    """An ``illum 0`` material, which the export wrote as emission over a black diffuseColor: the
-    emission is its Kd (and map_Kd) again; its own Ke, if any, comes back from customData."""
-    values.pop("Kd", None)
-    if "Ke" in values:
-        values["Kd"] = values.pop("Ke")
-    if "map_Ke" in maps:
-        maps["map_Kd"] = maps.pop("map_Ke")
-        if "map_Ke" in assets:
-            assets["map_Kd"] = assets.pop("map_Ke")
-
-
 def _specular_as_written(values: dict, surface, kept: dict) -> None:
     """Ks as the MTL had it, where the layer says the export's Ks formula (``specular_mapping``):
     the kept Ks where specularColor (or its texture's scale) is still what the export wrote, else
@@ -373,39 +353,9 @@ def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_path: s
         put(lambda k, t: m.set_text(k, t, as_written=True), key, text)
     for key in [k[: -len("_keyword")] for k in kept if k.endswith("_keyword")]:
         _respell(m, key, kept[key + "_keyword"])
-    for line in _unknown_lines(kept.get("unknown", ()), name, warnings):
+    for line in unknown_lines(kept.get("unknown", ()), name, warnings):
         put(lambda _, text: m.append_verbatim(text), "an unknown statement", line)
     return doc.write()
-
-
-def _unknown_lines(unknown, name, warnings) -> list:
-    """customData's ``unknown`` as the statements to write back: a list of text lines, each a
-    statement mtlstudio does not know (customData is anybody's text: a lone string is one line, not
-    one line per character; an entry ``Kd 9 9 9`` would override the network's value, so it is
-    left out with a warning)."""
-    from mtlstudio.mtl.lines import make_line
-
-    if isinstance(unknown, (str, bytes)):
-        unknown = [unknown]
-    try:
-        items = list(unknown)
-    except TypeError:
-        warnings.append(f"material '{display_text(name)}': customData 'unknown' is not a list of lines; not written")
-        return []
-    out = []
-    for line in items:
-        if not isinstance(line, str):
-            warnings.append(f"material '{display_text(name)}': customData 'unknown' holds {type(line).__name__} "
-                            "entries, not lines: not written")
-            continue
-        key = make_line(line.split("\n", 1)[0] + "\n", 0).key
-        if key is not None:
-            warnings.append(f"material '{display_text(name)}': customData 'unknown' entry "
-                            f"'{display_text(line)[:80]}' is a {key} statement: not written (the network's "
-                            "value stands)")
-            continue
-        out.append(line)
-    return out
 
 
 class CompositionError(OSError):
@@ -491,7 +441,7 @@ def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", all
             if kept.pop("no_highlight", False) and values.get("Ks") == (0.0, 0.0, 0.0):
                 del values["Ks"]  # the export's black specularColor for illum 0 / 1: not a statement of the MTL
             if kept.pop("unlit", False):
-                _unlit_as_written(values, maps, assets)
+                unlit_as_written(values, maps, assets)
             _as_written(maps, assets, kept, usd_path, out_dir)
             _values_as_written(values, surface, kept)
             _specular_as_written(values, surface, kept)
