@@ -350,14 +350,14 @@ class AppState:
         self.selected = max(0, min(self.selected, len(self.materials) - 1))
 
     # -- what the panels show ----------------------------------------------------------------
-    def diagnostics(self):
+    def diagnostics(self, data: bytes | None = None):
         """Everything ``mtlstudio check`` says about the library, its textures included (missing,
-        outside the folder, other letter case...), worked out again when the document or its
-        folder changes."""
+        outside the folder, other letter case...), worked out again when the document (``data``,
+        its bytes, when the caller has them) or its folder changes."""
         from mtlstudio.mtl.check import check_textures
         from mtlstudio.mtl.resolver import FileResolver
 
-        data, folder = self.library.doc.write(), self.folder
+        data, folder = data if data is not None else self.library.doc.write(), self.folder
         seen, where, found = self.library.diagnostics_for
         if (seen, where) != (data, folder):
             found = check_document(self.library.doc)
@@ -386,7 +386,7 @@ class AppState:
             return found
         heads = [m.head.lineno for m in self.materials]
         found = {}
-        for d in self.diagnostics():
+        for d in self.diagnostics(data):
             i = bisect.bisect_right(heads, d.line) - 1
             if i >= 0:
                 found[i] = "error" if d.is_error or found.get(i) == "error" else "warning"

@@ -47,10 +47,10 @@ def limit_from_env(name: str, default: float, unit: float, largest: float) -> tu
 MAX_FILE_BYTES, LIMIT_PROBLEM = limit_from_env("MTLSTUDIO_MAX_FILE_MB", 512, 2 ** 20, 2 ** 30)
 
 
-def read_input(path: str) -> bytes:
-    """The bytes of an input file: a regular file (never a FIFO, device or folder, which could hang
-    or never end) of at most ``MAX_FILE_BYTES``.  Raises ``OSError`` saying which limit it hit (or
-    that ``MTLSTUDIO_MAX_FILE_MB`` is not a size)."""
+def open_input(path: str):
+    """An input file opened for reading (binary): a regular file (never a FIFO, device or folder,
+    which could hang or never end) of at most ``MAX_FILE_BYTES``.  Raises ``OSError`` saying
+    which limit it hit (or that ``MTLSTUDIO_MAX_FILE_MB`` is not a size)."""
     if LIMIT_PROBLEM is not None:
         raise OSError(22, LIMIT_PROBLEM)
     fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)  # (a FIFO opened to be looked at, not waited on)
@@ -60,10 +60,17 @@ def read_input(path: str) -> bytes:
         if stat.S_ISDIR(st.st_mode):
             raise OSError(21, "a folder, not a file")
         raise OSError(22, "not a regular file (a FIFO or device): not read")
-    with os.fdopen(fd, "rb") as f:
-        if st.st_size > MAX_FILE_BYTES:
-            raise OSError(27, f"{st.st_size / 2 ** 20:.1f} MB is over the {MAX_FILE_BYTES / 2 ** 20:g} MB limit "
-                              "(MTLSTUDIO_MAX_FILE_MB raises it)")
+    f = os.fdopen(fd, "rb")
+    if st.st_size > MAX_FILE_BYTES:
+        f.close()
+        raise OSError(27, f"{st.st_size / 2 ** 20:.1f} MB is over the {MAX_FILE_BYTES / 2 ** 20:g} MB limit "
+                          "(MTLSTUDIO_MAX_FILE_MB raises it)")
+    return f
+
+
+def read_input(path: str) -> bytes:
+    """The bytes of an input file (``open_input``'s rules)."""
+    with open_input(path) as f:
         return f.read(MAX_FILE_BYTES + 1)
 
 

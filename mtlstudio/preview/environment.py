@@ -99,18 +99,21 @@ def uv_of(d) -> np.ndarray:
     return np.stack([u, v], axis=-1)
 
 
-def bilinear(pixels: np.ndarray, uv) -> np.ndarray:
+def bilinear(pixels: np.ndarray, uv, wrap_u: bool = True) -> np.ndarray:
     """Bilinear lookup in a lat-long image: wraps round in u, clamps at the poles in v (as the GPU's
-    texture does: repeat in s, clamp to edge in t), texel centres at (i + 1/2) / n."""
+    texture does: repeat in s, clamp to edge in t), texel centres at (i + 1/2) / n; with
+    ``wrap_u=False`` clamped in u too (a plain image: a sphere map, a cube face)."""
     h, w = pixels.shape[:2]
     x = uv[..., 0] * w - 0.5
+    if not wrap_u:
+        x = np.clip(x, 0.0, w - 1.0)
     y = np.clip(uv[..., 1] * h - 0.5, 0.0, h - 1.0)
     x0 = np.floor(x)
     y0 = np.floor(y)
     fx = (x - x0)[..., None]
     fy = (y - y0)[..., None]
     xa = np.mod(x0.astype(np.int64), w)
-    xb = np.mod(xa + 1, w)
+    xb = np.mod(xa + 1, w) if wrap_u else np.minimum(xa + 1, w - 1)
     ya = y0.astype(np.int64)
     yb = np.minimum(ya + 1, h - 1)
     p = pixels
@@ -203,11 +206,11 @@ def read_environment(path: str) -> Environment:
     """A lat-long ``.hdr`` / ``.exr`` file as an ``Environment`` (``OSError`` when it cannot be
     read; ``ValueError`` when it is not a 2:1 image of radiance)."""
     from mtlstudio.images import read_image
-    from mtlstudio.mtl.resolver import read_input
+    from mtlstudio.mtl.resolver import open_input
 
     if os.path.splitext(path)[1].lower() not in ENV_SUFFIXES:
         raise ValueError(f"{path}: an environment is an equirectangular .hdr or .exr file")
-    read_input(path)  # (a regular file within the size limit, or a clear OSError)
+    open_input(path).close()  # (a regular file within the size limit, or a clear OSError; not read twice)
     image = read_image(path, max_size=MAX_WIDTH)
     h, w = image.pixels.shape[:2]
     if w < 8 or h < 4 or abs(w - 2 * h) > max(2, w // 50):

@@ -278,10 +278,9 @@ def split_sum(pref: Prefiltered, R, roughness) -> np.ndarray:
     n = len(pref.levels)
     lod = np.clip(np.asarray(roughness, np.float64), 0.0, 1.0) * (n - 1)
     uv = uv_of(R)
-    lo = np.floor(lod).astype(int)
     out = np.zeros(np.shape(R))
-    for i in range(n):
-        for level, w in ((i, np.where(lo == i, 1.0 - (lod - lo), 0.0)), (i, np.where(lo + 1 == i, lod - lo, 0.0))):
-            if np.any(w > 0):
-                out += bilinear(np.asarray(pref.levels[level], np.float64), uv) * w[..., None]
+    for i, level in enumerate(pref.levels):
+        w = np.clip(1.0 - np.abs(lod - i), 0.0, 1.0)  # (the two levels about lod, linearly)
+        if np.any(w > 0):
+            out += bilinear(np.asarray(level, np.float64), uv) * w[..., None]
     return out

@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from mtlstudio.images import srgb_to_linear
-from mtlstudio.preview.environment import Environment, clean_radiance, directions
+from mtlstudio.preview.environment import Environment, bilinear, clean_radiance, directions
 
 WIDTH = 512
 
@@ -40,22 +40,11 @@ def _linear(image) -> np.ndarray:
     return srgb_to_linear(px / 255.0 if image.pixels.dtype == np.uint8 else px)
 
 
-def _clamped_bilinear(px: np.ndarray, s, t) -> np.ndarray:
-    """Bilinear at (s, t) in [0, 1]^2, clamped to the edge; row 0 is t = 0 (the image's bottom)."""
-    h, w = px.shape[:2]
-    x = np.clip(s * w - 0.5, 0.0, w - 1.0)
-    y = np.clip(t * h - 0.5, 0.0, h - 1.0)
-    x0, y0 = np.floor(x).astype(np.int64), np.floor(y).astype(np.int64)
-    x1, y1 = np.minimum(x0 + 1, w - 1), np.minimum(y0 + 1, h - 1)
-    fx, fy = (x - x0)[..., None], (y - y0)[..., None]
-    return (px[y0, x0] * (1 - fx) + px[y0, x1] * fx) * (1 - fy) + (px[y1, x0] * (1 - fx) + px[y1, x1] * fx) * fy
-
-
 def sphere_to_latlong(px: np.ndarray, width: int = WIDTH) -> np.ndarray:
     d = directions(width, width // 2)
     m = 2.0 * np.sqrt(d[..., 0] ** 2 + d[..., 1] ** 2 + (d[..., 2] + 1.0) ** 2)
     m = np.maximum(m, 1e-9)
-    return _clamped_bilinear(px, d[..., 0] / m + 0.5, d[..., 1] / m + 0.5)
+    return bilinear(px, np.stack([d[..., 0] / m + 0.5, d[..., 1] / m + 0.5], axis=-1), wrap_u=False)
 
 
 def cube_to_latlong(faces: dict, width: int = WIDTH) -> np.ndarray:
@@ -72,7 +61,7 @@ def cube_to_latlong(faces: dict, width: int = WIDTH) -> np.ndarray:
         depth = np.abs(v[:, axis])
         s = (v @ np.asarray(s_dir)) / depth * 0.5 + 0.5
         t = (v @ np.asarray(t_dir)) / depth * 0.5 + 0.5
-        out[sel] = _clamped_bilinear(px, s, t)
+        out[sel] = bilinear(px, np.stack([s, t], axis=-1), wrap_u=False)
     return out
 
 

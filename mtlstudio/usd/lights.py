@@ -46,10 +46,15 @@ def _get(attr, default):
     return default if v is None else v
 
 
+def _colour_and_scale(light) -> tuple:
+    """``(color, intensity x 2^exposure)`` of a UsdLux light."""
+    rgb = tuple(float(c) for c in _get(light.GetColorAttr(), (1.0, 1.0, 1.0)))
+    return rgb, float(_get(light.GetIntensityAttr(), 1.0)) * 2.0 ** float(_get(light.GetExposureAttr(), 0.0))
+
+
 def _radiance(light) -> tuple:
     """color x intensity x 2^exposure, per channel."""
-    rgb = tuple(float(c) for c in _get(light.GetColorAttr(), (1.0, 1.0, 1.0)))
-    scale = float(_get(light.GetIntensityAttr(), 1.0)) * 2.0 ** float(_get(light.GetExposureAttr(), 0.0))
+    rgb, scale = _colour_and_scale(light)
     return tuple(c * scale for c in rgb)
 
 
@@ -65,8 +70,7 @@ def _dome(prim, light, matrix, anchor, allow_outside, scratch, notes):
 
     from pxr import UsdLux
 
-    rgb = tuple(float(c) for c in _get(light.GetColorAttr(), (1.0, 1.0, 1.0)))
-    scale = float(_get(light.GetIntensityAttr(), 1.0)) * 2.0 ** float(_get(light.GetExposureAttr(), 0.0))
+    rgb, scale = _colour_and_scale(light)
     dome = UsdLux.DomeLight(prim)
     asset = _get(dome.GetTextureFileAttr(), None)
     fmt = str(_get(dome.GetTextureFormatAttr(), "automatic"))

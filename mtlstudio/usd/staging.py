@@ -77,28 +77,22 @@ def copy_allowed(target: str, force: bool) -> None:
 
 def copy_file(src: str, dst: str) -> None:
     """``src`` copied to ``dst`` atomically (a temporary name renamed into place: a failed copy, a
-    full disk, leaves nothing under the final name), from a regular file within the input size
-    limit (``MTLSTUDIO_MAX_FILE_MB``), a block at a time."""
-    import stat
-
+    full disk, leaves nothing under the final name), from an input file (``resolver.open_input``: a
+    regular file within the size limit), a block at a time."""
     from mtlstudio.fileio import atomic_output
-    from mtlstudio.mtl.resolver import MAX_FILE_BYTES
+    from mtlstudio.mtl.resolver import MAX_FILE_BYTES, open_input
 
-    fd = os.open(src, os.O_RDONLY | os.O_NONBLOCK)
-    with os.fdopen(fd, "rb") as f:
-        st = os.fstat(fd)
-        if not stat.S_ISREG(st.st_mode):
-            raise OSError(22, f"{os.path.basename(src)} is not a regular file: not copied")
-        if st.st_size > MAX_FILE_BYTES:
-            raise OSError(27, f"{os.path.basename(src)}: {st.st_size / 2 ** 20:.1f} MB is over the "
-                              f"{MAX_FILE_BYTES / 2 ** 20:g} MB limit (MTLSTUDIO_MAX_FILE_MB raises it): not copied")
-        with atomic_output(dst) as tmp, open(tmp, "wb") as out:
-            left = MAX_FILE_BYTES
-            while True:
-                block = f.read(1 << 20)
-                if not block:
-                    break
-                left -= len(block)
-                if left < 0:
-                    raise OSError(27, f"{os.path.basename(src)} grew past the size limit while copied")
-                out.write(block)
+    try:
+        f = open_input(src)
+    except OSError as e:
+        raise OSError(e.errno, f"{os.path.basename(src)}: {e.strerror or e}: not copied") from None
+    with f, atomic_output(dst) as tmp, open(tmp, "wb") as out:
+        left = MAX_FILE_BYTES
+        while True:
+            block = f.read(1 << 20)
+            if not block:
+                break
+            left -= len(block)
+            if left < 0:
+                raise OSError(27, f"{os.path.basename(src)} grew past the size limit while copied")
+            out.write(block)
