@@ -3,6 +3,8 @@
 * Model thumbnails of the corpus OBJ files at 256 x 256, in one process each, side by side with
   f3d 4.0 (``pip install f3d``; offscreen EGL, its engine reused across the batch). Goal: at
   least 3x faster than f3d per model thumbnail.
+* USD asset thumbnails: each corpus OBJ's own usdz against the OBJ (the same picture), in one
+  worker.  Goal: at most 2x the OBJ's time.
 * Material-sphere thumbnails at 256 x 256 through the real batch path (``thumbs.run_batch``, PNG
   files written), one worker per core.  Goal: at least 100 thumbnails per second on 2 cores.
 
@@ -78,6 +80,37 @@ def bench_models(objs, size, repeat):
                     theirs[path].append(run_theirs(path))
     med = {p: statistics.median(ts) for p, ts in ours.items()}
     return med, ({p: statistics.median(ts) for p, ts in theirs.items()} if eng else None)
+
+
+def bench_usd_assets(objs, size, repeat):
+    """Median time per thumbnail of each OBJ and of its own usdz (``convert --format usdz``), in
+    one worker (usd-core started once, as a batch worker starts it), alternating OBJ, usdz, OBJ,
+    usdz...; both with ``--model usdpreviewsurface`` (the same picture: tests/test_usd_assets.py)."""
+    opts = ThumbnailOptions(size=size, model="usdpreviewsurface")
+    batch_jobs.worker_init(opts)
+    times: dict = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        pairs = []
+        for i, obj in enumerate(objs):
+            out = os.path.join(tmp, str(i))
+            subprocess.run([sys.executable, "-m", "mtlstudio", "convert", obj, "--format", "usdz", "-o", out],
+                           check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            pairs.append((obj, os.path.join(out, os.path.splitext(os.path.basename(obj))[0] + ".usdz")))
+
+        def run(path):
+            batch_jobs.reset_caches()
+            t = time.perf_counter()
+            res = batch_jobs.run_job(batch_jobs.Job("model", path, os.path.join(tmp, "x.png")))
+            assert res.ok, res.error
+            return time.perf_counter() - t
+
+        for obj, usdz in pairs:  # warm-up: programs, usd-core's plugins
+            run(obj), run(usdz)
+        for _ in range(repeat):
+            for obj, usdz in pairs:
+                times.setdefault(obj, []).append(run(obj))
+                times.setdefault(usdz, []).append(run(usdz))
+    return [(obj, statistics.median(times[obj]), statistics.median(times[usdz])) for obj, usdz in pairs]
 
 
 def bench_batch(objs, size, copies, jobs):
@@ -275,6 +308,15 @@ def main():
             line += (f", f3d {theirs_b * 1e3:.1f} ms: {theirs_b / ours_b:.1f}x faster "
                      f"(goal >= 3x: {'met' if theirs_b / ours_b >= 3 else 'NOT met'})")
         print(line)
+        rows = bench_usd_assets(objs, args.size, args.repeat)
+        print(f"USD asset thumbnails: each OBJ and its own usdz at {args.size}x{args.size}, --model usdpreviewsurface, "
+              f"median of {args.repeat} (alternating), one worker:")
+        for obj, t_obj, t_usd in rows:
+            print(f"{os.path.basename(obj):30s} OBJ {t_obj * 1e3:7.1f} ms  usdz {t_usd * 1e3:7.1f} ms  "
+                  f"{t_usd / t_obj:5.2f}x")
+        worst = max(t_usd / t_obj for _, t_obj, t_usd in rows)
+        total = sum(r[2] for r in rows) / sum(r[1] for r in rows)
+        print(f"usdz / OBJ: {total:.2f}x in total, worst {worst:.2f}x (goal <= 2x: {'met' if worst <= 2 else 'NOT met'})")
     else:
         sys.exit(f"no OBJ files under {args.corpus}: give --corpus (the shared corpus is ../shared/corpus)")
     thumb, decode, thumb_mb, decode_mb = bench_large_texture()

@@ -6,7 +6,7 @@ file (the crate's ``PXR-USDC``, ``#usda``, a usdz's zip, image signatures, the f
 text file).  A command names the kinds it takes (``ACCEPTS``) and refuses the others with one clear
 line (``refusal``)::
 
-    x.usdz: error: thumbs takes .mtl and .obj files, not a USD file
+    x.png: error: thumbs takes .mtl, .obj and USD files, not an image
 """
 
 from __future__ import annotations
@@ -40,11 +40,13 @@ ACCEPTS: dict[str, tuple[str, ...]] = {
     "check": (MTL, OBJ, USD),
     "dump": (MTL,),
     "render": (MTL, USD),
-    "thumbs": (MTL, OBJ),
+    "thumbs": (MTL, OBJ, USD),
     "convert": (MTL, OBJ, USD),
     "edit": (MTL, OBJ),
 }
 FOLDER_KINDS: tuple[str, ...] = (MTL, OBJ)
+#: what ``thumbs`` finds in a folder: USD assets too
+THUMBS_FOLDER_KINDS: tuple[str, ...] = (MTL, OBJ, USD)
 
 _SNIFF_BYTES = 4096
 _SIGNATURES = ((b"PXR-USDC", USD), (b"#usda", USD), (b"\x89PNG\r\n\x1a\n", IMAGE), (b"\xff\xd8\xff", IMAGE),
@@ -119,8 +121,8 @@ def listing(kinds) -> str:
 
 
 def refusal(command: str, kind: str | None) -> str:
-    """Why ``command`` does not take a file of ``kind``: ``thumbs takes .mtl and .obj files, not a
-    USD file``."""
+    """Why ``command`` does not take a file of ``kind``: ``render takes .mtl and USD files, not an
+    OBJ model``."""
     what = BY_NAME[kind].label if kind in BY_NAME else "a file of a kind it does not know"
     return f"{command} takes {listing(ACCEPTS[command])}, not {what}"
 

@@ -18,6 +18,7 @@ LIGHT_SYNTAX = ("directional:X,Y,Z[:R,G,B] | point:X,Y,Z[:R,G,B[:KC,KL,KQ]] | "
 NONE = "none"  # --light none: no direct light at all; --env none: no environment
 ENV = "env"  # --ambient env: Ia from the environment; --background env
 BACKGROUNDS = ("transparent", "env", "grey")
+CAMERAS = ("asset", "auto")  # --camera asset: a USD asset's own camera; auto: the three-quarter framing
 
 
 class OptionError(MtlstudioError, ValueError):
@@ -49,7 +50,7 @@ class Opt:
                  doc_flag: str | None = None):
         self.flag = flag  # "--size"
         self.help = help  # the line of --help
-        self.kind = kind  # str | int | float | bool | vec3 | lights | ambient | background
+        self.kind = kind  # str | int | float | bool | vec3 | lights | ambient | background | camera
         self.short = short  # "-m"
         self.metavar = metavar
         self.choices = choices
@@ -181,6 +182,12 @@ def coerce(name: str, o: Opt, value, none_ok: bool = False):
         if min(rgb) < 0:
             raise OptionError(name, o.flag, f"colour components must be 0 or more, got {value!r}")
         return rgb
+    if o.kind == "camera":  # asset | auto | X,Y,Z
+        if isinstance(value, str) and value.strip().lower() in CAMERAS:
+            return value.strip().lower()
+        if isinstance(value, str) and "," not in value:
+            raise OptionError(name, o.flag, f"must be {', '.join(CAMERAS)} or X,Y,Z, got {value!r}")
+        return _vec3(value, name, o.flag)
     if o.kind == "int":
         value = _whole(value, name, o.flag)
     elif o.kind == "float":

@@ -37,7 +37,7 @@ UP_CHOICES = ("auto", "y", "z")  # (geometry.model.up_of: how auto decides)
 
 
 # -- the commands' options ------------------------------------------------------------------------
-_MESH_HELP = "sphere, cube, plane or PATH.obj"
+_MESH_HELP = "sphere, cube, plane, PATH.obj or a USD asset (PATH.usd/usda/usdc/usdz)"
 _ALLOW_TEXTURES = "read textures outside the MTL's folder"
 
 
@@ -106,6 +106,15 @@ def _scheduler():
                       "[distributed.md](distributed.md)")
 
 
+def _up():
+    return option("auto", "--up", "which axis of a model points up: y, z, or auto (default: a USD stage's upAxis; an "
+                  "OBJ's own hints, a comment saying Z-up or a Gazebo/SDF model folder; else y)", choices=UP_CHOICES,
+                  doc="which axis of a model points up (a Z-up model is turned upright): `auto` reads a USD stage's "
+                      "`upAxis`, and an OBJ's own hints, a comment in its first lines saying Z-up / Y-up or a Gazebo "
+                      "/ SDF model folder (`model.sdf`, `model.config`), else y; see "
+                      "[mtl-semantics.md](mtl-semantics.md)")
+
+
 def _convention(doc: str):
     return option("auto", "--convention", "how the maps are meant: spec (map_Ns multiplies Ns, refl is a reflection "
                   "map), blender (Blender's OBJ exporter: map_Ns is roughness, refl is metallic, read from the "
@@ -124,12 +133,18 @@ class RenderOptions(Options):
                                 required=True, doc_flag="`-o OUT`", doc="the image to write (atomically)")
     size: int = _size(512, 16384, "image width and height in pixels (default 512)", "width and height in pixels")
     mesh: str = option("sphere", "--mesh", f"{_MESH_HELP} (default sphere)", metavar=None,
-                       doc_flag="`--mesh sphere|cube|plane|PATH.obj`",
-                       doc="what to draw the material on (an OBJ is centred and fitted into the unit sphere)")
+                       doc_flag="`--mesh sphere|cube|plane|PATH`",
+                       doc="what to draw the material on: a built-in mesh, an OBJ or a USD asset's meshes (centred "
+                           "and fitted into the unit sphere; a Z-up USD stage turned upright)")
     scale: tuple = option((1.0, 1.0, 1.0), "--scale", "model scale (default 1,1,1)", kind="vec3", metavar="SX,SY,SZ",
                           doc_default="1,1,1", doc="model scale (non-uniform and singular scales are fine)")
-    camera: tuple = option((0.0, 0.0, 3.0), "--camera", "camera position; it looks at the origin", kind="vec3",
-                           metavar="X,Y,Z", doc_default="0,0,3", doc="camera position; it looks at the origin, +Y up")
+    camera: object = option(None, "--camera", "camera position X,Y,Z (it looks at the origin), asset (a USD "
+                            "--mesh's own camera) or auto (a three-quarter view from above); default 0,0,3, or the "
+                            "asset's camera where a USD --mesh has one", kind="camera", metavar="X,Y,Z|asset|auto",
+                            doc_default="0,0,3 (a USD `--mesh`'s own camera where it has one)",
+                            doc="camera position (it looks at the origin, +Y up); `asset`: the USD `--mesh`'s own "
+                                "camera (its field of view, the wider of its two, replaces `--fov`); `auto`: the "
+                                "three-quarter view of model thumbnails")
     fov: float = option(45.0, "--fov", "vertical field of view (default 45)", kind="float", bounds=(0.0, 180.0),
                         open_bounds=True, unit=" degrees", metavar="DEG", doc_default="45",
                         doc="vertical field of view")
@@ -157,11 +172,7 @@ class RenderOptions(Options):
                                      doc="multiply the specular term by (Ns + 8) / (8π)")
     msaa: int = _msaa("samples per pixel (default 1)", "samples per pixel (clamped to what the GPU offers, with a "
                       "warning)")
-    up: str = option("auto", "--up", "which axis of an OBJ points up: y, z, or auto (default: the file's own hints: "
-                     "a comment saying Z-up, a Gazebo/SDF model folder; else y)", choices=UP_CHOICES,
-                     doc="which axis of an OBJ points up (a Z-up model is turned upright): `auto` reads the file's "
-                         "own hints, a comment in its first lines saying Z-up / Y-up or a Gazebo / SDF model folder "
-                         "(`model.sdf`, `model.config`), else y; see [mtl-semantics.md](mtl-semantics.md)")
+    up: str = _up()
     filter: str = option("trilinear", "--filter", "texture filtering (default trilinear, mipmapped)",
                          choices=("nearest", "bilinear", "trilinear"), doc="texture filtering")
     specular: str = _specular("under `--model usdpreviewsurface`, the Ks formula of the export it shows (as "
@@ -192,7 +203,7 @@ class ThumbnailOptions(Options):
     OUTDIR_DOC: ClassVar[str] = "where the images go"
     size: int = _size(256, 8192, "thumbnail size in pixels (default 256)", "thumbnail size")
     mesh: str = option("sphere", "--mesh", f"{_MESH_HELP} for materials (default sphere)",
-                       doc_flag="`--mesh sphere|cube|plane|PATH.obj`", doc="what materials are shown on")
+                       doc_flag="`--mesh sphere|cube|plane|PATH`", doc="what materials are shown on (as in `render`)")
     jobs: int | None = _jobs("processes rendering at once: this one and N-1 workers (default: chosen from the batch: "
                              "one for a small batch, up to the cores for a large one)",
                              "processes rendering at once: this one and N - 1 workers sharing one job queue; by "
@@ -210,16 +221,19 @@ class ThumbnailOptions(Options):
     msaa: int = _msaa("samples per pixel (default 1; 4 gives smoother edges at about 2.5x the time)",
                       "samples per pixel")
     allow_outside: bool = option(False, "--allow-outside", "read textures outside an MTL's folder", kind="bool")
-    up: str = option("auto", "--up", "which axis of an OBJ points up: y, z, or auto (default: the file's own hints: "
-                     "a comment saying Z-up, a Gazebo/SDF model folder; else y)", choices=UP_CHOICES,
-                     doc="which axis of an OBJ points up (a Z-up model is turned upright): `auto` reads the file's "
-                         "own hints, a comment in its first lines saying Z-up / Y-up or a Gazebo / SDF model folder "
-                         "(`model.sdf`, `model.config`), else y; see [mtl-semantics.md](mtl-semantics.md)")
-    model: str = option("blinn-phong", "--model", "material thumbnails with the Blinn-Phong preview (default) or as "
-                        "the exported USD looks (usdpreviewsurface); model thumbnails use Blinn-Phong",
+    up: str = _up()
+    model: str = option("blinn-phong", "--model", "MTL and OBJ thumbnails with the Blinn-Phong preview (default) or "
+                        "as the exported USD looks (usdpreviewsurface); a USD asset's always use usdpreviewsurface",
                         choices=("blinn-phong", "usdpreviewsurface"),
-                        doc="material thumbnails as the Blinn-Phong preview or as the exported USD looks (model "
-                            "thumbnails use Blinn-Phong)")
+                        doc="material and OBJ thumbnails as the Blinn-Phong preview or as the exported USD looks; a "
+                            "USD asset's thumbnail always uses the UsdPreviewSurface preview")
+    camera: object = option(None, "--camera", "model thumbnails: asset (a USD asset's own camera; the default where "
+                            "it has one), auto (a three-quarter view from above; the default otherwise) or X,Y,Z",
+                            kind="camera", metavar="asset|auto|X,Y,Z",
+                            doc_default="`asset` where the USD asset has a camera, else `auto`",
+                            doc="how model thumbnails (OBJ and USD) are framed: a USD asset's own camera, the "
+                                "three-quarter view from above of the model fitted into the unit sphere, or a "
+                                "camera position looking at the origin")
     specular: str = _specular("under `--model usdpreviewsurface`, the Ks formula of the export it shows (as "
                               "`convert --specular`)")
     scheduler: str | None = _scheduler()

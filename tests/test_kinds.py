@@ -54,18 +54,19 @@ def test_a_fifo_is_not_read_to_find_its_kind(tmp_path):
 
 
 def test_the_refusals_say_what_the_command_takes():
-    assert kinds.refusal("thumbs", "usd") == "thumbs takes .mtl and .obj files, not a USD file"
+    assert kinds.refusal("dump", "usd") == "dump takes .mtl files, not a USD file"
+    assert kinds.refusal("thumbs", "image") == "thumbs takes .mtl, .obj and USD files, not an image"
     assert kinds.refusal("check", "image") == "check takes .mtl, .obj and USD files, not an image"
     assert kinds.refusal("render", "obj") == "render takes .mtl and USD files, not an OBJ model"
 
 
-def test_thumbs_of_a_usdz_says_so_and_goes_on(tmp_path, capsys):
+def test_thumbs_of_a_broken_usdz_says_so_and_goes_on(tmp_path, capsys):
     usdz = tmp_path / "asset.usdz"
     usdz.write_bytes(b"PK\x03\x04" + b"\x00" * 40)
     assert main(["thumbs", str(usdz), STUDIO, "-o", str(tmp_path / "out"), "--size", "16", "--jobs", "1"]) == 1
     err = capsys.readouterr().err
-    assert f"{usdz}: error: thumbs takes .mtl and .obj files, not a USD file [wrong-kind]" in err
-    assert "NUL bytes" not in err
+    assert f"{usdz}: error: cannot read the USD file (" in err, err
+    assert "NUL bytes" not in err and "Traceback" not in err
     assert (tmp_path / "out" / "studio" / "matte_clay.png").is_file()  # the batch went on
 
 

@@ -155,10 +155,12 @@ def test_batches_return_what_they_wrote_and_diagnostics(work):
     assert [d.path for d in res.warnings] == ["usd/studio.usda"]  # (taken: written as studio-2)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        thumbs = mtlstudio.thumbnails(["samples", "usd/studio_scene.usdz"], "t", size=16)
-    assert len(thumbs) == 13 and thumbs.failed == 1
+        thumbs = mtlstudio.thumbnails(["samples", "usd/studio_scene.usdz", "samples/textures/checker_diffuse.png"],
+                                      "t", size=16)
+    assert len(thumbs) == 14 and thumbs.failed == 1  # (12 materials, the OBJ, the USD asset)
+    assert os.path.join("t", "studio_scene-2.png") in thumbs
     (wrong,) = thumbs.failures
-    assert (wrong.path, wrong.code) == ("usd/studio_scene.usdz", "wrong-kind")
+    assert (wrong.path, wrong.code) == ("samples/textures/checker_diffuse.png", "wrong-kind")
 
 
 def _tree(folder) -> dict:

@@ -16,6 +16,9 @@ class FileActions:
 
         for path in paths:
             kind = kinds.kind_of(path)
+            if kind == kinds.USD:  # a USD asset: its meshes become the preview mesh
+                self.show_model(path)
+                return
             if kind in kinds.ACCEPTS["edit"]:
                 self.discard_then(lambda p=path: self.open_file(p))
                 return
@@ -28,7 +31,18 @@ class FileActions:
                     self.state.set_text(self.hovered_slot, rel)
                 self.state.message = f"{self.hovered_slot} {rel}"
                 return
-        self.state.message = "drop a .mtl or .obj on the window to open it, or an image on a texture slot"
+        self.state.message = "drop a .mtl or .obj on the window to open it, a USD asset to preview on it, or an " \
+                             "image on a texture slot"
+
+    def show_model(self, path: str) -> bool:
+        """Preview on a model's meshes (an OBJ or a USD asset), the library staying open."""
+        try:
+            self.state.show_model(path)
+        except (OSError, ValueError) as e:
+            self.state.message = f"cannot preview on {os.path.basename(path)}: {e}"
+            return False
+        self.state.message = f"previewing on {os.path.basename(path)}"
+        return True
 
     def open_file(self, path: str) -> bool:
         """Open a library or an OBJ in place of the current one (False, with a message, if it cannot)."""

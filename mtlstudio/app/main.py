@@ -297,13 +297,16 @@ def status_line(st, dirty: bool | None = None) -> str:
 
 
 def run(path: str | None = None, *, screenshot: str | None = None, frames: int | None = None,
-        size=(1280, 800), register_tests=None, seconds: float | None = None, up: str = "auto") -> Editor:
+        size=(1280, 800), register_tests=None, seconds: float | None = None, up: str = "auto",
+        mesh: str | None = None) -> Editor:
     """The editor window; ``frames`` / ``seconds``: close after that many frames / that long
     (benchmarks, screenshots; with ``seconds`` the window idles as an artist's would)."""
     from imgui_bundle import hello_imgui, imgui
 
     state = AppState.open(path)
-    if up != "auto":
+    if mesh is not None:  # a model (an OBJ or a USD asset) to preview the library on
+        state.show_model(mesh, up)
+    elif up != "auto":
         state.view.up_axis = up.upper()
     ed = Editor(state, frames=frames if frames is not None else (3 if screenshot else None), screenshot=screenshot,
                 seconds=seconds)
@@ -332,8 +335,7 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
     rp.callbacks.before_exit = ed.before_exit
     rp.callbacks.confirm_exit = ed.confirm_exit
     rp.callbacks.show_menus = ed.menus
-    rp.callbacks.pre_new_frame = lambda: None
-    rp.callbacks.after_swap = ed.after_frame
+    rp.callbacks.pre_new_frame, rp.callbacks.after_swap = (lambda: None), ed.after_frame
 
     def splits():
         s = []

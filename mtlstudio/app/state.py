@@ -162,6 +162,16 @@ class AppState:
         self.view.yaw, self.view.pitch = 0.0, 0.0
         self.view.distance = max(1.2, 1.1 * radius / math.sin(math.radians(45.0 / 2)))
 
+    def show_model(self, path: str, up: str = "auto") -> None:
+        """Preview the materials on a model: an OBJ's or a USD asset's meshes (``up``: y, z, or auto
+        -- the OBJ's own hints, the USD stage's upAxis).  Its parts take the library's materials of
+        their names (a USD material exported from an MTL keeps its MTL name)."""
+        if up == "auto":
+            up = _model_up(path)
+        self.view.model = self.view.mesh = os.path.abspath(path)
+        self.view.up_axis = up.upper()
+        self.frame()
+
     def model_parts(self, parts) -> list:
         """The viewport's ``(PreviewMaterial, Mesh)`` list for an OBJ read as ``[(usemtl name, Mesh)]``:
         each part with its own material from the library as edited (the first of a repeated name;
@@ -425,3 +435,17 @@ class AppState:
         if snapshot:
             self.snapshot()
         self.view.lights[index] = light
+
+
+def _model_up(path: str) -> str:
+    """A model's up axis as its file says: a USD stage's upAxis, an OBJ's own hints."""
+    if kinds.kind_of(path) == kinds.USD:
+        from mtlstudio.usd.importer import check_composition
+
+        check_composition(path)
+        from pxr import Usd, UsdGeom
+
+        return str(UsdGeom.GetStageUpAxis(Usd.Stage.Open(path))).lower()
+    from mtlstudio.geometry.model import up_of
+
+    return up_of(path, read_input(path))

@@ -193,13 +193,25 @@ class Viewport:
         return self.meshes[name]
 
     def model(self, path: str, up: str = "Y"):
-        """The OBJ's parts ``[(usemtl name, Mesh)]``, fitted to the unit sphere (read once); a Z-up
-        asset (``up="Z"``) turned so that its +Z points up the screen."""
-        from mtlstudio.geometry.model import load_model
+        """The model's parts ``[(material name, Mesh)]`` (an OBJ's ``usemtl`` names, a USD asset's
+        bound materials), fitted to the unit sphere (read once); a Z-up asset (``up="Z"``) turned
+        so that its +Z points up the screen."""
+        from mtlstudio import kinds
 
         key = ("model", path, up)
         if key not in self.meshes:
-            self.meshes[key] = load_model(path, up=up.lower()).parts
+            if kinds.kind_of(path) == kinds.USD:
+                from mtlstudio.usd.asset import load_asset
+                from mtlstudio.usd.importer import check_composition
+
+                check_composition(path)
+                parts = [(surf.name, mesh) for surf, mesh in
+                         load_asset(path, scratch=None, up=up.lower(), lights=False).parts]
+            else:
+                from mtlstudio.geometry.model import load_model
+
+                parts = load_model(path, up=up.lower()).parts
+            self.meshes[key] = parts
         return self.meshes[key]
 
     def panel_texture(self, k, tex):

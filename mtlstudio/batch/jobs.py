@@ -11,17 +11,17 @@ import sys
 import threading
 from dataclasses import dataclass, field
 
-import numpy as np
 
 from mtlstudio.geometry.meshes import thumbnail_sphere
 from mtlstudio.mtl.document import display_text
 from mtlstudio.mtl.lines import brief
 from mtlstudio.mtl.resolver import read_input
 from mtlstudio.options import ThumbnailOptions
+from mtlstudio.preview.scene import THREE_QUARTER
 
 
-#: the camera of model thumbnails: a three-quarter view from above, distance 3 (frames the unit sphere)
-MODEL_CAMERA = tuple(3.0 * c / np.linalg.norm((1.6, 1.1, 2.2)) for c in (1.6, 1.1, 2.2))
+#: the camera of model thumbnails (``--camera auto``)
+MODEL_CAMERA = THREE_QUARTER
 
 
 @dataclass
@@ -40,6 +40,7 @@ class Result:
     error: str | None = None
     line: int = 0  # where in the input the error is, when known
     col: int = 0
+    empty: str | None = None  # nothing to draw (a USD layer of materials only): why, and no image
 
 
 # -- the worker side ------------------------------------------------------------------
@@ -209,56 +210,161 @@ def _model_materials(obj_path: str, libs: list[str]):
 
 
 def _model_job(job: Job) -> Result:
+    from mtlstudio import kinds
     from mtlstudio.geometry.obj import scan_statements
-    from mtlstudio.preview.material import PreviewMaterial
+    from mtlstudio.preview.surface import SurfaceInputs
     from mtlstudio.preview.pipeline import shared_gpu_renderer
-    from mtlstudio.preview.features import used_maps
     from mtlstudio.geometry.model import load_model
     from mtlstudio.mtl.library import unbound_words
 
+    if kinds.kind_of(job.source, default=kinds.OBJ) == kinds.USD:
+        return _asset_job(job)
     opts = current().opts
     r = shared_gpu_renderer()
-    scene, settings = _scene(MODEL_CAMERA), _settings()
+    camera = MODEL_CAMERA if opts.camera in (None, "auto") else opts.camera
+    if opts.camera == "asset":
+        return Result(job, False, error="--camera asset: an OBJ has no camera of its own")
+    scene, settings = _scene(camera), _settings()
     folder = os.path.dirname(os.path.abspath(job.source))
     data = read_input(job.source)
+    if opts.model == "usdpreviewsurface":
+        usd_ready()  # (before the texture threads start)
     # a quick look at the mtllib / usemtl lines, to read the textures while the geometry is parsed
     libs = scan_statements(data, b"mtllib")
     materials, unread, lib_warnings = _model_materials(job.source, libs)
     used = set(scan_statements(data, b"usemtl"))
-    wanted: dict = {}  # library folder -> its texture slots (names are relative to the library's folder)
-    for name, (pm, _, mfolder) in materials.items():
-        if name in used:
-            wanted.setdefault(mfolder, []).extend(pm.maps[key] for key in used_maps(r.features_for(pm, scene, settings))
-                                                  if key in pm.maps)
-    for mfolder, slots in wanted.items():
-        _loader(mfolder).prefetch(slots, _pool())
+    _prefetch(materials, used, r, scene, settings)
     model = load_model(job.source, data=data, up=opts.up)
     if model.mtllibs != libs:  # the look ahead missed something (a continued line): read them again
         materials, unread, lib_warnings = _model_materials(job.source, model.mtllibs)
     warnings = list(model.warnings)
-    parts, unbound = [], []
-    notes: dict = {}  # note -> the materials it is about (said once, naming the first and how many more)
-    for name, mesh in model.parts:
-        if name in materials:
-            pm, m, mfolder = materials[name]
-            for n in pm.notes:
-                notes.setdefault(n, []).append(m.display_name)
-            parts.append((pm, mesh, _loader(mfolder)))
-        else:
-            if name is not None and name not in unbound:
-                unbound.append(name)
-            parts.append((PreviewMaterial(), mesh, _loader(folder)))
+    usd_look = opts.model == "usdpreviewsurface"
+    scratch = _scratch() if usd_look else None  # (what the export bakes: removed after the job)
+    parts, unbound, notes = _bound_parts(model, materials, folder, scratch)
     warnings += unbound_words(unread, unbound, "is not in any mtllib; default material used") + lib_warnings
     for n, names in notes.items():
         names = list(dict.fromkeys(names))
         more = f" (and {len(names) - 1} more)" if len(names) > 1 else ""
         warnings.append(f"material '{brief(names[0])}'{more}: {n}")
+    if usd_look:
+        scene, settings = _scene(camera, usd_model=True), _settings(model="usdpreviewsurface")
+        parts = [(p if isinstance(p, SurfaceInputs) else SurfaceInputs(), mesh, ld) for p, mesh, ld in parts]
     try:
         img = r.render_parts(parts, scene, settings, read=opts.format == "exr")
         return _finish(job, img, warnings + r.warnings, r)
     finally:
         for _, mesh, _ in parts:
             r.forget(mesh)
+        if scratch is not None:
+            scratch.cleanup()
+
+
+def _prefetch(materials: dict, used: set, renderer, scene, settings) -> None:
+    """Start reading the textures the used materials draw with (while the geometry is parsed)."""
+    from mtlstudio.preview.features import used_maps
+
+    wanted: dict = {}  # library folder -> its texture slots (names are relative to the library's folder)
+    for name, (pm, _, mfolder) in materials.items():
+        if name in used:
+            feats = renderer.features_for(pm, scene, settings)
+            wanted.setdefault(mfolder, []).extend(pm.maps[key] for key in used_maps(feats) if key in pm.maps)
+    for mfolder, slots in wanted.items():
+        _loader(mfolder).prefetch(slots, _pool())
+
+
+def _bound_parts(model, materials: dict, folder: str, scratch) -> tuple:
+    """``(parts, unbound names, {note: materials})``: each part of an OBJ model with its material
+    (its export's UsdPreviewSurface where ``scratch``, a folder for what the export bakes, is given)."""
+    from mtlstudio.preview.material import PreviewMaterial
+
+    parts, unbound = [], []
+    notes: dict = {}  # note -> the materials it is about (said once, naming the first and how many more)
+    for name, mesh in model.parts:
+        if name in materials:
+            pm, m, mfolder = materials[name]
+            loader = _loader(mfolder)
+            if scratch is not None:  # as the exported USD looks: the export's own mapping (usd.look)
+                pm, loader = _export_surface(m, mfolder, scratch.name)
+            for n in pm.notes:
+                notes.setdefault(n, []).append(m.display_name)
+            parts.append((pm, mesh, loader))
+        else:
+            if name is not None and name not in unbound:
+                unbound.append(name)
+            parts.append((PreviewMaterial(), mesh, _loader(folder)))
+    return parts, unbound, notes
+
+
+def usd_ready() -> None:
+    """Import usd-core in this process before any texture-reading thread runs: its import (C++
+    libraries loading, under the GIL) beside an OpenImageIO decode in another thread once hung a
+    worker under load: the threads finish their work and stop first (they start again on use)."""
+    if "pxr.UsdShade" in sys.modules:
+        return
+    w = current()
+    if w.pool is not None:
+        w.pool.shutdown(wait=True)
+        w.pool = None
+    import importlib
+
+    for name in ("pxr.Sdf", "pxr.Usd", "pxr.UsdGeom", "pxr.UsdShade"):
+        importlib.import_module(name)
+
+
+def _scratch():
+    import tempfile
+
+    return tempfile.TemporaryDirectory(prefix="mtlstudio-thumb-")
+
+
+def _export_surface(material, folder: str, scratch: str):
+    """``(SurfaceInputs, TextureLoader)``: an MTL material as its export's UsdPreviewSurface
+    (``usd.look``), textures read inside its folder unless allowed (what the export bakes lies in
+    ``scratch``), and the loader of its texture paths as the export wrote them."""
+    from mtlstudio.mtl.resolver import FileResolver
+    from mtlstudio.preview.textures import TextureLoader
+    from mtlstudio.usd.look import surface_of_material
+
+    opts = current().opts
+    surf = surface_of_material(material, folder, scratch, allow_outside=opts.allow_outside, specular=opts.specular)
+    # (the export kept the textures inside the folder unless allowed; the baked ones are in scratch)
+    return surf, TextureLoader(FileResolver(folder, allow_outside=True), max_size=max(256, 2 * opts.size))
+
+
+def _asset_job(job: Job) -> Result:
+    """A USD asset's thumbnail: its meshes with their bound materials under the UsdPreviewSurface
+    preview, through its own camera (or the three-quarter view) and under its own lights (or the
+    rig and the environment the options give)."""
+    import tempfile
+
+    from mtlstudio.batch.render import camera_for, scene_of
+    from mtlstudio.mtl.resolver import FileResolver
+    from mtlstudio.preview.pipeline import prepare_scene, shared_gpu_renderer
+    from mtlstudio.preview.textures import TextureLoader
+    from mtlstudio.usd.asset import load_asset
+    from mtlstudio.usd.importer import check_composition
+
+    opts = current().opts
+    r = shared_gpu_renderer()
+    usd_ready()
+    read_input(job.source)  # (a regular file within the size limit, or a clear OSError)
+    check_composition(job.source, allow_outside=opts.allow_outside)
+    with tempfile.TemporaryDirectory(prefix="mtlstudio-asset-") as scratch:  # (a usdz's textures, taken out)
+        asset = load_asset(job.source, scratch=scratch, allow_outside=opts.allow_outside, up=opts.up)
+        if not asset.parts:  # (a layer of an asset's materials or lights: not an error)
+            return Result(job, True, asset.notes, empty="the stage has no mesh a viewer draws: no thumbnail")
+        camera = camera_for(opts.camera, asset.camera, 45.0, default=MODEL_CAMERA)
+        scene = prepare_scene(scene_of(opts, camera, usd_model=True, stage=asset.lights))[0]
+        # (the containment of every texture was checked as the asset was read)
+        loader = TextureLoader(FileResolver(os.path.dirname(os.path.abspath(job.source)), allow_outside=True),
+                               max_size=max(256, 2 * opts.size))
+        parts = [(surf, mesh, loader) for surf, mesh in asset.parts]
+        try:
+            img = r.render_parts(parts, scene, _settings(model="usdpreviewsurface"), read=opts.format == "exr")
+            return _finish(job, img, asset.notes + r.warnings, r)
+        finally:
+            for _, mesh, _ in parts:
+                r.forget(mesh)
 
 
 def _finish(job: Job, img, warnings, renderer) -> Result:
@@ -298,4 +404,8 @@ def run_job(job: Job) -> Result:
         return Result(job, False, error=e.message, line=e.line, col=e.col)
     except Exception as e:  # one bad input never stops the batch
         msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        if type(e).__module__.startswith("pxr"):  # (usd-core's Tf errors name C++ functions and lines)
+            from mtlstudio.usd.package import usd_message
+
+            msg = f"cannot read the USD file ({usd_message(e)})"
         return Result(job, False, error=msg)

@@ -85,18 +85,20 @@ def read_source(path: str, opts: RenderOptions, scratch: str) -> Source:
 
 def draw(source: Source, opts: RenderOptions) -> tuple:
     """``(image, warnings)`` of a source read by ``read_source``."""
-    from mtlstudio.geometry.model import get_mesh
     from mtlstudio.preview.pipeline import render_material, render_surface
-    from mtlstudio.preview.scene import Camera, Settings
+    from mtlstudio.preview.scene import Settings
 
     try:
-        mesh = get_mesh(opts.mesh, up=opts.up)
+        mesh, own_camera, mesh_notes = preview_mesh(opts.mesh, opts.up, opts.allow_outside)
     except (OSError, ValueError) as e:
         said = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
-        raise OptionError("mesh", "--mesh", f"{opts.mesh}: {said}") from None
-    except Exception as e:  # trimesh raises many kinds on a broken OBJ
-        raise OptionError("mesh", "--mesh", f"{opts.mesh}: cannot read the mesh ({type(e).__name__}: {e})") from None
-    scene = scene_of(opts, Camera(opts.camera, (0.0, 0.0, 0.0), opts.fov), usd_model=source.model == USD_MODEL,
+        raise OptionError("mesh", "--mesh", f"{opts.mesh}: {said.replace(opts.mesh + ': ', '')}") from None
+    except Exception as e:  # trimesh raises many kinds on a broken OBJ, USD its Tf errors
+        from mtlstudio.usd.package import usd_message
+
+        raise OptionError("mesh", "--mesh", f"{opts.mesh}: cannot read the mesh ({type(e).__name__}: {usd_message(e)})") \
+            from None
+    scene = scene_of(opts, camera_for(opts.camera, own_camera, opts.fov), usd_model=source.model == USD_MODEL,
                      stage=source.stage)
     settings = Settings(size=opts.size, shading=opts.shading, model=source.model, msaa=opts.msaa,
                         energy_normalized=opts.energy_normalized, scale=opts.scale, filtering=opts.filter,
@@ -105,19 +107,47 @@ def draw(source: Source, opts: RenderOptions) -> tuple:
     try:
         if source.usd:
             image, warnings = render_surface(source.material, folder, mesh, scene, settings, reference=opts.reference)
-            return image, source.notes + warnings
+            return image, source.notes + mesh_notes + warnings
         from mtlstudio.usd.look import render_surface_of
 
         if source.model == USD_MODEL:
-            return render_surface_of(source.material, folder, mesh, scene, settings, reference=opts.reference,
-                                     allow_outside=opts.allow_outside, convention=opts.convention,
-                                     specular=opts.specular)
-        return render_material(source.material, folder, mesh, scene, settings, reference=opts.reference,
-                               allow_outside=opts.allow_outside, convention=opts.convention)
+            image, warnings = render_surface_of(source.material, folder, mesh, scene, settings,
+                                                reference=opts.reference, allow_outside=opts.allow_outside,
+                                                convention=opts.convention, specular=opts.specular)
+        else:
+            image, warnings = render_material(source.material, folder, mesh, scene, settings,
+                                              reference=opts.reference, allow_outside=opts.allow_outside,
+                                              convention=opts.convention)
+        return image, mesh_notes + warnings
     except ValueError as e:
         raise MtlstudioError(str(e)) from None
     except RuntimeError as e:  # no GL context
         raise MtlstudioError(f"{e}; --reference renders without OpenGL") from None
+
+
+def preview_mesh(spec: str, up: str = "auto", allow_outside: bool = False) -> tuple:
+    """``(Mesh, the asset's own camera or None, notes)`` of a ``--mesh``: a built-in mesh, an OBJ,
+    or a USD asset's meshes as one (``usd.asset.asset_mesh``)."""
+    if spec not in ("sphere", "cube", "plane") and kinds.kind_of(spec, default=kinds.OBJ) == kinds.USD:
+        from mtlstudio.usd.asset import asset_mesh
+
+        return asset_mesh(spec, up=up, allow_outside=allow_outside)
+    from mtlstudio.geometry.model import get_mesh
+
+    return get_mesh(spec, up=up), None, []
+
+
+def camera_for(spec, own, fov: float, default=(0.0, 0.0, 3.0)):
+    """The ``Camera`` of a ``--camera`` (``optionkit.CAMERAS`` or a position; None: the default, or
+    the asset's own camera ``own`` where there is one)."""
+    from mtlstudio.preview.scene import THREE_QUARTER, Camera
+
+    if spec == "asset" or (spec is None and own is not None):
+        if own is None:
+            raise OptionError("camera", "--camera", "asset: the model has no camera of its own (a USD asset's "
+                                                    "UsdGeomCamera)")
+        return Camera(own.position, own.target, own.fov_deg, own.up)
+    return Camera(THREE_QUARTER if spec == "auto" else spec if spec is not None else default, (0.0, 0.0, 0.0), fov)
 
 
 _ENVIRONMENTS: dict = {}  # (env, rotate, intensity) -> Environment: a batch reads a file once
@@ -183,8 +213,8 @@ def render_file(path: str, opts: RenderOptions) -> Rendered:
 def _usd_material(path: str, opts: RenderOptions, scratch: str):
     """``(SurfaceInputs, notes, StageLights)`` of a USD file's UsdPreviewSurface material."""
     from mtlstudio.mtl.resolver import read_input
-    from mtlstudio.preview.surface import SurfaceInputs
-    from mtlstudio.usd.importer import CompositionError, check_composition, unpacked
+    from mtlstudio.usd.asset import readable_surface
+    from mtlstudio.usd.importer import CompositionError, check_composition
     from mtlstudio.usd.lights import stage_lights
     from mtlstudio.usd.look import usd_surfaces
 
@@ -206,15 +236,5 @@ def _usd_material(path: str, opts: RenderOptions, scratch: str):
     if opts.material is not None and opts.material not in names:
         raise MtlstudioError(f"{where}: no material '{opts.material}' (it has: {', '.join(names[:20])})")
     surf = dict(found)[opts.material] if opts.material is not None else found[0][1]
-    root = os.path.realpath(os.path.dirname(os.path.abspath(path)))
-    kept, notes = {}, []
-    for key, t in surf.textures.items():
-        if ".usdz[" in t.path:  # inside the package: taken out into the scratch folder
-            kept[key] = replace(t, path=unpacked(t.path, scratch))
-        elif os.path.realpath(t.path).startswith(root + os.sep) or opts.allow_outside:
-            kept[key] = t
-        else:
-            notes.append(f"{key} texture '{display_text(t.path)}' leaves the file's folder; it is not read "
-                         "(use --allow-outside to read it): its fallback is shown")
-            kept[key] = replace(t, path="")  # (as a viewer that cannot read it: the texture's fallback)
-    return SurfaceInputs(surf.name, surf.values, kept, surf.notes), notes, stage
+    surf, notes = readable_surface(surf, path, scratch, opts.allow_outside)
+    return surf, notes, stage

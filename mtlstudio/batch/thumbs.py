@@ -54,7 +54,7 @@ def plan(files: list[str], outdir: str, opts: ThumbnailOptions):
     for path in files:
         if kind[path][1]:
             problems[path] = [Diagnostic(dg.ERROR, "wrong-kind", kind[path][1], 0, 0, path)]
-        elif kind[path][0] == kinds.OBJ:
+        elif kind[path][0] in (kinds.OBJ, kinds.USD):
             stem = os.path.splitext(os.path.basename(path))[0]
             jobs.append(Job("model", path, os.path.join(outdir, f"{claim(stem, path, 'image', files_taken)}.{ext}")))
     for path in files:
@@ -274,7 +274,7 @@ def run_batch(inputs: list[str], outdir: str, opts: ThumbnailOptions, jobs_n: in
     report = report if report is not None else Report()
     if opts.mesh not in ("sphere", "cube", "plane"):  # (workers elsewhere, in other folders, read it too)
         opts = replace(opts, mesh=os.path.abspath(opts.mesh))
-    files, missing = expand_inputs(inputs, kinds.FOLDER_KINDS)
+    files, missing = expand_inputs(inputs, kinds.THUMBS_FOLDER_KINDS)
     failed = 0
     for m in missing:
         report.error(m, "no such file, folder or match")
@@ -304,7 +304,10 @@ def run_batch(inputs: list[str], outdir: str, opts: ThumbnailOptions, jobs_n: in
             if not res.ok:
                 report.error(res.job.source, f"{res.error} (no {os.path.basename(res.job.out)})", res.line, res.col)
                 bad_sources.add(res.job.source)
-        written += [res.job.out for res in results if res.ok]
+        for res in results:
+            if res.ok and res.empty:
+                report.note(res.job.source, res.empty)
+        written += [res.job.out for res in results if res.ok and not res.empty]
         sheets_written = _write_sheets(results, sheets, opts.size, report)
         written += sheets_written
     except BaseException:  # Ctrl-C: what this process or a stopped worker left half-written goes
@@ -313,4 +316,4 @@ def run_batch(inputs: list[str], outdir: str, opts: ThumbnailOptions, jobs_n: in
     bad_sources |= {s[0] for s in sheets if s[1] not in sheets_written}  # (an unwritable sheet fails its input)
     failed += len(bad_sources)
     forget_tiles()
-    return BatchResult(written, report.items, failed, made=sum(r.ok for r in results))
+    return BatchResult(written, report.items, failed, made=sum(r.ok and not r.empty for r in results))

@@ -16,8 +16,12 @@ def add_parser(sub):
     e.add_argument("file", nargs="?", metavar="FILE.mtl|FILE.obj")
     e.add_argument("--screenshot", metavar="OUT.png", help="run --frames frames, save the window, exit")
     e.add_argument("--frames", type=int, default=None, help="frames to run before exiting (with --screenshot: 3)")
+    e.add_argument("--mesh", metavar="MODEL", default=None,
+                   help="preview the materials on a model: an OBJ or a USD asset (.usd/.usda/.usdc/.usdz); its parts "
+                        "take the library's materials of their names")
     e.add_argument("--up", choices=("auto", "y", "z"), default="auto",
-                   help="which axis of an OBJ points up (default auto: the file's own hints, else y)")
+                   help="which axis of the model points up (default auto: a USD stage's upAxis, an OBJ's own "
+                        "hints, else y)")
     return e
 
 
@@ -39,12 +43,17 @@ def run(args) -> int:
             why = "a folder, not a library or an OBJ" if os.path.isdir(args.file) else "no such file"
             print(f"mtlstudio edit: error: {display_text(args.file)}: {why}", file=sys.stderr)
             return 1
+    if args.mesh is not None and (not os.path.isfile(args.mesh) or
+                                  kinds.kind_of(args.mesh) not in (kinds.OBJ, kinds.USD)):
+        why = "no such file" if not os.path.isfile(args.mesh) else "not an OBJ or a USD asset"
+        print(f"mtlstudio edit: error: --mesh {display_text(args.mesh)}: {why}", file=sys.stderr)
+        return 1
     if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         print("mtlstudio edit: error: no display to open a window on (DISPLAY is not set); on a server "
               "run it under Xvfb: xvfb-run -a mtlstudio edit ...", file=sys.stderr)
         return 1
     try:
-        run_editor(args.file, screenshot=args.screenshot, frames=args.frames, up=args.up)
+        run_editor(args.file, screenshot=args.screenshot, frames=args.frames, up=args.up, mesh=args.mesh)
     except (OSError, ValueError) as e:
         print(f"mtlstudio edit: error: {display_text(str(e))}", file=sys.stderr)
         return 1

@@ -12,7 +12,7 @@ def add_parser(sub):
     t = sub.add_parser("thumbs", help="batch thumbnails of materials (.mtl) and models (.obj), contact sheets",
                        description="One image per material of each .mtl (OUTDIR/<stem>/<material>.<ext>), one "
                                    "image per .obj with its own materials (OUTDIR/<stem>.<ext>).")
-    t.add_argument("inputs", nargs="+", metavar="INPUT", help=".mtl or .obj files, folders or globs")
+    t.add_argument("inputs", nargs="+", metavar="INPUT", help=".mtl, .obj or USD files, folders or globs")
     t.add_argument("-o", "--output", dest="outdir", required=True, metavar="OUTDIR")
     add_arguments(t, ThumbnailOptions)
     return t
@@ -22,7 +22,7 @@ def run(args) -> int:
     from mtlstudio.batch.cluster import ClusterError, scheduler_address
     from mtlstudio.batch.report import Report
     from mtlstudio.batch.thumbs import run_batch
-    from mtlstudio.geometry.model import get_mesh
+    from mtlstudio.batch.render import preview_mesh
     from mtlstudio.options import OptionError, ThumbnailOptions
 
     def fail(msg):
@@ -37,7 +37,7 @@ def run(args) -> int:
         print(f"mtlstudio thumbs: error: -o {args.outdir}: exists and is not a folder", file=sys.stderr)
         return 1
     try:
-        get_mesh(opts.mesh)
+        preview_mesh(opts.mesh, opts.up, opts.allow_outside)
     except Exception as e:
         return fail(f"--mesh {opts.mesh}: {e.strerror if isinstance(e, OSError) and e.strerror else e}")
     try:

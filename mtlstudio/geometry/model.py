@@ -64,10 +64,15 @@ def up_of(path: str, data: bytes, up: str = "auto") -> str:
     return "y"
 
 
+def turn_z_up(v: np.ndarray) -> np.ndarray:
+    """Rows (n, 3) of a Z-up frame in the Y-up frame: -90 degrees about X (z -> y, y -> -z)."""
+    return np.stack([v[:, 0], v[:, 2], -v[:, 1]], axis=1)
+
+
 def z_up_to_y_up(mesh: Mesh) -> Mesh:
     """A Z-up mesh turned -90 degrees about X (z -> y, y -> -z): positions, normals, tangents."""
     def turn(v):
-        return None if v is None else np.stack([v[:, 0], v[:, 2], -v[:, 1]], axis=1)
+        return None if v is None else turn_z_up(v)
 
     tangents = None if mesh.tangents is None else np.hstack([turn(mesh.tangents[:, :3]), mesh.tangents[:, 3:]])
     return Mesh(turn(mesh.positions), turn(mesh.normals), mesh.uvs, tangents, mesh.indices, mesh.name)
@@ -87,23 +92,49 @@ def load_model(path: str, *, fit: bool = True, data: bytes | None = None, up: st
     _tame(model)
     smooth_normals(model)
     warnings = [f"line {ln}: {msg}" if ln else msg for ln, msg in model.warnings]
-    parts = []
-    if model.parts:
-        used = np.zeros(len(model.vertices), bool)  # the vertices the faces use, each once
-        for p in model.parts:
-            used[p.position_index] = True
-        allpos = model.vertices[used]
-        lo, hi = allpos.min(axis=0), allpos.max(axis=0)
-        centre = (lo + hi) / 2 if fit else np.zeros(3)
-        radius = float(np.linalg.norm(allpos - centre, axis=1).max()) if fit else 1.0
-        radius = radius if radius > 0 else 1.0
-        for p in model.parts:
-            pos = (p.positions - centre) / radius
-            uvs = p.uvs if p.uvs is not None else np.zeros((len(pos), 2))
-            idx, _ = triangles(pos, p.face_start)  # (concave faces ear-clipped, not fanned)
-            mesh = Mesh(pos, p.normals, uvs, None, idx, f"{os.path.basename(path)}:{p.material}")
-            parts.append((p.material, z_up_to_y_up(mesh) if turned else mesh))
+    parts, _ = fitted_parts(model, os.path.basename(path), fit=fit, turned=turned)
     return Model(parts, model.mtllibs, warnings)
+
+
+@dataclass(frozen=True)
+class Fit:
+    """How a model was placed: ``(p - centre) / radius``, then turned Z-up to Y-up if ``turned``."""
+
+    centre: tuple = (0.0, 0.0, 0.0)
+    radius: float = 1.0
+    turned: bool = False
+
+    def point(self, p) -> tuple:
+        q = (np.asarray(p, np.float64) - self.centre) / self.radius
+        return tuple(float(c) for c in (turn_z_up(q[None])[0] if self.turned else q))
+
+    def direction(self, d) -> tuple:
+        d = np.asarray(d, np.float64)
+        return tuple(float(c) for c in (turn_z_up(d[None])[0] if self.turned else d))
+
+
+def fitted_parts(model, name: str, *, fit: bool = True, turned: bool = False):
+    """``(parts, Fit)``: the meshes of an ``ObjModel``'s parts, ``(material, Mesh)`` each, with
+    concave faces ear-clipped; with ``fit`` centred and scaled into the unit sphere (over the
+    vertices the faces use); ``turned``: a Z-up model turned so that its +Z is up."""
+    parts = []
+    if not model.parts:
+        return parts, Fit(turned=turned)
+    used = np.zeros(len(model.vertices), bool)  # the vertices the faces use, each once
+    for p in model.parts:
+        used[p.position_index] = True
+    allpos = model.vertices[used]
+    lo, hi = allpos.min(axis=0), allpos.max(axis=0)
+    centre = (lo + hi) / 2 if fit else np.zeros(3)
+    radius = float(np.linalg.norm(allpos - centre, axis=1).max()) if fit else 1.0
+    radius = radius if radius > 0 and np.isfinite(radius) else 1.0
+    for p in model.parts:
+        pos = (p.positions - centre) / radius
+        uvs = p.uvs if p.uvs is not None else np.zeros((len(pos), 2))
+        idx, _ = triangles(pos, p.face_start)  # (concave faces ear-clipped, not fanned)
+        mesh = Mesh(pos, p.normals, uvs, None, idx, f"{name}:{p.material}")
+        parts.append((p.material, z_up_to_y_up(mesh) if turned else mesh))
+    return parts, Fit(tuple(float(c) for c in centre), radius, turned)
 
 
 def load_obj(path: str, *, fit: bool = True, up: str = "y") -> Mesh:
@@ -113,10 +144,15 @@ def load_obj(path: str, *, fit: bool = True, up: str = "y") -> Mesh:
     parts = [m for _, m in load_model(path, fit=fit, up=up).parts]
     if not parts:
         raise ValueError(f"{path}: the OBJ has no faces")
+    return merged(parts, path)
+
+
+def merged(parts: list, name: str) -> Mesh:
+    """Meshes as one (a model's parts drawn with one material)."""
     pos = np.vstack([m.positions for m in parts])
     offsets = np.cumsum([0] + [len(m.positions) for m in parts[:-1]])
     return Mesh(pos, np.vstack([m.normals for m in parts]), np.vstack([m.uvs for m in parts]), None,
-                np.vstack([m.indices + k for m, k in zip(parts, offsets)]), path)
+                np.vstack([m.indices + k for m, k in zip(parts, offsets)]), name)
 
 
 def builtin(name: str) -> Mesh:

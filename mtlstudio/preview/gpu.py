@@ -20,7 +20,7 @@ from mtlstudio.preview.surface import SurfaceInputs, neutral_input, surface_feat
 from mtlstudio.preview.textures import TextureImage, TextureLoader, fallback, missing, neutral_texel
 from mtlstudio.previewsurface import DEFAULTS as SURFACE_DEFAULTS
 from mtlstudio.previewsurface import TEXTURED as SURFACE_TEXTURED
-from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, safe_unit, scale_matrix
+from mtlstudio.preview.transforms import normal_matrix, safe_unit, scale_matrix
 
 GL_SRGB8_ALPHA8 = 0x8C43
 GL_RGBA8 = 0x8058
@@ -245,7 +245,7 @@ class GLRenderer:
         model = scale_matrix(*settings.scale)
         # matrices transposed: GL reads them column by column
         u = {"u_model": model.T, "u_normal_matrix": normal_matrix(model).T,
-             "u_view_proj": (perspective(cam.fov_deg) @ look_at(cam.position, cam.target)).T,
+             "u_view_proj": cam.view_proj().T,
              "u_camera": cam.position, "u_ambient": scene.ambient}
         u.update(_light_arrays(scene.lights))
         return u
@@ -333,7 +333,7 @@ class GLRenderer:
             self._environments = EnvironmentTextures(self.ctx)
         self._environments.bind_scene(members, self._set, scene.environment, settings.env_knobs)
         cam = scene.camera
-        vp = perspective(cam.fov_deg) @ look_at(cam.position, cam.target)
+        vp = cam.view_proj()
         self._set(members, "u_inv_view_proj", np.linalg.inv(vp).T)
         self._set(members, "u_bg_lod", BACKGROUND_LOD)
         vao = self._vaos.get((prog,))

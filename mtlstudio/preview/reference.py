@@ -25,7 +25,7 @@ from mtlstudio.preview.surface import SurfaceInputs, surface_features
 from mtlstudio.previewsurface import COLOUR_INPUTS
 from mtlstudio.preview.textures import TextureImage, missing
 from mtlstudio.preview.scene import BACKGROUND_LOD
-from mtlstudio.preview.transforms import look_at, normal_matrix, perspective, scale_matrix
+from mtlstudio.preview.transforms import normal_matrix, scale_matrix
 
 BUMP_SCALE = 0.05  # as in preview.frag
 
@@ -206,7 +206,7 @@ class ReferenceRenderer:
         cam = scene.camera
         model = scale_matrix(*settings.scale)
         nmat = normal_matrix(model)
-        vp = perspective(cam.fov_deg) @ look_at(cam.position, cam.target)
+        vp = cam.view_proj()
         P = mesh.positions @ model[:3, :3].T + model[:3, 3]
         Nv = mesh.normals @ nmat.T
         tangents = mesh.tangent_frames()

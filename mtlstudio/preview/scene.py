@@ -60,6 +60,14 @@ class Camera:
     position: tuple[float, float, float] = (0.0, 0.0, 3.0)
     target: tuple[float, float, float] = (0.0, 0.0, 0.0)
     fov_deg: float = 45.0
+    up: tuple[float, float, float] = (0.0, 1.0, 0.0)  # (a USD asset's camera may roll)
+
+    def view_proj(self):
+        """The world -> clip matrix (float64, column vectors)."""
+        from mtlstudio.preview.transforms import clip_planes, look_at, perspective
+
+        return perspective(self.fov_deg, 1.0, *clip_planes(self.position)) @ look_at(self.position, self.target,
+                                                                                     self.up)
 
 
 @dataclass(frozen=True)
@@ -90,6 +98,10 @@ class Scene:
     environment: object = None
     ambient_env: bool = False
 
+
+#: the camera of model thumbnails (``--camera auto``): a three-quarter view from above, distance 3
+#: (it frames the unit sphere)
+THREE_QUARTER = tuple(3.0 * c / math.sqrt(1.6 ** 2 + 1.1 ** 2 + 2.2 ** 2) for c in (1.6, 1.1, 2.2))
 
 #: with no --light: a key light from the upper right front, a dim fill from the
 #: left, and a rim light behind; documented in docs/rendering.md

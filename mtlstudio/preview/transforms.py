@@ -50,6 +50,13 @@ def perspective(fov_y_deg: float, aspect: float = 1.0, near: float = 0.01, far: 
     return m
 
 
+def clip_planes(eye) -> tuple[float, float]:
+    """``(near, far)`` for a camera at ``eye`` looking at a model inside the unit sphere: 0.01..100,
+    and from a camera further away than 40 (a USD asset's own camera), planes around the sphere."""
+    d = float(np.linalg.norm(np.asarray(eye, np.float64)))
+    return (0.01, 100.0) if d < 40.0 else (max(0.01, 0.5 * (d - 1.0)), d + 2.0)
+
+
 def scale_matrix(sx: float, sy: float, sz: float) -> np.ndarray:
     return np.diag([sx, sy, sz, 1.0])
 

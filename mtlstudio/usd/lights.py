@@ -130,11 +130,12 @@ def _nearest(kind, prim, light, matrix):
 NEAREST = ("DistantLight", "SphereLight", "RectLight", "DiskLight")
 
 
-def stage_lights(path: str, *, allow_outside: bool = False, scratch: str | None = None) -> StageLights:
-    """The lights of a USD file (check its composition first: ``usd.importer.check_composition``)."""
+def stage_lights(path: str, *, allow_outside: bool = False, scratch: str | None = None, stage=None) -> StageLights:
+    """The lights of a USD file (check its composition first: ``usd.importer.check_composition``),
+    or of its ``stage`` when it is open already."""
     from pxr import Usd, UsdGeom, UsdLux
 
-    stage = Usd.Stage.Open(path)
+    stage = stage or Usd.Stage.Open(path)
     anchor = os.path.realpath(os.path.dirname(os.path.abspath(path)))
     out = StageLights()
     cache = UsdGeom.XformCache(Usd.TimeCode.Default())
