@@ -267,7 +267,10 @@ class ConvertOptions(Options):
                                    doc_default="beckmann (blender for a file Blender wrote)",
                                    doc="Ns to roughness (and back)")
     convention: str = _convention("how the maps are meant; see "
-                                  "[Conventions](mtl-semantics.md#conventions-spec-and-blender)")
+                                  "[Conventions](mtl-semantics.md#conventions-spec-and-blender). USD -> MTL: whose "
+                                  "USD it is -- `blender` reads Blender's roughness (Ns = 1000 (1 − r)²) and its "
+                                  "`inputs:specular` (Ks); `auto` takes it from the layer's `doc` / `creator`; see "
+                                  "[usd.md](usd.md#usd-from-other-tools)")
     specular: str = _specular("Ks to specularColor: `fitted`, min(1, 4.47 Ks roughness^5), chosen by measurement "
                               "so that the exported USD looks like the Blinn-Phong preview (its error: "
                               "[usd-mapping.md](usd-mapping.md#ks-and-specularcolor)); `literal`, specularColor "

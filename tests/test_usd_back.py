@@ -406,7 +406,8 @@ def test_array_and_wrong_typed_inputs_are_read_as_unset(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "diffuseColor (color3f[]), emissiveColor (float)" in err and len(err) < 1000
     m = parse((tmp_path / "back" / "arr.mtl").read_bytes()).materials[0]
-    assert "Kd" not in m and "Ke" not in m and m["Ns"] == pytest.approx(2 / 0.25 ** 4 - 2, rel=1e-4)
+    # (no useSpecularWorkflow: the schema's metallic workflow, whose roughness is Pr, not an invented Ns)
+    assert "Kd" not in m and "Ke" not in m and "Ns" not in m and m["Pr"] == pytest.approx(0.25)
     assert main(["render", str(usda), "--size", "16", "-o", str(tmp_path / "a.png")]) == 0
     assert "are not of UsdPreviewSurface's types" in capsys.readouterr().err
 

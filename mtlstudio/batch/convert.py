@@ -82,8 +82,8 @@ def _from_usd(task: Task) -> Result:
     from mtlstudio.usd.importer import usd_to_mtl
 
     try:
-        warnings = usd_to_mtl(task.source, task.out, roughness=task.opts.roughness or "beckmann",
-                              allow_outside=task.opts.allow_outside)
+        warnings = usd_to_mtl(task.source, task.out, roughness=task.opts.roughness,
+                              allow_outside=task.opts.allow_outside, convention=task.opts.convention)
     except Exception as e:  # a file USD cannot open
         return Result(task, False, [dg.about_file(dg.ERROR, _message(e), task.source)])
     return Result(task, True, [dg.about_file(dg.WARNING, w, task.source) for w in warnings])

@@ -1,9 +1,43 @@
 """What USD -> MTL checks on the way back (``importer.py``): a texture name an MTL can hold, the
-statements customData's ``unknown`` may add, and an ``illum 0`` material the export wrote unlit."""
+statements customData's ``unknown`` may add, an ``illum 0`` material the export wrote unlit, who
+wrote the file (``producer``), and what an MTL cannot hold (``Unheld``)."""
 
 from __future__ import annotations
 
+import re
+
 from mtlstudio.mtl.document import display_text
+
+_BLENDER = re.compile(r"\bBlender\b")
+
+
+def producer(stage, convention: str = "auto") -> str:
+    """``blender`` for a layer Blender wrote (its ``doc`` or ``customLayerData`` ``creator`` says
+    "Blender v5.0.1"; ``--convention blender`` says so for any file, ``spec`` for none), else ``""``."""
+    if convention != "auto":
+        return "blender" if convention == "blender" else ""
+    layer = stage.GetRootLayer()
+    said = f"{layer.documentation or ''} {layer.customLayerData.get('creator', '')}"
+    return "blender" if _BLENDER.search(said) else ""
+
+
+class Unheld:
+    """What the MTL cannot hold, said in one line per file: ``input (materials)``, each input once."""
+
+    def __init__(self):
+        self.by_input: dict = {}
+
+    def add(self, what: str, material: str) -> None:
+        self.by_input.setdefault(what, []).append(material)
+
+    def line(self) -> str | None:
+        if not self.by_input:
+            return None
+        parts = []
+        for what, names in self.by_input.items():
+            more = f", and {len(names) - 1} more" if len(names) > 1 else ""
+            parts.append(f"{what} ('{display_text(names[0])}'{more})")
+        return "an MTL has no statement for " + "; ".join(parts) + ": kept as comments in the materials"
 
 
 def reads_back(key: str, text: str, file: str) -> bool:
@@ -54,4 +88,27 @@ def unknown_lines(unknown, name, warnings) -> list:
                             "value stands)")
             continue
         out.append(line)
+    return out
+
+
+def unheld_inputs(surface, name: str, unheld: Unheld) -> list[str]:
+    """Comment lines for a UsdPreviewSurface's inputs an MTL has no statement for (an
+    ``opacityThreshold`` cut-out, ``occlusion``), each also counted in ``unheld``."""
+    from mtlstudio.usd.surface_network import connected_texture, get
+
+    out = []
+    threshold = get(surface, "opacityThreshold")
+    if isinstance(threshold, (int, float)) and threshold > 0:
+        out.append(f"# opacityThreshold {threshold:.6g} (UsdPreviewSurface: opaque where opacity >= it, cut out "
+                   "below; an MTL has no statement for it)")
+        unheld.add("opacityThreshold", name)
+    tex, _ = connected_texture(surface.GetInput("occlusion"))
+    asset = get(tex, "file") if tex is not None else None
+    value = get(surface, "occlusion")
+    if asset is not None and getattr(asset, "path", ""):
+        out.append(f"# occlusion texture {asset.path} (an MTL has no statement for it)")
+        unheld.add("occlusion", name)
+    elif isinstance(value, (int, float)) and value != 1:
+        out.append(f"# occlusion {value:.6g} (an MTL has no statement for it)")
+        unheld.add("occlusion", name)
     return out

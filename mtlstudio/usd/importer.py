@@ -15,7 +15,7 @@ from mtlstudio.usd.mapping import (FORMULA_RULES, GENERIC_RULES, IMPORT_INPUTS, 
                                    option_words, round7, rows_for, unkept_bytes)
 from mtlstudio.usd.surface_network import connected_texture, st_transform
 from mtlstudio.usd.surface_network import get as _get
-from mtlstudio.usd.import_checks import reads_back, unknown_lines, unlit_as_written
+from mtlstudio.usd.import_checks import reads_back, unheld_inputs, unknown_lines, unlit_as_written
 from mtlstudio.usd.surface_network import odd_inputs
 
 
@@ -125,14 +125,21 @@ def _rebased(key: str, text: str, file: str | None, usd_path: str, out_dir: str)
 class _Reader:
     """Reads one UsdPreviewSurface back into MTL values and map texts."""
 
-    def __init__(self, shader, out_dir: str, usd_dir: str, roughness: str):
+    def __init__(self, shader, out_dir: str, usd_dir: str, roughness: str, *, producer: str = "",
+                 ours: bool = True):
         self.sh, self.out_dir, self.usd_dir, self.roughness = shader, out_dir, usd_dir, roughness
         self.values: dict = {}
         self.maps: dict = {}
         self.assets: dict = {}  # map statement -> the asset path its texture names, as authored
+        self.blender = producer == "blender"
         self.spec_wf = _get(shader, "useSpecularWorkflow")
+        if self.spec_wf is None and not ours and not self.blender:
+            # (the schema's default: metallic; written as Pr / Pm, not an Ns invented from roughness.
+            # Blender's files are metallic too, but its roughness is its OBJ exporter's Ns, and back)
+            self.spec_wf = 0
         self.fileless: list[str] = []  # inputs fed by a UsdUVTexture that names no file (Blender's missing images)
         self.unreadable: list = []  # (map, text): a file name that would not read back as itself
+        self.missing: list = []  # (map, asset path): a texture whose file is not there (kept as written)
 
     def texture(self, inp: str):
         return _texture(self.sh.GetInput(inp), self.fileless)
@@ -140,6 +147,8 @@ class _Reader:
     def map_text(self, tex, extra=(), *, key):
         asset = _get(tex, "file")
         self.assets[key] = asset.path if asset is not None else None
+        if asset is not None and asset.path and not asset.resolvedPath:
+            self.missing.append((key, asset.path))
         text, file = _map_text(tex, self.out_dir, self.usd_dir, extra=extra)
         if not reads_back(key, text, file):
             self.unreadable.append((key, file))
@@ -178,7 +187,16 @@ class _Reader:
 
     def specular_to_ks(self):
         """specularColor (and its texture) as Ks as it is; ``_specular_as_written`` then undoes the
-        export's formula where the layer says which it was."""
+        export's formula where the layer says which it was.  Blender writes its Principled
+        "Specular" as ``float inputs:specular`` (not in the schema), which is its OBJ exporter's Ks."""
+        if self.blender and _get(self.sh, "specularColor") is None and not self.texture("specularColor")[0]:
+            tex, _ = self.texture("specular")
+            if tex is not None:
+                self.maps["map_Ks"] = self.map_text(tex, key="map_Ks")
+            level = _get(self.sh, "specular")
+            if isinstance(level, (int, float)) and not isinstance(level, bool):
+                self.values["Ks"] = (float(level),) * 3
+            return
         tex, _ = self.texture("specularColor")
         if tex is not None:
             self.maps["map_Ks"] = self.map_text(tex, key="map_Ks")
@@ -308,7 +326,7 @@ def _values_as_written(values: dict, surface, kept: dict) -> None:
 
 
 def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_path: str, out_dir: str,
-                    warnings: list) -> bytes:
+                    warnings: list, comments: list = ()) -> bytes:
     """One material of the new library, as its own small document (so a library of thousands is
     written in linear time): the network's values, then what customData kept, in table order; maps
     after them; unknown statements verbatim at the end.  A value that would not be exactly one
@@ -355,6 +373,8 @@ def _material_bytes(name: str, values: dict, maps: dict, kept: dict, usd_path: s
         _respell(m, key, kept[key + "_keyword"])
     for line in unknown_lines(kept.get("unknown", ()), name, warnings):
         put(lambda _, text: m.append_verbatim(text), "an unknown statement", line)
+    for line in comments:  # (what an MTL has no statement for: said, not lost)
+        put(lambda _, text: m.append_verbatim(text), "a comment", line)
     return doc.write()
 
 
@@ -397,60 +417,93 @@ def check_composition(usd_path: str, *, allow_outside: bool = False) -> None:
                 todo.append(ref if os.path.isabs(ref) else os.path.join(os.path.dirname(real), ref))
 
 
-def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str = "beckmann", allow_outside: bool = False) -> list[str]:
+def usd_to_mtl(usd_path: str, out_path: str, *, roughness: str | None = None, allow_outside: bool = False,
+               convention: str = "auto") -> list[str]:
     """Write the USD file's UsdPreviewSurface materials as an MTL library; returns warnings.
+    ``roughness``: the Ns formula (None: Blender's for a file Blender wrote, else beckmann);
+    ``convention``: whose habits the file has (``auto``: from its metadata, ``import_checks.producer``).
     Raises ``CompositionError`` for a file that pulls in a layer from outside its folder."""
-    from pxr import Usd, UsdShade
+    from pxr import Usd
 
     from mtlstudio.fileio import write_atomic
+    from mtlstudio.usd.import_checks import Unheld, producer
+
+    from mtlstudio.usd.surface_network import material_prims
 
     check_composition(usd_path, allow_outside=allow_outside)
     stage = Usd.Stage.Open(usd_path)
+    made_by = producer(stage, convention)
+    roughness = roughness or ("blender" if made_by == "blender" else "beckmann")
+    unheld = Unheld()
     usd_dir = os.path.dirname(os.path.abspath(usd_path))
     out_dir = os.path.dirname(os.path.abspath(out_path))
     source = os.path.basename(usd_path).encode("utf-8", "surrogateescape")
     parts = [b"# converted from " + source + b" by mtlstudio\n"]
     warnings = []
     blender = False
-    from mtlstudio.usd.surface_network import material_prims
 
     for prim in material_prims(stage):  # (those only under instanceable prims too)
-        surface = UsdShade.Material(prim).ComputeSurfaceSource()[0]
-        kept = unkept_bytes(dict(prim.GetCustomData().get("mtlstudio", {})))
-        blender |= kept.pop("convention", None) == "blender"
-        name = kept.pop("mtl_name", None)
-        if not isinstance(name, (str, bytes)):  # ('' is a name: Blender's nameless material comes back nameless)
-            name = prim.GetDisplayName() or prim.GetName()
-        values, maps = {}, {}
-        if not surface or surface.GetIdAttr().Get() != "UsdPreviewSurface":
-            warnings.append(f"{prim.GetPath()}: no UsdPreviewSurface; written without values")
-        else:
-            reader = _Reader(surface, out_dir, usd_dir, roughness)
-            values, maps, assets, fileless = reader.read()
-            odd = odd_inputs(surface)
-            if odd:
-                warnings.append(f"material '{display_text(name)}': inputs {', '.join(odd)} are not of "
-                                "UsdPreviewSurface's types; read as unset")
-            for key, file in reader.unreadable:
-                warnings.append(f"material '{display_text(name)}': {key} '{display_text(file)}': a file name an MTL "
-                                "cannot hold (it would read back as another file: words of it are texture options); "
-                                "not written")
-            if fileless:
-                warnings.append(f"material '{display_text(name)}': a texture names no file (of "
-                                f"{', '.join(dict.fromkeys(fileless))}); its value is written instead")
-            if kept.pop("no_highlight", False) and values.get("Ks") == (0.0, 0.0, 0.0):
-                del values["Ks"]  # the export's black specularColor for illum 0 / 1: not a statement of the MTL
-            if kept.pop("unlit", False):
-                unlit_as_written(values, maps, assets)
-            _as_written(maps, assets, kept, usd_path, out_dir)
-            _values_as_written(values, surface, kept)
-            _specular_as_written(values, surface, kept)
-            _factors_as_written(values, maps, kept)
-        material = _material_bytes(name, values, maps, kept, usd_path, out_dir, warnings)
+        material, said_blender = _material_of(prim, _Context(out_dir, usd_dir, usd_path, roughness, made_by, unheld),
+                                              warnings)
+        blender |= said_blender
         if material:
             parts.append(b"\n" + material)
+    if unheld.line():
+        warnings.append(unheld.line())
+    blender |= made_by == "blender"  # (its roughness is Blender's: map_Ns, too, is a roughness image)
     if blender:  # maps written by Blender's conventions: a header that says so (and --convention auto reads)
         parts[0] = b"# Blender MTL File conventions (map_Ns is roughness, refl is metallic): converted from " + \
             source + b" by mtlstudio\n"
     write_atomic(out_path, b"".join(parts))
     return warnings
+
+
+class _Context:
+    """What every material of one USD -> MTL conversion shares."""
+
+    def __init__(self, out_dir, usd_dir, usd_path, roughness, producer, unheld):
+        self.out_dir, self.usd_dir, self.usd_path, self.roughness = out_dir, usd_dir, usd_path, roughness
+        self.producer, self.unheld = producer, unheld
+
+
+def _material_of(prim, cx: _Context, warnings: list) -> tuple:
+    """``(the material's MTL bytes, whether customData says Blender's conventions)``."""
+    from pxr import UsdShade
+
+    surface = UsdShade.Material(prim).ComputeSurfaceSource()[0]
+    ours = "mtlstudio" in prim.GetCustomData()
+    kept = unkept_bytes(dict(prim.GetCustomData().get("mtlstudio", {})))
+    blender = kept.pop("convention", None) == "blender"
+    name = kept.pop("mtl_name", None)
+    if not isinstance(name, (str, bytes)):  # ('' is a name: Blender's nameless material comes back nameless)
+        name = prim.GetDisplayName() or prim.GetName()
+    values, maps, comments = {}, {}, []
+    if not surface or surface.GetIdAttr().Get() != "UsdPreviewSurface":
+        warnings.append(f"{prim.GetPath()}: no UsdPreviewSurface; written without values")
+    else:
+        reader = _Reader(surface, cx.out_dir, cx.usd_dir, cx.roughness, producer=cx.producer, ours=ours)
+        values, maps, assets, fileless = reader.read()
+        comments = unheld_inputs(surface, name, cx.unheld)
+        odd = odd_inputs(surface)
+        if odd:
+            warnings.append(f"material '{display_text(name)}': inputs {', '.join(odd)} are not of "
+                            "UsdPreviewSurface's types; read as unset")
+        for key, file in reader.unreadable:
+            warnings.append(f"material '{display_text(name)}': {key} '{display_text(file)}': a file name an MTL "
+                            "cannot hold (it would read back as another file: words of it are texture options); "
+                            "not written")
+        if reader.missing:
+            said = ", ".join(f"{key} '{display_text(path)}'" for key, path in dict.fromkeys(reader.missing))
+            warnings.append(f"material '{display_text(name)}': texture file not found: {said}; kept as written")
+        if fileless:
+            warnings.append(f"material '{display_text(name)}': a texture names no file (of "
+                            f"{', '.join(dict.fromkeys(fileless))}); its value is written instead")
+        if kept.pop("no_highlight", False) and values.get("Ks") == (0.0, 0.0, 0.0):
+            del values["Ks"]  # the export's black specularColor for illum 0 / 1: not a statement of the MTL
+        if kept.pop("unlit", False):
+            unlit_as_written(values, maps, assets)
+        _as_written(maps, assets, kept, cx.usd_path, cx.out_dir)
+        _values_as_written(values, surface, kept)
+        _specular_as_written(values, surface, kept)
+        _factors_as_written(values, maps, kept)
+    return _material_bytes(name, values, maps, kept, cx.usd_path, cx.out_dir, warnings, comments), blender
