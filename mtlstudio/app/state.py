@@ -440,7 +440,7 @@ class AppState:
 def _model_up(path: str) -> str:
     """A model's up axis as its file says: a USD stage's upAxis, an OBJ's own hints."""
     if kinds.kind_of(path) == kinds.USD:
-        from mtlstudio.usd.importer import check_composition
+        from mtlstudio.usd.composition import check_composition
 
         check_composition(path)
         from pxr import Usd, UsdGeom

@@ -202,7 +202,7 @@ class Viewport:
         if key not in self.meshes:
             if kinds.kind_of(path) == kinds.USD:
                 from mtlstudio.usd.asset import load_asset
-                from mtlstudio.usd.importer import check_composition
+                from mtlstudio.usd.composition import check_composition
 
                 check_composition(path)
                 parts = [(surf.name, mesh) for surf, mesh in

@@ -342,7 +342,7 @@ def _asset_job(job: Job) -> Result:
     from mtlstudio.preview.pipeline import prepare_scene, shared_gpu_renderer
     from mtlstudio.preview.textures import TextureLoader
     from mtlstudio.usd.asset import load_asset
-    from mtlstudio.usd.importer import check_composition
+    from mtlstudio.usd.composition import check_composition
 
     opts = current().opts
     r = shared_gpu_renderer()

@@ -214,7 +214,7 @@ def _usd_material(path: str, opts: RenderOptions, scratch: str):
     """``(SurfaceInputs, notes, StageLights)`` of a USD file's UsdPreviewSurface material."""
     from mtlstudio.mtl.resolver import read_input
     from mtlstudio.usd.asset import readable_surface
-    from mtlstudio.usd.importer import CompositionError, check_composition
+    from mtlstudio.usd.composition import CompositionError, check_composition
     from mtlstudio.usd.lights import stage_lights
     from mtlstudio.usd.look import usd_surfaces
 

@@ -275,7 +275,7 @@ def placed_lights(stage_lights, fit: Fit):
 def load_asset(path: str, *, scratch: str | None, allow_outside: bool = False, up: str = "auto", fit: bool = True,
                lights: bool = True) -> Asset:
     """Read a USD asset for the preview (check its composition first:
-    ``usd.importer.check_composition``); ``up``: ``auto`` (the stage's upAxis), ``y`` or ``z``;
+    ``usd.composition.check_composition``); ``up``: ``auto`` (the stage's upAxis), ``y`` or ``z``;
     textures of a usdz are taken out into ``scratch`` (None: the textures are not wanted).  Raises
     ``TooLarge`` or USD's errors."""
     from pxr import Usd, UsdGeom
@@ -317,7 +317,7 @@ def asset_mesh(path: str, *, up: str = "auto", allow_outside: bool = False) -> t
     """``(Mesh, AssetCamera or None, notes)``: a USD asset's meshes as one, to draw a material on
     (``render --mesh X.usdz``, the editor); ``CompositionError`` / ``ValueError`` say what is wrong."""
     from mtlstudio.mtl.resolver import read_input
-    from mtlstudio.usd.importer import check_composition
+    from mtlstudio.usd.composition import check_composition
 
     read_input(path)  # (a regular file within the size limit, or a clear OSError)
     check_composition(path, allow_outside=allow_outside)

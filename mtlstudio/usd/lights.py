@@ -131,7 +131,7 @@ NEAREST = ("DistantLight", "SphereLight", "RectLight", "DiskLight")
 
 
 def stage_lights(path: str, *, allow_outside: bool = False, scratch: str | None = None, stage=None) -> StageLights:
-    """The lights of a USD file (check its composition first: ``usd.importer.check_composition``),
+    """The lights of a USD file (check its composition first: ``usd.composition.check_composition``),
     or of its ``stage`` when it is open already."""
     from pxr import Usd, UsdGeom, UsdLux
 

@@ -41,7 +41,7 @@ def surface_of_material(mat, folder: str, scratch: str, *, convention: str = "au
 
 def usd_surfaces(path: str):
     """``[(material name, SurfaceInputs)]`` of every UsdPreviewSurface material in a USD file
-    (check its composition first: ``usd.importer.check_composition``)."""
+    (check its composition first: ``usd.composition.check_composition``)."""
     from pxr import Usd, UsdShade
 
     stage = Usd.Stage.Open(path)
