@@ -224,17 +224,23 @@ def _to_usd(inputs, outdir, opts: ConvertOptions, errors: str):
     return _batch_report(result, errors, 2)
 
 
-def from_usd(inputs, outdir: PathLike, *, roughness: str = "beckmann", force: bool = False, jobs: int | None = None,
-             errors: str = "warn", scheduler: str | None = None):
+def from_usd(inputs, outdir: PathLike, *, roughness: str | None = None, force: bool = False, jobs: int | None = None,
+             errors: str = "warn", scheduler: str | None = None, format: str = "mtl", convention: str = "auto"):
     """UsdPreviewSurface materials of USD files (usda, usdc, usdz) back to MTL libraries:
-    ``outdir/<input stem>.mtl`` for each.  Returns the MTL paths written (a ``BatchResult``)."""
+    ``outdir/<input stem>.mtl`` for each; with ``format="obj"`` their meshes too, as
+    ``outdir/<input stem>.obj`` beside the MTL (``convert --format obj``).  ``roughness``: the Ns
+    formula (None: Blender's for a file Blender wrote, else beckmann); ``convention``: whose USD it
+    is (``auto``, ``blender``, ``spec``).  Returns the paths written (a ``BatchResult``)."""
     from mtlstudio import kinds
 
     paths = _paths(inputs)
     not_usd = [p for p in paths if kinds.kind_of(p) != kinds.USD]
     if not_usd:
         raise MtlstudioError(f"not a USD file: {', '.join(not_usd)} (to_usd converts MTL and OBJ)")
-    opts = _options(ConvertOptions, None, dict(roughness=roughness, force=force, jobs=jobs, scheduler=scheduler))
+    if format not in ("mtl", "obj"):
+        raise OptionError("format", "--format", f"must be mtl or obj, got {format!r}")
+    opts = _options(ConvertOptions, None, dict(roughness=roughness, force=force, jobs=jobs, scheduler=scheduler,
+                                               convention=convention, **({"format": "obj"} if format == "obj" else {})))
     return _to_usd(paths, outdir, opts, errors)
 
 

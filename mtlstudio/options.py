@@ -254,9 +254,12 @@ class ConvertOptions(Options):
     """``mtlstudio convert`` / ``mtlstudio.to_usd`` and ``from_usd``: MTL and OBJ to USD, USD to MTL."""
 
     COMMAND: ClassVar[str] = "convert"
-    OUTDIR_DOC: ClassVar[str] = "writes `OUTDIR/<input stem>.<format>` (`.mtl` for USD inputs)"
-    format: str = option("usda", "--format", "the USD format (default usda)", choices=USD_FORMATS,
-                         doc="the USD format")
+    OUTDIR_DOC: ClassVar[str] = ("writes `OUTDIR/<input stem>.<format>` (`.mtl` for USD inputs; with `--format obj`, "
+                                 "`.obj` and `.mtl`)")
+    format: str = option("usda", "--format", "the USD format (default usda); obj: a USD input as OBJ + MTL (default "
+                         "for a USD input: its materials as MTL)", choices=(*USD_FORMATS, "obj"),
+                         doc="the USD format of MTL and OBJ inputs; `obj`: a USD input's meshes as OBJ beside its "
+                             "materials' MTL (see [usd.md](usd.md#usd-to-obj))")
     jobs: int | None = _jobs("processes (default: chosen from the batch: one for a small batch, up to the cores for "
                              "a large one)", "worker processes; by default one for a small batch (48 small assets "
                              "convert faster in one process), up to the number of cores for a large one, never more "

@@ -64,9 +64,16 @@ def plan(files: list[str], outdir: str, opts: ConvertOptions = ConvertOptions())
             notes.append(dg.about_file(dg.WARNING, f"written as '{name}' ('{base}' is taken by "
                                                    f"{display_text(taken[base.lower()])})", f))
         taken[name.lower()] = f
-        out = os.path.join(outdir, f"{name}.{'mtl' if kind == kinds.USD else opts.format}")  # USD comes back as MTL
-        if os.path.exists(out) and not opts.force:
-            errors.append(dg.about_file(dg.ERROR, "exists (use --force to overwrite)", out))
+        if opts.format == "obj" and kind != kinds.USD:
+            errors.append(dg.about_file(dg.ERROR, f"--format obj writes a USD input as OBJ + MTL; "
+                                                  f"{kinds.BY_NAME[kind].label} converts to usda, usdc or usdz", f))
+            continue
+        # (USD comes back as MTL, or with --format obj as OBJ + MTL)
+        ext = opts.format if kind != kinds.USD else "obj" if opts.format == "obj" else "mtl"
+        out = os.path.join(outdir, f"{name}.{ext}")
+        there = [p for p in (out, os.path.splitext(out)[0] + ".mtl")[:1 + (ext == "obj")] if os.path.exists(p)]
+        if there and not opts.force:
+            errors.append(dg.about_file(dg.ERROR, "exists (use --force to overwrite)", there[0]))
             continue
         tasks.append(Task(f, out, kind, opts))
     return tasks, errors, notes
@@ -80,10 +87,12 @@ def _message(e: Exception) -> str:
 
 def _from_usd(task: Task) -> Result:
     from mtlstudio.usd.importer import usd_to_mtl
+    from mtlstudio.usd.to_obj import usd_to_obj
 
+    back = usd_to_obj if task.out.endswith(".obj") else usd_to_mtl
     try:
-        warnings = usd_to_mtl(task.source, task.out, roughness=task.opts.roughness,
-                              allow_outside=task.opts.allow_outside, convention=task.opts.convention)
+        warnings = back(task.source, task.out, roughness=task.opts.roughness, allow_outside=task.opts.allow_outside,
+                        convention=task.opts.convention)
     except Exception as e:  # a file USD cannot open
         return Result(task, False, [dg.about_file(dg.ERROR, _message(e), task.source)])
     return Result(task, True, [dg.about_file(dg.WARNING, w, task.source) for w in warnings])
@@ -276,5 +285,7 @@ def convert_batch(inputs: list[str], outdir: str, opts: ConvertOptions, *, repor
             report.add(m)
         if (res.ok and not res.empty) or res.wrote:  # (a library with errors is written from what it can read)
             written.append(res.task.out)
+            if res.task.out.endswith(".obj") and res.task.kind == kinds.USD:  # (and its MTL beside it)
+                written.append(os.path.splitext(res.task.out)[0] + ".mtl")
         failed += not res.ok
     return BatchResult(written, report.items, failed)

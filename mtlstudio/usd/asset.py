@@ -23,7 +23,8 @@ from mtlstudio.geometry.model import Fit, fitted_parts, merged
 from mtlstudio.geometry.obj_model import ObjModel, ObjPart, unit_rows
 from mtlstudio.mtl.document import display_text
 from mtlstudio.preview.surface import SurfaceInputs
-from mtlstudio.usd.stage_mesh import MAX_CORNERS, TooLarge, corners, drawn_meshes, fans, primvar_corners, uv_primvar
+from mtlstudio.usd.stage_mesh import (MAX_CORNERS, TooLarge, corners, drawn_meshes, fans, primvar_corners,
+                                      reversed_corners, uv_primvar)
 
 #: what a viewer shows a mesh without a material or displayColor in (UsdImaging's fallback)
 FALLBACK_DISPLAY = (0.5, 0.5, 0.5)
@@ -179,12 +180,6 @@ def _smooth(m, cache: dict, prim):
     return cache[key]
 
 
-def _reversed(counts: np.ndarray) -> np.ndarray:
-    """The corner order that winds every face the other way: (0, n-1, ..., 1)."""
-    k = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
-    return np.repeat(np.cumsum(counts) - counts, counts) + np.where(k == 0, 0, np.repeat(counts, counts) - k)
-
-
 class _Parts:
     """Triangles gathered per material key, in world space."""
 
@@ -202,7 +197,7 @@ class _Parts:
         nrm = unit_rows(normals @ normal_matrix(a.T).T)
         vertex, order = m.vertex, np.arange(len(m.vertex))
         if np.linalg.det(a) < 0:  # a mirroring transform: the faces wind the other way round
-            order = _reversed(m.counts)
+            order = reversed_corners(m.counts)
             vertex = vertex[order]
         uv_of: dict = {}
         tri, face, first = fans(m.counts)

@@ -112,3 +112,15 @@ def unheld_inputs(surface, name: str, unheld: Unheld) -> list[str]:
         out.append(f"# occlusion {value:.6g} (an MTL has no statement for it)")
         unheld.add("occlusion", name)
     return out
+
+
+def mtl_name_of(prim):
+    """The MTL name of a Material prim: the one the export kept (bytes where it was not UTF-8),
+    else its ``displayName``, else its prim name."""
+    from mtlstudio.usd.mapping import unkept_bytes
+
+    kept = unkept_bytes(dict(prim.GetCustomData().get("mtlstudio", {})))
+    name = kept.get("mtl_name")
+    if isinstance(name, (str, bytes)):  # ('' is a name: Blender's nameless material comes back nameless)
+        return name
+    return prim.GetDisplayName() or prim.GetName()

@@ -16,7 +16,7 @@ from mtlstudio.usd.mapping import (FORMULA_RULES, GENERIC_RULES, IMPORT_INPUTS, 
 from mtlstudio.usd.surface_network import connected_texture, st_transform
 from mtlstudio.usd.surface_network import get as _get
 from mtlstudio.usd.composition import check_composition
-from mtlstudio.usd.import_checks import reads_back, unheld_inputs, unknown_lines, unlit_as_written
+from mtlstudio.usd.import_checks import mtl_name_of, reads_back, unheld_inputs, unknown_lines, unlit_as_written
 from mtlstudio.usd.surface_network import odd_inputs
 
 
@@ -436,9 +436,8 @@ def _material_of(prim, cx: _Context, warnings: list) -> tuple:
     ours = "mtlstudio" in prim.GetCustomData()
     kept = unkept_bytes(dict(prim.GetCustomData().get("mtlstudio", {})))
     blender = kept.pop("convention", None) == "blender"
-    name = kept.pop("mtl_name", None)
-    if not isinstance(name, (str, bytes)):  # ('' is a name: Blender's nameless material comes back nameless)
-        name = prim.GetDisplayName() or prim.GetName()
+    kept.pop("mtl_name", None)
+    name = mtl_name_of(prim)
     values, maps, comments = {}, {}, []
     if not surface or surface.GetIdAttr().Get() != "UsdPreviewSurface":
         warnings.append(f"{prim.GetPath()}: no UsdPreviewSurface; written without values")

@@ -182,7 +182,7 @@ class _MeshWriter:
             self.report.unbound.append(mname)  # (said by convert_obj: one line when a library was not read)
         return None
 
-    def mesh(self, geom, name: str, arr: MeshArrays, k: int):
+    def mesh(self, geom, name: str, arr: MeshArrays, k: int, used: set):
         """Mesh ``k`` of ``arr``: its points, faces, normals, st, and its material bindings."""
         a, b = arr.starts[k], arr.stops[k]
         c0, c1 = int(arr.corner_at[a]), int(arr.corner_at[b])
@@ -192,7 +192,9 @@ class _MeshWriter:
         # (per mesh, not per material: a mesh without vt gets no st though its material's other meshes have uvs)
         has_uv = bool(arr.uv_known[c0:c1].any())
         P = arr.points[p0:p1]
-        mesh = Prim(geom, name, "Mesh")
+        mesh = Prim(geom, identifier(name, used), "Mesh")
+        if mesh.name != name:  # (the OBJ's own name, for the way back)
+            mesh.info["displayName"] = display_text(name)
         self.attr(mesh, "subdivisionScheme", T.Token, "none", uniform=True)
         if self.double_sided:  # (OBJ has no sides, and real files are wound both ways)
             self.attr(mesh, "doubleSided", T.Bool, True, uniform=True)
@@ -212,10 +214,12 @@ class _MeshWriter:
                 self.attr(mesh, "primvars:st:indices", T.IntArray, index)
         names: set = UsedNames()  # (the subsets' names, both families)
         self.bind_materials(mesh, M, names)
-        self.group_subsets(mesh, arr.face_group[f0:f1], names)
+        self.group_subsets(mesh, arr.face_group[f0:f1], names, name)
 
     def subset(self, mesh, name: str, family: str, faces, names: set):
         sub = Prim(mesh, identifier(name, names), "GeomSubset")
+        if sub.name != name:  # (the OBJ's own name, for the way back: USD -> OBJ writes it)
+            sub.info["displayName"] = display_text(name)
         self.attr(sub, "elementType", T.Token, "face", uniform=True)
         self.attr(sub, "familyName", T.Token, family, uniform=True)
         self.attr(sub, "indices", T.IntArray, np.flatnonzero(faces).astype(np.int32))
@@ -237,11 +241,13 @@ class _MeshWriter:
             if m is not None:
                 self.bind(sub, m)
 
-    def group_subsets(self, mesh, G, names: set):
+    def group_subsets(self, mesh, G, names: set, mesh_name: str):
         """The mesh's ``g`` groups, a GeomSubset each (``group`` family), when it has two or more."""
         objects, kinds = self.model.objects, self.model.kinds
         groups = [g for g in dict.fromkeys(G.tolist()) if g >= 0 and kinds[g] == "g"]
-        if not groups or (len(groups) == 1 and bool((G == groups[0]).all())):
+        # (one group of all the faces is said too, unless it is the mesh's own name: o-less files
+        # name their parts with g alone)
+        if not groups or (len(groups) == 1 and bool((G == groups[0]).all()) and objects[groups[0]] == mesh_name):
             return
         self.attr(mesh, "subsetFamily:group:familyType", T.Token, "nonOverlapping", uniform=True)
         for g in groups:
@@ -256,4 +262,4 @@ def write_meshes(model, root, paths: dict, report, *, double_sided: bool = True)
     used: set = UsedNames()
     geom = Prim(root, "Geom", "Scope")
     for k, g in enumerate(arr.groups):
-        writer.mesh(geom, identifier(model.objects[g] if g >= 0 else "mesh", used), arr, k)
+        writer.mesh(geom, model.objects[g] if g >= 0 else "mesh", arr, k, used)

@@ -123,6 +123,12 @@ def fans(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.stack([s, s + j + 1, s + j + 2], axis=1), face, j == 0
 
 
+def reversed_corners(counts: np.ndarray) -> np.ndarray:
+    """The corner order that winds every face the other way: (0, n-1, ..., 1)."""
+    k = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
+    return np.repeat(np.cumsum(counts) - counts, counts) + np.where(k == 0, 0, np.repeat(counts, counts) - k)
+
+
 def _matrix(gf) -> np.ndarray:
     return np.array(gf, np.float64).reshape(4, 4)
 
