@@ -248,3 +248,66 @@ def test_the_usd_look_follows_the_specular_mapping_of_the_export(tmp_path, capsy
     assert main(["render", str(tmp_path / "out" / "studio.usda"), "--allow-outside", *flags, "-o", str(usd)]) == 0
     capsys.readouterr()
     assert np.array_equal(read_image(str(look)).pixels, read_image(str(usd)).pixels)
+
+
+@pytest.mark.parametrize("wrap", ["repeat", "clamp", "mirror", "black"])
+def test_usduvtexture_wrap_modes_on_the_gpu_and_in_the_reference(tmp_path, capsys, wrap):
+    """UsdUVTexture wrapS / wrapT: a 2 x 1 texture (red | green) seen over st from -1 to 2 on the
+    plane, lit by ambient light alone: each third of the picture shows what the mode says, the GPU
+    and the float64 reference alike."""
+    import numpy as np
+
+    from gl_helpers import gpu
+    from mtlstudio.cli import main
+    from mtlstudio.images import read_image, write_image
+
+    gpu()
+    write_image(str(tmp_path / "rg.png"), np.array([[[1, 0, 0, 1], [0, 1, 0, 1]]], np.float32))
+    (tmp_path / "m.usda").write_text(f"""#usda 1.0
+def Material "M"
+{{
+    token outputs:surface.connect = </M/S.outputs:surface>
+    def Shader "S"
+    {{
+        uniform token info:id = "UsdPreviewSurface"
+        color3f inputs:diffuseColor.connect = </M/T.outputs:rgb>
+        color3f inputs:specularColor = (0, 0, 0)
+        int inputs:useSpecularWorkflow = 1
+        token outputs:surface
+    }}
+    def Shader "T"
+    {{
+        uniform token info:id = "UsdUVTexture"
+        asset inputs:file = @rg.png@
+        token inputs:wrapS = "{wrap}"
+        token inputs:wrapT = "{wrap}"
+        token inputs:sourceColorSpace = "raw"
+        float2 inputs:st.connect = </M/X.outputs:result>
+        float3 outputs:rgb
+    }}
+    def Shader "X"
+    {{
+        uniform token info:id = "UsdTransform2d"
+        float2 inputs:scale = (3, 1)
+        float2 inputs:translation = (-1, 0)
+        float2 outputs:result
+    }}
+}}
+""")
+    # the plane spans st 0..1; seen square-on from 0,0,2.4 at 45 degrees it fills the frame
+    flags = ["--mesh", "plane", "--size", "48", "--env", "none", "--light", "none", "--ambient", "1,1,1",
+             "--camera", "0,0,2.4142136", "--filter", "nearest"]
+    images = []
+    for extra in ((), ("--reference",)):
+        out = tmp_path / f"w{len(images)}.exr"
+        assert main(["render", str(tmp_path / "m.usda"), *flags, "-o", str(out), *extra]) == 0, capsys.readouterr()
+        images.append(read_image(str(out)).pixels[24, :, :3])
+    red, green, black = (1, 0, 0), (0, 1, 0), (0, 0, 0)
+    # texel centres: red at st' 0.25 (column 19.5), green at 0.75 (27.5); outside: st' -0.75 (3.5) and 1.75 (43.5)
+    left = {"repeat": red, "clamp": red, "mirror": green, "black": black}[wrap]
+    right = {"repeat": green, "clamp": green, "mirror": red, "black": black}[wrap]
+    for row in images:
+        # (within 0.1: the reference filters bilinearly, 1/16 of the neighbour texel at these pixels)
+        assert np.allclose(row[[19, 20]], red, atol=0.1) and np.allclose(row[[27, 28]], green, atol=0.1)
+        assert np.allclose(row[[3, 4]], left, atol=0.1) and np.allclose(row[[43, 44]], right, atol=0.1), \
+            (wrap, row[[3, 4, 43, 44]])

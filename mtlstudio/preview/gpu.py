@@ -16,7 +16,7 @@ from mtlstudio.preview import features as ft
 from mtlstudio.preview.caches import ObjectCache
 from mtlstudio.preview.programs import ProgramCache
 from mtlstudio.preview.scene import BACKGROUND_LOD, DIRECTIONAL, MAX_LIGHTS_PER_TYPE, POINT, SPOT
-from mtlstudio.preview.surface import SurfaceInputs, neutral_input, surface_features
+from mtlstudio.preview.surface import WRAP_CODES, SurfaceInputs, neutral_input, surface_features
 from mtlstudio.preview.textures import TextureImage, TextureLoader, fallback, missing, neutral_texel
 from mtlstudio.previewsurface import DEFAULTS as SURFACE_DEFAULTS
 from mtlstudio.previewsurface import TEXTURED as SURFACE_TEXTURED
@@ -143,7 +143,8 @@ class GLRenderer:
                                         np.clip(np.rint(px * 255.0), 0, 255).astype(np.uint8))
             fmt = GL_SRGB8_ALPHA8 if srgb else GL_RGBA8
             tex = self.ctx.texture((w, h), 4, data, internal_format=fmt)
-        tex.repeat_x = tex.repeat_y = not clamp
+        clamp_s, clamp_t = clamp if isinstance(clamp, tuple) else (clamp, clamp)
+        tex.repeat_x, tex.repeat_y = not clamp_s, not clamp_t
         if filtering == "nearest":
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
         elif filtering == "bilinear":
@@ -293,13 +294,14 @@ class GLRenderer:
                 self._warn(warning)
             if image is None:
                 image = missing(tin)
-            self.texture(image, tin.srgb and not image.is_float, tin.clamp, settings.filtering).use(unit)
+            self.texture(image, tin.srgb and not image.is_float, tin.gl_clamp, settings.filtering).use(unit)
             if f"u_tex_{key}" in members:
                 members[f"u_tex_{key}"].value = unit
             self._set(members, f"u_st_{key}", (*tin.st_scale, *tin.st_offset))
             self._set(members, f"u_scale_{key}", tin.scale)
             self._set(members, f"u_bias_{key}", tin.bias)
             self._set(members, f"u_ch_{key}", tin.channel_weights())
+            self._set(members, f"u_wrap_{key}", tuple(WRAP_CODES[w] for w in tin.wraps))
         self._bind_environment(members, surf, scene, textures, feats, settings)
         self._submit(vao, "HAS_ALPHA" in feats)
 

@@ -33,7 +33,7 @@ BUMP_SCALE = 0.05  # as in preview.frag
 class _Sampler:
     """Bilinear sampling with repeat or clamp, texel centres at (i + 0.5) / n, like GL."""
 
-    def __init__(self, image: TextureImage, srgb: bool, clamp: bool):
+    def __init__(self, image: TextureImage, srgb: bool, clamp):
         px = np.asarray(image.pixels, np.float64)
         if not image.is_float:
             # what the GPU's 8-bit texture holds
@@ -41,9 +41,22 @@ class _Sampler:
             if srgb:
                 px = np.concatenate([srgb_to_linear(px[..., :3]), px[..., 3:]], axis=-1)
         self.px = px
-        self.clamp = clamp
+        # (each axis: repeat, clamp, mirror or black, as UsdUVTexture's wrapS / wrapT; a bool: an MTL's -clamp)
+        self.wraps = clamp if isinstance(clamp, tuple) else ("clamp", "clamp") if clamp else ("repeat", "repeat")
 
     def __call__(self, uv):
+        uv = np.asarray(uv, np.float64)
+        outside = np.zeros(uv.shape[:-1], bool)
+        for axis, mode in enumerate(self.wraps):  # as usdsurface.frag's wrapped_st / inside_st
+            if mode == "mirror":
+                uv = uv.copy()
+                uv[..., axis] = 1.0 - np.abs(np.mod(uv[..., axis], 2.0) - 1.0)
+            elif mode == "black":
+                outside |= (uv[..., axis] < 0.0) | (uv[..., axis] > 1.0)
+        texel = self._bilinear(uv)
+        return np.where(outside[..., None], 0.0, texel) if outside.any() else texel
+
+    def _bilinear(self, uv):
         h, w = self.px.shape[:2]
         x = uv[..., 0] * w - 0.5
         y = uv[..., 1] * h - 0.5
@@ -54,11 +67,11 @@ class _Sampler:
         x0 = x0.astype(np.int64)
         y0 = y0.astype(np.int64)
 
-        def idx(i, n):
-            return np.clip(i, 0, n - 1) if self.clamp else np.mod(i, n)
+        def idx(i, n, mode):
+            return np.mod(i, n) if mode == "repeat" else np.clip(i, 0, n - 1)
 
-        xa, xb = idx(x0, w), idx(x0 + 1, w)
-        ya, yb = idx(y0, h), idx(y0 + 1, h)
+        xa, xb = idx(x0, w, self.wraps[0]), idx(x0 + 1, w, self.wraps[0])
+        ya, yb = idx(y0, h, self.wraps[1]), idx(y0 + 1, h, self.wraps[1])
         p = self.px
         return ((p[ya, xa] * (1 - fx) + p[ya, xb] * fx) * (1 - fy) + (p[yb, xa] * (1 - fx) + p[yb, xb] * fx) * fy)
 
@@ -172,7 +185,8 @@ class ReferenceRenderer:
     def _sampler(self, key, slot, textures):
         if slot is None:
             return None
-        ck = (slot.path, slot.srgb, slot.clamp)
+        wraps = slot.wraps if hasattr(slot, "wraps") else slot.clamp
+        ck = (slot.path, slot.srgb, wraps)
         s = self._samplers.get(ck)
         if s is None:
             image, warning = (textures.load(slot) if textures is not None and slot.path else
@@ -181,7 +195,7 @@ class ReferenceRenderer:
                 self.warnings.append(warning)
             if image is None:
                 image = missing(slot)
-            s = self._samplers[ck] = (_Sampler(image, slot.srgb and not image.is_float, slot.clamp), image.channels)
+            s = self._samplers[ck] = (_Sampler(image, slot.srgb and not image.is_float, wraps), image.channels)
         return s
 
     def render(self, mat, scene, mesh, settings, textures=None, **_ignored) -> np.ndarray:

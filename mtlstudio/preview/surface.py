@@ -29,9 +29,21 @@ class TextureInput:
     bias: tuple = (0.0, 0.0, 0.0, 0.0)
     st_scale: tuple = (1.0, 1.0)
     st_offset: tuple = (0.0, 0.0)
-    clamp: bool = False
+    clamp: bool = False  # (both axes clamped: an MTL's -clamp on)
     remap: None = None  # (what TextureLoader asks of a slot)
     fallback: tuple | None = None  # the texel when the file cannot be read (UsdUVTexture inputs:fallback)
+    wrap: tuple | None = None  # UsdUVTexture (wrapS, wrapT): repeat | clamp | mirror | black (None: from clamp)
+
+    @property
+    def wraps(self) -> tuple:
+        """(wrapS, wrapT), each repeat, clamp, mirror or black."""
+        return self.wrap if self.wrap is not None else ("clamp", "clamp") if self.clamp else ("repeat", "repeat")
+
+    @property
+    def gl_clamp(self) -> tuple:
+        """Whether the GL texture clamps each axis (mirror and black are made in the shader, over a
+        clamped texture)."""
+        return tuple(w != "repeat" for w in self.wraps)
 
     def channel_weights(self, n_channels: int = 4) -> tuple:
         return _CHANNEL_WEIGHTS[self.channel]
@@ -60,6 +72,10 @@ def neutral_input(surf: SurfaceInputs, key: str) -> TextureInput:
     return TextureInput(key, "", "rgb" if key in COLOUR_INPUTS else "r", False, (0.0, 0.0, 0.0, 0.0), bias)
 
 
+#: UsdUVTexture's wrap modes as the shader's u_wrap_<input> numbers
+WRAP_CODES = {"repeat": 0.0, "clamp": 0.0, "mirror": 2.0, "black": 3.0}
+
+
 def surface_features(surf: SurfaceInputs, lights, settings, environment=None) -> frozenset:
     """The feature set of the UsdPreviewSurface program for this surface, these lights and this
     environment (``HAS_ENV``: the split sum)."""
@@ -77,6 +93,8 @@ def surface_features(surf: SurfaceInputs, lights, settings, environment=None) ->
     if surf.value("opacityThreshold") > 0.0:
         f.add("HAS_THRESHOLD")
     f |= {f"TEX_{k.upper()}" for k in surf.textures}
+    if any(w in ("mirror", "black") for t in surf.textures.values() for w in t.wraps):
+        f.add("TEX_WRAP")  # (mirror and black wrap modes: a few instructions only where used)
     if environment is not None:
         f.add("HAS_ENV")
     return frozenset(f)

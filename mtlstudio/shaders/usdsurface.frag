@@ -52,9 +52,28 @@ void add_light(vec3 N, vec3 L, vec3 V, float Ns, float att, vec3 Id, vec3 Is,
 
 // one sampler per textured input: u_tex_<input>, with u_st_<input> (st scale.xy, translation.zw),
 // u_scale_<input> and u_bias_<input> (UsdUVTexture's), u_ch_<input> (the channel a float input reads)
+#if defined(TEX_WRAP)
+// UsdUVTexture's wrapS / wrapT beyond GL's repeat and clamp (u_wrap_<input>: 0 as the texture does,
+// 2 mirror, 3 black), over a texture that clamps that axis
+vec2 wrapped_st(vec2 st, vec2 mode) {
+    vec2 mirrored = 1.0 - abs(mod(st, 2.0) - 1.0);
+    return vec2(mode.x == 2.0 ? mirrored.x : st.x, mode.y == 2.0 ? mirrored.y : st.y);
+}
+float inside_st(vec2 st, vec2 mode) {
+    bool out_s = mode.x == 3.0 && (st.x < 0.0 || st.x > 1.0);
+    bool out_t = mode.y == 3.0 && (st.y < 0.0 || st.y > 1.0);
+    return (out_s || out_t) ? 0.0 : 1.0;
+}
+#define TEXTURED(name) uniform sampler2D u_tex_##name; uniform vec4 u_st_##name; \
+    uniform vec4 u_scale_##name; uniform vec4 u_bias_##name; uniform vec4 u_ch_##name; uniform vec2 u_wrap_##name;
+#define ST(name) (v_uv * u_st_##name.xy + u_st_##name.zw)
+#define TEXEL(name) (texture(u_tex_##name, wrapped_st(ST(name), u_wrap_##name)) * \
+    inside_st(ST(name), u_wrap_##name) * u_scale_##name + u_bias_##name)
+#else
 #define TEXTURED(name) uniform sampler2D u_tex_##name; uniform vec4 u_st_##name; \
     uniform vec4 u_scale_##name; uniform vec4 u_bias_##name; uniform vec4 u_ch_##name;
 #define TEXEL(name) (texture(u_tex_##name, v_uv * u_st_##name.xy + u_st_##name.zw) * u_scale_##name + u_bias_##name)
+#endif
 #define FLOAT_INPUT(name) dot(TEXEL(name), u_ch_##name)
 
 #if defined(TEX_DIFFUSECOLOR)

@@ -125,7 +125,16 @@ def texture_input(key: str, shader_input, anchor: str) -> TextureInput | None:
                         _floats(scale, 4, (1.0, 1.0, 1.0, 1.0)) if scale is not None else (1.0, 1.0, 1.0, 1.0),
                         _floats(bias, 4, (0.0, 0.0, 0.0, 0.0)) if bias is not None else (0.0, 0.0, 0.0, 0.0),
                         st_scale, st_offset, get(tex, "wrapS") == "clamp",
-                        fallback=_floats(fb, 4, USD_FALLBACK) if fb is not None else USD_FALLBACK)
+                        fallback=_floats(fb, 4, USD_FALLBACK) if fb is not None else USD_FALLBACK,
+                        wrap=(_wrap(get(tex, "wrapS")), _wrap(get(tex, "wrapT"))))
+
+
+#: UsdUVTexture's wrap modes; ``useMetadata`` (the default) without metadata in the image is repeat
+WRAPS = ("repeat", "clamp", "mirror", "black")
+
+
+def _wrap(value) -> str:
+    return value if value in WRAPS else "repeat"
 
 
 def read_surface(shader, anchor: str, name: str = "surface") -> SurfaceInputs:
