@@ -250,20 +250,16 @@ def test_the_usd_look_follows_the_specular_mapping_of_the_export(tmp_path, capsy
     assert np.array_equal(read_image(str(look)).pixels, read_image(str(usd)).pixels)
 
 
-@pytest.mark.parametrize("wrap", ["repeat", "clamp", "mirror", "black"])
-def test_usduvtexture_wrap_modes_on_the_gpu_and_in_the_reference(tmp_path, capsys, wrap):
-    """UsdUVTexture wrapS / wrapT: a 2 x 1 texture (red | green) seen over st from -1 to 2 on the
-    plane, lit by ambient light alone: each third of the picture shows what the mode says, the GPU
-    and the float64 reference alike."""
+def _two_texel_material(folder, wrap: str = "repeat", transform: str = "float2 inputs:scale = (3, 1)\n"
+                       "        float2 inputs:translation = (-1, 0)") -> str:
+    """A usda of a material whose diffuseColor is a 2 x 1 texture (red | green), through a
+    UsdTransform2d; lit by ambient light alone, a plane seen square-on shows the texture's st."""
     import numpy as np
 
-    from gl_helpers import gpu
-    from mtlstudio.cli import main
-    from mtlstudio.images import read_image, write_image
+    from mtlstudio.images import write_image
 
-    gpu()
-    write_image(str(tmp_path / "rg.png"), np.array([[[1, 0, 0, 1], [0, 1, 0, 1]]], np.float32))
-    (tmp_path / "m.usda").write_text(f"""#usda 1.0
+    write_image(str(folder / "rg.png"), np.array([[[1, 0, 0, 1], [0, 1, 0, 1]]], np.float32))
+    (folder / "m.usda").write_text(f"""#usda 1.0
 def Material "M"
 {{
     token outputs:surface.connect = </M/S.outputs:surface>
@@ -288,26 +284,63 @@ def Material "M"
     def Shader "X"
     {{
         uniform token info:id = "UsdTransform2d"
-        float2 inputs:scale = (3, 1)
-        float2 inputs:translation = (-1, 0)
+        {transform}
         float2 outputs:result
     }}
 }}
 """)
-    # the plane spans st 0..1; seen square-on from 0,0,2.4 at 45 degrees it fills the frame
+    return str(folder / "m.usda")
+
+
+def _plane_rows(usda: str, folder, capsys) -> list:
+    """The middle row (and column) of the plane, seen square-on filling a 48-px frame, on the GPU
+    (nearest filtering) and in the float64 reference: ``[(row, column)]``."""
+    from mtlstudio.cli import main
+    from mtlstudio.images import read_image
+
     flags = ["--mesh", "plane", "--size", "48", "--env", "none", "--light", "none", "--ambient", "1,1,1",
              "--camera", "0,0,2.4142136", "--filter", "nearest"]
-    images = []
+    out = []
     for extra in ((), ("--reference",)):
-        out = tmp_path / f"w{len(images)}.exr"
-        assert main(["render", str(tmp_path / "m.usda"), *flags, "-o", str(out), *extra]) == 0, capsys.readouterr()
-        images.append(read_image(str(out)).pixels[24, :, :3])
+        path = folder / f"w{len(out)}.exr"
+        assert main(["render", usda, *flags, "-o", str(path), *extra]) == 0, capsys.readouterr()
+        px = read_image(str(path)).pixels[..., :3]
+        out.append((px[24], px[:, 24]))
+    return out
+
+
+@pytest.mark.parametrize("wrap", ["repeat", "clamp", "mirror", "black"])
+def test_usduvtexture_wrap_modes_on_the_gpu_and_in_the_reference(tmp_path, capsys, wrap):
+    """UsdUVTexture wrapS / wrapT over st from -1 to 2: each third of the picture shows what the
+    mode says, the GPU and the float64 reference alike."""
+    import numpy as np
+
+    from gl_helpers import gpu
+
+    gpu()
     red, green, black = (1, 0, 0), (0, 1, 0), (0, 0, 0)
     # texel centres: red at st' 0.25 (column 19.5), green at 0.75 (27.5); outside: st' -0.75 (3.5) and 1.75 (43.5)
     left = {"repeat": red, "clamp": red, "mirror": green, "black": black}[wrap]
     right = {"repeat": green, "clamp": green, "mirror": red, "black": black}[wrap]
-    for row in images:
+    for row, _ in _plane_rows(_two_texel_material(tmp_path, wrap), tmp_path, capsys):
         # (within 0.1: the reference filters bilinearly, 1/16 of the neighbour texel at these pixels)
         assert np.allclose(row[[19, 20]], red, atol=0.1) and np.allclose(row[[27, 28]], green, atol=0.1)
         assert np.allclose(row[[3, 4]], left, atol=0.1) and np.allclose(row[[43, 44]], right, atol=0.1), \
             (wrap, row[[3, 4, 43, 44]])
+
+
+def test_usdtransform2d_scales_then_rotates_then_translates(tmp_path, capsys):
+    """rotation 90: the red | green split, along s, runs along t; scale (1, 2) applies before it (its
+    y is the rotated s), translation after it."""
+    import numpy as np
+
+    from gl_helpers import gpu
+
+    gpu()
+    usda = _two_texel_material(tmp_path, "clamp", "float2 inputs:scale = (1, 2)\n        float inputs:rotation = 90\n"
+                                                  "        float2 inputs:translation = (1, 0)")
+    # st' = R90 (u, 2 v) + (1, 0) = (1 - 2 v, u): s' runs down the plane from 1 (v = 0) to -1 (v = 1)
+    for row, col in _plane_rows(usda, tmp_path, capsys):
+        assert np.ptp(row, axis=0).max() < 0.1  # along u nothing changes (t' = u: one texel row)
+        low_v, high_v = col[3], col[44]  # (read_image's rows run up, as GL's: 3 is v near 0, s' near 1)
+        assert np.allclose(low_v, (0, 1, 0), atol=0.1) and np.allclose(high_v, (1, 0, 0), atol=0.1), (low_v, high_v)

@@ -152,26 +152,49 @@ def test_what_an_mtl_cannot_hold_is_one_line_and_kept_as_comments(tmp_path, caps
     assert main(["check", str(tmp_path / "back" / "b.mtl")]) == 0
 
 
-def test_a_missing_texture_file_is_kept_as_written_with_a_warning(tmp_path, capsys):
-    looks = """
-        def Material "M"
-        {
-            token outputs:surface.connect = </root/_materials/M/S.outputs:surface>
+def _textured(name: str, texture_lines: str, more: str = "") -> str:
+    """A material whose diffuseColor is a UsdUVTexture with these lines (and more shaders after it)."""
+    return f"""
+        def Material "{name}"
+        {{
+            token outputs:surface.connect = </root/_materials/{name}/S.outputs:surface>
             def Shader "S"
-            {
+            {{
                 uniform token info:id = "UsdPreviewSurface"
-                color3f inputs:diffuseColor.connect = </root/_materials/M/T.outputs:rgb>
+                color3f inputs:diffuseColor.connect = </root/_materials/{name}/T.outputs:rgb>
                 token outputs:surface
-            }
+            }}
             def Shader "T"
-            {
-                uniform token info:id = "UsdUVTexture"
+            {{
+                uniform token info:id = "UsdUVTexture"{texture_lines}
+                float3 outputs:rgb
+            }}{more}
+        }}"""
+
+
+def test_a_missing_texture_file_is_kept_as_written_with_a_warning(tmp_path, capsys):
+    looks = _textured("M", """
                 asset inputs:file = @textures/gone.png@
                 token inputs:wrapS = "clamp"
-                float3 outputs:rgb
-            }
-        }"""
+""")
     _, mats = _back(tmp_path, _layer(looks, doc=""))
     assert "texture file not found: map_Kd 'textures/gone.png'; kept as written" in capsys.readouterr().err
     tm = mats["M"].get("map_Kd")
     assert tm.path == "../textures/gone.png" and tm.options.get("clamp") is True
+
+
+def test_a_rotated_texture_is_said_once_and_kept_as_a_comment(tmp_path, capsys):
+    looks = _textured("Turned", """
+                asset inputs:file = @b.usda@
+                float2 inputs:st.connect = </root/_materials/Turned/X.outputs:result>""", """
+            def Shader "X"
+            {
+                uniform token info:id = "UsdTransform2d"
+                float inputs:rotation = 30
+                float2 inputs:scale = (2, 2)
+                float2 outputs:result
+            }""")
+    data, mats = _back(tmp_path, _layer(looks, doc=""))
+    assert b"# diffuseColor texture turned 30 degrees" in data
+    assert "UsdTransform2d rotation ('Turned')" in capsys.readouterr().err
+    assert mats["Turned"].get("map_Kd").options["s"][:2] == (2.0, 2.0)

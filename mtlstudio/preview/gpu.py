@@ -297,7 +297,8 @@ class GLRenderer:
             self.texture(image, tin.srgb and not image.is_float, tin.gl_clamp, settings.filtering).use(unit)
             if f"u_tex_{key}" in members:
                 members[f"u_tex_{key}"].value = unit
-            self._set(members, f"u_st_{key}", (*tin.st_scale, *tin.st_offset))
+            self._set(members, f"u_st_{key}", tin.st_matrix())
+            self._set(members, f"u_st_offset_{key}", tin.st_offset)
             self._set(members, f"u_scale_{key}", tin.scale)
             self._set(members, f"u_bias_{key}", tin.bias)
             self._set(members, f"u_ch_{key}", tin.channel_weights())

@@ -303,7 +303,7 @@ class ReferenceRenderer:
             v = np.asarray(surf.value(key), np.float64)
             return np.broadcast_to(v, (n,) + v.shape).copy()
         sampler, _ = self._sampler(key, t, ctx["textures"])
-        texel = sampler(uv * np.asarray(t.st_scale) + np.asarray(t.st_offset)) * np.asarray(t.scale) + \
+        texel = sampler(t.st_of(uv)) * np.asarray(t.scale) + \
             np.asarray(t.bias)
         return texel[:, :3] if key in COLOUR_INPUTS else texel @ np.asarray(t.channel_weights())
 

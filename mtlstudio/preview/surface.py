@@ -19,7 +19,8 @@ _CHANNEL_WEIGHTS = {"r": (1.0, 0.0, 0.0, 0.0), "g": (0.0, 1.0, 0.0, 0.0), "b": (
 
 @dataclass(frozen=True)
 class TextureInput:
-    """A ``UsdUVTexture`` feeding one input: ``texel * scale + bias`` at ``st * st_scale + st_offset``."""
+    """A ``UsdUVTexture`` feeding one input: ``texel * scale + bias`` at ``rotate(st * st_scale) +
+    st_offset`` (UsdTransform2d's order: scale, rotate by ``st_rotate`` degrees, translate)."""
 
     key: str  # the input it feeds
     path: str  # the image file, absolute
@@ -33,6 +34,22 @@ class TextureInput:
     remap: None = None  # (what TextureLoader asks of a slot)
     fallback: tuple | None = None  # the texel when the file cannot be read (UsdUVTexture inputs:fallback)
     wrap: tuple | None = None  # UsdUVTexture (wrapS, wrapT): repeat | clamp | mirror | black (None: from clamp)
+    st_rotate: float = 0.0  # UsdTransform2d rotation, degrees counter-clockwise
+
+    def st_matrix(self) -> tuple:
+        """``(a, b, c, d)``: st' = (a st.x + c st.y, b st.x + d st.y) + st_offset -- the scale, then the rotation."""
+        import math
+
+        co, si = math.cos(math.radians(self.st_rotate)), math.sin(math.radians(self.st_rotate))
+        sx, sy = self.st_scale
+        return (co * sx, si * sx, -si * sy, co * sy)
+
+    def st_of(self, uv):
+        """The texture's st at mesh ``uv`` (n, 2): float64, as the shader computes it."""
+        import numpy as np
+
+        a, b, c, d = self.st_matrix()
+        return np.stack([a * uv[:, 0] + c * uv[:, 1], b * uv[:, 0] + d * uv[:, 1]], axis=1) + np.asarray(self.st_offset)
 
     @property
     def wraps(self) -> tuple:

@@ -50,8 +50,11 @@ void add_light(vec3 N, vec3 L, vec3 V, float Ns, float att, vec3 Id, vec3 Is,
 }
 #include "lights.glsl"
 
-// one sampler per textured input: u_tex_<input>, with u_st_<input> (st scale.xy, translation.zw),
+// one sampler per textured input: u_tex_<input>, with u_st_<input> (UsdTransform2d's scale and
+// rotation as a 2 x 2 matrix, column by column) and u_st_offset_<input> (its translation),
 // u_scale_<input> and u_bias_<input> (UsdUVTexture's), u_ch_<input> (the channel a float input reads)
+// st' = rotate(st * scale) + translation (UsdTransform2d's order)
+#define ST(name) (mat2(u_st_##name.xy, u_st_##name.zw) * v_uv + u_st_offset_##name)
 #if defined(TEX_WRAP)
 // UsdUVTexture's wrapS / wrapT beyond GL's repeat and clamp (u_wrap_<input>: 0 as the texture does,
 // 2 mirror, 3 black), over a texture that clamps that axis
@@ -64,15 +67,14 @@ float inside_st(vec2 st, vec2 mode) {
     bool out_t = mode.y == 3.0 && (st.y < 0.0 || st.y > 1.0);
     return (out_s || out_t) ? 0.0 : 1.0;
 }
-#define TEXTURED(name) uniform sampler2D u_tex_##name; uniform vec4 u_st_##name; \
+#define TEXTURED(name) uniform sampler2D u_tex_##name; uniform vec4 u_st_##name; uniform vec2 u_st_offset_##name; \
     uniform vec4 u_scale_##name; uniform vec4 u_bias_##name; uniform vec4 u_ch_##name; uniform vec2 u_wrap_##name;
-#define ST(name) (v_uv * u_st_##name.xy + u_st_##name.zw)
 #define TEXEL(name) (texture(u_tex_##name, wrapped_st(ST(name), u_wrap_##name)) * \
     inside_st(ST(name), u_wrap_##name) * u_scale_##name + u_bias_##name)
 #else
-#define TEXTURED(name) uniform sampler2D u_tex_##name; uniform vec4 u_st_##name; \
+#define TEXTURED(name) uniform sampler2D u_tex_##name; uniform vec4 u_st_##name; uniform vec2 u_st_offset_##name; \
     uniform vec4 u_scale_##name; uniform vec4 u_bias_##name; uniform vec4 u_ch_##name;
-#define TEXEL(name) (texture(u_tex_##name, v_uv * u_st_##name.xy + u_st_##name.zw) * u_scale_##name + u_bias_##name)
+#define TEXEL(name) (texture(u_tex_##name, ST(name)) * u_scale_##name + u_bias_##name)
 #endif
 #define FLOAT_INPUT(name) dot(TEXEL(name), u_ch_##name)
 

@@ -92,8 +92,8 @@ def unknown_lines(unknown, name, warnings) -> list:
 
 
 def unheld_inputs(surface, name: str, unheld: Unheld) -> list[str]:
-    """Comment lines for a UsdPreviewSurface's inputs an MTL has no statement for (an
-    ``opacityThreshold`` cut-out, ``occlusion``), each also counted in ``unheld``."""
+    """Comment lines for what a UsdPreviewSurface says that an MTL has no statement for (an
+    ``opacityThreshold`` cut-out, ``occlusion``, a texture's rotation), each also counted in ``unheld``."""
     from mtlstudio.usd.surface_network import connected_texture, get
 
     out = []
@@ -102,6 +102,15 @@ def unheld_inputs(surface, name: str, unheld: Unheld) -> list[str]:
         out.append(f"# opacityThreshold {threshold:.6g} (UsdPreviewSurface: opaque where opacity >= it, cut out "
                    "below; an MTL has no statement for it)")
         unheld.add("opacityThreshold", name)
+    from mtlstudio.usd.surface_network import st_rotation
+
+    for inp in surface.GetInputs():
+        t, _ = connected_texture(inp)
+        turn = st_rotation(t) if t is not None else 0.0
+        if turn:
+            out.append(f"# {inp.GetBaseName()} texture turned {turn:.6g} degrees (UsdTransform2d rotation; an MTL's "
+                       "-o and -s cannot turn a texture)")
+            unheld.add("UsdTransform2d rotation", name)
     tex, _ = connected_texture(surface.GetInput("occlusion"))
     asset = get(tex, "file") if tex is not None else None
     value = get(surface, "occlusion")

@@ -79,17 +79,34 @@ def connected_texture(shader_input):
     return (s, src[0].sourceName) if s.GetIdAttr().Get() == "UsdUVTexture" else (None, None)
 
 
-def st_transform(tex):
-    """``(scale, translation)`` of the ``UsdTransform2d`` feeding a texture's ``st`` (each None
-    where not authored, both None without one)."""
+def _transform2d(tex):
     from pxr import UsdShade
 
     st = tex.GetInput("st")
     if st and st.HasConnectedSource():
-        xf = UsdShade.Shader(st.GetConnectedSources()[0][0].source.GetPrim())
-        if xf.GetIdAttr().Get() == "UsdTransform2d":
-            return get(xf, "scale"), get(xf, "translation")
-    return None, None
+        sources = st.GetConnectedSources()[0]
+        xf = UsdShade.Shader(sources[0].source.GetPrim()) if sources else None
+        if xf and xf.GetIdAttr().Get() == "UsdTransform2d":
+            return xf
+    return None
+
+
+def st_transform(tex):
+    """``(scale, translation)`` of the ``UsdTransform2d`` feeding a texture's ``st`` (each None
+    where not authored, both None without one)."""
+    xf = _transform2d(tex)
+    return (get(xf, "scale"), get(xf, "translation")) if xf is not None else (None, None)
+
+
+def st_rotation(tex) -> float:
+    """The ``rotation`` (degrees, counter-clockwise) of the ``UsdTransform2d`` feeding ``st``; 0 without."""
+    xf = _transform2d(tex)
+    r = get(xf, "rotation") if xf is not None else None
+    try:
+        r = float(r) if r is not None else 0.0
+    except (TypeError, ValueError):
+        return 0.0
+    return r if r == r and abs(r) < 1e9 else 0.0
 
 
 #: UsdUVTexture's own fallback (the texel a viewer reads when the file cannot be read)
@@ -126,7 +143,7 @@ def texture_input(key: str, shader_input, anchor: str) -> TextureInput | None:
                         _floats(bias, 4, (0.0, 0.0, 0.0, 0.0)) if bias is not None else (0.0, 0.0, 0.0, 0.0),
                         st_scale, st_offset, get(tex, "wrapS") == "clamp",
                         fallback=_floats(fb, 4, USD_FALLBACK) if fb is not None else USD_FALLBACK,
-                        wrap=(_wrap(get(tex, "wrapS")), _wrap(get(tex, "wrapT"))))
+                        wrap=(_wrap(get(tex, "wrapS")), _wrap(get(tex, "wrapT"))), st_rotate=st_rotation(tex))
 
 
 #: UsdUVTexture's wrap modes; ``useMetadata`` (the default) without metadata in the image is repeat
