@@ -395,3 +395,19 @@ def test_the_editor_previews_a_library_on_a_usd_asset(tmp_path, capsys):
     assert [tuple(pm.Kd) for pm, _ in drawn] == [tuple(by_name[n].get("Kd").values) for n, _ in parts]
     assert main(["edit", STUDIO, "--mesh", str(tmp_path / "nothere.usdz")]) == 1
     assert "--mesh" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("double_sided", [False, True])
+def test_a_mesh_that_is_not_double_sided_has_no_back(tmp_path, double_sided):
+    """UsdGeom's doubleSided (false by default): seen from behind, a single-sided quad is not drawn
+    (as AR Quick Look and RealityKit cull it), on the GPU and in the float64 reference."""
+    lines = QUADS + ("        uniform bool doubleSided = 1\n" if double_sided else "")
+    path = _write(tmp_path, _stage(f'    def Mesh "M" {{{lines}    }}'))
+    (surf, mesh), = _load(path).parts
+    assert mesh.single_sided is not double_sided
+    for extra in ((), ("--reference",)):
+        out = tmp_path / "back.png"
+        assert main(["render", STUDIO, "--mesh", path, "--camera", "0,0,-3", "--size", "24", "-o", str(out),
+                     *extra]) == 0
+        drawn = bool(_pixels(out)[..., 3].max() > 0.5)
+        assert drawn is double_sided, extra

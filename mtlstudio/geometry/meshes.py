@@ -24,6 +24,7 @@ class Mesh:
     tangents: np.ndarray | None  # (n, 4): xyz along +u, w = handedness of +v; None: computed on first use
     indices: np.ndarray  # (m, 3) int
     name: str = "mesh"
+    single_sided: bool = False  # back faces culled (a USD mesh that is not doubleSided); else both sides drawn
 
     def tangent_frames(self) -> np.ndarray:
         """The (n, 4) tangents; a mesh made without them gets them from its UVs here, once (only
@@ -41,7 +42,7 @@ class Mesh:
         fn = np.divide(fn, ln, out=np.zeros_like(fn), where=ln > 0)
         return Mesh(self.positions[idx], np.repeat(fn, 3, axis=0), self.uvs[idx],
                     None if self.tangents is None else self.tangents[idx], np.arange(len(idx)).reshape(-1, 3),
-                    self.name + ":flat")
+                    self.name + ":flat", self.single_sided)
 
     def interleaved(self, tangents: bool = True) -> np.ndarray:
         """float32 vertex data: position, normal, uv, tangent (12 floats per vertex); with

@@ -152,7 +152,8 @@ def merged(parts: list, name: str) -> Mesh:
     pos = np.vstack([m.positions for m in parts])
     offsets = np.cumsum([0] + [len(m.positions) for m in parts[:-1]])
     return Mesh(pos, np.vstack([m.normals for m in parts]), np.vstack([m.uvs for m in parts]), None,
-                np.vstack([m.indices + k for m, k in zip(parts, offsets)]), name)
+                np.vstack([m.indices + k for m, k in zip(parts, offsets)]), name,
+                all(m.single_sided for m in parts))
 
 
 def builtin(name: str) -> Mesh:

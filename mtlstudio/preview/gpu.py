@@ -267,7 +267,7 @@ class GLRenderer:
             self._set(members, name, value)
         self._bind_maps(members, mat, textures, settings.filtering)
         self._bind_environment(members, mat, scene, textures, feats, settings)
-        self._submit(vao, "HAS_ALPHA" in feats)
+        self._submit(vao, "HAS_ALPHA" in feats, mesh.single_sided)
 
     def _draw_surface(self, surf, mesh, frame, settings, textures, feats, all_features=False, scene=None):
         """One UsdPreviewSurface (``surface.SurfaceInputs``): its values and textures as uniforms.
@@ -304,7 +304,7 @@ class GLRenderer:
             self._set(members, f"u_ch_{key}", tin.channel_weights())
             self._set(members, f"u_wrap_{key}", tuple(WRAP_CODES[w] for w in tin.wraps))
         self._bind_environment(members, surf, scene, textures, feats, settings)
-        self._submit(vao, "HAS_ALPHA" in feats)
+        self._submit(vao, "HAS_ALPHA" in feats, mesh.single_sided)
 
     def _bind_environment(self, members, mat, scene, textures, feats, settings) -> None:
         """The scene's environment maps (HAS_ENV, AMBIENT_ENV) and what a reflection shows
@@ -348,8 +348,9 @@ class GLRenderer:
 
         vao.render(moderngl.TRIANGLES, vertices=3)
 
-    def _submit(self, vao, alpha: bool):
-        """Draw: opaque as it is; translucent blended (premultiplied), back faces then front faces."""
+    def _submit(self, vao, alpha: bool, single_sided: bool = False):
+        """Draw: opaque as it is; translucent blended (premultiplied), back faces then front faces;
+        ``single_sided``: front faces only."""
         import moderngl
 
         ctx = self.ctx
@@ -358,15 +359,17 @@ class GLRenderer:
             ctx.blend_func = (moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
             # back faces first, then front faces: right for convex shapes
             ctx.enable(ctx.CULL_FACE)
-            ctx.cull_face = "front"
-            vao.render(moderngl.TRIANGLES)
+            if not single_sided:
+                ctx.cull_face = "front"
+                vao.render(moderngl.TRIANGLES)
             ctx.cull_face = "back"
             vao.render(moderngl.TRIANGLES)
             ctx.disable(ctx.CULL_FACE)
             ctx.disable(ctx.BLEND)
         else:
             ctx.disable(ctx.BLEND)
-            ctx.disable(ctx.CULL_FACE)
+            ctx.cull_face = "back"
+            (ctx.enable if single_sided else ctx.disable)(ctx.CULL_FACE)
             vao.render(moderngl.TRIANGLES)
 
     def display_texture(self, *, alpha: bool = True):

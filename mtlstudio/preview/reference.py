@@ -238,6 +238,8 @@ class ReferenceRenderer:
         area = (v[:, 1, 0] - v[:, 0, 0]) * (v[:, 2, 1] - v[:, 0, 1]) - (v[:, 1, 1] - v[:, 0, 1]) * (
             v[:, 2, 0] - v[:, 0, 0])
         facing = area > 0  # counter-clockwise on screen: front-facing (GL's default)
+        if mesh.single_sided:  # (a USD mesh without doubleSided: its back faces culled, as the GPU does)
+            keep &= facing
 
         gouraud = None
         eye = np.asarray(cam.position, np.float64)

@@ -189,6 +189,8 @@ class _Parts:
         self.offset = 0
 
     def add(self, m, matrix, keys, table, prim, normals_cache):
+        from pxr import UsdGeom
+
         a, t = matrix[:3, :3], matrix[3, :3]
         world = m.points @ a + t
         normals = m.normals if m.normals is not None else _smooth(m, normals_cache, prim)
@@ -202,6 +204,7 @@ class _Parts:
         uv_of: dict = {}
         tri, face, first = fans(m.counts)
         key_tri = np.asarray(keys, object)[face] if len(face) else np.zeros(0, object)
+        single = not UsdGeom.Mesh(prim).GetDoubleSidedAttr().Get()
         for key in dict.fromkeys(keys):
             pick = np.flatnonzero(key_tri == key)
             if not len(pick):
@@ -212,7 +215,7 @@ class _Parts:
                 uv_of[varname] = uv[order, :2] if uv is not None and uv.shape[1] >= 2 else None
             rows = tri[pick].reshape(-1)
             uv = uv_of[varname]
-            self.rows.setdefault(key, []).append((world[vertex[rows]], nrm[order][rows],
+            self.rows.setdefault((key, single), []).append((world[vertex[rows]], nrm[order][rows],
                                                   None if uv is None else uv[rows],
                                                   vertex[rows] + self.offset, first[pick]))
         self.points.append(world)
@@ -298,7 +301,9 @@ def load_asset(path: str, *, scratch: str | None, allow_outside: bool = False, u
         notes.append(f"{cage} subdivision surface(s) drawn as their control cage")
     model = parts.model()
     drawn, placed = fitted_parts(model, os.path.basename(path), fit=fit, turned=turned)
-    asset = Asset([(mats.surface(key), mesh) for key, mesh in drawn], placed, _camera(stage, placed), None, notes)
+    for (_, single), mesh in drawn:
+        mesh.single_sided = single  # (not doubleSided: its back faces are culled, as the schema asks)
+    asset = Asset([(mats.surface(key), mesh) for (key, _), mesh in drawn], placed, _camera(stage, placed), None, notes)
     if lights:
         from mtlstudio.usd.lights import stage_lights
 
