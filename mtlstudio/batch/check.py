@@ -19,7 +19,7 @@ def check_path(path: str, *, allow_outside: bool = False) -> list[Diagnostic]:
     if why_not:
         return [Diagnostic(dg.ERROR, "wrong-kind", why_not, 1, 1, path)]
     if kind == kinds.USD:
-        return check_usd(path)
+        return check_usd(path, allow_outside=allow_outside)
     if kind == kinds.OBJ:
         return check_obj(path, allow_outside=allow_outside)
     from mtlstudio.mtl.check import check_file
@@ -69,14 +69,31 @@ def check_obj(path: str, *, allow_outside: bool = False) -> list[Diagnostic]:
     return found + [replace(d, path=path) for d in own]
 
 
-def check_usd(path: str) -> list[Diagnostic]:
-    """usd-core's validators on a USD file, one error each; a file usd-core cannot open is one."""
+def check_usd(path: str, *, allow_outside: bool = False) -> list[Diagnostic]:
+    """usd-core's validators on a USD file, one error each; a file usd-core cannot open is one, and
+    so is one that pulls in a layer from outside its folder (nothing outside is composed unless
+    ``allow_outside``) or that usd-core dies reading (``usd.guard``)."""
     if not os.path.isfile(path):
         raise FileNotFoundError(2, "No such file or directory", path)
+    from mtlstudio.usd.composition import CompositionError, check_composition
+    from mtlstudio.usd.guard import UsdCrash
     from mtlstudio.usd.package import usd_message, validate
 
+    try:
+        check_composition(path, allow_outside=allow_outside)
+    except CompositionError as e:
+        said = unprefixed(str(e), path)
+        return [Diagnostic(dg.ERROR, "usd-crash" if isinstance(e, UsdCrash) else "outside", said, 1, 1, path)]
+    except Exception:  # (a layer usd-core cannot open: validate says so, as it always has)
+        pass
     try:
         problems = validate(path)
     except Exception as e:  # a file USD cannot open
         problems = [f"USD cannot open it: {usd_message(e)}"]
     return [Diagnostic(dg.ERROR, "usd-validation", p, 1, 1, path) for p in problems]
+
+
+def unprefixed(message: str, path: str) -> str:
+    """A message about ``path`` without the ``path: `` it starts with (a report names the file itself)."""
+    head = display_text(path) + ": "
+    return message[len(head):] if message.startswith(head) else message

@@ -94,7 +94,9 @@ def _from_usd(task: Task) -> Result:
         warnings = back(task.source, task.out, roughness=task.opts.roughness, allow_outside=task.opts.allow_outside,
                         convention=task.opts.convention)
     except Exception as e:  # a file USD cannot open
-        return Result(task, False, [dg.about_file(dg.ERROR, _message(e), task.source)])
+        from mtlstudio.batch.check import unprefixed
+
+        return Result(task, False, [dg.about_file(dg.ERROR, unprefixed(_message(e), task.source), task.source)])
     return Result(task, True, [dg.about_file(dg.WARNING, w, task.source) for w in warnings])
 
 

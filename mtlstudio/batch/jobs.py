@@ -408,4 +408,6 @@ def run_job(job: Job) -> Result:
             from mtlstudio.usd.package import usd_message
 
             msg = f"cannot read the USD file ({usd_message(e)})"
-        return Result(job, False, error=msg)
+        from mtlstudio.batch.check import unprefixed
+
+        return Result(job, False, error=unprefixed(msg, job.source))

@@ -5,15 +5,24 @@ from __future__ import annotations
 
 import os
 
+import sys
+
 from mtlstudio.kinds import is_package
 from mtlstudio.mtl.document import display_text
+from mtlstudio.usd.guard import MEMORY_EXIT, CompositionError, probe
 
-
-class CompositionError(OSError):
-    """A USD file that pulls in a layer from outside its folder (or a FIFO, a device...)."""
+__all__ = ["CompositionError", "check_composition", "check_layers", "serve"]
 
 
 def check_composition(usd_path: str, *, allow_outside: bool = False) -> None:
+    """What every reader of a USD file does first: the file read in a guarded child process
+    (``usd.guard.probe``: a crash inside usd-core is a ``UsdCrash`` for this file, not the end of
+    the process), then ``check_layers`` here."""
+    probe(usd_path, allow_outside=allow_outside)
+    check_layers(usd_path, allow_outside=allow_outside)
+
+
+def check_layers(usd_path: str, *, allow_outside: bool = False) -> None:
     """Open the layer and, one by one, every layer it pulls in (sublayers, references, payloads),
     each only after it is found to be a regular file inside the input's folder (unless
     ``allow_outside``): nothing outside is composed, copied or even read, and a FIFO cannot hang
@@ -40,9 +49,58 @@ def check_composition(usd_path: str, *, allow_outside: bool = False) -> None:
         if not regular:
             raise CompositionError(f"{display_text(usd_path)}: it pulls in {display_text(path)}, which is not a "
                                    "regular file; not read")
+        if is_package(real):  # (a package's own layers lie inside it; what they name by absolute path does not)
+            todo += _absolute_refs(real)
+            continue
         layer = Sdf.Layer.FindOrOpen(real)
-        if layer is None or is_package(real):
-            continue  # (a package's own layers lie inside it)
+        if layer is None:
+            continue
         for ref in layer.GetExternalReferences():
             if ref and "://" not in ref:
                 todo.append(ref if os.path.isabs(ref) else os.path.join(os.path.dirname(real), ref))
+
+
+def _absolute_refs(package: str) -> list[str]:
+    """The files a usdz package's own layers name by absolute path (sublayers, references,
+    payloads): outside the package, so checked as any layer is (a relative name resolves inside it)."""
+    import zipfile
+
+    from pxr import Sdf
+
+    try:
+        with zipfile.ZipFile(package) as zf:
+            members = [n for n in zf.namelist() if n.lower().endswith((".usd", ".usda", ".usdc"))]
+    except (OSError, zipfile.BadZipFile, ValueError):
+        return []  # (usd-core reports a broken package)
+    out = []
+    for member in members:
+        layer = Sdf.Layer.FindOrOpen(f"{package}[{member}]")
+        for ref in (layer.GetExternalReferences() if layer is not None else ()):
+            if ref and "://" not in ref and (os.path.isabs(ref) or ref[:1] in ("/", "\\")):
+                out.append(ref)
+    return out
+
+
+def serve() -> None:
+    """The guard's child (``usd.guard``): for each request line (allow-outside flag, path), containment, then the
+    stage and every value in it (``probe``); ``ok`` when usd-core came through."""
+    try:
+        from pxr import Usd
+    except (ImportError, MemoryError):  # (usd-core could not even load within the memory limit)
+        sys.exit(MEMORY_EXIT)
+    for raw in sys.stdin.buffer:
+        request = raw.rstrip(b"\n").decode("utf-8", "surrogateescape")
+        allow_outside, path = request[:1] == "1", request[1:]
+        try:
+            check_layers(path, allow_outside=allow_outside)
+            stage = Usd.Stage.Open(path, Usd.Stage.LoadAll)
+            for prim in stage.TraverseAll():
+                for attr in prim.GetAttributes():
+                    attr.Get()
+            del stage
+        except MemoryError:
+            sys.exit(MEMORY_EXIT)
+        except Exception:  # (usd-core's own errors and containment: the parent reports them as it always does)
+            pass
+        sys.stdout.buffer.write(b"ok\n")
+        sys.stdout.buffer.flush()
