@@ -72,22 +72,41 @@ def _mutants(data: bytes, n: int, seed: int) -> list[bytes]:
     return out
 
 
+RENDER_ALL = """
+import sys, warnings
+import mtlstudio
+warnings.simplefilter("ignore")
+for path in sys.argv[2:]:
+    try:
+        mtlstudio.render(path, size=16, output=sys.argv[1])
+    except mtlstudio.MtlstudioError as e:
+        assert "Traceback" not in str(e) and len(str(e).splitlines()) == 1, str(e)
+print("alive")
+"""
+
+
 @pytest.mark.parametrize("fmt", ["usdc", "usdz"])
 def test_bit_flipped_usd_files_never_take_the_process_down(tmp_path, fmt):
-    """U6 / U7: 12 mutants of our own export in one batch, converted back to MTL and thumbnailed:
-    every one a written file or a one-line error, the process always alive to say so."""
+    """U6 / U7: 120 mutants of our own export converted back to MTL in one batch, 40 rendered by the
+    API in one process and 20 thumbnailed: every one a written file or a one-line error, the process
+    always alive to say so (a mutant that keeps usd-core busy is cut at 2 s: one made it allocate for
+    40 s before it gave up)."""
     assert main(["convert", os.path.join(SAMPLES, "studio_scene.obj"), "--format", fmt, "-o", str(tmp_path)]) == 0
     data = (tmp_path / f"studio_scene.{fmt}").read_bytes()
     folder = tmp_path / "mutants"
     folder.mkdir()
-    for i, m in enumerate(_mutants(data, 12, seed=27 + len(fmt))):
-        (folder / f"m{i:02d}.{fmt}").write_bytes(m)
+    for i, m in enumerate(_mutants(data, 120, seed=27 + len(fmt))):
+        (folder / f"m{i:03d}.{fmt}").write_bytes(m)
     files = sorted(str(p) for p in folder.iterdir())
-    for args in (["convert", *files, "-o", str(tmp_path / "back")],
-                 ["thumbs", *files, "-o", str(tmp_path / "th"), "--size", "16", "--jobs", "1"]):
-        r = _cli(*args, env={"MTLSTUDIO_USD_SECONDS": "30", "MTLSTUDIO_USD_MEMORY_MB": "2048"})
+    limits = {"MTLSTUDIO_USD_SECONDS": "2", "MTLSTUDIO_USD_MEMORY_MB": "2048"}
+    for args in (["convert", *files, "-o", str(tmp_path / "back"), "--jobs", "1"],
+                 ["thumbs", *files[:20], "-o", str(tmp_path / "th"), "--size", "16", "--jobs", "1"]):
+        r = _cli(*args, env=limits)
         assert r.returncode in (0, 1), (r.returncode, r.stderr[-2000:])
         assert "Traceback" not in r.stderr and "written to" in r.stdout, r.stderr[-2000:]
+    r = subprocess.run([sys.executable, "-c", RENDER_ALL, str(tmp_path / "r.png"), *files[:40]], capture_output=True,
+                       text=True, env=dict(os.environ, **limits), timeout=600)
+    assert r.returncode == 0 and r.stdout.strip() == "alive", r.stderr[-2000:]
 
 
 def test_check_composes_nothing_outside_nor_waits_on_a_fifo(tmp_path, capsys):
@@ -132,3 +151,15 @@ def test_a_usdz_layer_naming_an_absolute_path_composes_nothing_outside(tmp_path,
     assert said in capsys.readouterr().err and not (tmp_path / "o" / "x.mtl").exists()
     assert main(["check", usdz]) == 1
     assert said in capsys.readouterr().out
+
+
+def test_usd_cores_own_warnings_are_one_line_of_ours(tmp_path):
+    """U15: usd-core's C++ diagnostics (function, line, build path) do not reach the terminal; what
+    it said about a file is one warning of ours."""
+    src = tmp_path / "w.usda"
+    # (a relationship target usd-core warns about as it composes: a path that is not a prim's)
+    src.write_text('#usda 1.0\ndef Material "M" (\n    references = @missing_layer.usda@\n)\n{\n}\n')
+    r = _cli("convert", str(src), "-o", str(tmp_path / "o"))
+    assert r.returncode == 0, r.stderr
+    assert " at line " not in r.stderr and ".cpp" not in r.stderr and "/opt/" not in r.stderr, r.stderr
+    assert "warning: usd-core: " in r.stderr, r.stderr

@@ -76,11 +76,13 @@ def check_usd(path: str, *, allow_outside: bool = False) -> list[Diagnostic]:
     if not os.path.isfile(path):
         raise FileNotFoundError(2, "No such file or directory", path)
     from mtlstudio.usd.composition import CompositionError, check_composition
-    from mtlstudio.usd.guard import UsdCrash
+    from mtlstudio.usd.guard import UsdCrash, UsdUnreadable
     from mtlstudio.usd.package import usd_message, validate
 
     try:
         check_composition(path, allow_outside=allow_outside)
+    except UsdUnreadable as e:
+        return [Diagnostic(dg.ERROR, "usd-validation", f"USD cannot open it: {e.said}", 1, 1, path)]
     except CompositionError as e:
         said = unprefixed(str(e), path)
         return [Diagnostic(dg.ERROR, "usd-crash" if isinstance(e, UsdCrash) else "outside", said, 1, 1, path)]

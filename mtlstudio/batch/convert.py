@@ -97,7 +97,10 @@ def _from_usd(task: Task) -> Result:
         from mtlstudio.batch.check import unprefixed
 
         return Result(task, False, [dg.about_file(dg.ERROR, unprefixed(_message(e), task.source), task.source)])
-    return Result(task, True, [dg.about_file(dg.WARNING, w, task.source) for w in warnings])
+    from mtlstudio.usd.guard import said
+
+    told = said()  # (usd-core's own warnings about this file, in one line)
+    return Result(task, True, [dg.about_file(dg.WARNING, w, task.source) for w in warnings + ([told] if told else [])])
 
 
 def _writer(task: Task):

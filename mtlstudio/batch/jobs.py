@@ -351,6 +351,10 @@ def _asset_job(job: Job) -> Result:
     check_composition(job.source, allow_outside=opts.allow_outside)
     with tempfile.TemporaryDirectory(prefix="mtlstudio-asset-") as scratch:  # (a usdz's textures, taken out)
         asset = load_asset(job.source, scratch=scratch, allow_outside=opts.allow_outside, up=opts.up)
+        from mtlstudio.usd.guard import said
+
+        told = said()
+        asset.notes += [told] if told else []
         if not asset.parts:  # (a layer of an asset's materials or lights: not an error)
             return Result(job, True, asset.notes, empty="the stage has no mesh a viewer draws: no thumbnail")
         camera = camera_for(opts.camera, asset.camera, 45.0, default=MODEL_CAMERA)

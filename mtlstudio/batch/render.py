@@ -237,4 +237,7 @@ def _usd_material(path: str, opts: RenderOptions, scratch: str):
         raise MtlstudioError(f"{where}: no material '{opts.material}' (it has: {', '.join(names[:20])})")
     surf = dict(found)[opts.material] if opts.material is not None else found[0][1]
     surf, notes = readable_surface(surf, path, scratch, opts.allow_outside)
-    return surf, notes, stage
+    from mtlstudio.usd.guard import said
+
+    told = said()  # (usd-core's own warnings about the file, in one line)
+    return surf, notes + ([told] if told else []), stage

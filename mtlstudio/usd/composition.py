@@ -9,7 +9,7 @@ import sys
 
 from mtlstudio.kinds import is_package
 from mtlstudio.mtl.document import display_text
-from mtlstudio.usd.guard import MEMORY_EXIT, CompositionError, probe
+from mtlstudio.usd.guard import MEMORY_EXIT, CompositionError, probe, quiet, said
 
 __all__ = ["CompositionError", "check_composition", "check_layers", "serve"]
 
@@ -19,6 +19,8 @@ def check_composition(usd_path: str, *, allow_outside: bool = False) -> None:
     (``usd.guard.probe``: a crash inside usd-core is a ``UsdCrash`` for this file, not the end of
     the process), then ``check_layers`` here."""
     probe(usd_path, allow_outside=allow_outside)
+    quiet()  # (usd-core's own warnings: kept for the reader to say, not printed raw)
+    said()  # (what an earlier file made it say is that file's)
     check_layers(usd_path, allow_outside=allow_outside)
 
 
@@ -88,19 +90,30 @@ def serve() -> None:
         from pxr import Usd
     except (ImportError, MemoryError):  # (usd-core could not even load within the memory limit)
         sys.exit(MEMORY_EXIT)
+    from mtlstudio.usd.package import usd_message
+
     for raw in sys.stdin.buffer:
         request = raw.rstrip(b"\n").decode("utf-8", "surrogateescape")
         allow_outside, path = request[:1] == "1", request[1:]
+        answer = b"ok\n"
         try:
             check_layers(path, allow_outside=allow_outside)
             stage = Usd.Stage.Open(path, Usd.Stage.LoadAll)
-            for prim in stage.TraverseAll():
-                for attr in prim.GetAttributes():
-                    attr.Get()
-            del stage
         except MemoryError:
             sys.exit(MEMORY_EXIT)
-        except Exception:  # (usd-core's own errors and containment: the parent reports them as it always does)
+        except CompositionError:  # (the parent's own check says it)
+            stage = None
+        except Exception as e:  # usd-core cannot open it: said here, not tried again in the parent
+            stage = None
+            answer = b"err " + " ".join(usd_message(e).split()).encode("utf-8", "replace") + b"\n"
+        try:
+            for prim in (stage.TraverseAll() if stage is not None else ()):
+                for attr in prim.GetAttributes():
+                    attr.Get()
+        except MemoryError:
+            sys.exit(MEMORY_EXIT)
+        except Exception:  # (a value usd-core cannot give: the reader that asks for it says so)
             pass
-        sys.stdout.buffer.write(b"ok\n")
+        del stage
+        sys.stdout.buffer.write(answer)
         sys.stdout.buffer.flush()

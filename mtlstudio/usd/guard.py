@@ -40,6 +40,15 @@ class UsdCrash(CompositionError):
     """usd-core died, ran out of the memory limit or of time reading a file (in the guard's child)."""
 
 
+class UsdUnreadable(CompositionError):
+    """usd-core could not open the file (in the guard's child: it is not opened again here, where
+    no memory limit would stop a damaged file's allocations)."""
+
+    def __init__(self, path: str, said: str):
+        super().__init__(f"{display_text(path)}: cannot read the USD file ({said})")
+        self.said = said
+
+
 def enabled() -> bool:
     return os.environ.get("MTLSTUDIO_USD_GUARD", "on").strip().lower() not in ("off", "0", "no", "false")
 
@@ -84,8 +93,11 @@ def probe(path: str, *, allow_outside: bool = False) -> None:
     key = (real, st.st_size, st.st_mtime_ns, allow_outside)
     if key not in _probed:
         _probed[key] = _run(path, allow_outside)
-    if _probed[key] is not None:
-        raise UsdCrash(_probed[key])
+    found = _probed[key]
+    if isinstance(found, tuple):
+        raise UsdUnreadable(path, found[1])
+    if found is not None:
+        raise UsdCrash(found)
 
 
 class _Server:
@@ -96,7 +108,7 @@ class _Server:
     err = None
 
     @classmethod
-    def ask(cls, path: str, allow_outside: bool) -> str | None:
+    def ask(cls, path: str, allow_outside: bool):
         import select
 
         if cls.proc is None or cls.proc.poll() is not None:
@@ -121,6 +133,8 @@ class _Server:
             line = b""
         if line == b"ok\n":
             return None
+        if line and line.startswith(b"err "):
+            return ("unreadable", line[4:].decode("utf-8", "replace").strip())
         if line is None:  # (no answer in time: the child is stopped; the next file starts another)
             proc.kill()
             proc.wait()
@@ -141,7 +155,34 @@ def _meanwhile() -> None:
         importlib.import_module(name)
 
 
-def _run(path: str, allow_outside: bool) -> str | None:
+def _run(path: str, allow_outside: bool):
+    """None (read safely), a ``UsdCrash`` message, or ``("unreadable", usd-core's message)``."""
     if "\n" in path or "\r" in path:  # (one request a line)
         return f"{display_text(path)}: a line break in the file's name; not read"
     return _Server.ask(path, allow_outside)
+
+
+_delegate = None  # (UsdUtils.CoalescingDiagnosticDelegate: usd-core's warnings kept, not printed)
+
+
+def quiet() -> None:
+    """From now on usd-core's warnings and coding errors in this process are kept for ``said``
+    instead of reaching the terminal with their C++ function, line and build path (U15)."""
+    global _delegate
+    if _delegate is None:
+        from pxr import UsdUtils
+
+        _delegate = UsdUtils.CoalescingDiagnosticDelegate()
+
+
+def said() -> str | None:
+    """What usd-core said since the last call, as one line (its first message and how many more),
+    or None."""
+    if _delegate is None:
+        return None
+    found = [" ".join(str(d.commentary).split()) for d in _delegate.TakeUncoalescedDiagnostics()]
+    found = [f for f in dict.fromkeys(found) if f]
+    if not found:
+        return None
+    more = f" (and {len(found) - 1} more)" if len(found) > 1 else ""
+    return f"usd-core: {display_text(found[0])[:300]}{more}"

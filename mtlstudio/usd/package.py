@@ -15,12 +15,14 @@ _TF_ERROR = re.compile(r"Error in '[^']*' at line \d+ in file [^:]*: '(.*?)'\s*(
 def usd_message(e: Exception) -> str:
     """What a usd-core exception says, for a person: the message of its first error, without the
     C++ function, source file and line it came from."""
+    from mtlstudio.mtl.lines import brief
+
     text = str(e).strip()
     found = [m.strip() for m in _TF_ERROR.findall(text) if m.strip()]
     if found:
-        return " ".join(found[0].split())
+        return brief(" ".join(found[0].split()), 400)  # (a corrupt crate lists every bad spec)
     lines = [ln.strip() for ln in text.splitlines() if ln.strip().strip("'")]
-    return lines[-1] if lines else type(e).__name__
+    return brief(lines[-1], 400) if lines else type(e).__name__
 
 
 #: validators that look at what mtlstudio writes (no physics, skeletons, lights or media); the
