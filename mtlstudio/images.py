@@ -173,7 +173,7 @@ def _read_jpeg(data: bytes, max_size: int) -> TextureImage | None:
     need the GIL: on a reading thread beside the OBJ parse each one can wait for it.  None when the
     file is no such JPEG (CMYK, broken...): OpenImageIO reads it then."""
     try:
-        from PIL import Image
+        Image = pillow()
     except ImportError:
         return None
     try:
@@ -203,6 +203,16 @@ def _read_jpeg(data: bytes, max_size: int) -> TextureImage | None:
 MAX_TEXTURE_PIXELS, PIXELS_PROBLEM = limit_from_env("MTLSTUDIO_MAX_TEXTURE_PIXELS", 16384 * 16384, 1, 2.0 ** 40)
 
 
+def pillow():
+    """Pillow's ``Image``, its own decompression-bomb limit off: mtlstudio's (``_check_pixels``,
+    ``MTLSTUDIO_MAX_TEXTURE_PIXELS``) is checked before any pixel is decoded, and says so in its
+    own words (a 12000 x 12000 PNG within it gave Pillow's "could be decompression bomb DOS attack")."""
+    from PIL import Image
+
+    Image.MAX_IMAGE_PIXELS = None
+    return Image
+
+
 def _check_pixels(width: int, height: int) -> None:
     if PIXELS_PROBLEM is not None:
         raise OSError(22, PIXELS_PROBLEM)
@@ -217,8 +227,7 @@ def _verify_png(path: str) -> None:
     with open(path, "rb") as f:
         if f.read(8) != b"\x89PNG\r\n\x1a\n":
             return
-    from PIL import Image
-
+    Image = pillow()
     try:
         with Image.open(path) as im:
             im.verify()  # every chunk's length and checksum, without decoding the pixels
