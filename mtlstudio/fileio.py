@@ -51,10 +51,12 @@ def output_path(path: str) -> str:
 
 
 @contextlib.contextmanager
-def atomic_output(path: str, *, suffix: str | None = None) -> Iterator[str]:
+def atomic_output(path: str, *, suffix: str | None = None, exclusive: bool = False) -> Iterator[str]:
     """Yield a temporary path beside ``path`` to write to; it replaces ``path`` when the block ends
     without an exception, and is removed otherwise.  ``suffix`` (default: ``path``'s extension)
-    ends the temporary name, for writers that choose the format by extension."""
+    ends the temporary name, for writers that choose the format by extension.  ``exclusive``: it
+    takes ``path`` only if nothing is there when it is done (``FileExistsError`` otherwise: two
+    processes writing one name, the second refused, never one's file under the other's name)."""
     path = output_path(path)
     folder = os.path.dirname(os.path.abspath(path))
     ext = os.path.splitext(path)[1] if suffix is None else suffix
@@ -68,10 +70,29 @@ def atomic_output(path: str, *, suffix: str | None = None) -> Iterator[str]:
         yield tmp
         os.chmod(tmp, _mode_for(path))
         _keep_owner(path, tmp)
-        os.replace(tmp, path)
+        if exclusive:
+            _place_new(tmp, path)
+        else:
+            os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def _place_new(tmp: str, path: str) -> None:
+    """``tmp`` under the name ``path``, atomically, only where that name is free: a hard link
+    (``FileExistsError`` when taken), or where the file system has none, the name claimed
+    exclusively and then replaced."""
+    try:
+        os.link(tmp, path)
+        return
+    except FileExistsError:
+        raise FileExistsError(17, f"{os.path.basename(path)} exists (written meanwhile by another process)") from None
+    except OSError:  # (no hard links here: FAT, some network file systems)
+        pass
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0))
+    os.close(fd)
+    os.replace(tmp, path)
 
 
 def _new_file(folder: str, prefix: str, suffix: str) -> str:

@@ -338,7 +338,7 @@ def write_png8(path: str, px: np.ndarray) -> None:
     _write_pixels(path, ".png", oiio.ImageSpec(w, h, c, oiio.UINT8), np.ascontiguousarray(px))
 
 
-def convert_to_png(src: str, dst: str) -> None:
+def convert_to_png(src: str, dst: str, *, exclusive: bool = False) -> None:
     """Any image OpenImageIO reads, as a PNG (8 or 16 bits; float data as 16 bits), atomically."""
     import OpenImageIO as oiio
 
@@ -351,7 +351,7 @@ def convert_to_png(src: str, dst: str) -> None:
     spec = buf.spec()
     if spec.format not in (oiio.UINT8, oiio.UINT16):
         buf = oiio.ImageBufAlgo.copy(buf, oiio.UINT16)  # float data: 16-bit PNG keeps most of it
-    with atomic_output(dst, suffix=".png") as tmp:
+    with atomic_output(dst, suffix=".png", exclusive=exclusive) as tmp:
         if not buf.write(tmp):
             raise OSError(f"{dst}: cannot write: {buf.geterror()}")
 

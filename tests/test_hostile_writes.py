@@ -350,3 +350,23 @@ def test_texture_copies_follow_the_rules_of_every_output(tmp_path, capsys):
     (out / "m.usda").unlink()
     main(["convert", str(src / "m.mtl"), "-o", str(out), "--textures", "copy", "--force"])
     assert "not a regular file" in capsys.readouterr().err
+
+
+def test_a_texture_copy_takes_its_name_only_if_still_free(tmp_path):
+    """T5: two conversions into one folder, one stem: the name a copy takes must be free when the
+    copy is done (another process may have taken it since it looked): the second is refused, and
+    the first one's texture stays what it was -- never one asset's material with the other's image."""
+    import os
+
+    from mtlstudio.usd.staging import copy_file
+
+    src = tmp_path / "mine.png"
+    src.write_bytes(b"mine")
+    dst = tmp_path / "out" / "a_textures" / "tex.png"
+    dst.parent.mkdir(parents=True)
+    dst.write_bytes(b"theirs")  # (written by the other conversion after this one looked)
+    with pytest.raises(FileExistsError, match="written meanwhile by another process"):
+        copy_file(str(src), str(dst), exclusive=True)
+    assert dst.read_bytes() == b"theirs" and os.listdir(dst.parent) == ["tex.png"]  # (no temporary left)
+    copy_file(str(src), str(dst))  # (--force: replaced)
+    assert dst.read_bytes() == b"mine"

@@ -37,14 +37,16 @@ def asset_path(author, path: str) -> str:
             author.staged_stems.add(name.lower())
             staged = os.path.join(folder, name + ext)
             copy_allowed(staged, author.force)
+            # (without --force the name must still be free when the copy is done: two conversions
+            # into one folder never pair one asset's material with the other's texture)
             if convert:
                 from mtlstudio.images import convert_to_png
 
-                convert_to_png(path, staged)
+                convert_to_png(path, staged, exclusive=not author.force)
                 author.report.warnings.append(f"texture '{display_text(os.path.basename(path))}' converted to PNG "
                                             f"({'for the usdz package' if author.usdz else 'USD readers take PNG'})")
             else:
-                copy_file(path, staged)
+                copy_file(path, staged, exclusive=not author.force)
             if foreign and author.stage_dir is None:
                 author.report.warnings.append(
                     f"texture '{display_text(os.path.basename(path))}': its name is not UTF-8, which a USD "
@@ -75,10 +77,11 @@ def copy_allowed(target: str, force: bool) -> None:
         raise OSError(17, f"{name} exists in the textures folder (use --force to replace it)")
 
 
-def copy_file(src: str, dst: str) -> None:
+def copy_file(src: str, dst: str, *, exclusive: bool = False) -> None:
     """``src`` copied to ``dst`` atomically (a temporary name renamed into place: a failed copy, a
     full disk, leaves nothing under the final name), from an input file (``resolver.open_input``: a
-    regular file within the size limit), a block at a time."""
+    regular file within the size limit), a block at a time; ``exclusive``: only where ``dst`` is
+    still free when the copy is done (``fileio.atomic_output``)."""
     from mtlstudio.fileio import atomic_output
     from mtlstudio.mtl.resolver import MAX_FILE_BYTES, open_input
 
@@ -86,7 +89,7 @@ def copy_file(src: str, dst: str) -> None:
         f = open_input(src)
     except OSError as e:
         raise OSError(e.errno, f"{os.path.basename(src)}: {e.strerror or e}: not copied") from None
-    with f, atomic_output(dst) as tmp, open(tmp, "wb") as out:
+    with f, atomic_output(dst, exclusive=exclusive) as tmp, open(tmp, "wb") as out:
         left = MAX_FILE_BYTES
         while True:
             block = f.read(1 << 20)
