@@ -284,3 +284,20 @@ def test_a_huge_usemtl_name_is_not_echoed_whole(tmp_path, capsys):
     main(["thumbs", str(tmp_path / "m.obj"), "-o", str(tmp_path / "th"), "--size", "16", "--jobs", "1"])
     err = capsys.readouterr().err
     assert "(2000000 characters)" in err and len(err) < 5000, len(err)
+
+
+def test_an_obj_whose_faces_would_outgrow_the_memory_limit_is_refused(tmp_path):
+    """O1: 8-byte face lines (``f 1 1 1``) make about 700 bytes of model data each: an OBJ is
+    refused before any array is made when its faces would take more than MTLSTUDIO_MAX_MODEL_MB
+    (here 1 MB: 2,000 faces need about 1.3 MB), with the limit named; within it, it reads."""
+    import subprocess
+    import sys
+
+    obj = tmp_path / "degen.obj"
+    obj.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\n" + "f 1 1 1\n" * 2000)
+    run = [sys.executable, "-m", "mtlstudio", "convert", str(obj), "-o", str(tmp_path / "o"), "--force"]
+    r = subprocess.run(run, capture_output=True, text=True, env=dict(os.environ, MTLSTUDIO_MAX_MODEL_MB="1"))
+    assert r.returncode == 1 and "degen.obj:1:1: error: 2,000 faces would take about 1 MB to read, over the " \
+        "limit of 1 MB (MTLSTUDIO_MAX_MODEL_MB raises it)" in r.stderr, r.stderr
+    r = subprocess.run(run, capture_output=True, text=True, env=dict(os.environ, MTLSTUDIO_MAX_MODEL_MB="2"))
+    assert r.returncode == 0, r.stderr

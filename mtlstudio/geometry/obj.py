@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from mtlstudio.geometry.obj_careful import parse_careful
 from mtlstudio.mtl.lines import argument
+from mtlstudio.mtl.resolver import limit_from_env
 from mtlstudio.geometry.obj_fast import NATIVE, parse_fast
 from mtlstudio.geometry.normals import smooth_normals
 from mtlstudio.geometry.obj_model import Irregular, ObjError, ObjModel, ObjPart
@@ -28,10 +29,30 @@ def parse_obj(data: bytes) -> ObjModel:
     malformed number or face, mixed face formats), or every file where the scanner was not built,
     goes through the careful parser (``obj_careful``), which reports the exact line.
     """
+    _check_budget(data)
     try:
         return parse_fast(data)
     except Irregular:
         return parse_careful(data)
+
+
+#: what reading an OBJ takes at its peak, per face corner (its corner arrays, the smooth normals'
+#: work, the USD export's arrays: 1.36 GB for 2,000,000 faces ``f 1 1 1``, docs/security.md)
+BYTES_PER_CORNER = 230
+MAX_MODEL_BYTES, MODEL_PROBLEM = limit_from_env("MTLSTUDIO_MAX_MODEL_MB", 4096, 2 ** 20, 2 ** 30)
+
+
+def _check_budget(data: bytes) -> None:
+    """Refuse, before any array is made, an OBJ whose faces would take more memory than
+    ``MTLSTUDIO_MAX_MODEL_MB`` (default 4096): a face line of 8 bytes (``f 1 1 1``) makes about
+    700 bytes of model data, so a file's size alone does not bound its memory."""
+    if MODEL_PROBLEM is not None:
+        raise ObjError(1, 1, MODEL_PROBLEM)
+    faces = data.count(b"\nf ") + data.count(b"\nf\t") + (data[:2] in (b"f ", b"f\t"))
+    need = 3 * faces * BYTES_PER_CORNER
+    if need > MAX_MODEL_BYTES:
+        raise ObjError(1, 1, f"{faces:,} faces would take about {need // 2 ** 20:,} MB to read, over the limit of "
+                             f"{MAX_MODEL_BYTES // 2 ** 20:,} MB (MTLSTUDIO_MAX_MODEL_MB raises it)")
 
 
 def scan_statements(data: bytes, keyword: bytes) -> list[str]:
