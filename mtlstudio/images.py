@@ -258,7 +258,7 @@ def read_image(path: str, max_size: int | None = None) -> TextureImage:
         is_float = spec.format.basetype in (oiio.FLOAT, oiio.HALF, oiio.DOUBLE)
         eight_bit = spec.format.basetype in (oiio.UINT8, oiio.INT8)
         k = halvings(spec.width, spec.height, max_size)
-        if k and spec.tile_width == 0:  # reduced as it is read: never the whole image in memory
+        if k and spec.depth <= 1:  # reduced as it is read (scanline or tiled): never the whole image in memory
             px = _read_reduced(inp, spec, k, eight_bit, path)
         else:
             px = inp.read_image(0, 0, 0, spec.nchannels, oiio.UINT8 if eight_bit else oiio.FLOAT)
@@ -305,23 +305,35 @@ BAND_BYTES = 4 * 2 ** 20
 
 
 def _read_reduced(inp, spec, k: int, eight_bit: bool, path: str) -> np.ndarray:
-    """A scanline image read a band of rows at a time and each band box-filtered by 2^k at once
-    (what ``k`` halvings give, one rounding instead of k): memory is one band and the result,
-    whatever the image's size (an 8192 x 8192 PNG for a 128-pixel thumbnail)."""
+    """An image read a band of rows at a time (scanlines, or whole rows of tiles: a tiled EXR of
+    16384 x 16384 is not decoded whole) and each band box-filtered by 2^k at once (what ``k``
+    halvings give, one rounding instead of k): memory is one band and the result, whatever the
+    image's size (an 8192 x 8192 PNG for a 128-pixel thumbnail)."""
+    import math
+
     import OpenImageIO as oiio
 
     f = 1 << k
     c, w_out, h_out = spec.nchannels, spec.width >> k, spec.height >> k
     per_row = spec.width * c * (1 if eight_bit else 4)
-    rows = max(1, BAND_BYTES // max(1, per_row * f)) * f  # (whole blocks of f rows a band)
+    th = spec.tile_height if spec.tile_width else 0
+    step = f * th // math.gcd(f, th) if th else f  # (whole blocks of f rows, and whole rows of tiles)
+    rows = max(1, BAND_BYTES // max(1, per_row * step)) * step
     out = np.empty((h_out, w_out, c), np.uint8 if eight_bit else np.float32)
     wide = np.uint32 if eight_bit else np.float64
+    kind = oiio.UINT8 if eight_bit else oiio.FLOAT
     for y0 in range(0, h_out * f, rows):
         y1 = min(y0 + rows, h_out * f)
-        band = inp.read_scanlines(0, 0, y0, y1, 0, 0, c, oiio.UINT8 if eight_bit else oiio.FLOAT)
+        if th:  # (tiles are read in whole rows: up to the band's end or the image's)
+            end = min(y0 + rows, spec.height)
+            band = inp.read_tiles(0, 0, spec.x, spec.x + spec.width, spec.y + y0, spec.y + end, spec.z, spec.z + 1,
+                                  0, c, kind)
+        else:
+            end = y1
+            band = inp.read_scanlines(0, 0, spec.y + y0, spec.y + y1, spec.z, 0, c, kind)
         if band is None:
             raise OSError(inp.geterror() or f"cannot read {path}")
-        band = _clean(np.asarray(band).reshape(y1 - y0, spec.width, c)[:, :w_out * f], eight_bit, False)
+        band = _clean(np.asarray(band).reshape(end - y0, spec.width, c)[:y1 - y0, :w_out * f], eight_bit, False)
         # rows first, then columns: each sum over a contiguous axis (summing both axes at once is ~9x slower)
         tall = band.reshape((y1 - y0) // f, f, w_out * f * c).sum(axis=1, dtype=wide)
         sums = tall.reshape(-1, w_out, f, c).sum(axis=2)

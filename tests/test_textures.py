@@ -93,10 +93,12 @@ def test_fallbacks_are_shared_and_read_only():
 
 
 @pytest.mark.parametrize("shape, fmt", [((517, 1030, 4), "uint8"), ((300, 257, 3), "uint8"), ((130, 700, 1), "uint8"),
-                                        ((260, 520, 4), "float"), ((200, 600, 3), "uint16")])
-def test_a_large_texture_is_reduced_as_it_is_read(tmp_path, shape, fmt):
+                                        ((260, 520, 4), "float"), ((200, 600, 3), "uint16"),
+                                        ((333, 1000, 3), "tiled"), ((520, 260, 4), "tiled")])
+def test_a_large_texture_is_reduced_as_it_is_read(tmp_path, shape, fmt, monkeypatch):
     """Read a band at a time and box-filtered by 2^k at once: the same picture as decoding it whole
-    and halving k times (within one rounding), for 8-bit, 16-bit and float files, odd sizes too."""
+    and halving k times (within one rounding), for 8-bit, 16-bit and float files, tiled EXRs (G3:
+    a band is whole rows of tiles), odd sizes too."""
     import OpenImageIO as oiio
 
     from mtlstudio import images
@@ -110,10 +112,15 @@ def test_a_large_texture_is_reduced_as_it_is_read(tmp_path, shape, fmt):
         data, kind = rng.integers(0, 65536, shape, dtype=np.uint16), oiio.UINT16
     else:
         data, kind = (rng.random(shape) * 4).astype(np.float32), oiio.FLOAT
+    path = str(tmp_path / "t.exr") if fmt == "tiled" else path
+    spec = oiio.ImageSpec(w, h, c, kind)
+    if fmt == "tiled":
+        spec.tile_width, spec.tile_height = 64, 48  # (not a power of two: bands of whole tile rows all the same)
     out = oiio.ImageOutput.create(path)
-    out.open(path, oiio.ImageSpec(w, h, c, kind))
+    out.open(path, spec)
     out.write_image(data)
     out.close()
+    monkeypatch.setattr(images, "BAND_BYTES", 50_000)  # (many bands, a last one cut short)
     small = images.read_image(path, 64)
     full = images.read_image(path, None).pixels[::-1]
     ref = full.copy()
@@ -122,6 +129,10 @@ def test_a_large_texture_is_reduced_as_it_is_read(tmp_path, shape, fmt):
     got = small.pixels[::-1]
     assert got.shape == ref.shape and max(got.shape[:2]) <= 64
     tol = 1 if fmt == "uint8" else 2e-6 * 4
+    if fmt == "tiled":
+        inp = oiio.ImageInput.open(path)
+        assert inp.spec().tile_width == 64  # (the file really is tiled)
+        inp.close()
     assert np.abs(got.astype(np.float64) - ref.astype(np.float64)).max() <= tol
 
 

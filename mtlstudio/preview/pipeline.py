@@ -84,8 +84,11 @@ def _renderer_and_loader(folder, settings, reference, renderer, allow_outside):
             renderer = ReferenceRenderer()
         else:
             renderer = shared_gpu_renderer()
+    # textures read at what the picture can use: 8 texels a pixel along a side (a texture tiled or
+    # zoomed on the mesh keeps detail), at least 1024: a 16384^2 EXR for a 64-px render is read
+    # reduced to 1024^2 as it is decoded, not kept at 4096^2 (G3)
     loader = TextureLoader(FileResolver(os.path.abspath(folder), allow_outside=allow_outside),
-                           max_size=max(4096, 4 * settings.size))
+                           max_size=max(1024, 8 * settings.size))
     return renderer, loader
 
 
