@@ -163,3 +163,30 @@ def test_usd_cores_own_warnings_are_one_line_of_ours(tmp_path):
     assert r.returncode == 0, r.stderr
     assert " at line " not in r.stderr and ".cpp" not in r.stderr and "/opt/" not in r.stderr, r.stderr
     assert "warning: usd-core: " in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("clips", ["asset[] assetPaths = [@../outside_clip.usda@]\n            double2[] active = [(0, 0)]",
+                                   'string templateAssetPath = "../c.#.usda"\n            double templateStartTime = 0\n'
+                                   "            double templateEndTime = 1\n            double templateStride = 1"])
+def test_value_clips_outside_the_folder_are_not_read(tmp_path, capsys, clips):
+    """One rule for all: a layer's value clips (asset paths, or a template's folder), which usd-core
+    opens as values are read, are checked against the input's folder like every other layer."""
+    (tmp_path / "outside_clip.usda").write_text('#usda 1.0\ndef Xform "W" {}\n')
+    (tmp_path / "in").mkdir()
+    src = tmp_path / "in" / "a.usda"
+    src.write_text(f"""#usda 1.0
+def Xform "W" (
+    clips = {{
+        dictionary default = {{
+            {clips}
+            string primPath = "/W"
+        }}
+    }}
+)
+{{
+}}
+""")
+    assert main(["check", str(src)]) == 1
+    assert "outside its folder; not read (--allow-outside reads it) [outside]" in capsys.readouterr().out
+    assert main(["convert", str(src), "-o", str(tmp_path / "o")]) == 1
+    assert "outside its folder" in capsys.readouterr().err

@@ -57,9 +57,45 @@ def check_layers(usd_path: str, *, allow_outside: bool = False) -> None:
         layer = Sdf.Layer.FindOrOpen(real)
         if layer is None:
             continue
-        for ref in layer.GetExternalReferences():
+        clips, templates = _clip_assets(layer, real)
+        for ref in [*layer.GetExternalReferences(), *clips]:
             if ref and "://" not in ref:
                 todo.append(ref if os.path.isabs(ref) else os.path.join(os.path.dirname(real), ref))
+        for folder in templates:  # (a template's files are found when values are read: its folder must be inside)
+            where = os.path.realpath(os.path.join(os.path.dirname(real), folder))
+            if not allow_outside and not (where == root or where.startswith(root + os.sep)):
+                raise CompositionError(f"{display_text(usd_path)}: its value clips are read from {display_text(where)}, "
+                                       "outside its folder; not read (--allow-outside reads it)")
+
+
+def _clip_assets(layer, real: str) -> list[str]:
+    """``(files, template folders)`` a layer's value clips name (``clips``: each set's
+    ``assetPaths`` and ``manifestAssetPath``; the folder of its ``templateAssetPath``): usd-core
+    opens them as values are read, so they are checked as any layer is.  Only a layer that
+    mentions clips is walked."""
+    from pxr import Sdf
+
+    with open(real, "rb") as f:
+        if b"clip" not in f.read():
+            return [], []
+    out: list = []
+    templates: list = []
+
+    def visit(path):
+        spec = layer.GetObjectAtPath(path)
+        if not isinstance(spec, Sdf.PrimSpec) or not spec.HasInfo("clips"):
+            return
+        for clip_set in dict(spec.GetInfo("clips")).values():
+            clip_set = dict(clip_set) if hasattr(clip_set, "keys") else {}
+            for asset in list(clip_set.get("assetPaths") or []) + [clip_set.get("manifestAssetPath")]:
+                if asset is not None and getattr(asset, "path", asset):
+                    out.append(str(getattr(asset, "path", asset)))
+            template = clip_set.get("templateAssetPath")
+            if template:
+                templates.append(os.path.dirname(str(template)) or ".")
+
+    layer.Traverse(Sdf.Path.absoluteRootPath, visit)
+    return out, templates
 
 
 def _absolute_refs(package: str) -> list[str]:
