@@ -87,8 +87,8 @@ print("alive")
 
 @pytest.mark.parametrize("fmt", ["usdc", "usdz"])
 def test_bit_flipped_usd_files_never_take_the_process_down(tmp_path, fmt):
-    """U6 / U7: 120 mutants of our own export converted back to MTL in one batch, 40 rendered by the
-    API in one process and 20 thumbnailed: every one a written file or a one-line error, the process
+    """U6 / U7: 120 mutants of our own export converted back to MTL in one batch, all rendered by
+    the API in one process and 20 thumbnailed: every one a written file or a one-line error, the process
     always alive to say so (a mutant that keeps usd-core busy is cut at 2 s: one made it allocate for
     40 s before it gave up)."""
     assert main(["convert", os.path.join(SAMPLES, "studio_scene.obj"), "--format", fmt, "-o", str(tmp_path)]) == 0
@@ -104,7 +104,7 @@ def test_bit_flipped_usd_files_never_take_the_process_down(tmp_path, fmt):
         r = _cli(*args, env=limits)
         assert r.returncode in (0, 1), (r.returncode, r.stderr[-2000:])
         assert "Traceback" not in r.stderr and "written to" in r.stdout, r.stderr[-2000:]
-    r = subprocess.run([sys.executable, "-c", RENDER_ALL, str(tmp_path / "r.png"), *files[:40]], capture_output=True,
+    r = subprocess.run([sys.executable, "-c", RENDER_ALL, str(tmp_path / "r.png"), *files], capture_output=True,
                        text=True, env=dict(os.environ, **limits), timeout=600)
     assert r.returncode == 0 and r.stdout.strip() == "alive", r.stderr[-2000:]
 
