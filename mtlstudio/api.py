@@ -246,10 +246,11 @@ def from_usd(inputs, outdir: PathLike, *, roughness: str | None = None, force: b
 
 def thumbnails(inputs, outdir: PathLike, *, options: ThumbnailOptions | None = None, errors: str = "warn", **kwargs):
     """Thumbnails as ``mtlstudio thumbs`` makes them: ``outdir/<library>/<material>.<format>`` for
-    each material of an MTL, ``outdir/<model>.<format>`` for each OBJ, and with ``sheet`` a contact
-    sheet ``outdir/<library>.<format>``.  The keywords are the command's flags
+    each material of an MTL, ``outdir/<model>.<format>`` for each OBJ and each USD asset, and with
+    ``sheet`` a contact sheet ``outdir/<library>.<format>``.  The keywords are the command's flags
     (``ThumbnailOptions``: ``size``, ``mesh``, ``jobs``, ``sheet``, ``format``, ``lights``,
-    ``ambient``, ``msaa``, ``allow_outside``, ``model``, ``scheduler``), or ``options=``.
+    ``ambient``, ``env``, ``msaa``, ``allow_outside``, ``up``, ``model``, ``camera``, ``specular``,
+    ``scheduler``), or ``options=``.
     Returns a ``BatchResult``: the paths written (images, then sheets) with the findings."""
     from mtlstudio.batch.cluster import ClusterError, scheduler_address
     from mtlstudio.batch.thumbs import run_batch
