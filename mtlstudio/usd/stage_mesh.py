@@ -37,6 +37,8 @@ class MeshCorners:
     order: np.ndarray  # (c,) each corner's index into the mesh's faceVertexIndices
     normals: np.ndarray | None  # (c, 3) authored normals per corner, or None (computed: smooth)
     cage: bool  # a subdivision surface (drawn as its control cage)
+    n_faces: int = 0  # faces and face-vertex entries of the mesh as authored (uniform and faceVarying sizes)
+    n_corners: int = 0
 
 
 def _array(attr, dtype, shape=None):
@@ -71,9 +73,7 @@ def primvar_corners(prim, name: str, m: MeshCorners) -> np.ndarray | None:
     pv = UsdGeom.PrimvarsAPI(prim).GetPrimvar(name)
     if not pv or not pv.HasValue():
         return None
-    mesh = UsdGeom.Mesh(prim)
-    return per_corner(pv.ComputeFlattened(), str(pv.GetInterpolation()), m,
-                      len(mesh.GetFaceVertexCountsAttr().Get() or ()), len(mesh.GetFaceVertexIndicesAttr().Get() or ()))
+    return per_corner(pv.ComputeFlattened(), str(pv.GetInterpolation()), m, m.n_faces, m.n_corners)
 
 
 def corners(prim, notes: list) -> MeshCorners | None:
@@ -103,7 +103,8 @@ def corners(prim, notes: list) -> MeshCorners | None:
         k = np.where(k == 0, 0, np.repeat(kept, kept) - k)  # (0, n-1, ..., 1): the other way round
     order = np.repeat(starts[keep], kept) + k
     scheme = mesh.GetSubdivisionSchemeAttr().Get()
-    m = MeshCorners(points, kept, fvi[order], np.flatnonzero(keep), order, None, scheme != UsdGeom.Tokens.none)
+    m = MeshCorners(points, kept, fvi[order], np.flatnonzero(keep), order, None, scheme != UsdGeom.Tokens.none,
+                    len(counts), len(fvi))
     if not m.cage:  # (authored normals: primvars:normals first, as the schema says)
         n = primvar_corners(prim, "normals", m)
         if n is None and mesh.GetNormalsAttr().HasValue():
