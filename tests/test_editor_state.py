@@ -464,6 +464,30 @@ def test_one_prompt_at_a_time(lib, tmp_path):
     assert ed.prompt.then(str(tmp_path / "new.mtl")) and (tmp_path / "new.mtl").is_file()
 
 
+def test_open_or_new_with_unsaved_edits_offers_save(lib, tmp_path):
+    """Issue 25 (what a Blender user expects): Ctrl+O / New with unsaved changes offers Save, as
+    quit does; the edits are saved, then the action goes on (an untitled library: once saved where
+    asked)."""
+    from mtlstudio.app.main import Editor
+    from mtlstudio.app.prompts import DISCARD, PATH
+
+    ed = Editor(AppState.open(str(lib)))
+    ed.state.set_value("Kd", (1.0, 0.0, 0.0))
+    ed.cmd_new()
+    assert ed.prompt.kind == DISCARD
+    ed.save_and_go_on()
+    assert b"Kd 1 0 0" in lib.read_bytes() and ed.state.library.path is None  # saved, then New
+    ed.state.set_value("Kd", (0.0, 1.0, 0.0))
+    ed.cmd_new()
+    ed.save_and_go_on()  # (untitled: Save asks where first)
+    p = ed.prompt
+    assert p.kind == PATH and p.after is not None
+    assert p.then(str(tmp_path / "kept.mtl")) and b"Kd 0 1 0" in (tmp_path / "kept.mtl").read_bytes()
+    assert ed.state.library.path == str(tmp_path / "kept.mtl")
+    p.after()  # (what the OK button runs once saved: the New that was asked)
+    assert ed.state.library.path is None and not ed.state.dirty
+
+
 def test_a_fifo_at_the_recent_list_is_not_waited_on(tmp_path, monkeypatch):
     """Hardening E4: a FIFO (or a huge file) planted at recent.json freezes neither Open nor Save."""
     import threading

@@ -111,6 +111,15 @@ class Editor(FileActions):
         then, self.prompt = self.prompt.then, None
         then()
 
+    def save_and_go_on(self) -> None:
+        """Save, then what was asked (Open, New): as quit offers, so does every action that would
+        drop the edits; an untitled library asks where first, and goes on once saved there."""
+        then, self.prompt = self.prompt.then, None
+        if self.save():
+            then()
+        elif self.prompt is not None and self.prompt.kind == PATH:
+            self.prompt.after = then
+
     def save(self, path: str | None = None) -> bool:
         """Save; an untitled library asks where first (False: not saved yet)."""
         from mtlstudio.app import recent

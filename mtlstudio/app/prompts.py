@@ -20,6 +20,7 @@ class Prompt:
     label: str = ""
     text: str = ""
     quit_after: bool = False  # PATH: quit once the action is done (Save and quit of an untitled library)
+    after: Callable | None = None  # PATH: what runs once the action is done (Save, then Open of an untitled one)
     opened: bool = False  # (the popup has been opened)
 
 
@@ -38,8 +39,9 @@ def draw(editor) -> None:
                [("Reload (drop my edits)", editor.reload_dropping_edits, True),
                 ("Keep my edits", editor.close_prompt, True)])
     elif p.kind == DISCARD:
-        _modal(p, "Discard changes?", f"{name} has unsaved changes.",
-               [("Discard them", editor.discard_and_go_on, True), ("Cancel", editor.close_prompt, True)])
+        _modal(p, "Unsaved changes", f"{name} has unsaved changes.",
+               [("Save them", editor.save_and_go_on, True), ("Discard them", editor.discard_and_go_on, True),
+                ("Cancel", editor.close_prompt, True)])
     elif p.kind == PATH:
         _path(editor, p)
 
@@ -80,6 +82,8 @@ def _path(editor, p: Prompt) -> None:
                     editor.prompt = None
                 if p.quit_after:
                     editor.quit_now()
+                elif p.after is not None:
+                    p.after()
         imgui.same_line()
         if imgui.button("Cancel"):
             editor.prompt = None
