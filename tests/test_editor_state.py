@@ -90,12 +90,16 @@ def test_broken_file_opens_with_diagnostics(tmp_path):
     st = AppState.open(str(p))
     assert [d.code for d in st.diagnostics()] == ["arity", "unknown-statement", "nul-byte"]
     assert [m.name for m in st.materials] == ["a"]
+    # issue 25 item 9: the editor says why, in a banner above the list
+    assert st.banner().startswith("A NUL byte in line 4 (a broken copy?): skipped, kept byte for byte")
     p.write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\x00\x00")  # (a PNG named .mtl)
     st.load()
     assert [d.code for d in st.diagnostics()] == ["binary-file"]
+    assert st.banner().startswith("Not a text MTL file: it holds NUL bytes (the first in line 3)")
     p.write_bytes(b"newmtl a\nKd 1 1\nfoo\n")
     st.load()
     assert {d.code for d in st.diagnostics()} == {"arity", "unknown-statement"}
+    assert st.banner() is None
 
 
 def test_camera_orbit(lib):
@@ -520,3 +524,13 @@ def test_missing_textures_are_in_the_diagnostics_and_mark_the_material(tmp_path)
     (tmp_path / "nowhere.png").write_bytes(b"")  # (an empty file: still not a texture, but found)
     st.set_value("Kd", (0.5, 0.5, 0.5))  # (the document changed: checked again)
     assert "texture-missing" not in [d.code for d in st.diagnostics()]
+
+
+def test_an_illum_outside_the_spec_is_shown_as_it_is():
+    """Issue 25 item 9: illum 42 is "42 (not in the spec)" in the combo, never "10: ..."."""
+    from mtlstudio.app.panels import illum_choices
+
+    models, items = illum_choices(42)
+    assert models[-1] == 42 and items[-1] == "42 (not in the spec)" and models.index(42) == len(models) - 1
+    models, items = illum_choices(2)
+    assert 2 in models and all("not in the spec" not in i for i in items)

@@ -55,6 +55,11 @@ def inspector_rows(kind: str | None = None) -> list[st.Statement]:
 def draw_materials(state: AppState, ui) -> None:
     from imgui_bundle import imgui
 
+    said = state.banner()
+    if said:  # (why the list shows less than the file holds: never an empty library without a word)
+        imgui.push_text_wrap_pos(0.0)
+        imgui.text_colored(imgui.ImVec4(1.0, 0.55, 0.3, 1.0), said)
+        imgui.pop_text_wrap_pos()
     _, state.search = imgui.input_text("search", state.search)
     flags = state.flags()
     colours = {"error": imgui.ImVec4(1.0, 0.35, 0.3, 1.0), "warning": imgui.ImVec4(1.0, 0.8, 0.3, 1.0)}
@@ -157,11 +162,7 @@ def _value_widget(state: AppState, row: st.Statement) -> None:
         value = f32(x)
     elif w.kind == "combo":
         current = row.default if v is None else v
-        models = list(st.ILLUM_MODELS)
-        items = [f"{k}: {text}" for k, text in st.ILLUM_MODELS.items()]
-        if current not in st.ILLUM_MODELS:  # (illum 42: shown as it is, not as the nearest model)
-            models.append(current)
-            items.append(f"{current} (not in the spec)")
+        models, items = illum_choices(current)
         changed, index = imgui.combo(key, models.index(current), items)
         value = models[index]
     else:  # flag
@@ -175,6 +176,17 @@ def _value_widget(state: AppState, row: st.Statement) -> None:
     if changed:
         state.set_value(key, value, snapshot=not dragged)
     _set_or_unset(state, row, unset)
+
+
+def illum_choices(current: int) -> tuple[list, list]:
+    """``(values, labels)`` of the illum combo: the spec's models, and the file's own value where it
+    is none of them (``illum 42`` shown as "42 (not in the spec)", not as the nearest model)."""
+    models = list(st.ILLUM_MODELS)
+    items = [f"{k}: {text}" for k, text in st.ILLUM_MODELS.items()]
+    if current not in st.ILLUM_MODELS:
+        models.append(current)
+        items.append(f"{current} (not in the spec)")
+    return models, items
 
 
 def _colour_fields(row: st.Statement, rgb: list) -> tuple[bool, tuple, bool]:

@@ -377,6 +377,22 @@ class AppState:
             self.library.diagnostics_for = (data, folder, found)
         return found
 
+    def banner(self) -> str | None:
+        """Why the library shows less than its file holds, for a banner above the list: a file that
+        is not text (nothing to edit; kept as it is), or lines with NUL bytes (skipped, kept byte
+        for byte; the Diagnostics tab names them)."""
+        doc = self.library.doc
+        if doc.binary_at is not None:
+            line, _ = doc.binary_at
+            return (f"Not a text MTL file: it holds NUL bytes (the first in line {line}). Nothing is read "
+                    "from it, and Save leaves it as it is.")
+        nul = [d.line for d in self.diagnostics() if d.code == "nul-byte"]
+        if nul:
+            where = f"line {nul[0]}" if len(nul) == 1 else f"lines {nul[0]}, ... ({len(nul)} lines)"
+            return (f"A NUL byte in {where} (a broken copy?): skipped, kept byte for byte; the rest of the "
+                    "file is read. See the Diagnostics tab.")
+        return None
+
     def flags(self) -> dict:
         """Material index -> "error" or "warning" for the materials the check has something to say
         about, for the list's markers: worked out again when the document changes, except while it
