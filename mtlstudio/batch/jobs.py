@@ -158,17 +158,9 @@ def _material_job(job: Job) -> Result:
 def _surface_image(mat, folder: str, mesh, renderer):
     """A material thumbnail under the UsdPreviewSurface preview (``usd.look``): the image (when
     EXR is asked for; else the renderer holds it) and the warnings."""
-    import tempfile
-
-    from mtlstudio.mtl.resolver import FileResolver
-    from mtlstudio.preview.textures import TextureLoader
-    from mtlstudio.usd.look import surface_of_material
-
     opts = current().opts
-    with tempfile.TemporaryDirectory(prefix="mtlstudio-thumb-") as scratch:  # (what the export bakes)
-        surf = surface_of_material(mat, folder, scratch, allow_outside=opts.allow_outside, specular=opts.specular)
-        # (the export kept the textures inside the folder unless allowed; the baked ones are in scratch)
-        loader = TextureLoader(FileResolver(folder, allow_outside=True), max_size=max(256, 2 * opts.size))
+    with _scratch() as scratch:  # (what the export bakes)
+        surf, loader = _export_surface(mat, folder, scratch)
         img = renderer.render(surf, _scene((0.0, 0.0, 3.0), usd_model=True), mesh, _settings(model="usdpreviewsurface"),
                               loader, read=opts.format == "exr")
     return img, list(surf.notes)

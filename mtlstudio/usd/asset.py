@@ -23,8 +23,8 @@ from mtlstudio.geometry.model import Fit, fitted_parts, merged
 from mtlstudio.geometry.obj_model import ObjModel, ObjPart, unit_rows
 from mtlstudio.mtl.document import display_text
 from mtlstudio.preview.surface import SurfaceInputs
-from mtlstudio.usd.stage_mesh import (MAX_CORNERS, TooLarge, corners, drawn_meshes, fans, primvar_corners,
-                                      reversed_corners, uv_primvar)
+from mtlstudio.usd.stage_mesh import (MAX_CORNERS, TooLarge, bindings, corners, drawn_meshes, fans,
+                                      primvar_corners, reversed_corners, uv_primvar)
 
 #: what a viewer shows a mesh without a material or displayColor in (UsdImaging's fallback)
 FALLBACK_DISPLAY = (0.5, 0.5, 0.5)
@@ -81,12 +81,14 @@ class _Materials:
 
     def of(self, material):
         """``(key, SurfaceInputs, st primvar)`` of a bound material, or None to show displayColor."""
+        from mtlstudio.usd.import_checks import mtl_name_of
         from mtlstudio.usd.surface_network import read_surface
 
         key = material.GetPath().pathString
         if key not in self.seen:
             shader = material.ComputeSurfaceSource()[0]
-            name = material.GetPrim().GetCustomData().get("mtlstudio", {}).get("mtl_name") or material.GetPrim().GetName()
+            name = mtl_name_of(material.GetPrim())  # (the MTL's name where the export kept it: the editor maps by it)
+            name = name.decode("utf-8", "surrogateescape") if isinstance(name, bytes) else name
             if shader and shader.GetIdAttr().Get() == "UsdPreviewSurface":
                 surf, said = read_surface(shader, os.path.dirname(os.path.abspath(self.path)), name), []
                 if self.scratch is not None:  # (None: only the meshes are wanted)
@@ -130,10 +132,7 @@ def _display(prim, m) -> tuple:
 
 def _face_materials(prim, m, mats: _Materials) -> tuple:
     """``(key of each kept face, {key: (SurfaceInputs, st primvar)})`` of a mesh: its bound material,
-    and its ``materialBind`` GeomSubsets' where they bind one."""
-    from pxr import UsdShade
-
-    binding = UsdShade.MaterialBindingAPI(prim)
+    and its ``materialBind`` GeomSubsets' where they bind one (``stage_mesh.bindings``)."""
     table: dict = {}
 
     def key_of(target):
@@ -146,19 +145,13 @@ def _face_materials(prim, m, mats: _Materials) -> tuple:
         table[got[0]] = got[1:]
         return got[0]
 
-    whole = key_of(binding.ComputeBoundMaterial(UsdShade.Tokens.preview)[0])
-    by_face = np.full(int(m.face.max(initial=-1)) + 1, -1, np.int64)
-    keys = [whole]
-    for subset in binding.GetMaterialBindSubsets():
-        target = UsdShade.MaterialBindingAPI(subset.GetPrim()).ComputeBoundMaterial(UsdShade.Tokens.preview)[0]
-        if not target:
-            continue
-        idx = np.asarray(subset.GetIndicesAttr().Get() or [], np.int64)
-        idx = idx[(idx >= 0) & (idx < len(by_face))]
-        keys.append(key_of(target))
-        by_face[idx] = len(keys) - 1
-    at = by_face[m.face]
-    return [keys[i] if i >= 0 else whole for i in at.tolist()], table
+    whole, subsets = bindings(prim, m)
+    keys = [key_of(whole)] * len(m.face)
+    for target, faces in subsets:
+        key = key_of(target)
+        for f in faces.tolist():
+            keys[f] = key
+    return keys, table
 
 
 def _smooth(m, cache: dict, prim):
@@ -200,7 +193,7 @@ class _Parts:
         vertex, order = m.vertex, np.arange(len(m.vertex))
         if np.linalg.det(a) < 0:  # a mirroring transform: the faces wind the other way round
             order = reversed_corners(m.counts)
-            vertex = vertex[order]
+            vertex, nrm = vertex[order], nrm[order]
         uv_of: dict = {}
         tri, face, first = fans(m.counts)
         key_tri = np.asarray(keys, object)[face] if len(face) else np.zeros(0, object)
@@ -215,7 +208,7 @@ class _Parts:
                 uv_of[varname] = uv[order, :2] if uv is not None and uv.shape[1] >= 2 else None
             rows = tri[pick].reshape(-1)
             uv = uv_of[varname]
-            self.rows.setdefault((key, single), []).append((world[vertex[rows]], nrm[order][rows],
+            self.rows.setdefault((key, single), []).append((world[vertex[rows]], nrm[rows],
                                                   None if uv is None else uv[rows],
                                                   vertex[rows] + self.offset, first[pick]))
         self.points.append(world)

@@ -194,6 +194,27 @@ def _instances(prim, cache, notes: list) -> list:
     return out
 
 
+def bindings(prim, m: MeshCorners) -> tuple:
+    """``(the mesh's bound material, [(a materialBind GeomSubset's material, the kept faces it
+    holds (indices into m.face))])``, as ``ComputeBoundMaterial`` resolves them with the
+    ``preview`` purpose (direct and collection bindings, strength); materials may be invalid (unbound)."""
+    from pxr import UsdShade
+
+    binding = UsdShade.MaterialBindingAPI(prim)
+    whole = binding.ComputeBoundMaterial(UsdShade.Tokens.preview)[0]
+    where = np.full(int(m.face.max(initial=-1)) + 1, -1, np.int64)  # mesh face -> kept face
+    where[m.face] = np.arange(len(m.face))
+    subsets = []
+    for subset in binding.GetMaterialBindSubsets():
+        target = UsdShade.MaterialBindingAPI(subset.GetPrim()).ComputeBoundMaterial(UsdShade.Tokens.preview)[0]
+        if not target:
+            continue
+        idx = np.asarray(subset.GetIndicesAttr().Get() or [], np.int64)
+        idx = where[idx[(idx >= 0) & (idx < len(where))]]
+        subsets.append((target, idx[idx >= 0]))
+    return whole, subsets
+
+
 def uv_primvar(material) -> str:
     """The primvar a material's textures read ``st`` from: the ``varname`` of its first
     ``UsdPrimvarReader_float2`` (followed through connections to the material's own inputs, as

@@ -20,7 +20,7 @@ import os
 import numpy as np
 
 from mtlstudio.mtl.document import display_text
-from mtlstudio.usd.stage_mesh import corners, drawn_meshes, primvar_corners, reversed_corners, uv_primvar
+from mtlstudio.usd.stage_mesh import bindings, corners, drawn_meshes, primvar_corners, reversed_corners, uv_primvar
 
 
 def _name_bytes(text) -> bytes:
@@ -42,20 +42,12 @@ class _Bindings:
         self.varnames: dict = {}
 
     def of_faces(self, prim, m) -> list:
-        from pxr import UsdShade
-
-        binding = UsdShade.MaterialBindingAPI(prim)
-        whole = self._name(binding.ComputeBoundMaterial(UsdShade.Tokens.preview)[0], prim, m)
-        out = [whole] * len(m.face)
-        where = {int(f): i for i, f in enumerate(m.face.tolist())}
-        for subset in binding.GetMaterialBindSubsets():
-            target = UsdShade.MaterialBindingAPI(subset.GetPrim()).ComputeBoundMaterial(UsdShade.Tokens.preview)[0]
-            if not target:
-                continue
+        whole, subsets = bindings(prim, m)
+        out = [self._name(whole, prim, m)] * len(m.face)
+        for target, faces in subsets:
             name = self._name(target, prim, m)
-            for f in (subset.GetIndicesAttr().Get() or ()):
-                if int(f) in where:
-                    out[where[int(f)]] = name
+            for f in faces.tolist():
+                out[f] = name
         return out
 
     def _name(self, material, prim, m):
