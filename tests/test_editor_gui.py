@@ -188,3 +188,25 @@ def test_shift_drags_finely_and_ctrl_snaps_as_in_blender(driven):
     plain = driven["ns_after"] / driven["ns_before"]  # (60 px without a modifier: about 1.01^60)
     assert n1 > n0 and (n1 / n0 - 1) < (plain - 1) / 5  # a tenth of the speed (give or take the start)
     assert n2 != n1 and n2 == round(n2)  # snapped: a round value
+
+
+def _has_xtest() -> bool:
+    import ctypes.util
+
+    return ctypes.util.find_library("Xtst") is not None
+
+
+@pytest.mark.skipif(not _has_xtest(), reason="libXtst is not installed (apt-get install -y libxtst6)")
+def test_clicks_after_idling_are_never_lost(tmp_path):
+    """Issue 25, item 7: the pointer jumps onto a docked tab and clicks at once after the window
+    has idled (real X events through XTest): 20 of 20 register (about 1 in 4 was lost)."""
+    lib = tmp_path / "studio.mtl"
+    shutil.copyfile(STUDIO, lib)
+    out = tmp_path / "clicks.json"
+    r = run_under_xvfb([os.path.join(ROOT, "tests", "gui_clicks.py"), str(lib), str(out), "20"])
+    assert r.returncode == 0, r.stderr[-3000:]
+    result = json.loads(out.read_text())
+    assert result.get("completed") and result["settler"], r.stderr[-3000:]
+    clicks = result["clicks"]
+    assert len(clicks) == 20 and all(c["idled"] for c in clicks), clicks
+    assert [c for c in clicks if not c["selected"]] == []

@@ -35,6 +35,9 @@ class Editor(FileActions):
         self.prompt: Prompt | None = None  # the question open (prompts.py), if any
         self.hovered_slot = None  # the texture slot under the mouse (where a dropped image goes)
         self.title = None  # the window title shown (with * while there are unsaved edits)
+        from mtlstudio.app.window import ClickSettler
+
+        self.clicks = ClickSettler()
 
     @property
     def renderer(self):
@@ -56,6 +59,7 @@ class Editor(FileActions):
         # any popup that is not a question)
         imgui.get_io().config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
         window.on_drop(self.dropped)
+        self.clicks.install()  # a click that comes with the pointer's move reaches ImGui a frame later
 
     @staticmethod
     def setup_style():
@@ -72,6 +76,11 @@ class Editor(FileActions):
                   imgui.Col_.scrollbar_bg):
             col = style.color_(c)
             style.set_color_(c, imgui.ImVec4(col.x, col.y, col.z, 0.0))
+
+    def before_frame(self):
+        """Before ImGui's NewFrame: the clicks that waited for the pointer to arrive."""
+        if self.clicks.installed:
+            self.clicks.before_frame()
 
     def before_exit(self):
         self.viewport = None
@@ -307,10 +316,11 @@ def status_line(st, dirty: bool | None = None) -> str:
 
 def run(path: str | None = None, *, screenshot: str | None = None, frames: int | None = None,
         size=(1280, 800), register_tests=None, seconds: float | None = None, up: str = "auto",
-        mesh: str | None = None) -> Editor:
+        mesh: str | None = None, idle_after: float = 3.0) -> Editor:
     """The editor window; ``frames`` / ``seconds``: close after that many frames / that long
-    (benchmarks, screenshots; with ``seconds`` the window idles as an artist's would)."""
-    from imgui_bundle import hello_imgui, imgui
+    (benchmarks, screenshots; with ``seconds`` the window idles as an artist's would,
+    ``idle_after`` seconds after the last event)."""
+    from imgui_bundle import hello_imgui
 
     state = AppState.open(path)
     if mesh is not None:  # a model (an OBJ or a USD asset) to preview the library on
@@ -339,23 +349,13 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
     # a drag included, wakes it at full rate
     rp.fps_idling.enable_idling = ed.frames is None and register_tests is None
     rp.fps_idling.fps_idle = 1.0
+    rp.fps_idling.time_active_after_last_event = idle_after
     rp.callbacks.post_init = ed.post_init
     rp.callbacks.setup_imgui_style = ed.setup_style
     rp.callbacks.before_exit = ed.before_exit
     rp.callbacks.confirm_exit = ed.confirm_exit
     rp.callbacks.show_menus = ed.menus
-    rp.callbacks.pre_new_frame, rp.callbacks.after_swap = (lambda: None), ed.after_frame
-
-    def splits():
-        s = []
-        for node, new, d, ratio in (("MainDockSpace", "Left", imgui.Dir.left, 0.18),
-                                    ("MainDockSpace", "Right", imgui.Dir.right, 0.42),
-                                    ("Right", "RightBottom", imgui.Dir.down, 0.30),
-                                    ("MainDockSpace", "Bottom", imgui.Dir.down, 0.25)):
-            sp = hello_imgui.DockingSplit()
-            sp.initial_dock, sp.new_dock, sp.direction, sp.ratio = node, new, d, ratio
-            s.append(sp)
-        return s
+    rp.callbacks.pre_new_frame, rp.callbacks.after_swap = ed.before_frame, ed.after_frame
 
     def window(label, dock, fn):
         w = hello_imgui.DockableWindow()
@@ -367,7 +367,7 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
         ed.prompts()
         ed.draw_viewport()
 
-    rp.docking_params.docking_splits = splits()
+    rp.docking_params.docking_splits = _splits()
     rp.docking_params.dockable_windows = [
         window("Materials", "Left", ed.draw_materials),
         window("Lights", "Left", ed.draw_lights),
@@ -385,6 +385,21 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
         img = hello_imgui.final_app_window_screenshot()
         _write_screenshot(screenshot, img)
     return ed
+
+
+def _splits():
+    """The docking layout: materials left, inspector right (render settings under it), text below."""
+    from imgui_bundle import hello_imgui, imgui
+
+    s = []
+    for node, new, d, ratio in (("MainDockSpace", "Left", imgui.Dir.left, 0.18),
+                                ("MainDockSpace", "Right", imgui.Dir.right, 0.42),
+                                ("Right", "RightBottom", imgui.Dir.down, 0.30),
+                                ("MainDockSpace", "Bottom", imgui.Dir.down, 0.25)):
+        sp = hello_imgui.DockingSplit()
+        sp.initial_dock, sp.new_dock, sp.direction, sp.ratio = node, new, d, ratio
+        s.append(sp)
+    return s
 
 
 def _write_screenshot(path, img):
