@@ -5,6 +5,8 @@ import tempfile
 sys.path.insert(0, os.path.dirname(__file__))
 # prefiltered environments are cached on disk: the tests' cache is their own
 os.environ.setdefault("MTLSTUDIO_CACHE_DIR", tempfile.mkdtemp(prefix="mtlstudio-test-cache-"))
+# the editor's remembered lists (recent files, libraries reading outside): the tests' own
+os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="mtlstudio-test-config-")
 
 
 def pytest_addoption(parser):

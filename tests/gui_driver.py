@@ -87,12 +87,15 @@ def register(ed):
         ctx.yield_(2)
         result["after_undo"] = open(lib, "rb").read().decode("utf-8", "replace")
         result["undo_steps"] = undo_steps
-        # the texture picker: "..." next to map_Ks, then a file of the library's folder
+        # the texture browser: "..." next to map_Ks, into the textures folder, a file, OK
         ctx.set_ref("Inspector")
         ctx.item_click("**/map_Ks/...")
         ctx.yield_(2)
-        ctx.set_ref("//Choose a texture")
-        ctx.item_click("**/textures\\/stripes_specular.png")
+        ctx.set_ref("//Choose the map_Ks texture")
+        ctx.item_click("**/[textures]##d")
+        ctx.yield_(2)
+        ctx.item_click("**/stripes_specular.png")
+        ctx.item_click("**/OK")
         ctx.yield_(2)
         tm = st.material.get("map_Ks")
         result["picked"] = None if tm is None else tm.path
@@ -152,6 +155,52 @@ def register(ed):
         ctx.yield_(2)
         tm = st.material.get("map_Kd")
         result["dropped_image"] = None if tm is None else tm.path
+        # an image outside the library's folder: dropped, it asks; "copy" brings it into textures/
+        far = os.path.join(os.path.dirname(os.path.dirname(lib)), "outside-gui")
+        os.makedirs(far, exist_ok=True)
+        for name in ("far.png", "far2.png"):
+            with open(os.path.join(os.path.dirname(lib), "textures", "checker_diffuse.png"), "rb") as f, \
+                    open(os.path.join(far, name), "wb") as g:
+                g.write(f.read())
+        ctx.set_ref("Inspector")
+        ctx.mouse_move("**/map_Kd/##text")
+        ctx.yield_(2)
+        drop_through_glfw([os.path.join(far, "far.png")])
+        ctx.yield_(2)
+        result["outside_asked"] = ed.prompt is not None and ed.prompt.kind == "outside"
+        ctx.set_ref("//Outside the library's folder")
+        ctx.item_click("**/Copy it beside the library (textures\\/far.png)")
+        ctx.yield_(2)
+        result["outside_copied"] = [st.material.get("map_Kd").path,
+                                    os.path.isfile(os.path.join(os.path.dirname(lib), "textures", "far.png"))]
+        # typed in the browser: "read outside" switches the library (remembered) and the preview reads it
+        ctx.set_ref("Inspector")
+        ctx.item_click("**/map_Ks/...")
+        ctx.yield_(2)
+        ctx.set_ref("//Choose the map_Ks texture")
+        ctx.item_input_value("**/##path", os.path.join(far, "far2.png"))  # (and Enter: chosen)
+        ctx.yield_(2)
+        ctx.set_ref("//Outside the library's folder")
+        ctx.item_click("**/Read outside the folder for this library")
+        ctx.yield_(2)
+        from mtlstudio.app import outside
+        from mtlstudio.preview.material import MapSlot
+
+        ks = st.material.get("map_Ks").path
+        _, warning = ed.viewport.textures_for(st.folder, st.read_outside).load(MapSlot("map_Ks", ks, False))
+        result["outside_read"] = [ks, st.read_outside, outside.allowed(lib), warning]
+        # File > Open of a path that does not exist: said in red, nothing opened
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.s)
+        ctx.yield_(2)
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.o)
+        ctx.yield_(2)
+        ctx.set_ref("//Open")
+        ctx.item_input_value("**/##path", os.path.join(os.path.dirname(lib), "no_such.mtl"))  # (and Enter)
+        ctx.item_click("**/OK")  # (OK says the same)
+        ctx.yield_(2)
+        result["open_missing"] = [ed.prompt.error if ed.prompt is not None else None, ed.state.library.path]
+        ctx.item_click("**/Cancel")
+        ctx.yield_(2)
         # a library dropped on the window opens (saved first: unsaved edits would ask)
         ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.s)
         ctx.yield_(2)
@@ -169,5 +218,5 @@ def register(ed):
     te.queue_test(engine, test)
 
 
-app.run(lib, register_tests=register, frames=600)
+app.run(lib, register_tests=register, frames=1200)
 json.dump(result, open(result_path, "w"))

@@ -71,6 +71,20 @@ def test_the_texture_picker_sets_the_map(driven):
     assert driven["picked"] == "textures/stripes_specular.png"
 
 
+def test_an_image_outside_the_folder_asks_copy_or_read_outside(driven):
+    """Issue 25, item 2: never a silent fallback for a file outside the library's folder."""
+    assert driven["outside_asked"]
+    assert driven["outside_copied"] == ["textures/far.png", True]
+    ks, switched, remembered, warning = driven["outside_read"]
+    assert ks == "../outside-gui/far2.png" and switched and remembered and warning is None
+
+
+def test_open_of_a_path_that_does_not_exist_is_an_error(driven):
+    """Issue 25, item 6: a mistyped path no longer opens a new empty library."""
+    error, path = driven["open_missing"]
+    assert "does not exist" in error and path.endswith("studio.mtl")
+
+
 def test_undo_gives_back_the_original_bytes(driven):
     assert driven["undo_steps"] >= 2
     assert driven["after_undo"] == open(STUDIO, encoding="utf-8").read()

@@ -11,7 +11,7 @@ from mtlstudio.app.state import AppState
 class FileActions:
     def dropped(self, paths: list[str]) -> None:
         """Files dropped on the window: a library or an OBJ opens (asking first if there are unsaved
-        edits); an image dropped on a texture slot is assigned to it (relative to the library)."""
+        edits); an image dropped on a texture slot is assigned to it (``assign_texture``)."""
         from mtlstudio import kinds
 
         for path in paths:
@@ -23,16 +23,60 @@ class FileActions:
                 self.discard_then(lambda p=path: self.open_file(p))
                 return
             if self.hovered_slot and kind == kinds.IMAGE:
-                rel = os.path.relpath(path, self.state.folder).replace(os.sep, "/")
-                tm = self.state.material.get(self.hovered_slot) if self.state.material is not None else None
-                if tm is not None:
-                    self.state.set_value(self.hovered_slot, type(tm)(rel, tm.options))
-                else:
-                    self.state.set_text(self.hovered_slot, rel)
-                self.state.message = f"{self.hovered_slot} {rel}"
+                self.assign_texture(self.hovered_slot, path)
                 return
         self.state.message = "drop a .mtl or .obj on the window to open it, a USD asset to preview on it, or an " \
                              "image on a texture slot"
+
+    def assign_texture(self, key: str, path: str) -> bool:
+        """Set the selected material's map ``key`` to the image ``path``, named relative to the
+        library; a file outside the library's folder (unless this library reads outside) asks
+        first: copy it beside the library, or read outside (``outside.py``)."""
+        from mtlstudio.app import outside
+        from mtlstudio.app.prompts import OUTSIDE, Prompt
+
+        st = self.state
+        if st.material is None:
+            return False
+        if outside.leaves(st.folder, path) and not st.read_outside:
+            self.prompt = Prompt(OUTSIDE, title=key, text=os.path.abspath(path))
+            return True
+        name = outside.name_for(st.folder, path)
+        tm = st.material.get(key)
+        done = st.set_value(key, type(tm)(name, tm.options)) if tm is not None else st.set_text(key, name)
+        if done:
+            st.message = f"{key} {name}"
+        return done
+
+    def outside_copy(self) -> None:
+        """The outside question's "copy": the file copied into ``textures/`` and assigned."""
+        from mtlstudio.app import outside
+
+        key, path, self.prompt = self.prompt.title, self.prompt.text, None
+        try:
+            name = outside.copy_beside(self.state.folder, path)
+        except OSError as e:
+            self.state.message = f"not copied: {e.strerror or e}"
+            return
+        self.assign_texture(key, os.path.join(self.state.folder, name))
+        self.state.message = f"{key} {name} (copied from {path})"
+
+    def outside_read(self) -> None:
+        """The outside question's "read outside": this library reads outside its folder from now
+        on (remembered), and the file is assigned as it lies."""
+        from mtlstudio.app import outside
+
+        key, path, self.prompt = self.prompt.title, self.prompt.text, None
+        outside.switch(self.state, True)
+        self.assign_texture(key, path)
+
+    def copy_outside_maps(self) -> None:
+        """The banner's "copy them": every map outside the folder copied beside the library."""
+        from mtlstudio.app import outside
+
+        done, failed = outside.copy_all(self.state)
+        self.state.message = f"{done} map(s) copied into {outside.TEXTURES}/" + \
+            (f"; not copied: {'; '.join(failed)}" if failed else "")
 
     def show_model(self, path: str) -> bool:
         """Preview on a model's meshes (an OBJ or a USD asset), the library staying open."""
@@ -85,7 +129,7 @@ class FileActions:
 
         st = self.state
         out = out or os.path.splitext(st.suggested_path())[0] + ".usda"
-        convert_document(st.library.doc, out, out, resolver=FileResolver(st.folder))
+        convert_document(st.library.doc, out, out, resolver=FileResolver(st.folder, allow_outside=st.read_outside))
         st.message = f"exported {os.path.basename(out)}"
 
     def thumbnails(self, out: str | None = None):
@@ -98,7 +142,8 @@ class FileActions:
         from mtlstudio.preview.pipeline import shared_gpu_renderer
 
         # the window's renderer (its GL context), or without a window a headless one
-        n = write_thumbnails(st.library.doc, st.folder, out, self.renderer or shared_gpu_renderer())
+        n = write_thumbnails(st.library.doc, st.folder, out, self.renderer or shared_gpu_renderer(),
+                             allow_outside=st.read_outside)
         if self.viewport is not None:
             self.viewport.invalidate()  # (the renderer drew elsewhere: the viewport draws again)
         st.message = f"{n} thumbnail(s) in {out} (the library itself is not saved)"

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 
+from mtlstudio import kinds
 from mtlstudio.app import commands, panels, prompts
 from mtlstudio.app.actions import FileActions
 from mtlstudio.app.prompts import DISCARD, EXIT, PATH, RELOAD, Prompt
@@ -31,7 +32,6 @@ class Editor(FileActions):
         self.last_swap = None
         self.viewport = None
         self.new_name = ""
-        self.picking = None  # the map slot whose file is being chosen
         self.prompt: Prompt | None = None  # the question open (prompts.py), if any
         self.hovered_slot = None  # the texture slot under the mouse (where a dropped image goes)
         self.title = None  # the window title shown (with * while there are unsaved edits)
@@ -94,6 +94,8 @@ class Editor(FileActions):
 
     def prompts(self):
         """The open question's modal (prompts.py)."""
+        if self.viewport is not None:
+            self.viewport.file_thumb_budget = 4  # (the browser's image thumbnails, four new a frame)
         prompts.draw(self)
 
     # -- what the prompts' buttons do ---------------------------------------------------------
@@ -137,7 +139,7 @@ class Editor(FileActions):
         try:
             self.state.save(path)
         except NeedsPath:
-            self.ask_path("Save as", "Save the library as:", self.state.suggested_path(), self.save_as)
+            self.cmd_save_as()
             return False
         except OSError as e:
             self.state.message = f"not saved: {e}"
@@ -148,9 +150,29 @@ class Editor(FileActions):
     def save_as(self, path: str) -> bool:
         return self.save(path)
 
-    def ask_path(self, title: str, label: str, default: str, action) -> None:
-        """Ask for a path in a modal; ``action(path)`` runs on OK (True: done, the modal closes)."""
-        self.prompt = Prompt(PATH, action, title, label, default)
+    def ask_path(self, title: str, label: str, default: str, action, accept: tuple = (), must: str = "new") -> None:
+        """Ask for a path in the browser's modal (``browser.py``: files of the kinds ``accept``
+        listed; ``must``: "file", "new" or "folder"); ``action(path)`` runs on OK (True: done, the
+        modal closes)."""
+        self.prompt = Prompt(PATH, action, title, label, default, accept=tuple(accept), must=must)
+
+    def pick_texture(self, key: str) -> None:
+        """The texture browser for map ``key``: images listed with thumbnails, from the folder of
+        the map's file (or the library's); the choice goes through ``assign_texture``."""
+        tm = self.state.material.get(key) if self.state.material is not None else None
+        start = os.path.dirname(os.path.join(self.state.folder, tm.path)) if tm is not None else self.state.folder
+        start = start if os.path.isdir(start) else self.state.folder
+        self.ask_path(f"Choose the {key} texture", f"An image for {key}:", start + os.sep,
+                      lambda path: self.assign_texture(key, path), accept=(kinds.IMAGE,), must="file")
+
+    def file_thumbnail(self, path: str, size: int) -> None:
+        """A small picture of an image file (the browser's), or a blank of that size."""
+        if self.viewport is not None:
+            self.viewport.file_thumbnail(path, size)
+        else:
+            from imgui_bundle import imgui
+
+            imgui.dummy(imgui.ImVec2(size, size))
 
     def discard_then(self, action) -> None:
         """Run ``action`` now, or after asking when the library has unsaved edits."""
@@ -233,7 +255,8 @@ class Editor(FileActions):
 
     def cmd_open(self):
         self.discard_then(lambda: self.ask_path("Open", "Open a library (.mtl) or a model (.obj):",
-                                                self.state.folder + os.sep, self.open_file))
+                                                self.state.folder + os.sep, self.open_file,
+                                                accept=kinds.ACCEPTS["edit"], must="file"))
 
     def menu_recent(self):
         from imgui_bundle import imgui
@@ -248,7 +271,8 @@ class Editor(FileActions):
                 self.discard_then(lambda p=p: self.open_file(p))
 
     def cmd_save_as(self):
-        self.ask_path("Save as", "Save the library as:", self.state.suggested_path(), self.save_as)
+        self.ask_path("Save as", "Save the library as:", self.state.suggested_path(), self.save_as,
+                      accept=(kinds.MTL,))
 
     def cmd_reload(self):
         if self.state.dirty:
@@ -258,12 +282,14 @@ class Editor(FileActions):
 
     def cmd_export_usd(self):
         self.ask_path("Export USD", "Write the USD file (.usda or .usdc):",
-                      os.path.splitext(self.state.suggested_path())[0] + ".usda", self.export_usd_to)
+                      os.path.splitext(self.state.suggested_path())[0] + ".usda", self.export_usd_to,
+                      accept=(kinds.USD,))
 
     def cmd_export_thumbnails(self):
         st = self.state
         self.ask_path("Export thumbnails", "Write a thumbnail per material into the folder:",
-                      os.path.join(st.folder, "thumbs", os.path.splitext(st.title)[0]), self.thumbnails_to)
+                      os.path.join(st.folder, "thumbs", os.path.splitext(st.title)[0]), self.thumbnails_to,
+                      must="folder")
 
     def cmd_quit(self):
         if self.confirm_exit():

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import os
 
-from mtlstudio import kinds
+from mtlstudio.app import outside
 from mtlstudio.app.colours import TOOLTIP as COLOUR_TOOLTIP
 from mtlstudio.app.colours import from_display, rounded, to_display
 from mtlstudio.app.state import AppState
@@ -25,19 +25,6 @@ def f32(x) -> float:
     import numpy as np
 
     return float(str(np.float32(x)))
-
-
-def images_under(folder: str, limit: int = 500) -> list[str]:
-    """Image files under ``folder`` (relative, with /), for the texture picker."""
-    out = []
-    for root, dirs, files in os.walk(folder):
-        dirs[:] = sorted(d for d in dirs if not d.startswith("."))
-        for f in sorted(files):
-            if kinds.suffix_kind(f) == kinds.IMAGE:
-                out.append(os.path.relpath(os.path.join(root, f), folder).replace(os.sep, "/"))
-                if len(out) >= limit:
-                    return out
-    return out
 
 
 def widget_label(row: st.Statement) -> str:
@@ -60,6 +47,12 @@ def draw_materials(state: AppState, ui) -> None:
         imgui.push_text_wrap_pos(0.0)
         imgui.text_colored(imgui.ImVec4(1.0, 0.55, 0.3, 1.0), said)
         imgui.pop_text_wrap_pos()
+    if state.outside_said():  # maps outside the folder, not previewed: say so, with the two ways out
+        if imgui.small_button("Copy them beside the library"):
+            ui.copy_outside_maps()
+        imgui.same_line()
+        if imgui.small_button("Read outside for this library"):
+            outside.switch(state, True)
     _, state.search = imgui.input_text("search", state.search)
     flags = state.flags()
     colours = {"error": imgui.ImVec4(1.0, 0.35, 0.3, 1.0), "warning": imgui.ImVec4(1.0, 0.8, 0.3, 1.0)}
@@ -254,7 +247,6 @@ def draw_inspector(state: AppState, ui) -> None:
     imgui.separator()
     for row in inspector_rows("map"):
         texture_slot(state, ui, row)
-    file_picker(state, ui)
 
 
 def texture_slot(state: AppState, ui, row: st.Statement) -> None:
@@ -280,7 +272,7 @@ def texture_slot(state: AppState, ui, row: st.Statement) -> None:
             state.remove(key)
     imgui.same_line()
     if imgui.small_button("..."):
-        ui.picking = key
+        ui.pick_texture(key)  # (the browser: any folder, images with thumbnails)
     imgui.same_line()
     imgui.text(key)
     _tooltip(row)
@@ -313,28 +305,6 @@ def _map_options(state: AppState, row: st.Statement, tm) -> None:
         changes["bm"] = f32(bm)
     if changes:
         state.set_value(row.keyword, tm.with_options(**changes))
-
-
-def file_picker(state: AppState, ui) -> None:
-    """A small file browser (images under the library's folder) for the slot being picked."""
-    from imgui_bundle import imgui
-
-    if ui.picking:
-        imgui.open_popup("Choose a texture")
-    if imgui.begin_popup_modal("Choose a texture", None, imgui.WindowFlags_.always_auto_resize)[0]:
-        for rel in images_under(state.folder):
-            if imgui.selectable(rel, False)[0]:
-                tm = state.material.get(ui.picking)
-                if tm is not None:
-                    state.set_value(ui.picking, type(tm)(rel, tm.options))
-                else:
-                    state.set_text(ui.picking, rel)
-                ui.picking = None
-                imgui.close_current_popup()
-        if imgui.button("Cancel"):
-            ui.picking = None
-            imgui.close_current_popup()
-        imgui.end_popup()
 
 
 def _light_widgets(lt) -> tuple[dict, bool]:
@@ -449,6 +419,12 @@ def draw_settings(state: AppState, ui=None) -> None:
         if c:
             state.view.compare_with = others[i]
     _, state.view.show_lights = imgui.checkbox("show the lights", state.view.show_lights)
+    c, on = imgui.checkbox("read textures outside the folder", state.read_outside)
+    if c:
+        outside.switch(state, on)
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("Maps may name files outside the library's folder (../other/wood.jpg). mtlstudio reads "
+                          "none unless told to; this library's choice is remembered.")
     backgrounds = ["grey", "checker", "black"]
     shown = backgrounds.index(state.view.background) if state.view.background in backgrounds else 0
     c, i = imgui.combo("background", shown, ["grey", "checker (shows transparency)", "black"])

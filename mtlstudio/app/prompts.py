@@ -1,7 +1,8 @@
 """The editor's questions, as one value: the ``Prompt`` that is open (or None).  Only one can be
 open at a time; each kind draws its own modal (``draw``): unsaved changes on quit, a file changed
-on disk under our edits, discarding edits before New or Open, and a path to type (Save as, Open,
-Export)."""
+on disk under our edits, discarding edits before New or Open, a path to type or pick (Open, Save
+as, Export, a texture: ``browser.py``), and a texture outside the library's folder (copy it
+beside the library, or read outside for this library: ``outside.py``)."""
 
 from __future__ import annotations
 
@@ -9,16 +10,20 @@ import os
 from dataclasses import dataclass
 from typing import Callable
 
-EXIT, RELOAD, DISCARD, PATH = "exit", "reload", "discard", "path"
+EXIT, RELOAD, DISCARD, PATH, OUTSIDE = "exit", "reload", "discard", "path", "outside"
 
 
 @dataclass
 class Prompt:
-    kind: str  # EXIT | RELOAD | DISCARD | PATH
+    kind: str  # EXIT | RELOAD | DISCARD | PATH | OUTSIDE
     then: Callable | None = None  # DISCARD: what runs once the edits are dropped; PATH: action(path) -> done
-    title: str = ""  # PATH: the modal's title, its label and the path typed so far
+    title: str = ""  # PATH: the modal's title, its label and the path typed so far (OUTSIDE: the map, the file)
     label: str = ""
     text: str = ""
+    accept: tuple = ()  # PATH: the file kinds the browser lists (empty: all)
+    must: str = "new"  # PATH: "file" (it must exist), "new" (a file to write), "folder" (to write into)
+    pane: object = None  # PATH: the browser (browser.Pane), made when the modal opens
+    error: str = ""  # PATH: why the last OK did nothing
     quit_after: bool = False  # PATH: quit once the action is done (Save and quit of an untitled library)
     after: Callable | None = None  # PATH: what runs once the action is done (Save, then Open of an untitled one)
     opened: bool = False  # (the popup has been opened)
@@ -44,6 +49,19 @@ def draw(editor) -> None:
                 ("Cancel", editor.close_prompt, True)])
     elif p.kind == PATH:
         _path(editor, p)
+    elif p.kind == OUTSIDE:
+        _modal(p, "Outside the library's folder",
+               f"{os.path.basename(p.text)} is outside {editor.state.folder}:\nmtlstudio reads no file outside "
+               "a library's folder unless told to.",
+               [(f"Copy it beside the library ({_copy_name(p.text)})", editor.outside_copy, True),
+                ("Read outside the folder for this library", editor.outside_read, True),
+                ("Cancel", editor.close_prompt, True)])
+
+
+def _copy_name(path: str) -> str:
+    from mtlstudio.app.outside import TEXTURES
+
+    return f"{TEXTURES}/{os.path.basename(path)}"
 
 
 def _modal(p: Prompt, title: str, text: str, buttons) -> None:
@@ -66,26 +84,48 @@ def _modal(p: Prompt, title: str, text: str, buttons) -> None:
 
 
 def _path(editor, p: Prompt) -> None:
+    """The path field and the browser under it; OK (or Enter, or a double-click on a file) runs
+    ``p.then(path)`` where the path can be used, else says why in red."""
     from imgui_bundle import imgui
+
+    from mtlstudio.app.browser import Pane
 
     if not p.opened:
         imgui.open_popup(p.title)
-        p.opened = True
+        p.opened, p.pane = True, Pane()
     if imgui.begin_popup_modal(p.title, None, imgui.WindowFlags_.always_auto_resize)[0]:
         imgui.text(p.label)
-        imgui.set_next_item_width(520)
-        _, p.text = imgui.input_text("##path", p.text)
-        if imgui.button("OK") and p.text.strip():
-            if p.then(os.path.abspath(os.path.expanduser(p.text.strip()))):
-                imgui.close_current_popup()
-                if editor.prompt is p:
-                    editor.prompt = None
-                if p.quit_after:
-                    editor.quit_now()
-                elif p.after is not None:
-                    p.after()
+        imgui.set_next_item_width(640)
+        entered, text = imgui.input_text("##path", p.text, imgui.InputTextFlags_.enter_returns_true)
+        if text != p.text:
+            p.text, p.error = text, ""
+        picked = p.pane.draw(editor, p)
+        if p.error:
+            imgui.text_colored(imgui.ImVec4(1.0, 0.45, 0.35, 1.0), p.error)
+        if imgui.button("OK") or entered or picked:
+            _choose(editor, p)
         imgui.same_line()
         if imgui.button("Cancel"):
             editor.prompt = None
             imgui.close_current_popup()
         imgui.end_popup()
+
+
+def _choose(editor, p: Prompt) -> None:
+    from imgui_bundle import imgui
+
+    from mtlstudio.app.browser import problem
+
+    p.error = problem(p.text, p.must)
+    if p.error:
+        return
+    if not p.then(os.path.abspath(os.path.expanduser(p.text.strip()))):
+        p.error = editor.state.message or "not done"
+        return
+    imgui.close_current_popup()
+    if editor.prompt is p:
+        editor.prompt = None
+    if p.quit_after:
+        editor.quit_now()
+    elif p.after is not None:
+        p.after()

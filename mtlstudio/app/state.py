@@ -91,6 +91,7 @@ class AppState:
     selected: int = 0
     search: str = ""
     message: str = ""
+    read_outside: bool = False  # textures outside the library's folder read (app/outside.py; remembered)
 
     @classmethod
     def open(cls, path: str | None) -> "AppState":
@@ -122,6 +123,11 @@ class AppState:
         else:
             st.load()
         return st
+
+    def __post_init__(self):
+        from mtlstudio.app.outside import allowed
+
+        self.read_outside = self.read_outside or allowed(self.library.path)
 
     def new_library(self, names) -> None:
         """An untitled document with these materials (grey, as the preview's default)."""
@@ -367,12 +373,13 @@ class AppState:
         from mtlstudio.mtl.check import check_textures
         from mtlstudio.mtl.resolver import FileResolver
 
-        data, folder = data if data is not None else self.library.doc.write(), self.folder
+        data, folder = data if data is not None else self.library.doc.write(), (self.folder, self.read_outside)
         seen, where, found = self.library.diagnostics_for
         if (seen, where) != (data, folder):
             found = check_document(self.library.doc)
             if self.library.doc.binary_at is None:
-                found = sorted(found + check_textures(self.library.doc, FileResolver(folder)),
+                resolver = FileResolver(self.folder, allow_outside=self.read_outside)
+                found = sorted(found + check_textures(self.library.doc, resolver),
                                key=lambda d: (d.line, d.col))
             self.library.diagnostics_for = (data, folder, found)
         return found
@@ -391,7 +398,15 @@ class AppState:
             where = f"line {nul[0]}" if len(nul) == 1 else f"lines {nul[0]}, ... ({len(nul)} lines)"
             return (f"A NUL byte in {where} (a broken copy?): skipped, kept byte for byte; the rest of the "
                     "file is read. See the Diagnostics tab.")
+        if self.outside_said():
+            out = [d.line for d in self.diagnostics() if d.code == "texture-outside"]
+            return (f"{len(out)} map(s) name files outside the library's folder (the first in line {out[0]}), "
+                    "which are not read: the preview shows a fallback for them.")
         return None
+
+    def outside_said(self) -> bool:
+        """Maps name files outside the folder that this library does not read (app/outside.py)."""
+        return not self.read_outside and any(d.code == "texture-outside" for d in self.diagnostics())
 
     def flags(self) -> dict:
         """Material index -> "error" or "warning" for the materials the check has something to say

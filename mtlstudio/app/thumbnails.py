@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 
 
-def write_thumbnails(doc, folder: str, outdir: str, renderer, size: int = 256) -> int:
+def write_thumbnails(doc, folder: str, outdir: str, renderer, size: int = 256, allow_outside: bool = False) -> int:
     """Write a thumbnail of every material of ``doc`` (textures looked up in ``folder``) into
     ``outdir``; returns how many were written."""
     from mtlstudio.fileio import unique_names
@@ -24,7 +24,7 @@ def write_thumbnails(doc, folder: str, outdir: str, renderer, size: int = 256) -
     names, _ = unique_names([m.name for m in mats])
     mesh = thumbnail_sphere(size)
     scene = prepare_scene(Scene(DEFAULT_LIGHTS, DEFAULT_AMBIENT, Camera((0.0, 0.0, 3.0))))[0]
-    loader = TextureLoader(FileResolver(folder), max_size=2 * size)
+    loader = TextureLoader(FileResolver(folder, allow_outside=allow_outside), max_size=2 * size)
     os.makedirs(outdir, exist_ok=True)
     for mat, name in zip(mats, names):
         pm, _ = prepare_material(mat)

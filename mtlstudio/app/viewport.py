@@ -44,6 +44,8 @@ class Viewport:
         self.surface_loader = None
         self.thumbs: dict = {}  # material index -> (what it was drawn from, texture, framebuffer, when)
         self.thumb_budget = 0  # thumbnails this frame may still render (the list fills in over frames)
+        self.file_thumbs: dict = {}  # image path -> texture (False: unreadable), the file browser's
+        self.file_thumb_budget = 0
 
     def invalidate(self) -> None:
         """Draw again at the next frame."""
@@ -54,15 +56,40 @@ class Viewport:
         self.captured, self.capture = None, True
         self.invalidate()
 
-    def textures_for(self, folder: str):
-        """The texture loader of the library's folder (texture names are relative to it)."""
+    def textures_for(self, folder: str, outside: bool = False):
+        """The texture loader of the library's folder (texture names are relative to it; files
+        outside it read where the library is switched to: ``app/outside.py``)."""
         from mtlstudio.mtl.resolver import FileResolver
         from mtlstudio.preview.textures import TextureLoader
 
-        if self.loader_path != folder:
-            self.loader = TextureLoader(FileResolver(folder))
-            self.loader_path = folder
+        if self.loader_path != (folder, outside):
+            self.loader = TextureLoader(FileResolver(folder, allow_outside=outside))
+            self.loader_path = (folder, outside)
         return self.loader
+
+    def file_thumbnail(self, path: str, size: int) -> None:
+        """A picture of an image file for the file browser (reduced as it is read; at most
+        ``FILE_THUMBS_A_FRAME`` new files read a frame, so a folder of large images fills in over
+        frames), or a blank square while it waits or cannot be read."""
+        from imgui_bundle import imgui
+
+        from mtlstudio.images import read_image
+
+        hit = self.file_thumbs.get(path)
+        if hit is None and self.file_thumb_budget > 0:
+            self.file_thumb_budget -= 1
+            try:
+                hit = self.renderer.texture(read_image(path, max_size=2 * size), False, False, "bilinear")
+            except Exception:  # (OIIO raises various things for broken files: no picture)
+                hit = False
+            if len(self.file_thumbs) > 512:
+                self.file_thumbs.clear()
+            self.file_thumbs[path] = hit
+        if hit:
+            self.ctx.screen.use()
+            imgui.image(imgui.ImTextureRef(hit.glo), imgui.ImVec2(size, size), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+        else:
+            imgui.dummy(imgui.ImVec2(size, size))
 
     def draw(self, state: AppState) -> None:
         from imgui_bundle import imgui
@@ -77,7 +104,7 @@ class Viewport:
         models = ("blinn-phong", state.view.compare_with) if state.view.split else (state.view.settings.model,)
         per_row = 2 if state.view.split else 1  # the same material under both models, side by side
         size = int(max(64, min(avail.x / per_row - (8 if state.view.split else 0), avail.y - 30, 1024)))
-        loader = self.textures_for(state.folder)
+        loader = self.textures_for(state.folder, state.read_outside)
         pm = prepare_material(state.material)[0]
         from mtlstudio.preview.environment import environment_of
 
@@ -121,8 +148,10 @@ class Viewport:
         self._orbit(state)
         imgui.text(f"{pm.name}  |  features: {len(self.renderer.features_for(pm, scene, settings))}  |  "
                    f"programs compiled: {self.renderer.programs.compiles}")
+        imgui.push_text_wrap_pos(0.0)  # (a long note wraps: never cut off at the panel's edge)
         for note in pm.notes:  # what would make this picture mislead (Ns 0, an invisible material...)
             imgui.text_colored(imgui.ImVec4(1.0, 0.75, 0.3, 1.0), note)
+        imgui.pop_text_wrap_pos()
 
     def surface_of(self, state):
         """The selected material's UsdPreviewSurface inputs, through the USD export (made again
@@ -134,12 +163,12 @@ class Viewport:
         from mtlstudio.preview.textures import TextureLoader
         from mtlstudio.usd.look import surface_of_material
 
-        key = (state.folder, tuple(ln.raw for ln in state.material.lines), state.material.head.raw)
+        key = (state.folder, tuple(ln.raw for ln in state.material.lines), state.material.head.raw, state.read_outside)
         if key != self.surface_key:
             if self.scratch is None:
                 self.scratch = tempfile.TemporaryDirectory(prefix="mtlstudio-editor-")
             out = tempfile.mkdtemp(dir=self.scratch.name)
-            self.surface = surface_of_material(state.material, state.folder, out)
+            self.surface = surface_of_material(state.material, state.folder, out, allow_outside=state.read_outside)
             self.surface_key = key
             if self.surface_loader is None or self.surface_loader.resolver.root != state.folder:
                 self.surface_loader = TextureLoader(FileResolver(state.folder, allow_outside=True))
@@ -245,7 +274,7 @@ class Viewport:
         scene = prepare_scene(Scene(DEFAULT_LIGHTS, DEFAULT_AMBIENT, Camera((0.0, 0.0, 3.0))))[0]
         size = THUMB_SIZE
         self.renderer.render(prepare_material(m)[0], scene, thumbnail_sphere(size), Settings(size=size),
-                             self.textures_for(state.folder), read=False)
+                             self.textures_for(state.folder, state.read_outside), read=False)
         src = self.renderer.display_texture()
         if hit is None:
             tex = self.ctx.texture((size, size), 4)
@@ -263,9 +292,11 @@ class Viewport:
         from mtlstudio.preview.material import MapSlot
 
         slot = MapSlot(key, tm.path, BY_KEYWORD[key].colorspace == "srgb")
-        image, warning = self.textures_for(state.folder).load(slot)
+        image, warning = self.textures_for(state.folder, state.read_outside).load(slot)
         if warning:
+            imgui.push_text_wrap_pos(0.0)
             imgui.text_colored(imgui.ImVec4(1, 0.6, 0.3, 1), warning)
+            imgui.pop_text_wrap_pos()
             return
         tex = self.renderer.texture(image, False, False, "bilinear")  # raw texels, as the file holds them
         self.ctx.screen.use()
