@@ -142,6 +142,40 @@ def register(ed):
         ctx.key_up(imgui.Key.mod_ctrl)
         ctx.yield_(2)
         result["ns_modifiers"] = [n0, n1, st.material.get("Ns")]
+        # a light's handle dragged in the viewport: the light turns so its handle follows the
+        # pointer, one undo step; a preset rig; the rig following the camera
+        from mtlstudio.app import light_handles
+
+        x0, y0, size = ed.viewport.picture
+        lights_before = list(st.view.lights)
+        hx, hy = light_handles.mark(st.scene_lights()[0], st.camera(), size)
+        ctx.mouse_move_to_pos(imgui.ImVec2(x0 + hx, y0 + hy))
+        ctx.mouse_down(0)
+        ctx.mouse_move_to_pos(imgui.ImVec2(x0 + hx - 40, y0 + hy + 30))
+        ctx.mouse_up(0)
+        ctx.yield_(2)
+        x0, y0, size = ed.viewport.picture
+        after = light_handles.mark(st.scene_lights()[0], st.camera(), size)
+        result["light_dragged"] = [after[0] - (hx - 40), after[1] - (hy + 30), st.view.lights[1:] == lights_before[1:],
+                                   st.view.yaw]
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)
+        ctx.yield_(2)
+        result["light_undone"] = st.view.lights == lights_before
+        hello_imgui.get_runner_params().docking_params.focus_dockable_window("Lights")
+        ctx.yield_(3)
+        ctx.set_ref("Lights")
+        ctx.combo_click("preset/three-point")
+        ctx.yield_(2)
+        result["preset"] = st.view.lights == list(light_handles.PRESETS["three-point"])
+        ctx.item_click("**/light follows the camera")
+        ctx.yield_(2)
+        result["follows"] = st.view.lights_follow
+        ctx.item_click("**/light follows the camera")
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)  # (the studio rig back)
+        ctx.yield_(2)
+        result["preset_undone"] = st.view.lights == lights_before
+        hello_imgui.get_runner_params().docking_params.focus_dockable_window("Materials")
+        ctx.yield_(3)
         # the list's preview of the edited material catches up once the edit settles
         ctx.sleep_no_skip(0.4, 0.05)
         index = st.selected

@@ -85,6 +85,14 @@ def test_open_of_a_path_that_does_not_exist_is_an_error(driven):
     assert "does not exist" in error and path.endswith("studio.mtl")
 
 
+def test_a_light_handle_dragged_in_the_viewport_follows_the_pointer(driven):
+    """Issue 25, item 10: a light placed by dragging its handle (no orbit meanwhile), one undo
+    step; a preset rig and "light follows the camera" from the Lights tab."""
+    dx, dy, others_kept, yaw = driven["light_dragged"]
+    assert abs(dx) < 1.5 and abs(dy) < 1.5 and others_kept and yaw == 0.0
+    assert driven["light_undone"] and driven["preset"] and driven["follows"] and driven["preset_undone"]
+
+
 def test_undo_gives_back_the_original_bytes(driven):
     assert driven["undo_steps"] >= 2
     assert driven["after_undo"] == open(STUDIO, encoding="utf-8").read()

@@ -210,7 +210,9 @@ class Editor(FileActions):
         panels.draw_inspector(self.state, self)
 
     def draw_lights(self):
-        panels.draw_lights(self.state)
+        from mtlstudio.app import lights_panel
+
+        lights_panel.draw_lights(self.state)
 
     def draw_settings(self):
         panels.draw_settings(self.state)

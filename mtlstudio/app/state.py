@@ -79,6 +79,7 @@ class View:
     up_axis: str = "Y"  # a model's up: Y (OBJ's usual), or Z (CAD, 3ds Max, Blender with Z up)
     model: str | None = None  # the OBJ opened with its library, shown in the viewport
     own_materials: bool = True  # the OBJ drawn with each part's own material (else all with the selected one)
+    lights_follow: bool = False  # the rig turns with the orbit (app/light_handles.py)
 
 
 @dataclass
@@ -442,6 +443,14 @@ class AppState:
         start, end = self.library.doc.block_range(mat)
         return "".join(ln.raw for ln in self.library.doc.lines[start:end]).encode("utf-8", "surrogateescape").decode(
             "utf-8", "replace")
+
+    def scene_lights(self) -> tuple:
+        """The lights as the scene sees them: turned with the orbit when they follow the camera."""
+        if not self.view.lights_follow:
+            return tuple(self.view.lights)
+        from mtlstudio.app.light_handles import followed
+
+        return followed(self.view.lights, self.view.yaw, self.view.pitch)
 
     def camera(self) -> Camera:
         import math

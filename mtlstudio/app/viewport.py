@@ -46,6 +46,8 @@ class Viewport:
         self.thumb_budget = 0  # thumbnails this frame may still render (the list fills in over frames)
         self.file_thumbs: dict = {}  # image path -> texture (False: unreadable), the file browser's
         self.file_thumb_budget = 0
+        self.dragging_light = None  # (light, panel) whose handle is being dragged in the picture
+        self.picture = None  # (x, y, size) of the first picture on the screen, as last drawn
 
     def invalidate(self) -> None:
         """Draw again at the next frame."""
@@ -110,7 +112,7 @@ class Viewport:
 
         view = state.view
         env = environment_of(view.env, view.env_rotate, view.env_intensity)
-        scene = prepare_scene(Scene(tuple(view.lights), view.ambient, state.camera(), environment=env))[0]
+        scene = prepare_scene(Scene(state.scene_lights(), view.ambient, state.camera(), environment=env))[0]
         settings = replace_settings(state.view.settings, size=size)
         on_model = state.view.model is not None and state.view.mesh == state.view.model
         model_parts = state.model_parts(self.model(state.view.model, state.view.up_axis)) if on_model else None
@@ -137,15 +139,19 @@ class Viewport:
                 self.capture = self.captured is None
             self.ctx.screen.use()  # give the window's framebuffer back to ImGui
             pos = imgui.get_cursor_screen_pos()
+            if k == 0:
+                self.picture = (pos.x, pos.y, size)  # (where the picture is: tests, picking)
             draw_background(imgui.get_window_draw_list(), pos, size, state.view.background)
             imgui.image(imgui.ImTextureRef(self.shown[k].glo), imgui.ImVec2(size, size), imgui.ImVec2(0, 1),
                         imgui.ImVec2(1, 0))
             if state.view.show_lights:
-                draw_lights(imgui.get_window_draw_list(), pos, size, scene)
+                hot = self._drag_light(state, scene, pos, size, k)
+                draw_lights(imgui.get_window_draw_list(), pos, size, scene, hot)
             if len(models) > 1:  # each half says which model it shows
                 imgui.get_window_draw_list().add_text(imgui.ImVec2(pos.x + 6, pos.y + 4), 0xFFFFFFFF,
                                                       MODEL_LABELS[model])
-        self._orbit(state)
+        if self.dragging_light is None:
+            self._orbit(state)
         imgui.text(f"{pm.name}  |  features: {len(self.renderer.features_for(pm, scene, settings))}  |  "
                    f"programs compiled: {self.renderer.programs.compiles}")
         imgui.push_text_wrap_pos(0.0)  # (a long note wraps: never cut off at the panel's edge)
@@ -191,6 +197,38 @@ class Viewport:
         if dragging:
             settings = replace_settings(settings, size=max(64, settings.size // 2))
         return redraw, settings
+
+    def _drag_light(self, state, scene, pos, size: int, panel: int = 0):
+        """A light's handle under the pointer picked up and dragged (one undo step a drag) in this
+        panel (a split view has two); the light being dragged or hovered (its handle drawn
+        ringed), or None."""
+        from imgui_bundle import imgui
+
+        from mtlstudio.app.light_handles import moved_to, orbit_rotation, picked, turned
+
+        io = imgui.get_io()
+        x, y = io.mouse_pos.x - pos.x, io.mouse_pos.y - pos.y
+        lights = state.scene_lights()
+        if self.dragging_light is None:
+            hot = picked(lights, scene.camera, size, x, y) if imgui.is_item_hovered() else None
+            if hot is not None:
+                imgui.set_mouse_cursor(imgui.MouseCursor_.hand)
+                if imgui.is_mouse_clicked(0):
+                    state.snapshot()
+                    self.dragging_light = (hot, panel)
+            return hot
+        i, where = self.dragging_light
+        if where != panel:
+            return i
+        if not imgui.is_mouse_down(0) or i >= len(lights):
+            self.dragging_light = None
+            return None
+        moved = moved_to(lights[i], scene.camera, size, x, y)
+        if state.view.lights_follow:  # (back into the rig's own frame)
+            moved = turned(moved, orbit_rotation(state.view.yaw, state.view.pitch).T)
+        if moved != state.view.lights[i]:
+            state.set_light(i, moved)
+        return i
 
     @staticmethod
     def _orbit(state: AppState) -> None:
@@ -324,38 +362,25 @@ def draw_background(dl, pos, size: int, kind: str, squares: int = 16) -> None:
 
 def light_marks(scene, size: int) -> list:
     """Where each light is seen from the camera, for the overlay: ``(kind, x, y)`` in the picture's
-    pixels (y down), a directional light's direction from the picture's centre at 45 % of its
-    size, a point or spot light's position projected (None where it is behind the camera)."""
-    import numpy as np
+    pixels (y down; ``light_handles.mark``), None where it is behind the camera."""
+    from mtlstudio.app.light_handles import mark
 
-    from mtlstudio.preview.transforms import look_at, perspective, safe_unit
-
-    cam = scene.camera
-    view = look_at(cam.position, cam.target)
-    vp = perspective(cam.fov_deg) @ view
-    marks = []
+    out = []
     for lt in scene.lights:
-        if lt.type == "directional":
-            d = view[:3, :3] @ np.asarray(safe_unit(lt.vector), np.float64)
-            marks.append((lt.type, size / 2 * (1 + 0.9 * d[0]), size / 2 * (1 - 0.9 * d[1])))
-            continue
-        clip = vp @ np.append(np.asarray(lt.vector, np.float64), 1.0)
-        if clip[3] <= 1e-9:
-            marks.append((lt.type, None, None))
-            continue
-        ndc = clip[:2] / clip[3]
-        marks.append((lt.type, size / 2 * (1 + ndc[0]), size / 2 * (1 - ndc[1])))
-    return marks
+        m = mark(lt, scene.camera, size)
+        out.append((lt.type,) + (m if m is not None else (None, None)))
+    return out
 
 
-def draw_lights(dl, pos, size: int, scene) -> None:
+def draw_lights(dl, pos, size: int, scene, hot: int | None = None) -> None:
     """The lights over the picture: a line from the centre toward a directional light, a dot where
-    a point or spot light is (yellow; off the picture: clamped to its edge)."""
+    a point or spot light is (yellow; off the picture: clamped to its edge); the handle under the
+    pointer or being dragged (``hot``) ringed."""
     from imgui_bundle import imgui
 
     colour = 0xFF40D0FF
     centre = imgui.ImVec2(pos.x + size / 2, pos.y + size / 2)
-    for kind, x, y in light_marks(scene, size):
+    for i, (kind, x, y) in enumerate(light_marks(scene, size)):
         if x is None:
             continue
         x, y = min(max(x, 4.0), size - 4.0), min(max(y, 4.0), size - 4.0)
@@ -363,3 +388,5 @@ def draw_lights(dl, pos, size: int, scene) -> None:
         if kind == "directional":
             dl.add_line(centre, p, colour, 2.0)
         dl.add_circle_filled(p, 5.0, colour)
+        if i == hot:
+            dl.add_circle(p, 9.0, 0xFFFFFFFF, 0, 2.0)
