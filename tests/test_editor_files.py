@@ -129,3 +129,39 @@ def test_a_texture_inside_is_assigned_at_once(lib):
     ed = Editor(AppState.open(str(lib)))
     assert ed.assign_texture("map_Ks", str(lib.parent / "textures" / "stripes_specular.png"))
     assert ed.prompt is None and ed.state.material.get("map_Ks").path == "textures/stripes_specular.png"
+
+
+def test_the_ui_scale_is_remembered_and_kept_in_range():
+    from mtlstudio.app import uiscale
+
+    assert uiscale.saved() is None and uiscale.chosen(None) == uiscale.monitor_scale() == 1.0  # (no window)
+    uiscale.remember(1.5)
+    assert uiscale.saved() == 1.5
+    assert uiscale.chosen(3.0) == 2.0 and uiscale.chosen(0.1) == 0.75
+    uiscale.remember(None)
+    assert uiscale.saved() is None
+
+
+def test_buttons_wrap_and_texts_are_cut_with_an_ellipsis():
+    """The layout helpers need ImGui's font measurements: a bare context without a window."""
+    from imgui_bundle import imgui
+
+    from mtlstudio.app import layout
+
+    ctx = imgui.create_context()
+    try:
+        io = imgui.get_io()
+        io.backend_flags |= imgui.BackendFlags_.renderer_has_textures  # (fonts made as text asks, no GL)
+        io.display_size = imgui.ImVec2(800, 600)
+        imgui.new_frame()
+        wide = layout.button_lines(["add", "duplicate", "rename", "delete"], 1000.0)
+        narrow = layout.button_lines(["add", "duplicate", "rename", "delete"], 150.0)
+        assert wide == [["add", "duplicate", "rename", "delete"]] and len(narrow) >= 2
+        assert [b for line in narrow for b in line] == ["add", "duplicate", "rename", "delete"]
+        text = "2: Highlight on (ambient, diffuse and specular)"
+        cut = layout.fitted(text, 120.0)
+        assert cut.endswith("...") and imgui.calc_text_size(cut).x <= 120.0 and text.startswith(cut[:-3])
+        assert layout.fitted("short", 500.0) == "short"
+        imgui.end_frame()
+    finally:
+        imgui.destroy_context(ctx)

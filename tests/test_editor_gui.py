@@ -17,13 +17,13 @@ XVFB = shutil.which("xvfb-run")
 pytestmark = pytest.mark.skipif(XVFB is None, reason="xvfb-run is not installed (apt-get install -y xvfb)")
 
 
-def run_under_xvfb(args, timeout=180):
+def run_under_xvfb(args, timeout=180, screen="1400x900"):
     """``args`` in a Python under Xvfb (``-noreset``: a server left without clients would reset,
     and a window opened just then finds no display); the editor's recent-files list in a folder
     of its own, not the user's."""
     import tempfile
 
-    cmd = [XVFB, "-a", "-s", "-screen 0 1400x900x24 -noreset", sys.executable, *args]
+    cmd = [XVFB, "-a", "-s", f"-screen 0 {screen}x24 -noreset", sys.executable, *args]
     env = dict(os.environ, XDG_CONFIG_HOME=tempfile.mkdtemp(prefix="mtlstudio-config-"))
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=ROOT, env=env)
 
@@ -232,3 +232,21 @@ def test_clicks_after_idling_are_never_lost(tmp_path):
     clicks = result["clicks"]
     assert len(clicks) == 20 and all(c["idled"] for c in clicks), clicks
     assert [c for c in clicks if not c["selected"]] == []
+
+
+@pytest.mark.parametrize("width,height,scale", [(1280, 800, 1.0), (1920, 1080, 1.0), (1920, 1080, 1.5)])
+def test_no_label_is_cut_off(tmp_path, width, height, scale):
+    """Issue 25, item 8: at 1280 x 800 and 1920 x 1080 (and at 150 %), every panel's widest row,
+    labels and buttons included, fits the panel (the Lights tab's rows ran 149 px past it, the
+    material list's delete button 15 px), with the comparison's combo shown."""
+    lib = tmp_path / "studio.mtl"
+    shutil.copyfile(STUDIO, lib)
+    shutil.copytree(os.path.join(SAMPLES, "textures"), tmp_path / "textures")
+    out = tmp_path / "layout.json"
+    r = run_under_xvfb([os.path.join(ROOT, "tests", "gui_layout.py"), str(lib), str(out), str(width), str(height),
+                        str(scale)], screen="2000x1200")
+    assert r.returncode == 0, r.stderr[-3000:]
+    result = json.loads(out.read_text())
+    assert result.get("completed"), r.stderr[-3000:]
+    assert result["scale"] == scale
+    assert len(result["windows"]) == 7 and result["clipped"] == [], result["windows"]

@@ -38,6 +38,7 @@ COMMANDS: tuple[Command, ...] = (
             enabled="can_redo"),
     Command("windows", "View", "", "menu_windows", inline=True),
     Command("frame", "View", "Frame the mesh", "cmd_frame", "F", (("f",),), typing_blocks=True),
+    Command("ui_scale", "View", "UI scale", "menu_ui_scale", separator=True, submenu=True),
 )
 MENUS = tuple(dict.fromkeys(c.menu for c in COMMANDS))
 BY_NAME = {c.name: c for c in COMMANDS}

@@ -12,6 +12,9 @@ from mtlstudio.app.light_handles import PRESETS, angles, from_angles
 from mtlstudio.app.state import AppState
 
 ENVIRONMENTS = ("studio", "none")
+#: every label of the tab (the widgets leave room for the longest: ``layout.labelled_width``)
+LABELS = ("ambient", "environment", "turn (deg)", "intensity", "preset", "direction", "position", "colour",
+          "diffuse (Id)", "specular (Is)", "kc kl kq", "aim", "cone (deg)")
 DRAG_TIP = "Drag to change (Shift: a tenth of the speed, fine); Ctrl+click to type."
 
 
@@ -29,15 +32,17 @@ def _tip() -> None:
         imgui.set_tooltip(DRAG_TIP)
 
 
-def _direction(label: str, v) -> tuple[bool, tuple]:
+def _direction(label: str, v, what: str) -> tuple[bool, tuple]:
     """A direction as azimuth / elevation drags (degrees); its length kept."""
     import math
 
     from imgui_bundle import imgui
 
     az, el = angles(v)
-    changed, ae = imgui.drag_float2(f"{label} (azimuth, elevation)", [az, el], fine(0.5), -360.0, 360.0, "%.1f deg")
-    _tip()
+    changed, ae = imgui.drag_float2(label, [az, el], fine(0.5), -360.0, 360.0, "%.1f deg")
+    if imgui.is_item_hovered():
+        imgui.set_tooltip(f"{what}: azimuth (0 toward +Z, 90 toward +X) and elevation (90 straight up), in "
+                          f"degrees. {DRAG_TIP}")
     length = math.sqrt(sum(float(c) * float(c) for c in v)) or 1.0
     return changed, from_angles(ae[0], ae[1], length)
 
@@ -56,22 +61,22 @@ def light_widgets(lt) -> tuple[dict, bool]:
             kw[field] = tuple(result[1]) if isinstance(result[1], list) else result[1]
 
     if lt.type == "directional":
-        edit("vector", _direction("toward the light", lt.vector))
+        edit("vector", _direction("direction", lt.vector, "toward the light"))
     else:
         edit("vector", imgui.drag_float3("position", list(lt.vector), fine(0.01), -100.0, 100.0, "%.2f"))
         _tip()
     edit("color", imgui.color_edit3("colour", list(lt.color), imgui.ColorEditFlags_.float))
-    edit("diffuse", imgui.drag_float("diffuse intensity (Id)", lt.diffuse, fine(0.01), 0.0, 100.0, "%.2f"))
+    edit("diffuse", imgui.drag_float("diffuse (Id)", lt.diffuse, fine(0.01), 0.0, 100.0, "%.2f"))
     _tip()
-    edit("specular", imgui.drag_float("specular intensity (Is)", lt.specular, fine(0.01), 0.0, 100.0, "%.2f"))
+    edit("specular", imgui.drag_float("specular (Is)", lt.specular, fine(0.01), 0.0, 100.0, "%.2f"))
     _tip()
     if lt.type != "directional":
         edit("attenuation", imgui.drag_float3("kc kl kq", list(lt.attenuation), fine(0.005), 0.0, 10.0, "%.3f"))
         if imgui.is_item_hovered():
             imgui.set_tooltip("attenuation 1 / (kc + kl d + kq d^2). " + DRAG_TIP)
     if lt.type == "spot":
-        edit("spot_dir", _direction("aim", lt.spot_dir))
-        edit("cone", imgui.drag_float2("inner outer (deg)", [lt.inner_deg, lt.outer_deg], fine(0.2), 0.0, 90.0, "%.1f"))
+        edit("spot_dir", _direction("aim", lt.spot_dir, "where the spot shines"))
+        edit("cone", imgui.drag_float2("cone (deg)", [lt.inner_deg, lt.outer_deg], fine(0.2), 0.0, 90.0, "%.1f"))
         _tip()
     if "cone" in kw:
         inner, outer = kw.pop("cone")
@@ -82,8 +87,10 @@ def light_widgets(lt) -> tuple[dict, bool]:
 def draw_lights(state: AppState, ui=None) -> None:
     from imgui_bundle import imgui
 
+    from mtlstudio.app.layout import labelled_width
     from mtlstudio.app.panels import f32
 
+    imgui.push_item_width(labelled_width(LABELS))  # (every label in view, however narrow the tab)
     changed, amb = imgui.color_edit3("ambient", list(state.view.ambient), imgui.ColorEditFlags_.float)
     if imgui.is_item_activated():
         state.snapshot()
@@ -100,17 +107,22 @@ def draw_lights(state: AppState, ui=None) -> None:
             state.remove_light(i)
             imgui.pop_id()
             break
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("remove this light (undo gives it back)")
         kw, activated = light_widgets(lt)
         if activated:
             state.snapshot()
         if kw:
             state.set_light(i, replace(lt, **kw))
         imgui.pop_id()
+    imgui.pop_item_width()
 
 
 def draw_rig(state: AppState) -> None:
     """A preset rig, the lights to add, and "light follows the camera"."""
     from imgui_bundle import imgui
+
+    from mtlstudio.app.layout import button_row
 
     names = list(PRESETS)
     c, i = imgui.combo("preset", 0, ["(choose a rig)"] + names)
@@ -121,11 +133,9 @@ def draw_rig(state: AppState) -> None:
     if imgui.is_item_hovered():
         imgui.set_tooltip("studio: the command line's key, fill and rim; three-point: key, fill and back; "
                           "top light; a point light. Undo gives the lights back.")
-    for kind in ("directional", "point", "spot"):
-        if imgui.button(f"+ {kind}"):
-            state.add_light(kind)
-        imgui.same_line()
-    imgui.new_line()
+    added = button_row(["+ directional", "+ point", "+ spot"])  # (on two lines where the tab is narrow)
+    if added:
+        state.add_light(added[2:])
     _, state.view.lights_follow = imgui.checkbox("light follows the camera", state.view.lights_follow)
     if imgui.is_item_hovered():
         imgui.set_tooltip("The rig turns with the orbit, as lights on a camera rig do: the model is lit the same "
@@ -139,9 +149,9 @@ def draw_environment(state: AppState) -> None:
 
     view = state.view
     c, i = imgui.combo("environment", ENVIRONMENTS.index(view.env) if view.env in ENVIRONMENTS else 0,
-                       ["studio (softboxes, dome, floor)", "none"])
+                       ["studio", "none"])
     if imgui.is_item_hovered():
-        imgui.set_tooltip("reflected by metals and by illum 3-9 (Ks x reflection); lights the UsdPreviewSurface "
+        imgui.set_tooltip("studio: softboxes, a dome and a floor. Reflected by metals and by illum 3-9 (Ks x reflection); lights the UsdPreviewSurface "
                           "view (image-based lighting). The command line's --env")
     if c:
         view.env = ENVIRONMENTS[i]

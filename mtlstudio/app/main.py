@@ -38,6 +38,8 @@ class Editor(FileActions):
         from mtlstudio.app.window import ClickSettler
 
         self.clicks = ClickSettler()
+        self.ui_scale = None  # the UI scale shown (1.0 = 100 %); None until the window applies one
+        self.want_scale = None  # a scale to apply before the next frame
 
     @property
     def renderer(self):
@@ -59,6 +61,9 @@ class Editor(FileActions):
         # any popup that is not a question)
         imgui.get_io().config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
         window.on_drop(self.dropped)
+        from mtlstudio.app import uiscale
+
+        self.want_scale = uiscale.chosen(uiscale.saved())  # (the remembered one, else the monitor's)
         self.clicks.install()  # a click that comes with the pointer's move reaches ImGui a frame later
 
     @staticmethod
@@ -78,9 +83,46 @@ class Editor(FileActions):
             style.set_color_(c, imgui.ImVec4(col.x, col.y, col.z, 0.0))
 
     def before_frame(self):
-        """Before ImGui's NewFrame: the clicks that waited for the pointer to arrive."""
+        """Before ImGui's NewFrame: the clicks that waited for the pointer to arrive, a new UI scale."""
         if self.clicks.installed:
             self.clicks.before_frame()
+        if self.want_scale is not None:
+            self.apply_ui_scale(self.want_scale)
+            self.want_scale = None
+
+    def set_ui_scale(self, scale: float | None) -> None:
+        """View > UI scale: 0.75 to 2.0 (None: the monitor's), applied before the next frame and
+        remembered."""
+        from mtlstudio.app import uiscale
+
+        self.want_scale = uiscale.chosen(scale)
+        uiscale.remember(scale)
+
+    def apply_ui_scale(self, scale: float) -> None:
+        """The style's sizes and the fonts at ``scale`` (from the default style, so scales never
+        compound)."""
+        from imgui_bundle import imgui
+
+        from mtlstudio.app import uiscale
+
+        self.setup_style()
+        style = imgui.get_style()
+        style.scale_all_sizes(scale)
+        style.font_scale_main = scale / uiscale.monitor_scale()  # (hello_imgui loads fonts at the monitor's)
+        self.ui_scale = scale
+
+    def menu_ui_scale(self):
+        from imgui_bundle import imgui
+
+        from mtlstudio.app import uiscale
+
+        saved = uiscale.saved()
+        auto = f"the monitor's ({round(100 * uiscale.monitor_scale())} %)"
+        if imgui.menu_item(auto, "", saved is None)[0]:
+            self.set_ui_scale(None)
+        for s in uiscale.SCALES:
+            if imgui.menu_item(f"{round(100 * s)} %", "", saved == s)[0]:
+                self.set_ui_scale(s)
 
     def before_exit(self):
         self.viewport = None

@@ -53,6 +53,9 @@ def draw_materials(state: AppState, ui) -> None:
         imgui.same_line()
         if imgui.small_button("Read outside for this library"):
             outside.switch(state, True)
+    from mtlstudio.app.layout import button_lines, button_row, labelled_width
+
+    imgui.push_item_width(labelled_width(("search", "name")))
     _, state.search = imgui.input_text("search", state.search)
     flags = state.flags()
     colours = {"error": imgui.ImVec4(1.0, 0.35, 0.3, 1.0), "warning": imgui.ImVec4(1.0, 0.8, 0.3, 1.0)}
@@ -60,7 +63,9 @@ def draw_materials(state: AppState, ui) -> None:
     materials = state.materials
     # the list scrolls in a child of its own, above the add / rename / delete row; only the rows in
     # view are made (a library may have thousands of materials)
-    footer = 2 * imgui.get_frame_height_with_spacing() + imgui.get_style().item_spacing.y
+    buttons = ["add", "duplicate", "rename", "delete"]  # (on as many lines as the panel's width needs)
+    lines = len(button_lines(buttons, imgui.get_content_region_avail().x))
+    footer = (1 + lines) * imgui.get_frame_height_with_spacing() + imgui.get_style().item_spacing.y
     imgui.begin_child("material list", imgui.ImVec2(0, -footer))
     clipper = imgui.ListClipper()
     clipper.begin(len(shown))
@@ -71,13 +76,13 @@ def draw_materials(state: AppState, ui) -> None:
     imgui.end_child()
     imgui.separator()
     _, ui.new_name = imgui.input_text("name", ui.new_name)
+    imgui.pop_item_width()
     name = ui.new_name.strip()
-    for label, action in (("add", state.add_material), ("duplicate", state.duplicate), ("rename", state.rename)):
-        if imgui.button(label) and name:
-            action(name)
-        imgui.same_line()
-    if imgui.button("delete"):
+    clicked = button_row(buttons)
+    if clicked == "delete":
         state.delete()
+    elif clicked and name:
+        {"add": state.add_material, "duplicate": state.duplicate, "rename": state.rename}[clicked](name)
 
 
 def _material_row(state: AppState, ui, m, i: int, flag, colours) -> None:
@@ -86,16 +91,20 @@ def _material_row(state: AppState, ui, m, i: int, flag, colours) -> None:
     from imgui_bundle import imgui
 
     glo = ui.material_thumbnail(i)
+    side = 20.0 * imgui.get_style().font_scale_main  # (as the UI scale makes the text)
     if glo is not None:  # a small preview (the list fills them in over frames)
-        imgui.image(imgui.ImTextureRef(glo), imgui.ImVec2(20, 20), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
+        imgui.image(imgui.ImTextureRef(glo), imgui.ImVec2(side, side), imgui.ImVec2(0, 1), imgui.ImVec2(1, 0))
     else:
-        imgui.dummy(imgui.ImVec2(20, 20))
+        imgui.dummy(imgui.ImVec2(side, side))
     imgui.same_line()
     if flag:  # a marker on the materials the check has something to say about (see Diagnostics)
         imgui.push_style_color(imgui.Col_.text, colours[flag])
-    if imgui.selectable(f"{'! ' if flag == 'error' else '? ' if flag else ''}{m.display_name}##{i}",
-                        i == state.selected)[0]:
+    text = f"{'! ' if flag == 'error' else '? ' if flag else ''}{m.display_name}"
+    if imgui.selectable(f"{text}##{i}", i == state.selected)[0]:
         state.selected = i
+    if imgui.is_item_hovered() and imgui.get_item_rect_max().x < imgui.get_item_rect_min().x + \
+            imgui.calc_text_size(text).x:  # (a name cut off at the panel's edge: the whole of it)
+        imgui.set_tooltip(m.display_name)
     if flag:
         imgui.pop_style_color()
         if imgui.is_item_hovered():
@@ -156,7 +165,7 @@ def _value_widget(state: AppState, row: st.Statement) -> None:
     elif w.kind == "combo":
         current = row.default if v is None else v
         models, items = illum_choices(current)
-        changed, index = imgui.combo(key, models.index(current), items)
+        changed, index = fitted_combo(key, models.index(current), items)
         value = models[index]
     else:  # flag
         changed, value = imgui.checkbox(widget_label(row), bool(row.default if v is None else v))
@@ -210,6 +219,26 @@ def _colour_fields(row: st.Statement, rgb: list) -> tuple[bool, tuple, bool]:
     return changed, value, activated
 
 
+def fitted_combo(label: str, index: int, items: list[str]) -> tuple[bool, int]:
+    """``imgui.combo``, its shown choice cut with an ellipsis where the combo is narrower (the
+    whole of it in a tooltip; the list itself as wide as its longest choice)."""
+    from imgui_bundle import imgui
+
+    from mtlstudio.app.layout import fitted
+
+    room = imgui.calc_item_width() - imgui.get_frame_height() - 2 * imgui.get_style().frame_padding.x
+    shown = fitted(items[index], room)
+    changed, chosen = False, index
+    if imgui.begin_combo(label, shown):
+        for k, text in enumerate(items):
+            if imgui.selectable(text, k == index)[0]:
+                changed, chosen = k != index, k
+        imgui.end_combo()
+    if shown != items[index] and imgui.is_item_hovered():
+        imgui.set_tooltip(items[index])
+    return changed, chosen
+
+
 def _set_or_unset(state: AppState, row: st.Statement, unset: bool) -> None:
     """A small "+" (add the statement with its default) or "x" (remove it from the material)."""
     from imgui_bundle import imgui
@@ -235,11 +264,17 @@ def draw_inspector(state: AppState, ui) -> None:
     if mat is None:
         return
     imgui.text(mat.display_name)
-    # the widgets leave room for the longest label ("Tf  Transmission filter", "Pcr  Clearcoat
-    # roughness (USD only)"): at 1280 px they were cut off
+    # the widgets leave room for the longest label ("Tf  Transmission filter (USD)", a colour's
+    # swatch before it) and the +/x button after it: at 1280 px they were cut off
+    from mtlstudio.app.layout import LEAST
+
+    style = imgui.get_style()
+    swatch = imgui.get_frame_height() + style.item_inner_spacing.x
+    button = imgui.calc_text_size("x").x + 2 * style.frame_padding.x + style.item_spacing.x
+    widest = max(imgui.calc_text_size(widget_label(r)).x + (swatch if r.widget.kind == "colour" else 0.0)
+                 for r in inspector_rows() if r.widget.kind != "map")
     avail = imgui.get_content_region_avail().x
-    longest = max(imgui.calc_text_size(widget_label(r)).x for r in inspector_rows() if r.widget.kind != "map")
-    imgui.push_item_width(max(avail * 0.36, avail - longest - 40.0))  # (and the +/x button)
+    imgui.push_item_width(max(LEAST * style.font_scale_main, avail - widest - style.item_inner_spacing.x - button))
     for row in inspector_rows():
         if row.widget.kind != "map":
             _value_widget(state, row)
@@ -307,29 +342,41 @@ def _map_options(state: AppState, row: st.Statement, tm) -> None:
         state.set_value(row.keyword, tm.with_options(**changes))
 
 
+SETTINGS_LABELS = ("specular model", "shading", "MSAA", "compare", "background", "mesh", "up axis")
+
+
 def draw_settings(state: AppState, ui=None) -> None:
+    from imgui_bundle import imgui
+
+    from mtlstudio.app.layout import labelled_width
+
+    imgui.push_item_width(labelled_width(SETTINGS_LABELS))
+    _settings(state)
+    imgui.pop_item_width()
+
+
+def _settings(state: AppState) -> None:
     from imgui_bundle import imgui
 
     models = ["blinn-phong", "phong", "usdpreviewsurface"]
     model_labels = ["Blinn-Phong specular (N.H)", "Phong specular (R.V)", "UsdPreviewSurface (the exported USD)"]
-    c, i = imgui.combo("specular model", models.index(state.view.settings.model), model_labels)
+    c, i = fitted_combo("specular model", models.index(state.view.settings.model), model_labels)
     if c:
         state.view.settings = replace_settings(state.view.settings, model=models[i])
     shadings = ["phong", "gouraud", "flat"]
     # ("Phong" is a specular model and a shading mode: the labels say which is which)
     shading_labels = ["Phong (per-pixel)", "Gouraud (per-vertex)", "flat (per-face)"]
-    c, i = imgui.combo("shading", shadings.index(state.view.settings.shading), shading_labels)
+    c, i = fitted_combo("shading", shadings.index(state.view.settings.shading), shading_labels)
     if c:
         state.view.settings = replace_settings(state.view.settings, shading=shadings[i])
     samples = [1, 2, 4, 8]
-    c, i = imgui.combo("MSAA", samples.index(state.view.settings.msaa), [str(s) for s in samples])
+    c, i = fitted_combo("MSAA", samples.index(state.view.settings.msaa), [str(s) for s in samples])
     if c:
         state.view.settings = replace_settings(state.view.settings, msaa=samples[i])
     _, state.view.split = imgui.checkbox("compare side by side", state.view.split)
-    if state.view.split:
-        imgui.same_line()
+    if state.view.split:  # (on a line of its own: beside the box it was cut off at 1280 px)
         others = ["phong", "usdpreviewsurface"]
-        c, i = imgui.combo("##with", others.index(state.view.compare_with), ["Blinn-Phong | Phong",
+        c, i = fitted_combo("compare", others.index(state.view.compare_with), ["Blinn-Phong | Phong",
                                                                        "Blinn-Phong | UsdPreviewSurface"])
         if c:
             state.view.compare_with = others[i]
@@ -342,12 +389,12 @@ def draw_settings(state: AppState, ui=None) -> None:
                           "none unless told to; this library's choice is remembered.")
     backgrounds = ["grey", "checker", "black"]
     shown = backgrounds.index(state.view.background) if state.view.background in backgrounds else 0
-    c, i = imgui.combo("background", shown, ["grey", "checker (shows transparency)", "black"])
+    c, i = fitted_combo("background", shown, ["grey", "checker (shows transparency)", "black"])
     if c:
         state.view.background = backgrounds[i]
     meshes = ["sphere", "cube", "plane"] + ([state.view.model] if state.view.model else [])
     labels = meshes[:3] + ([os.path.basename(state.view.model)] if state.view.model else [])
-    c, i = imgui.combo("mesh", meshes.index(state.view.mesh) if state.view.mesh in meshes else 0, labels)
+    c, i = fitted_combo("mesh", meshes.index(state.view.mesh) if state.view.mesh in meshes else 0, labels)
     if c:
         state.view.mesh = meshes[i]
         state.frame()  # (each mesh framed from the front: zoom and pitch do not carry over)
@@ -360,7 +407,7 @@ def draw_settings(state: AppState, ui=None) -> None:
         if state.view.own_materials:
             _, state.view.highlight = imgui.checkbox("highlight the selected material's parts", state.view.highlight)
         axes = ["Y", "Z"]
-        c, i = imgui.combo("up axis", axes.index(state.view.up_axis), ["Y up (OBJ's usual)", "Z up (CAD, 3ds Max)"])
+        c, i = fitted_combo("up axis", axes.index(state.view.up_axis), ["Y up (OBJ's usual)", "Z up (CAD, 3ds Max)"])
         if c:
             state.view.up_axis = axes[i]
             state.frame()
@@ -375,11 +422,20 @@ def draw_text(state: AppState, ui=None) -> None:
 def draw_diagnostics(state: AppState, ui=None) -> None:
     from imgui_bundle import imgui
 
+    from mtlstudio.app.layout import fitted
+
     heads = [m.line for m in state.materials]
+    room = imgui.get_content_region_avail().x
     for k, d in enumerate(state.diagnostics()):
-        if imgui.selectable(f"{d.line}:{d.col}: {d.severity}: {d.message} [{d.code}]##{k}", False)[0]:
+        text = f"{d.line}:{d.col}: {d.severity}: {d.message} [{d.code}]"
+        shown = fitted(text, room)  # (a long message cut with an ellipsis, the whole of it on hover)
+        if imgui.selectable(f"{shown}##{k}", False)[0]:
             owners = [i for i, line in enumerate(heads) if line <= d.line]
             if owners:
                 state.selected = owners[-1]
+        if shown != text and imgui.is_item_hovered():
+            imgui.set_tooltip(text)
     if state.message:
+        imgui.push_text_wrap_pos(0.0)
         imgui.text_colored(imgui.ImVec4(1, 0.8, 0.3, 1), state.message)
+        imgui.pop_text_wrap_pos()

@@ -42,6 +42,16 @@ def _window():
     return ctypes.c_void_p(address) if address else None
 
 
+def glfw_library():
+    """The GLFW library imgui-bundle loaded (None where there is none)."""
+    return _glfw()
+
+
+def glfw_window():
+    """The editor window's GLFWwindow pointer (None before it exists or with another backend)."""
+    return _window()
+
+
 def set_title(text: str) -> bool:
     lib, win = _glfw(), _window()
     if lib is None or win is None:
