@@ -151,7 +151,7 @@ def render(path: PathLike, material: str | None = None, *, options: RenderOption
 
     Returns a float32 (size, size, 4) numpy array: linear, premultiplied RGBA, row 0 at the top.
     ``lights``: ``--light`` specs (``"point:2,2,2:1,1,1"``) or ``Light`` objects (default: the
-    studio rig); ``mesh``: sphere, cube, plane or an OBJ path; ``reference``: the float64 renderer
+    studio rig); ``mesh``: sphere, cube, plane, ball or an OBJ path; ``reference``: the float64 renderer
     instead of OpenGL.  Warnings (a missing texture, a clamped value) are ``MtlstudioWarning``
     warnings; errors in the MTL are warnings too, and the readable statements are used.
     Raises ``OptionError`` (a bad option), ``MtlstudioError`` (no such material...) or ``OSError``.

@@ -37,7 +37,7 @@ UP_CHOICES = ("auto", "y", "z")  # (geometry.model.up_of: how auto decides)
 
 
 # -- the commands' options ------------------------------------------------------------------------
-_MESH_HELP = "sphere, cube, plane, PATH.obj or a USD asset (PATH.usd/usda/usdc/usdz)"
+_MESH_HELP = "sphere, cube, plane, ball (a shader ball), PATH.obj or a USD asset (PATH.usd/usda/usdc/usdz)"
 _ALLOW_TEXTURES = "read textures outside the MTL's folder"
 
 
@@ -133,7 +133,7 @@ class RenderOptions(Options):
                                 required=True, doc_flag="`-o OUT`", doc="the image to write (atomically)")
     size: int = _size(512, 16384, "image width and height in pixels (default 512)", "width and height in pixels")
     mesh: str = option("sphere", "--mesh", f"{_MESH_HELP} (default sphere)", metavar=None,
-                       doc_flag="`--mesh sphere|cube|plane|PATH`",
+                       doc_flag="`--mesh sphere|cube|plane|ball|PATH`",
                        doc="what to draw the material on: a built-in mesh, an OBJ or a USD asset's meshes (centred "
                            "and fitted into the unit sphere; a Z-up USD stage turned upright)")
     scale: tuple = option((1.0, 1.0, 1.0), "--scale", "model scale (default 1,1,1)", kind="vec3", metavar="SX,SY,SZ",
@@ -203,7 +203,7 @@ class ThumbnailOptions(Options):
     OUTDIR_DOC: ClassVar[str] = "where the images go"
     size: int = _size(256, 8192, "thumbnail size in pixels (default 256)", "thumbnail size")
     mesh: str = option("sphere", "--mesh", f"{_MESH_HELP} for materials (default sphere)",
-                       doc_flag="`--mesh sphere|cube|plane|PATH`", doc="what materials are shown on (as in `render`)")
+                       doc_flag="`--mesh sphere|cube|plane|ball|PATH`", doc="what materials are shown on (as in `render`)")
     jobs: int | None = _jobs("processes rendering at once: this one and N-1 workers (default: chosen from the batch: "
                              "one for a small batch, up to the cores for a large one)",
                              "processes rendering at once: this one and N - 1 workers sharing one job queue; by "

@@ -8,6 +8,7 @@ import shutil
 import pytest
 
 from helpers import STUDIO
+from mtlstudio.app.models import materials_for
 from mtlstudio.app.state import AppState
 
 
@@ -127,20 +128,20 @@ def test_the_model_is_drawn_with_each_part_s_own_material(tmp_path):
     parts = load_model(st.view.model).parts
     names = [n for n, _ in parts]
     assert names == ["glossy_plastic", "checker_wood", "neon_sign"]
-    drawn = st.model_parts(parts)
+    drawn = materials_for(st, parts)
     assert [pm.name for pm, _ in drawn] == names and [m for _, m in drawn] == [m for _, m in parts]
     kd = {pm.name: pm.Kd for pm, _ in drawn}
     st.selected = [m.name for m in st.materials].index("neon_sign")
     assert st.set_value("Kd", (0.0, 1.0, 0.0))  # an edit shows on its own part only
-    after = {pm.name: pm.Kd for pm, _ in st.model_parts(parts)}
+    after = {pm.name: pm.Kd for pm, _ in materials_for(st, parts)}
     assert after["neon_sign"] == pytest.approx((0.0, 1.0, 0.0))
     assert after["glossy_plastic"] == kd["glossy_plastic"] and after["checker_wood"] == kd["checker_wood"]
     st.view.own_materials = False  # or every part with the selected material
-    assert {pm.name for pm, _ in st.model_parts(parts)} == {"neon_sign"}
+    assert {pm.name for pm, _ in materials_for(st, parts)} == {"neon_sign"}
     st.view.own_materials = True
     st.rename("renamed")  # a part whose usemtl the library no longer has: the default material
     default = PreviewMaterial()
-    assert st.model_parts(parts)[2][0] == default
+    assert materials_for(st, parts)[2][0] == default
 
 
 @pytest.mark.parametrize("head", [b"mtllib nothere.mtl\n", b""])
@@ -194,16 +195,23 @@ def test_one_drag_is_one_undo_step(lib):
     assert st.material.get("Ns") == 60
 
 
-@pytest.mark.parametrize("mesh", ["sphere", "cube", "plane"])
+@pytest.mark.parametrize("mesh", ["sphere", "cube", "plane", "ball"])
 def test_framing_puts_the_whole_mesh_in_view(lib, mesh):
+    """Issue 25 (what a Blender user expects): every built-in mesh opens in a three-quarter view
+    (the cube and plane opened face-on), but the sphere, alike from every side, as render shows it."""
     import math
 
     from mtlstudio.app.state import MESH_RADIUS
+    from mtlstudio.geometry.viewpoint import THREE_QUARTER_ANGLES
+    from mtlstudio.preview.scene import THREE_QUARTER
 
     st = AppState.open(str(lib))
     st.view.mesh, st.view.yaw, st.view.pitch, st.view.distance = mesh, 40.0, 30.0, 1.5
     st.frame()
-    assert (st.view.yaw, st.view.pitch) == (0.0, 0.0)
+    assert (st.view.yaw, st.view.pitch) == ((0.0, 0.0) if mesh == "sphere" else THREE_QUARTER_ANGLES)
+    if mesh != "sphere":  # (the thumbnails' three-quarter direction)
+        cam = st.camera().position
+        assert [c / st.view.distance for c in cam] == pytest.approx([c / 3.0 for c in THREE_QUARTER])
     half = math.radians(45.0 / 2)
     assert MESH_RADIUS[mesh] / st.view.distance <= math.sin(half)  # its bounding sphere inside the cone of view
 
@@ -379,9 +387,9 @@ def test_the_selected_materials_parts_can_stand_out(tmp_path):
     obj.write_bytes(b"mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\nusemtl b\nf 1 3 2\n")
     st = AppState.open(str(obj))
     parts = [("a", None), ("b", None)]
-    plain = st.model_parts(parts)
+    plain = materials_for(st, parts)
     st.view.highlight, st.selected = True, 0
-    lit = st.model_parts(parts)
+    lit = materials_for(st, parts)
     assert lit[0][0].Kd == plain[0][0].Kd  # the selected material as it is
     assert lit[1][0].Kd == pytest.approx(tuple(k / 3 for k in plain[1][0].Kd))  # the others dimmed
 

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from helpers import CORPUS, SAMPLES, STUDIO, corpus_files
+from mtlstudio.app.models import materials_for
 from mtlstudio.cli import main
 from mtlstudio.usd.asset import load_asset
 
@@ -388,7 +389,7 @@ def test_the_editor_previews_a_library_on_a_usd_asset(tmp_path, capsys):
     assert st.view.model == st.view.mesh == usdz and st.view.up_axis == "Y"
     parts = [(surf.name, mesh) for surf, mesh in _load(usdz).parts]
     st.view.own_materials = True
-    drawn = st.model_parts(parts)
+    drawn = materials_for(st, parts)
     by_name = {m.name: m for m in st.materials}
     # each part takes the library's material of its name (the export kept the MTL names)
     assert [name for name, _ in parts] == ["glossy_plastic", "checker_wood", "neon_sign"]

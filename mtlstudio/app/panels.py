@@ -392,16 +392,19 @@ def _settings(state: AppState) -> None:
     c, i = fitted_combo("background", shown, ["grey", "checker (shows transparency)", "black"])
     if c:
         state.view.background = backgrounds[i]
-    meshes = ["sphere", "cube", "plane"] + ([state.view.model] if state.view.model else [])
-    labels = meshes[:3] + ([os.path.basename(state.view.model)] if state.view.model else [])
+    from mtlstudio.geometry.meshes import BUILTIN_MESHES
+
+    meshes = list(BUILTIN_MESHES) + ([state.view.model] if state.view.model else [])
+    labels = ["sphere", "cube", "plane", "shader ball"] + ([os.path.basename(state.view.model)] if state.view.model else [])
     c, i = fitted_combo("mesh", meshes.index(state.view.mesh) if state.view.mesh in meshes else 0, labels)
     if c:
         state.view.mesh = meshes[i]
-        state.frame()  # (each mesh framed from the front: zoom and pitch do not carry over)
+        state.frame()  # (each mesh framed from its default view: zoom and pitch do not carry over)
     if imgui.button("frame / reset view (F)"):
         state.frame()
     if imgui.is_item_hovered():
-        imgui.set_tooltip("Back to the front view, the whole mesh in view (orbit, zoom and pitch reset).")
+        imgui.set_tooltip("Back to the mesh's default view (three-quarter from above the front; into an open "
+                          "room; the sphere from the front), the whole mesh in view.")
     if state.view.model and state.view.mesh == state.view.model:
         _, state.view.own_materials = imgui.checkbox("each part with its own material", state.view.own_materials)
         if state.view.own_materials:

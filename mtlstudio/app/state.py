@@ -20,20 +20,10 @@ from mtlstudio.preview.scene import DEFAULT_AMBIENT, DEFAULT_LIGHTS, MAX_LIGHTS_
 SAMPLE = sample_path("studio.mtl")
 UNTITLED = "untitled.mtl"
 #: the radius of each built-in mesh (a model is fitted into the unit sphere), for framing it
-MESH_RADIUS = {"sphere": 1.0, "cube": 3.0 ** 0.5, "plane": 2.0 ** 0.5}
+MESH_RADIUS = {"sphere": 1.0, "cube": 3.0 ** 0.5, "plane": 2.0 ** 0.5, "ball": 1.0}
 #: flags(): a check that costs more than this (seconds: a library of thousands) runs at most every
 #: FLAGS_EVERY_S while the document keeps changing, and once more when it settles
 FLAGS_BUSY_S, FLAGS_EVERY_S = 0.004, 0.3
-
-
-def dimmed(pm):
-    """A ``PreviewMaterial`` at a third of its brightness, unlit colours included (for highlighting)."""
-    from dataclasses import replace
-
-    def third(c):
-        return tuple(x / 3.0 for x in c)
-
-    return replace(pm, Ka=third(pm.Ka), Kd=third(pm.Kd), Ks=third(pm.Ks), Ke=third(pm.Ke))
 
 
 class NeedsPath(Exception):
@@ -162,11 +152,23 @@ class AppState:
         return os.path.join(self.folder, stem + ".mtl")
 
     def frame(self) -> None:
-        """Look at the mesh from the front, far enough that all of it is in view."""
+        """Look at the mesh from its default view (``geometry.viewpoint``: three-quarter from above
+        the front, or into an open room; the sphere, alike from every side, from the front as
+        ``mtlstudio render`` shows it), far enough that all of it is in view."""
         import math
 
+        from mtlstudio.geometry.viewpoint import THREE_QUARTER_ANGLES
+
         radius = MESH_RADIUS.get(self.view.mesh, 1.0)  # (a model is fitted into the unit sphere)
-        self.view.yaw, self.view.pitch = 0.0, 0.0
+        angles = (0.0, 0.0) if self.view.mesh == "sphere" else THREE_QUARTER_ANGLES
+        if self.view.mesh not in MESH_RADIUS:
+            from mtlstudio.app import models
+
+            try:
+                angles = models.default_view(self.view.mesh, self.view.up_axis)
+            except (OSError, ValueError):  # (the viewport says why it cannot draw it)
+                pass
+        self.view.yaw, self.view.pitch = angles
         self.view.distance = max(1.2, 1.1 * radius / math.sin(math.radians(45.0 / 2)))
 
     def show_model(self, path: str, up: str = "auto") -> None:
@@ -178,33 +180,6 @@ class AppState:
         self.view.model = self.view.mesh = os.path.abspath(path)
         self.view.up_axis = up.upper()
         self.frame()
-
-    def model_parts(self, parts) -> list:
-        """The viewport's ``(PreviewMaterial, Mesh)`` list for an OBJ read as ``[(usemtl name, Mesh)]``:
-        each part with its own material from the library as edited (the first of a repeated name;
-        the default material where the library has none), or, with ``own_materials`` off, every
-        part with the selected material."""
-        from mtlstudio.preview.material import PreviewMaterial
-        from mtlstudio.preview.pipeline import prepare_material
-
-        if not self.view.own_materials and self.material is not None:
-            pm = prepare_material(self.material)[0]
-            return [(pm, mesh) for _, mesh in parts]
-        by_name: dict = {}
-        for m in self.materials:
-            by_name.setdefault(m.name, m)
-        previews: dict = {}
-        out = []
-        selected = self.material.name if self.material is not None else None
-        for name, mesh in parts:
-            m = by_name.get(name)
-            pm = PreviewMaterial() if m is None else previews.get(name)
-            if pm is None:
-                pm = previews[name] = prepare_material(m)[0]
-            if self.view.highlight and name != selected:
-                pm = dimmed(pm)  # (the selected material's parts stand out)
-            out.append((pm, mesh))
-        return out
 
     def load(self):
         if not os.path.exists(self.library.path):  # a new library: Save creates it

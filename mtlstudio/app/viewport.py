@@ -9,6 +9,7 @@ last frame's pixels (tests, screenshots) through a public call, never the render
 
 from __future__ import annotations
 
+from mtlstudio.app.models import materials_for
 from mtlstudio.app.state import AppState
 from mtlstudio.preview.pipeline import USD_MODEL
 from mtlstudio.preview.scene import replace_settings
@@ -115,7 +116,7 @@ class Viewport:
         scene = prepare_scene(Scene(state.scene_lights(), view.ambient, state.camera(), environment=env))[0]
         settings = replace_settings(state.view.settings, size=size)
         on_model = state.view.model is not None and state.view.mesh == state.view.model
-        model_parts = state.model_parts(self.model(state.view.model, state.view.up_axis)) if on_model else None
+        model_parts = materials_for(state, self.model(state.view.model, state.view.up_axis)) if on_model else None
         redraw, settings = self._redraw(state, model_parts, settings, scene, models)
         mesh = None if model_parts is not None else self.mesh(state.view.mesh, settings.size)
         for k, model in enumerate(models):
@@ -259,27 +260,12 @@ class Viewport:
             self.meshes[name] = get_mesh(name)
         return self.meshes[name]
 
-    def model(self, path: str, up: str = "Y"):
-        """The model's parts ``[(material name, Mesh)]`` (an OBJ's ``usemtl`` names, a USD asset's
-        bound materials), fitted to the unit sphere (read once); a Z-up asset (``up="Z"``) turned
-        so that its +Z points up the screen."""
-        from mtlstudio import kinds
+    @staticmethod
+    def model(path: str, up: str = "Y"):
+        """The model's parts ``[(material name, Mesh)]``, read once (``app/models.py``)."""
+        from mtlstudio.app import models
 
-        key = ("model", path, up)
-        if key not in self.meshes:
-            if kinds.kind_of(path) == kinds.USD:
-                from mtlstudio.usd.asset import load_asset
-                from mtlstudio.usd.composition import check_composition
-
-                check_composition(path)
-                parts = [(surf.name, mesh) for surf, mesh in
-                         load_asset(path, scratch=None, up=up.lower(), lights=False).parts]
-            else:
-                from mtlstudio.geometry.model import load_model
-
-                parts = load_model(path, up=up.lower()).parts
-            self.meshes[key] = parts
-        return self.meshes[key]
+        return models.parts(path, up)
 
     def panel_texture(self, k, tex):
         """Copy the encoded preview into this panel's own texture (so two panels can differ)."""

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field, replace
 
 from mtlstudio import kinds
 from mtlstudio.errors import MtlstudioError
+from mtlstudio.geometry.meshes import BUILTIN_MESHES
 from mtlstudio.mtl.document import Document, Material, display_text
 from mtlstudio.options import OptionError, RenderOptions
 
@@ -128,7 +129,7 @@ def draw(source: Source, opts: RenderOptions) -> tuple:
 def preview_mesh(spec: str, up: str = "auto", allow_outside: bool = False) -> tuple:
     """``(Mesh, the asset's own camera or None, notes)`` of a ``--mesh``: a built-in mesh, an OBJ,
     or a USD asset's meshes as one (``usd.asset.asset_mesh``)."""
-    if spec not in ("sphere", "cube", "plane") and kinds.kind_of(spec, default=kinds.OBJ) == kinds.USD:
+    if spec not in BUILTIN_MESHES and kinds.kind_of(spec, default=kinds.OBJ) == kinds.USD:
         from mtlstudio.usd.asset import asset_mesh
 
         return asset_mesh(spec, up=up, allow_outside=allow_outside)

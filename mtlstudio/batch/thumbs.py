@@ -19,6 +19,7 @@ from mtlstudio.batch.inputs import Progress, become_worker, deaf_to_ctrl_c, expa
 from mtlstudio.batch.jobs import Job, Result, render_asset, run_job, worker_init
 from mtlstudio.batch.report import BatchResult, Report
 from mtlstudio.batch.sheet import forget_tiles, write_sheet
+from mtlstudio.geometry.meshes import BUILTIN_MESHES
 from mtlstudio.fileio import next_free, remove_leftovers, safe_name, unique_names
 from mtlstudio.mtl import diagnostics as dg
 from mtlstudio.mtl.diagnostics import Diagnostic
@@ -272,7 +273,7 @@ def run_batch(inputs: list[str], outdir: str, opts: ThumbnailOptions, jobs_n: in
     finding; ``report`` also gets each as it comes).  ``jobs_n``: processes (None: chosen from the
     batch); ``scheduler``: run on that Dask cluster (``batch.cluster``; raises ``ClusterError``)."""
     report = report if report is not None else Report()
-    if opts.mesh not in ("sphere", "cube", "plane"):  # (workers elsewhere, in other folders, read it too)
+    if opts.mesh not in BUILTIN_MESHES:  # (workers elsewhere, in other folders, read it too)
         opts = replace(opts, mesh=os.path.abspath(opts.mesh))
     files, missing = expand_inputs(inputs, kinds.THUMBS_FOLDER_KINDS)
     failed = 0

@@ -4,7 +4,9 @@ The ``sphere`` has radius 1 at the origin; 128 x 64 segments keep Phong
 shading within 1/255 of the exact sphere away from the silhouette
 (``tests/test_render.py`` checks it against an exact ray-cast) while a 512 x 512
 frame stays interactive on llvmpipe (docs/benchmarks.md, design measurements).  ``cube`` is [-1, 1]^3,
-``plane`` the square [-1, 1]^2 in the XY plane facing +Z (the camera).
+``plane`` the square [-1, 1]^2 in the XY plane facing +Z (the camera), ``ball`` a shader ball
+(a lathed ball with a groove, on a neck and a round base: convex, concave and flat parts, hard
+and soft edges, as material previews in other tools have; within the unit sphere).
 Triangles wind counter-clockwise seen from outside.
 """
 
@@ -14,6 +16,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+#: the built-in preview meshes, by name (``--mesh``, the editor's mesh menu)
+BUILTIN_MESHES = ("sphere", "cube", "plane", "ball")
 
 
 @dataclass
@@ -122,6 +127,63 @@ def cube() -> Mesh:
         idx += [[o, o + 1, o + 2], [o, o + 2, o + 3]]
     pos, nrm = np.array(pos), np.array(nrm)
     return Mesh(pos, nrm, np.array(uvs, np.float64), np.array(tan), _orient(pos, nrm, np.array(idx)), "cube")
+
+
+#: the shader ball's profile, bottom centre to top centre: (r, y) corners of smooth runs; each run
+#: is sampled on its own and meets the next at a hard edge
+def _ball_profile():
+    base = [(0.0, -0.86), (0.70, -0.86)]
+    rim = [(0.70 + 0.06 * math.sin(t), -0.80 - 0.06 * math.cos(t)) for t in np.linspace(0.0, math.pi / 2, 7)][1:]
+    rim += [(0.70 + 0.06 * math.cos(t), -0.80 + 0.06 * math.sin(t)) for t in np.linspace(0.0, math.pi / 2, 7)][1:]
+    top_of_base = [(0.70, -0.74), (0.30, -0.74)]
+    neck = [(0.30 - 0.12 * math.sin(t), -0.74 + 0.22 * (1 - math.cos(t))) for t in np.linspace(0, math.pi / 2, 9)]
+    # the ball: centre (0, 0.08), radius 0.62, from where the neck meets it to the top, with a groove
+    # round it just above the equator
+    start = math.asin((0.18 - 0.0) / 0.62)
+    ball = []
+    for t in np.linspace(-math.pi / 2 + start, math.pi / 2, 97):
+        groove = 0.045 * math.exp(-((t - 0.28) / 0.05) ** 2)
+        r = 0.62 - groove
+        ball.append((max(0.0, r * math.cos(t)), 0.08 + r * math.sin(t)))
+    ball[-1] = (0.0, ball[-1][1])
+    return [base, rim, top_of_base, neck, ball]
+
+
+def ball(segments: int = 96) -> Mesh:
+    """The shader ball: each profile run lathed round +Y; u round it, v up its profile."""
+    runs = _ball_profile()
+    total = sum(math.dist(a, b) for run in runs for a, b in zip(run, run[1:]))
+    pos, nrm, uvs, tris, walked = [], [], [], [], 0.0
+    phi = np.linspace(-math.pi, math.pi, segments + 1)  # u = 0.5 faces +Z, as on the sphere
+    for run in runs:
+        pts = np.asarray(run, np.float64)
+        seg = np.diff(pts, axis=0)
+        seg_n = np.stack([seg[:, 1], -seg[:, 0]], axis=1)  # outward: the tangent turned clockwise
+        seg_n /= np.maximum(np.linalg.norm(seg_n, axis=1, keepdims=True), 1e-12)
+        pn = np.vstack([seg_n[:1], seg_n[:-1] + seg_n[1:], seg_n[-1:]])  # smooth within the run
+        pn /= np.maximum(np.linalg.norm(pn, axis=1, keepdims=True), 1e-12)
+        lengths = np.concatenate([[0.0], np.cumsum(np.linalg.norm(seg, axis=1))])
+        first = len(pos) and sum(len(p) for p in pos)
+        for k, ((r, y), (nr, ny)) in enumerate(zip(pts, pn)):
+            pos.append(np.stack([r * np.sin(phi), np.full_like(phi, y), r * np.cos(phi)], axis=1))
+            nrm.append(np.stack([nr * np.sin(phi), np.full_like(phi, ny), nr * np.cos(phi)], axis=1))
+            uvs.append(np.stack([(phi + math.pi) / (2 * math.pi), np.full_like(phi, (walked + lengths[k]) / total)],
+                                axis=1))
+        walked += lengths[-1]
+        w = segments + 1
+        for k in range(len(pts) - 1):
+            a = first + k * w + np.arange(segments)
+            b, c, d = a + w, a + w + 1, a + 1
+            tris.append(np.stack([a, d, c], axis=1))
+            tris.append(np.stack([a, c, b], axis=1))
+    pos, nrm, uvs = np.vstack(pos), np.vstack(nrm), np.clip(np.vstack(uvs), 0.0, 1.0)
+    pos[:, 1] -= (pos[:, 1].min() + pos[:, 1].max()) / 2  # (centred on the origin, inside the unit sphere)
+    pos /= np.linalg.norm(pos, axis=1).max()
+    tris = np.vstack(tris)
+    p = pos[tris]
+    keep = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1) > 1e-12  # (not at the axis)
+    tris = _orient(pos, nrm, tris[keep])
+    return Mesh(pos, nrm, uvs, compute_tangents(pos, nrm, uvs, tris), tris, "ball")
 
 
 def _accumulate(n: int, indices: np.ndarray, per_triangle: np.ndarray) -> np.ndarray:

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mtlstudio.geometry.obj import parse_obj, smooth_normals
-from mtlstudio.geometry.meshes import Mesh, cube, plane, sphere
+from mtlstudio.geometry.meshes import BUILTIN_MESHES, Mesh, ball, cube, plane, sphere
 from mtlstudio.geometry.triangulate import triangles
 
 
@@ -158,13 +158,13 @@ def merged(parts: list, name: str) -> Mesh:
 
 def builtin(name: str) -> Mesh:
     try:
-        return {"sphere": sphere, "cube": cube, "plane": plane}[name]()
+        return {"sphere": sphere, "cube": cube, "plane": plane, "ball": ball}[name]()
     except KeyError:
-        raise ValueError(f"unknown mesh '{name}': sphere, cube, plane or a path to an .obj") from None
+        raise ValueError(f"unknown mesh '{name}': sphere, cube, plane, ball or a path to an .obj") from None
 
 
 def get_mesh(spec: str, up: str = "y") -> Mesh:
     """A built-in mesh by name, or an OBJ file (``up``: its up axis, y, z or auto)."""
-    if spec in ("sphere", "cube", "plane"):
+    if spec in BUILTIN_MESHES:
         return builtin(spec)
     return load_obj(spec, up=up)
