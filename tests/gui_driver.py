@@ -18,6 +18,7 @@ from imgui_bundle import hello_imgui, imgui
 from mtlstudio.app import main as app
 
 lib, result_path = sys.argv[1], sys.argv[2]
+ROOT_SAMPLES = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "mtlstudio", "samples")
 result = {}
 
 
@@ -235,6 +236,27 @@ def register(ed):
         result["open_missing"] = [ed.prompt.error if ed.prompt is not None else None, ed.state.library.path]
         ctx.item_click("**/Cancel")
         ctx.yield_(2)
+        # a click on the model selects the material of the part under the pointer (a drag still orbits)
+        from mtlstudio.app.picking import part_under
+
+        ed.show_model(os.path.join(ROOT_SAMPLES, "studio_scene.obj"))
+        ctx.yield_(3)
+        x0, y0, size = ed.viewport.picture
+        parts = ed.viewport.model(st.view.model, st.view.up_axis)
+        names = [m.name for m in st.materials]
+        target = None
+        for y in range(size // 8, size, size // 16):
+            for x in range(size // 8, size, size // 16):
+                i = part_under(parts, st.camera(), size, x, y)
+                if i is not None and parts[i][0] in names and names.index(parts[i][0]) != st.selected:
+                    target = (x, y, parts[i][0])
+                    break
+            if target:
+                break
+        ctx.mouse_move_to_pos(imgui.ImVec2(x0 + target[0], y0 + target[1]))
+        ctx.mouse_click(0)
+        ctx.yield_(2)
+        result["picked_part"] = [target[2], st.material.name, st.view.yaw == st.view.yaw]
         # a library dropped on the window opens (saved first: unsaved edits would ask)
         ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.s)
         ctx.yield_(2)

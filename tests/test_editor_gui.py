@@ -93,6 +93,12 @@ def test_a_light_handle_dragged_in_the_viewport_follows_the_pointer(driven):
     assert driven["light_undone"] and driven["preset"] and driven["follows"] and driven["preset_undone"]
 
 
+def test_a_click_on_the_model_selects_the_material_under_the_pointer(driven):
+    """Issue 25 (what a Blender user expects): click on a part of the model, its material is selected."""
+    wanted, selected, _ = driven["picked_part"]
+    assert selected == wanted
+
+
 def test_undo_gives_back_the_original_bytes(driven):
     assert driven["undo_steps"] >= 2
     assert driven["after_undo"] == open(STUDIO, encoding="utf-8").read()

@@ -49,6 +49,7 @@ class Viewport:
         self.file_thumb_budget = 0
         self.dragging_light = None  # (light, panel) whose handle is being dragged in the picture
         self.picture = None  # (x, y, size) of the first picture on the screen, as last drawn
+        self.pressed_at = None  # where a press on the model began (a click picks, a drag orbits)
 
     def invalidate(self) -> None:
         """Draw again at the next frame."""
@@ -148,6 +149,8 @@ class Viewport:
             if state.view.show_lights:
                 hot = self._drag_light(state, scene, pos, size, k)
                 draw_lights(imgui.get_window_draw_list(), pos, size, scene, hot)
+            if model_parts is not None and model != USD_MODEL:  # (a click on a part selects its material)
+                self._pick(state, scene, pos, size)
             if len(models) > 1:  # each half says which model it shows
                 imgui.get_window_draw_list().add_text(imgui.ImVec2(pos.x + 6, pos.y + 4), 0xFFFFFFFF,
                                                       MODEL_LABELS[model])
@@ -198,6 +201,34 @@ class Viewport:
         if dragging:
             settings = replace_settings(settings, size=max(64, settings.size // 2))
         return redraw, settings
+
+    def _pick(self, state, scene, pos, size: int) -> None:
+        """A click (press and release without moving) on the model selects the material of the
+        part under the pointer (``app/picking.py``); a drag orbits, as before."""
+        from imgui_bundle import imgui
+
+        from mtlstudio.app.picking import part_under
+
+        io = imgui.get_io()
+        if imgui.is_item_hovered() and imgui.is_mouse_clicked(0) and self.dragging_light is None:
+            self.pressed_at = (io.mouse_pos.x, io.mouse_pos.y)
+        if self.pressed_at is None or not imgui.is_mouse_released(0):
+            return
+        (x0, y0), self.pressed_at = self.pressed_at, None
+        if abs(io.mouse_pos.x - x0) > 3 or abs(io.mouse_pos.y - y0) > 3:
+            return  # (it was a drag: the orbit)
+        parts = self.model(state.view.model, state.view.up_axis)
+        i = part_under(parts, scene.camera, size, x0 - pos.x, y0 - pos.y)
+        if i is None:
+            return
+        name = parts[i][0]
+        index = next((k for k, m in enumerate(state.materials) if m.name == name), None)
+        if index is None:
+            state.message = f"that part's material '{name}' is not in the library" if name else \
+                "that part has no material (usemtl)"
+            return
+        state.selected = index
+        state.message = f"selected {state.materials[index].display_name} (clicked on the model)"
 
     def _drag_light(self, state, scene, pos, size: int, panel: int = 0):
         """A light's handle under the pointer picked up and dragged (one undo step a drag) in this
