@@ -190,6 +190,42 @@ def register(ed):
         ctx.yield_(2)
         tm = st.material.get("map_Kd")
         result["dropped_image"] = None if tm is None else tm.path
+        # right-click a row: reset it to its default; Ctrl+C on a material, Ctrl+V on another (the
+        # system clipboard); the roughness control sets Ns through the export's mapping
+        ctx.set_ref("Inspector")
+        ctx.item_click("**/Kd  Diffuse/##X", imgui.MouseButton_.right)
+        ctx.yield_(2)
+        ctx.item_click("//$FOCUSED/Reset Kd to its default")
+        ctx.yield_(2)
+        result["reset_kd"] = "Kd" in st.material
+        ctx.set_ref("Materials")
+        ctx.item_click("**/checker_wood##3")
+        ctx.yield_(2)
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.c)
+        ctx.yield_(2)
+        copied = {ln.key: ln.text for ln in st.material.lines if ln.key and ln.key != "newmtl"}
+        clip_text = imgui.get_clipboard_text()
+        ctx.item_click("**/matte_clay##0")
+        ctx.yield_(2)
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.v)
+        ctx.yield_(2)
+        result["pasted"] = [st.material.name, {ln.key: ln.text for ln in st.material.lines
+                                               if ln.key and ln.key != "newmtl"} == copied,
+                            clip_text.startswith("newmtl checker_wood")]
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)
+        ctx.yield_(2)
+        ns0 = st.material.get("Ns")
+        ctx.set_ref("Inspector")
+        ctx.item_drag_with_delta("**/roughness (sets Ns)", imgui.ImVec2(-40, 0))
+        ctx.yield_(2)
+        from mtlstudio.usd.mapping import roughness_from_ns
+
+        result["roughness"] = [ns0, st.material.get("Ns"), roughness_from_ns(st.material.get("Ns") or 0.0)]
+        ctx.key_press(imgui.Key.mod_ctrl | imgui.Key.z)
+        ctx.yield_(2)
+        ctx.set_ref("Materials")
+        ctx.item_click("**/glossy_plastic##1")
+        ctx.yield_(2)
         # an image outside the library's folder: dropped, it asks; "copy" brings it into textures/
         far = os.path.join(os.path.dirname(os.path.dirname(lib)), "outside-gui")
         os.makedirs(far, exist_ok=True)
@@ -274,5 +310,5 @@ def register(ed):
     te.queue_test(engine, test)
 
 
-app.run(lib, register_tests=register, frames=1200)
+app.run(lib, register_tests=register, frames=4000)  # (the test ends it sooner)
 json.dump(result, open(result_path, "w"))

@@ -99,6 +99,15 @@ def test_a_click_on_the_model_selects_the_material_under_the_pointer(driven):
     assert selected == wanted
 
 
+def test_right_click_resets_and_copy_paste_goes_through_the_clipboard(driven):
+    """Issue 25 (what a Blender user expects): right-click -> reset to default; Ctrl+C / Ctrl+V of
+    a whole material through the system clipboard, as MTL text; a roughness control for Ns."""
+    assert driven["reset_kd"] is False
+    assert driven["pasted"] == ["matte_clay", True, True]
+    ns0, ns1, rough = driven["roughness"]
+    assert ns1 != ns0 and 0.0 <= rough <= 1.0
+
+
 def test_undo_gives_back_the_original_bytes(driven):
     assert driven["undo_steps"] >= 2
     assert driven["after_undo"] == open(STUDIO, encoding="utf-8").read()

@@ -20,7 +20,7 @@ class Command:
     separator: bool = False  # a separator above it
     submenu: bool = False  # ``run`` draws a submenu (Open Recent)
     inline: bool = False  # ``run`` draws its items in the menu itself (the windows, in View)
-    typing_blocks: bool = False  # a key without a modifier: not while a text field has the keyboard
+    typing_blocks: bool = False  # not while a text field has the keyboard (a plain key; Ctrl+C / Ctrl+V)
 
 
 COMMANDS: tuple[Command, ...] = (
@@ -36,6 +36,12 @@ COMMANDS: tuple[Command, ...] = (
     Command("undo", "Edit", "Undo", "cmd_undo", "Ctrl+Z", (("ctrl", "z"),), enabled="can_undo"),
     Command("redo", "Edit", "Redo", "cmd_redo", "Ctrl+Shift+Z", (("ctrl", "shift", "z"), ("ctrl", "y")),
             enabled="can_redo"),
+    Command("copy", "Edit", "Copy the material", "cmd_copy", "Ctrl+C", (("ctrl", "c"),), enabled="has_material",
+            separator=True, typing_blocks=True),
+    Command("paste", "Edit", "Paste onto the material", "cmd_paste", "Ctrl+V", (("ctrl", "v"),),
+            enabled="has_material", typing_blocks=True),
+    Command("paste_new", "Edit", "Paste as a new material", "cmd_paste_new", "Ctrl+Shift+V",
+            (("ctrl", "shift", "v"),), typing_blocks=True),
     Command("windows", "View", "", "menu_windows", inline=True),
     Command("frame", "View", "Frame the mesh", "cmd_frame", "F", (("f",),), typing_blocks=True),
     Command("ui_scale", "View", "UI scale", "menu_ui_scale", separator=True, submenu=True),
@@ -86,8 +92,10 @@ def run_shortcuts(editor) -> None:
     typing = imgui.get_io().want_text_input
     for c in COMMANDS:
         for names in c.keys:
-            if len(names) == 1:  # a plain key: not while a text field has the keyboard
-                pressed = not (c.typing_blocks and typing) and imgui.is_key_pressed(_chord(names), False)
+            if c.typing_blocks and typing:  # (the text field's own key: a letter, its copy and paste)
+                continue
+            if len(names) == 1:
+                pressed = imgui.is_key_pressed(_chord(names), False)
             else:
                 pressed = imgui.is_key_chord_pressed(_chord(names))
             if pressed and can_run(editor, c):

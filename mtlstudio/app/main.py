@@ -14,11 +14,13 @@ import os
 from mtlstudio import kinds
 from mtlstudio.app import commands, panels, prompts
 from mtlstudio.app.actions import FileActions
+from mtlstudio.app.clipboard import ClipboardActions
 from mtlstudio.app.prompts import DISCARD, EXIT, PATH, RELOAD, Prompt
 from mtlstudio.app.state import AppState
+from mtlstudio.app.uiscale import ScaleActions
 
 
-class Editor(FileActions):
+class Editor(FileActions, ClipboardActions, ScaleActions):
     """The running editor: its state, the window's viewport and the frame counter."""
 
     def __init__(self, state: AppState, *, frames: int | None = None, screenshot: str | None = None,
@@ -38,6 +40,7 @@ class Editor(FileActions):
         from mtlstudio.app.window import ClickSettler
 
         self.clicks = ClickSettler()
+        self.clip = None  # what was copied here (app/clipboard.py)
         self.ui_scale = None  # the UI scale shown (1.0 = 100 %); None until the window applies one
         self.want_scale = None  # a scale to apply before the next frame
 
@@ -89,40 +92,6 @@ class Editor(FileActions):
         if self.want_scale is not None:
             self.apply_ui_scale(self.want_scale)
             self.want_scale = None
-
-    def set_ui_scale(self, scale: float | None) -> None:
-        """View > UI scale: 0.75 to 2.0 (None: the monitor's), applied before the next frame and
-        remembered."""
-        from mtlstudio.app import uiscale
-
-        self.want_scale = uiscale.chosen(scale)
-        uiscale.remember(scale)
-
-    def apply_ui_scale(self, scale: float) -> None:
-        """The style's sizes and the fonts at ``scale`` (from the default style, so scales never
-        compound)."""
-        from imgui_bundle import imgui
-
-        from mtlstudio.app import uiscale
-
-        self.setup_style()
-        style = imgui.get_style()
-        style.scale_all_sizes(scale)
-        style.font_scale_main = scale / uiscale.monitor_scale()  # (hello_imgui loads fonts at the monitor's)
-        self.ui_scale = scale
-
-    def menu_ui_scale(self):
-        from imgui_bundle import imgui
-
-        from mtlstudio.app import uiscale
-
-        saved = uiscale.saved()
-        auto = f"the monitor's ({round(100 * uiscale.monitor_scale())} %)"
-        if imgui.menu_item(auto, "", saved is None)[0]:
-            self.set_ui_scale(None)
-        for s in uiscale.SCALES:
-            if imgui.menu_item(f"{round(100 * s)} %", "", saved == s)[0]:
-                self.set_ui_scale(s)
 
     def before_exit(self):
         self.viewport = None
@@ -338,6 +307,9 @@ class Editor(FileActions):
     def cmd_quit(self):
         if self.confirm_exit():
             self.quit_now()
+
+    def has_material(self) -> bool:
+        return self.state.material is not None
 
     def cmd_undo(self):
         self.state.do_undo()

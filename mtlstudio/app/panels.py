@@ -180,6 +180,33 @@ def _value_widget(state: AppState, row: st.Statement) -> None:
     _set_or_unset(state, row, unset)
 
 
+def roughness_control(state: AppState) -> None:
+    """Ns as the roughness the USD export writes for it (its own mapping: Beckmann, or Blender's
+    formula for a Blender library), so an artist can think in roughness; dragging it sets Ns."""
+    from imgui_bundle import imgui
+
+    from mtlstudio.mtl.semantics import convention
+    from mtlstudio.usd.mapping import ns_from_roughness, roughness_from_ns
+
+    mat = state.material
+    mode = "blender" if convention(state.library.doc) == "blender" else "beckmann"
+    ns = mat.get("Ns")
+    shown = roughness_from_ns(float(ns) if ns is not None else 0.0, mode)
+    if ns is None:
+        imgui.push_style_var(imgui.StyleVar_.alpha, 0.55)
+    changed, r = imgui.slider_float("roughness (sets Ns)", shown, 0.0, 1.0, "%.3f")
+    if ns is None:
+        imgui.pop_style_var()
+    if imgui.is_item_activated():
+        state.snapshot()
+    if imgui.is_item_hovered():
+        pr = "  The material has Pr: the export writes Pr as its roughness." if "Pr" in mat else ""
+        imgui.set_tooltip(f"The roughness the USD export writes for this Ns ({mode} mapping); dragging it sets Ns "
+                          f"through the same mapping.{pr}")
+    if changed:
+        state.set_value("Ns", f32(round(ns_from_roughness(max(r, 1e-3), mode), 4)), snapshot=False)
+
+
 def illum_choices(current: int) -> tuple[list, list]:
     """``(values, labels)`` of the illum combo: the spec's models, and the file's own value where it
     is none of them (``illum 42`` shown as "42 (not in the spec)", not as the nearest model)."""
@@ -275,13 +302,23 @@ def draw_inspector(state: AppState, ui) -> None:
                  for r in inspector_rows() if r.widget.kind != "map")
     avail = imgui.get_content_region_avail().x
     imgui.push_item_width(max(LEAST * style.font_scale_main, avail - widest - style.item_inner_spacing.x - button))
+    from mtlstudio.app.clipboard import row_menu
+
     for row in inspector_rows():
         if row.widget.kind != "map":
+            imgui.begin_group()
             _value_widget(state, row)
+            imgui.end_group()
+            row_menu(state, ui, row)  # (right-click: reset to default, copy / paste it or its group)
+            if row.keyword == "Ns":
+                roughness_control(state)
     imgui.pop_item_width()
     imgui.separator()
     for row in inspector_rows("map"):
+        imgui.begin_group()
         texture_slot(state, ui, row)
+        imgui.end_group()
+        row_menu(state, ui, row)
 
 
 def texture_slot(state: AppState, ui, row: st.Statement) -> None:

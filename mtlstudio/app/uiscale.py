@@ -48,4 +48,36 @@ def chosen(scale: float | None) -> float:
     return min(max(float(scale), SCALES[0]), SCALES[-1])
 
 
-__all__ = ["SCALES", "chosen", "monitor_scale", "remember", "saved"]
+class ScaleActions:
+    """View > UI scale, for ``main.Editor`` (its ``setup_style``, ``want_scale``, ``ui_scale``)."""
+
+    def set_ui_scale(self, scale: float | None) -> None:
+        """View > UI scale: 0.75 to 2.0 (None: the monitor's), applied before the next frame and
+        remembered."""
+        self.want_scale = chosen(scale)
+        remember(scale)
+
+    def apply_ui_scale(self, scale: float) -> None:
+        """The style's sizes and the fonts at ``scale`` (from the default style, so scales never
+        compound)."""
+        from imgui_bundle import imgui
+
+        self.setup_style()
+        style = imgui.get_style()
+        style.scale_all_sizes(scale)
+        style.font_scale_main = scale / monitor_scale()  # (hello_imgui loads fonts at the monitor's)
+        self.ui_scale = scale
+
+    def menu_ui_scale(self):
+        from imgui_bundle import imgui
+
+        now = saved()
+        auto = f"the monitor's ({round(100 * monitor_scale())} %)"
+        if imgui.menu_item(auto, "", now is None)[0]:
+            self.set_ui_scale(None)
+        for s in SCALES:
+            if imgui.menu_item(f"{round(100 * s)} %", "", now == s)[0]:
+                self.set_ui_scale(s)
+
+
+__all__ = ["SCALES", "ScaleActions", "chosen", "monitor_scale", "remember", "saved"]
