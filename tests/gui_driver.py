@@ -272,6 +272,21 @@ def register(ed):
         result["open_missing"] = [ed.prompt.error if ed.prompt is not None else None, ed.state.library.path]
         ctx.item_click("**/Cancel")
         ctx.yield_(2)
+        # the environment as the background: the corners show the sky, not the grey behind a transparent picture
+        corner_before = preview(ctx)[2, 2].tolist()
+        st.view.background = "environment"
+        corner_env = preview(ctx)[2, 2].tolist()
+        st.view.background = "grey"
+        result["env_background"] = [corner_before, corner_env]
+        # View > Large preview (F11): the viewport alone, a larger picture; F11 again: as it was
+        small = ed.viewport.picture[2]
+        ctx.key_press(imgui.Key.f11)
+        ctx.yield_(4)
+        large = ed.viewport.picture[2]
+        ctx.key_press(imgui.Key.f11)
+        ctx.yield_(4)
+        shown = [w.label for w in hello_imgui.get_runner_params().docking_params.dockable_windows if w.is_visible]
+        result["large_preview"] = [small, large, ed.viewport.picture[2], shown]
         # a click on the model selects the material of the part under the pointer (a drag still orbits)
         from mtlstudio.app.picking import part_under
 

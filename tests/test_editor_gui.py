@@ -108,6 +108,21 @@ def test_right_click_resets_and_copy_paste_goes_through_the_clipboard(driven):
     assert ns1 != ns0 and 0.0 <= rough <= 1.0
 
 
+def test_the_environment_shows_as_the_background(driven):
+    """Issue 25 (the environment in the viewport, as background): the corner of the picture is
+    transparent over the grey, opaque sky with the environment behind."""
+    before, env = driven["env_background"]
+    assert before[3] == 0 and env[3] == 255 and max(env[:3]) > 0
+
+
+def test_the_large_preview_and_back(driven):
+    """Issue 25 (a large, resizable preview): F11 shows the viewport alone, larger; F11 again
+    gives every panel back."""
+    small, large, again, shown = driven["large_preview"]
+    assert large > small * 1.2 and again == small
+    assert {"Materials", "Inspector", "Render settings", "MTL text", "Viewport"} <= set(shown)
+
+
 def test_undo_gives_back_the_original_bytes(driven):
     assert driven["undo_steps"] >= 2
     assert driven["after_undo"] == open(STUDIO, encoding="utf-8").read()

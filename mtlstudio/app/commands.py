@@ -44,6 +44,7 @@ COMMANDS: tuple[Command, ...] = (
             (("ctrl", "shift", "v"),), typing_blocks=True),
     Command("windows", "View", "", "menu_windows", inline=True),
     Command("frame", "View", "Frame the mesh", "cmd_frame", "F", (("f",),), typing_blocks=True),
+    Command("large_preview", "View", "Large preview (the viewport alone)", "cmd_large_preview", "F11", (("f11",),)),
     Command("ui_scale", "View", "UI scale", "menu_ui_scale", separator=True, submenu=True),
 )
 MENUS = tuple(dict.fromkeys(c.menu for c in COMMANDS))

@@ -13,7 +13,7 @@ from mtlstudio.app.state import AppState
 
 ENVIRONMENTS = ("studio", "none")
 #: every label of the tab (the widgets leave room for the longest: ``layout.labelled_width``)
-LABELS = ("ambient", "environment", "turn (deg)", "intensity", "preset", "direction", "position", "colour",
+LABELS = ("ambient", "environment", "turn (deg)", "exposure (EV)", "preset", "direction", "position", "colour",
           "diffuse (Id)", "specular (Is)", "kc kl kq", "aim", "cone (deg)")
 DRAG_TIP = "Drag to change (Shift: a tenth of the speed, fine); Ctrl+click to type."
 
@@ -159,6 +159,12 @@ def draw_environment(state: AppState) -> None:
         c, v = imgui.slider_float("turn (deg)", view.env_rotate, -180.0, 180.0)
         if c:
             view.env_rotate = float(v)
-        c, v = imgui.slider_float("intensity", view.env_intensity, 0.0, 4.0)
+        import math
+
+        ev = math.log2(view.env_intensity) if view.env_intensity > 0 else -8.0
+        c, v = imgui.slider_float("exposure (EV)", ev, -8.0, 4.0, "%+.2f")
+        if imgui.is_item_hovered():
+            imgui.set_tooltip(f"the environment's strength in stops: intensity 2^EV = {view.env_intensity:.3g} "
+                              "(the command line's --env-intensity); -8 is off")
         if c:
-            view.env_intensity = max(0.0, float(v))
+            view.env_intensity = 0.0 if v <= -8.0 else float(2.0 ** v)

@@ -41,6 +41,7 @@ class Editor(FileActions, ClipboardActions, ScaleActions):
 
         self.clicks = ClickSettler()
         self.clip = None  # what was copied here (app/clipboard.py)
+        self.hidden_panels: list[str] = []  # the panels the large preview hid (View > Large preview)
         self.ui_scale = None  # the UI scale shown (1.0 = 100 %); None until the window applies one
         self.want_scale = None  # a scale to apply before the next frame
 
@@ -323,6 +324,22 @@ class Editor(FileActions, ClipboardActions, ScaleActions):
         for w in hello_imgui.get_runner_params().docking_params.dockable_windows:
             if imgui.menu_item(w.label, "", w.is_visible)[0]:
                 w.is_visible = not w.is_visible
+
+    def cmd_large_preview(self):
+        """The viewport alone, as large as the window (the other panels hidden); again: back as
+        they were.  (The Viewport's tab can also be dragged out of the layout into a floating
+        window of any size.)"""
+        from imgui_bundle import hello_imgui
+
+        windows = hello_imgui.get_runner_params().docking_params.dockable_windows
+        if self.hidden_panels:
+            for w in windows:
+                w.is_visible = w.is_visible or w.label in self.hidden_panels
+            self.hidden_panels = []
+            return
+        self.hidden_panels = [w.label for w in windows if w.is_visible and w.label != "Viewport"]
+        for w in windows:
+            w.is_visible = w.label == "Viewport"
 
     def cmd_frame(self):
         self.state.frame()

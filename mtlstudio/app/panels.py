@@ -424,9 +424,10 @@ def _settings(state: AppState) -> None:
     if imgui.is_item_hovered():
         imgui.set_tooltip("Maps may name files outside the library's folder (../other/wood.jpg). mtlstudio reads "
                           "none unless told to; this library's choice is remembered.")
-    backgrounds = ["grey", "checker", "black"]
+    backgrounds = ["grey", "checker", "black", "environment"]
     shown = backgrounds.index(state.view.background) if state.view.background in backgrounds else 0
-    c, i = fitted_combo("background", shown, ["grey", "checker (shows transparency)", "black"])
+    c, i = fitted_combo("background", shown, ["grey", "checker (shows transparency)", "black",
+                                              "environment (what is reflected)"])
     if c:
         state.view.background = backgrounds[i]
     from mtlstudio.geometry.meshes import BUILTIN_MESHES

@@ -115,7 +115,8 @@ class Viewport:
         view = state.view
         env = environment_of(view.env, view.env_rotate, view.env_intensity)
         scene = prepare_scene(Scene(state.scene_lights(), view.ambient, state.camera(), environment=env))[0]
-        settings = replace_settings(state.view.settings, size=size)
+        behind = "env" if view.background == "environment" and env is not None else None  # (its own sky)
+        settings = replace_settings(state.view.settings, size=size, background=behind)
         on_model = state.view.model is not None and state.view.mesh == state.view.model
         model_parts = materials_for(state, self.model(state.view.model, state.view.up_axis)) if on_model else None
         redraw, settings = self._redraw(state, model_parts, settings, scene, models)
