@@ -165,3 +165,14 @@ def test_buttons_wrap_and_texts_are_cut_with_an_ellipsis():
         imgui.end_frame()
     finally:
         imgui.destroy_context(ctx)
+
+
+def test_a_character_no_font_covers_is_shown_as_its_code():
+    from mtlstudio.app.fonts import shown
+
+    def latin_only(code):
+        return code < 0x250
+
+    assert shown("caf\u00e9", latin_only) == "caf\u00e9"
+    assert shown("\u05e2\u05e5 wood", latin_only) == "\\u05e2\\u05e5 wood"
+    assert shown("x\U0001f600", latin_only) == "x\\U0001f600"

@@ -280,3 +280,28 @@ def test_no_label_is_cut_off(tmp_path, width, height, scale):
     assert result.get("completed"), r.stderr[-3000:]
     assert result["scale"] == scale
     assert len(result["windows"]) == 7 and result["clipped"] == [], result["windows"]
+
+
+def _font_for(char: str) -> bool:
+    from mtlstudio.app.fonts import font_files_for
+
+    return bool(font_files_for(char))
+
+
+@pytest.mark.skipif(not _font_for("\u05e2"), reason="no system font covers Hebrew here (fontconfig, fonts-dejavu)")
+def test_names_in_other_scripts_are_text(tmp_path):
+    """Issue 25 (names in any script): a system font is merged for Hebrew and Armenian names
+    (the editor's font has neither: they showed as '?'); a character no font covers shows as
+    its code, never as a box or '?'."""
+    lib = tmp_path / "scripts.mtl"
+    lib.write_text("newmtl \u05e2\u05e5\nKd 1 0 0\nnewmtl \u0583\u0561\u0575\u057f\nKd 0 1 0\n"
+                   "newmtl odd\ue000name\nKd 0 0 1\n", encoding="utf-8")
+    out = tmp_path / "fonts.json"
+    r = run_under_xvfb([os.path.join(ROOT, "tests", "gui_fonts.py"), str(lib), str(out)])
+    assert r.returncode == 0, r.stderr[-3000:]
+    result = json.loads(out.read_text())
+    assert result.get("completed"), r.stderr[-3000:]
+    assert result["merged"], "no font was merged"
+    assert result["covered"]["\u05e2\u05e5"] and result["covered"]["\u0583\u0561\u0575\u057f"]
+    assert result["shown"]["\u05e2\u05e5"] == "\u05e2\u05e5"
+    assert result["shown"]["odd\ue000name"] == "odd\\ue000name"

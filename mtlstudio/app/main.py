@@ -42,6 +42,9 @@ class Editor(FileActions, ClipboardActions, ScaleActions):
         self.clicks = ClickSettler()
         self.clip = None  # what was copied here (app/clipboard.py)
         self.hidden_panels: list[str] = []  # the panels the large preview hid (View > Large preview)
+        from mtlstudio.app.fonts import Fonts
+
+        self.fonts = Fonts()  # system fonts for names in other scripts (app/fonts.py)
         self.ui_scale = None  # the UI scale shown (1.0 = 100 %); None until the window applies one
         self.want_scale = None  # a scale to apply before the next frame
 
@@ -93,6 +96,13 @@ class Editor(FileActions, ClipboardActions, ScaleActions):
         if self.want_scale is not None:
             self.apply_ui_scale(self.want_scale)
             self.want_scale = None
+        if self.viewport is not None:
+            self.fonts.before_frame()
+
+    def shown_name(self, name: str) -> str:
+        """A material name as the panels show it: in a system font where the editor's lacks its
+        script, a character no font covers as its code (app/fonts.py)."""
+        return self.fonts.text(name) if self.viewport is not None else name
 
     def before_exit(self):
         self.viewport = None

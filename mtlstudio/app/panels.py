@@ -99,12 +99,12 @@ def _material_row(state: AppState, ui, m, i: int, flag, colours) -> None:
     imgui.same_line()
     if flag:  # a marker on the materials the check has something to say about (see Diagnostics)
         imgui.push_style_color(imgui.Col_.text, colours[flag])
-    text = f"{'! ' if flag == 'error' else '? ' if flag else ''}{m.display_name}"
+    text = f"{'! ' if flag == 'error' else '? ' if flag else ''}{ui.shown_name(m.display_name)}"
     if imgui.selectable(f"{text}##{i}", i == state.selected)[0]:
         state.selected = i
     if imgui.is_item_hovered() and imgui.get_item_rect_max().x < imgui.get_item_rect_min().x + \
             imgui.calc_text_size(text).x:  # (a name cut off at the panel's edge: the whole of it)
-        imgui.set_tooltip(m.display_name)
+        imgui.set_tooltip(ui.shown_name(m.display_name))
     if flag:
         imgui.pop_style_color()
         if imgui.is_item_hovered():
@@ -290,7 +290,7 @@ def draw_inspector(state: AppState, ui) -> None:
     mat = state.material
     if mat is None:
         return
-    imgui.text(mat.display_name)
+    imgui.text(ui.shown_name(mat.display_name))
     # the widgets leave room for the longest label ("Tf  Transmission filter (USD)", a colour's
     # swatch before it) and the +/x button after it: at 1280 px they were cut off
     from mtlstudio.app.layout import LEAST
