@@ -8,7 +8,7 @@ library's first material and once with the split Blinn-Phong | Phong comparison.
 
 Idle (issue "the editor, as an artist uses it"): the window left alone for --idle seconds, the CPU
 time of the whole process (llvmpipe's threads included) over the wall time after the first four
-seconds; goal < 15 % of a core.
+seconds; goal < 5 % of a core.
 
 Run: ``xvfb-run -a -s "-screen 0 1400x900x24 -noreset" python benchmarks/bench_editor.py [--frames 120] [--idle 10]``
 (``-noreset``: this opens one window after another, and an Xvfb left without clients resets, so a
@@ -90,7 +90,7 @@ def main():
     if args.idle > 0:
         share = measure_idle(args.idle)
         print(f"{'idle, ' + str(args.idle) + ' s':38s} {share * 100:6.1f} % of a core "
-              f"(goal < 15 %: {'met' if share < 0.15 else 'NOT met'})")
+              f"(goal < 5 %: {'met' if share < 0.05 else 'NOT met'})")
     for label, split, sel, editing, other in (("glossy_plastic, idle", False, 1, False, "phong"),
                                               ("glossy_plastic, dragging Kd", False, 1, True, "phong"),
                                               ("checker_wood (texture), dragging Kd", False, 3, True, "phong"),

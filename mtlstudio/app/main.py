@@ -413,11 +413,11 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
     rp.imgui_window_params.show_status_fps = False
     rp.callbacks.show_status = ed.status
     rp.ini_disable = True
-    # idle: with no input the window redraws once a second (a frame's CPU cost on llvmpipe:
+    # idle: with no input the window redraws every two seconds (a frame's CPU cost on llvmpipe:
     # docs/benchmarks.md; the viewport only re-renders when something it shows changed); any input,
     # a drag included, wakes it at full rate
     rp.fps_idling.enable_idling = ed.frames is None and register_tests is None
-    rp.fps_idling.fps_idle = 1.0
+    rp.fps_idling.fps_idle = 0.5
     rp.fps_idling.time_active_after_last_event = idle_after
     rp.callbacks.post_init = ed.post_init
     rp.callbacks.setup_imgui_style = ed.setup_style
