@@ -68,7 +68,7 @@ def _modal(p: Prompt, title: str, text: str, buttons) -> None:
     """A modal question: ``text`` and a row of ``(label, action, closes)`` buttons."""
     from imgui_bundle import imgui
 
-    if not p.opened:
+    if not p.opened or not imgui.is_popup_open(title):  # (a question closed from outside comes back)
         imgui.open_popup(title)
         p.opened = True
     if imgui.begin_popup_modal(title, None, imgui.WindowFlags_.always_auto_resize)[0]:
@@ -90,6 +90,9 @@ def _path(editor, p: Prompt) -> None:
 
     from mtlstudio.app.browser import Pane
 
+    if p.opened and not imgui.is_popup_open(p.title):  # (closed from outside: Escape) -- cancelled
+        editor.prompt = None
+        return
     if not p.opened:
         imgui.open_popup(p.title)
         p.opened, p.pane = True, Pane()
