@@ -305,3 +305,20 @@ def test_names_in_other_scripts_are_text(tmp_path):
     assert result["covered"]["\u05e2\u05e5"] and result["covered"]["\u0583\u0561\u0575\u057f"]
     assert result["shown"]["\u05e2\u05e5"] == "\u05e2\u05e5"
     assert result["shown"]["odd\ue000name"] == "odd\\ue000name"
+
+
+def test_the_diagnostics_tab_lists_missing_textures_and_a_click_selects(tmp_path):
+    """Issue 25, items 3 and 9, in the real window: a missing texture is in the Diagnostics tab
+    with a marker on its material, a click on it selects the material; a NUL byte's line is
+    skipped with a banner, the rest of the file read."""
+    lib = tmp_path / "odd.mtl"
+    lib.write_bytes(b"newmtl good\nKd 1 0 0\nnewmtl broken\nKd 0 1 0\nmap_Kd missing.png\n"
+                    b"newmtl last\nKd 0 0 1\nNs 1\x000\n")
+    out = tmp_path / "diag.json"
+    r = run_under_xvfb([os.path.join(ROOT, "tests", "gui_diagnostics.py"), str(lib), str(out)])
+    assert r.returncode == 0, r.stderr[-3000:]
+    result = json.loads(out.read_text())
+    assert result.get("completed"), r.stderr[-3000:]
+    assert "texture-missing" in result["codes"] and "nul-byte" in result["codes"]
+    assert result["flags"].get("broken") and result["selected"] == "broken"
+    assert "NUL byte" in result["banner"]
