@@ -105,6 +105,9 @@ def _path(editor, p: Prompt) -> None:
         picked = p.pane.draw(editor, p)
         if p.error:
             imgui.text_colored(imgui.ImVec4(1.0, 0.45, 0.35, 1.0), p.error)
+        elif p.must == "new" and p.text.strip() and os.path.isfile(os.path.expanduser(p.text.strip())):
+            imgui.text_colored(imgui.ImVec4(1.0, 0.8, 0.3, 1.0),
+                               f"{os.path.basename(p.text.strip())} exists: OK replaces it")
         if imgui.button("OK") or entered or picked:
             _choose(editor, p)
         imgui.same_line()
