@@ -112,6 +112,29 @@ class Pane:
             self.shown, self.stamp = listing(folder, accept), stamp
         return self.shown
 
+    @staticmethod
+    def _row(editor, p, folder: str, name: str, is_folder: bool, images: bool) -> bool:
+        """One row: a folder (a click enters it) or a file (a click picks it, a double-click chooses it)."""
+        from imgui_bundle import imgui
+
+        path = os.path.join(folder, name)
+        height = THUMB if images else 0
+        if is_folder:
+            if images:
+                imgui.dummy(imgui.ImVec2(THUMB, THUMB))
+                imgui.same_line()
+            if imgui.selectable(f"[{name}]##d", False, 0, imgui.ImVec2(0, height))[0]:
+                p.text = path + os.sep
+            return False
+        if images:
+            editor.file_thumbnail(path, THUMB)
+            imgui.same_line()
+        flags = imgui.SelectableFlags_.allow_double_click
+        if imgui.selectable(name, os.path.abspath(p.text.strip() or ".") == path, flags, imgui.ImVec2(0, height))[0]:
+            p.text = path
+            return imgui.is_mouse_double_clicked(0)
+        return False
+
     def draw(self, editor, p) -> bool:
         """The listing under the path field; True when a file was double-clicked (choose it)."""
         from imgui_bundle import imgui
@@ -131,20 +154,15 @@ class Pane:
         imgui.begin_child("listing", imgui.ImVec2(640, 320), imgui.ChildFlags_.borders)
         if ls.error:
             imgui.text_colored(imgui.ImVec4(1.0, 0.45, 0.35, 1.0), f"cannot list {folder}: {ls.error}")
-        for name in ls.folders:
-            if imgui.selectable(f"[{name}]##d", False)[0]:
-                p.text = os.path.join(folder, name) + os.sep
         images = kinds.IMAGE in p.accept
-        for name in ls.files:
-            path = os.path.join(folder, name)
-            if images:
-                editor.file_thumbnail(path, THUMB)
-                imgui.same_line()
-            flags = imgui.SelectableFlags_.allow_double_click
-            height = THUMB if images else 0
-            if imgui.selectable(name, os.path.abspath(p.text.strip() or ".") == path, flags, imgui.ImVec2(0, height))[0]:
-                p.text = path
-                chosen = imgui.is_mouse_double_clicked(0)
+        rows = [(name, True) for name in ls.folders] + [(name, False) for name in ls.files]
+        # only the rows in view are made (and only their thumbnails read): a folder may hold thousands
+        clipper = imgui.ListClipper()
+        clipper.begin(len(rows), (THUMB if images else imgui.get_text_line_height()) + imgui.get_style().item_spacing.y)
+        while clipper.step():
+            for name, is_folder in rows[clipper.display_start:clipper.display_end]:
+                chosen |= self._row(editor, p, folder, name, is_folder, images)
+        clipper.end()
         if ls.cut:
             imgui.text_disabled(f"(only the first {MAX_ENTRIES} entries are listed: type the name)")
         imgui.end_child()
