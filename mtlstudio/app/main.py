@@ -15,9 +15,11 @@ from mtlstudio import kinds
 from mtlstudio.app import commands, panels, prompts
 from mtlstudio.app.actions import FileActions
 from mtlstudio.app.clipboard import ClipboardActions
+from mtlstudio.app.fonts import Fonts
 from mtlstudio.app.prompts import DISCARD, EXIT, PATH, RELOAD, Prompt
 from mtlstudio.app.state import AppState
 from mtlstudio.app.uiscale import ScaleActions
+from mtlstudio.app.window import ClickSettler
 
 
 class Editor(FileActions, ClipboardActions, ScaleActions):
@@ -37,13 +39,9 @@ class Editor(FileActions, ClipboardActions, ScaleActions):
         self.prompt: Prompt | None = None  # the question open (prompts.py), if any
         self.hovered_slot = None  # the texture slot under the mouse (where a dropped image goes)
         self.title = None  # the window title shown (with * while there are unsaved edits)
-        from mtlstudio.app.window import ClickSettler
-
-        self.clicks = ClickSettler()
+        self.clicks = ClickSettler()  # clicks that come with the pointer's move (app/window.py)
         self.clip = None  # what was copied here (app/clipboard.py)
         self.hidden_panels: list[str] = []  # the panels the large preview hid (View > Large preview)
-        from mtlstudio.app.fonts import Fonts
-
         self.fonts = Fonts()  # system fonts for names in other scripts (app/fonts.py)
         self.ui_scale = None  # the UI scale shown (1.0 = 100 %); None until the window applies one
         self.want_scale = None  # a scale to apply before the next frame
@@ -62,14 +60,12 @@ class Editor(FileActions, ClipboardActions, ScaleActions):
         self.viewport = Viewport(moderngl.create_context())  # the window's context
         from imgui_bundle import imgui
 
-        from mtlstudio.app import window
+        from mtlstudio.app import uiscale, window
 
         # keyboard navigation: Tab / arrows between fields, and Escape closes a colour picker (or
         # any popup that is not a question)
         imgui.get_io().config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
         window.on_drop(self.dropped)
-        from mtlstudio.app import uiscale
-
         self.want_scale = uiscale.chosen(uiscale.saved())  # (the remembered one, else the monitor's)
         self.clicks.install()  # a click that comes with the pointer's move reaches ImGui a frame later
 
