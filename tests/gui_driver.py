@@ -55,6 +55,12 @@ def register(ed):
         return ed.viewport.captured.astype(np.int32)
 
     def run(ctx):
+        try:
+            steps(ctx)
+        finally:  # (an exception in a step ends the window too: the test fails at once, not on a timeout)
+            hello_imgui.get_runner_params().app_shall_exit = True
+
+    def steps(ctx):
         st = ed.state
         ctx.set_ref("Materials")
         ctx.item_click("**/glossy_plastic##1")
@@ -287,6 +293,18 @@ def register(ed):
         ctx.yield_(4)
         shown = [w.label for w in hello_imgui.get_runner_params().docking_params.dockable_windows if w.is_visible]
         result["large_preview"] = [small, large, ed.viewport.picture[2], shown]
+        # View > Preview in its own window (Shift+F11): an operating-system window of its own, the
+        # picture drawn there; Shift+F11 again: docked back
+        ctx.key_press(imgui.Key.mod_shift | imgui.Key.f11)
+        ctx.yield_(8)
+        win = imgui.internal.find_window_by_name("Viewport")
+        detached = [ed.preview_detached(), win.dock_id == 0, ed.viewport.picture[2],
+                    hello_imgui.get_runner_params().docking_params.dockable_window_of_name("Materials").is_visible]
+        ctx.key_press(imgui.Key.mod_shift | imgui.Key.f11)
+        ctx.yield_(8)
+        detached.append(imgui.internal.find_window_by_name("Viewport").dock_id != 0)
+        detached.append(ed.preview_detached())
+        result["detached"] = detached
         # a click on the model selects the material of the part under the pointer (a drag still orbits)
         from mtlstudio.app.picking import part_under
 

@@ -123,6 +123,14 @@ def test_the_large_preview_and_back(driven):
     assert {"Materials", "Inspector", "Render settings", "MTL text", "Viewport"} <= set(shown)
 
 
+def test_the_preview_in_a_window_of_its_own_and_back(driven):
+    """Issue 25 (a detachable preview): Shift+F11 puts the viewport in an operating-system window
+    of its own (ImGui's multi-viewports), beside the editor; again, docked back in the layout."""
+    own, floating, size, others, docked, own_after = driven["detached"]
+    assert own and floating and size > 400 and others
+    assert docked and not own_after
+
+
 def test_undo_gives_back_the_original_bytes(driven):
     assert driven["undo_steps"] >= 2
     assert driven["after_undo"] == open(STUDIO, encoding="utf-8").read()

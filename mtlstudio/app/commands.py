@@ -45,6 +45,8 @@ COMMANDS: tuple[Command, ...] = (
     Command("windows", "View", "", "menu_windows", inline=True),
     Command("frame", "View", "Frame the mesh", "cmd_frame", "F", (("f",),), typing_blocks=True),
     Command("large_preview", "View", "Large preview (the viewport alone)", "cmd_large_preview", "F11", (("f11",),)),
+    Command("detach_preview", "View", "Preview in its own window (again: back)", "cmd_detach_preview", "Shift+F11",
+            (("shift", "f11"),)),
     Command("ui_scale", "View", "UI scale", "menu_ui_scale", separator=True, submenu=True),
 )
 MENUS = tuple(dict.fromkeys(c.menu for c in COMMANDS))
@@ -95,8 +97,9 @@ def run_shortcuts(editor) -> None:
         for names in c.keys:
             if c.typing_blocks and typing:  # (the text field's own key: a letter, its copy and paste)
                 continue
-            if len(names) == 1:
-                pressed = imgui.is_key_pressed(_chord(names), False)
+            if len(names) == 1:  # (a plain key: not with a modifier, Shift+F11 is not F11)
+                io = imgui.get_io()
+                pressed = not (io.key_ctrl or io.key_shift or io.key_alt) and imgui.is_key_pressed(_chord(names), False)
             else:
                 pressed = imgui.is_key_chord_pressed(_chord(names))
             if pressed and can_run(editor, c):

@@ -16,13 +16,14 @@ from mtlstudio.app import commands, panels, prompts
 from mtlstudio.app.actions import FileActions
 from mtlstudio.app.clipboard import ClipboardActions
 from mtlstudio.app.fonts import Fonts
+from mtlstudio.app.preview_window import PreviewWindowActions
 from mtlstudio.app.prompts import DISCARD, EXIT, PATH, RELOAD, Prompt
 from mtlstudio.app.state import AppState
 from mtlstudio.app.uiscale import ScaleActions
 from mtlstudio.app.window import ClickSettler
 
 
-class Editor(FileActions, ClipboardActions, ScaleActions):
+class Editor(FileActions, ClipboardActions, ScaleActions, PreviewWindowActions):
     """The running editor: its state, the window's viewport and the frame counter."""
 
     def __init__(self, state: AppState, *, frames: int | None = None, screenshot: str | None = None,
@@ -41,7 +42,8 @@ class Editor(FileActions, ClipboardActions, ScaleActions):
         self.title = None  # the window title shown (with * while there are unsaved edits)
         self.clicks = ClickSettler()  # clicks that come with the pointer's move (app/window.py)
         self.clip = None  # what was copied here (app/clipboard.py)
-        self.hidden_panels: list[str] = []  # the panels the large preview hid (View > Large preview)
+        self.hidden_panels: list[str] = []  # the panels the large preview hid (app/preview_window.py)
+        self.detaching = None  # the frames at which the undocked preview is placed beside the window
         self.fonts = Fonts()  # system fonts for names in other scripts (app/fonts.py)
         self.ui_scale = None  # the UI scale shown (1.0 = 100 %); None until the window applies one
         self.want_scale = None  # a scale to apply before the next frame
@@ -331,22 +333,6 @@ class Editor(FileActions, ClipboardActions, ScaleActions):
             if imgui.menu_item(w.label, "", w.is_visible)[0]:
                 w.is_visible = not w.is_visible
 
-    def cmd_large_preview(self):
-        """The viewport alone, as large as the window (the other panels hidden); again: back as
-        they were.  (The Viewport's tab can also be dragged out of the layout into a floating
-        window of any size.)"""
-        from imgui_bundle import hello_imgui
-
-        windows = hello_imgui.get_runner_params().docking_params.dockable_windows
-        if self.hidden_panels:
-            for w in windows:
-                w.is_visible = w.is_visible or w.label in self.hidden_panels
-            self.hidden_panels = []
-            return
-        self.hidden_panels = [w.label for w in windows if w.is_visible and w.label != "Viewport"]
-        for w in windows:
-            w.is_visible = w.label == "Viewport"
-
     def cmd_frame(self):
         self.state.frame()
 
@@ -360,6 +346,7 @@ class Editor(FileActions, ClipboardActions, ScaleActions):
             self.frame_times.append(now - self.last_swap)
         self.last_swap = now
         self.frame += 1
+        self.place_detached()
         st = self.state
         if st.changed_on_disk():
             if st.dirty:
@@ -400,6 +387,9 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
     rp.imgui_window_params.default_imgui_window_type = \
         hello_imgui.DefaultImGuiWindowType.provide_full_screen_dock_space
     rp.imgui_window_params.show_menu_bar = True
+    # a panel dragged out of the window, or View > Preview in its own window, becomes a window of
+    # its own (ImGui's multi-viewports: a second monitor for the preview)
+    rp.imgui_window_params.enable_viewports = True
     # our menus, File first (hello_imgui's app and View menus would come before it); View is ours
     rp.imgui_window_params.show_menu_app = False
     rp.imgui_window_params.show_menu_view = False
