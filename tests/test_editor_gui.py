@@ -145,6 +145,17 @@ def test_a_broken_file_opens_with_its_diagnostics(tmp_path):
     assert shot.stat().st_size > 10_000
 
 
+def test_edit_opens_on_the_shader_ball(tmp_path):
+    """``edit LIB --mesh ball``: the built-in meshes by name, as render and thumbs take them."""
+    shot = tmp_path / "ball.png"
+    r = run_under_xvfb(["-m", "mtlstudio", "edit", STUDIO, "--mesh", "ball", "--screenshot", str(shot),
+                        "--frames", "4"])
+    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr[-2000:]
+    assert shot.stat().st_size > 10_000
+    r = run_under_xvfb(["-m", "mtlstudio", "edit", STUDIO, "--mesh", "teapot"])
+    assert r.returncode == 1 and "--mesh teapot: no such file" in r.stderr
+
+
 def test_screenshot_mode_of_the_sample_library(tmp_path):
     shot = tmp_path / "editor.png"
     r = run_under_xvfb(["-m", "mtlstudio", "edit", "--screenshot", str(shot), "--frames", "3"])

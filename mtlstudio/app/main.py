@@ -375,7 +375,12 @@ def run(path: str | None = None, *, screenshot: str | None = None, frames: int |
     from imgui_bundle import hello_imgui
 
     state = AppState.open(path)
-    if mesh is not None:  # a model (an OBJ or a USD asset) to preview the library on
+    from mtlstudio.geometry.meshes import BUILTIN_MESHES
+
+    if mesh in BUILTIN_MESHES:  # a built-in mesh (the shader ball...)
+        state.view.mesh = mesh
+        state.frame()
+    elif mesh is not None:  # a model (an OBJ or a USD asset) to preview the library on
         state.show_model(mesh, up)
     elif up != "auto":
         state.view.up_axis = up.upper()

@@ -16,9 +16,9 @@ def add_parser(sub):
     e.add_argument("file", nargs="?", metavar="FILE.mtl|FILE.obj")
     e.add_argument("--screenshot", metavar="OUT.png", help="run --frames frames, save the window, exit")
     e.add_argument("--frames", type=int, default=None, help="frames to run before exiting (with --screenshot: 3)")
-    e.add_argument("--mesh", metavar="MODEL", default=None,
-                   help="preview the materials on a model: an OBJ or a USD asset (.usd/.usda/.usdc/.usdz); its parts "
-                        "take the library's materials of their names")
+    e.add_argument("--mesh", metavar="MESH", default=None,
+                   help="sphere, cube, plane, ball (a shader ball), or a model to preview the materials on: an OBJ or "
+                        "a USD asset (.usd/.usda/.usdc/.usdz), its parts with the library's materials of their names")
     e.add_argument("--up", choices=("auto", "y", "z"), default="auto",
                    help="which axis of the model points up (default auto: a USD stage's upAxis, an OBJ's own "
                         "hints, else y)")
@@ -43,8 +43,10 @@ def run(args) -> int:
             why = "a folder, not a library or an OBJ" if os.path.isdir(args.file) else "no such file"
             print(f"mtlstudio edit: error: {display_text(args.file)}: {why}", file=sys.stderr)
             return 1
-    if args.mesh is not None and (not os.path.isfile(args.mesh) or
-                                  kinds.kind_of(args.mesh) not in (kinds.OBJ, kinds.USD)):
+    from mtlstudio.geometry.meshes import BUILTIN_MESHES
+
+    if args.mesh is not None and args.mesh not in BUILTIN_MESHES and (
+            not os.path.isfile(args.mesh) or kinds.kind_of(args.mesh) not in (kinds.OBJ, kinds.USD)):
         why = "no such file" if not os.path.isfile(args.mesh) else "not an OBJ or a USD asset"
         print(f"mtlstudio edit: error: --mesh {display_text(args.mesh)}: {why}", file=sys.stderr)
         return 1
