@@ -151,6 +151,7 @@ def test_buttons_wrap_and_texts_are_cut_with_an_ellipsis():
     ctx = imgui.create_context()
     try:
         io = imgui.get_io()
+        io.set_ini_filename(None)  # (a bare context writes no imgui.ini into the working folder)
         io.backend_flags |= imgui.BackendFlags_.renderer_has_textures  # (fonts made as text asks, no GL)
         io.display_size = imgui.ImVec2(800, 600)
         imgui.new_frame()

@@ -42,12 +42,13 @@ def inspector_rows(kind: str | None = None) -> list[st.Statement]:
 def draw_materials(state: AppState, ui) -> None:
     from imgui_bundle import imgui
 
-    said = state.banner()
+    found = state.checked()  # (once a frame: the banner, the outside buttons and the markers share it)
+    said = state.banner(found)
     if said:  # (why the list shows less than the file holds: never an empty library without a word)
         imgui.push_text_wrap_pos(0.0)
         imgui.text_colored(imgui.ImVec4(1.0, 0.55, 0.3, 1.0), said)
         imgui.pop_text_wrap_pos()
-    if state.outside_said():  # maps outside the folder, not previewed: say so, with the two ways out
+    if state.outside_said(found):  # maps outside the folder, not previewed: say so, with the two ways out
         if imgui.small_button("Copy them beside the library"):
             ui.copy_outside_maps()
         imgui.same_line()
@@ -57,7 +58,7 @@ def draw_materials(state: AppState, ui) -> None:
 
     imgui.push_item_width(labelled_width(("search", "name")))
     _, state.search = imgui.input_text("search", state.search)
-    flags = state.flags()
+    flags = state.flags(found)
     colours = {"error": imgui.ImVec4(1.0, 0.35, 0.3, 1.0), "warning": imgui.ImVec4(1.0, 0.8, 0.3, 1.0)}
     shown = state.visible()
     materials = state.materials

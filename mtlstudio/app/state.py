@@ -21,7 +21,7 @@ SAMPLE = sample_path("studio.mtl")
 UNTITLED = "untitled.mtl"
 #: the radius of each built-in mesh (a model is fitted into the unit sphere), for framing it
 MESH_RADIUS = {"sphere": 1.0, "cube": 3.0 ** 0.5, "plane": 2.0 ** 0.5, "ball": 1.0}
-#: flags(): a check that costs more than this (seconds: a library of thousands) runs at most every
+#: checked(): a check that costs more than this (seconds: a library of thousands) runs at most every
 #: FLAGS_EVERY_S while the document keeps changing, and once more when it settles
 FLAGS_BUSY_S, FLAGS_EVERY_S = 0.004, 0.3
 
@@ -40,8 +40,9 @@ class Library:
     redo: list = field(default_factory=list)
     saved: bytes = b""  # the bytes on disk as of the last load / save
     mtime: float = 0.0
-    # flags(): (the document bytes checked, their flags, the bytes seen last, when, what the check cost)
-    flags_for: tuple = (None, {}, None, 0.0, 0.0)
+    # checked(): (what was checked: bytes, folder, outside switch; its diagnostics; what was seen last; when; the cost)
+    flags_for: tuple = (None, None, None, 0.0, 0.0)
+    marks_for: tuple = (None, {})  # flags(): (the diagnostics they were made from, the list's markers)
     diagnostics_for: tuple = (None, None, [])  # (document bytes, folder, what the check said)
     views: tuple = (None, [])  # (the document's blocks, their Material views): made again after an edit
 
@@ -360,55 +361,71 @@ class AppState:
             self.library.diagnostics_for = (data, folder, found)
         return found
 
-    def banner(self) -> str | None:
+    def banner(self, found: list | None = None) -> str | None:
         """Why the library shows less than its file holds, for a banner above the list: a file that
-        is not text (nothing to edit; kept as it is), or lines with NUL bytes (skipped, kept byte
-        for byte; the Diagnostics tab names them)."""
+        is not text (nothing to edit; kept as it is), lines with NUL bytes (skipped, kept byte for
+        byte; the Diagnostics tab names them), or maps outside the folder that are not read.
+        ``found``: the diagnostics the frame already has (``checked``)."""
         doc = self.library.doc
         if doc.binary_at is not None:
             line, _ = doc.binary_at
             return (f"Not a text MTL file: it holds NUL bytes (the first in line {line}). Nothing is read "
                     "from it, and Save leaves it as it is.")
-        nul = [d.line for d in self.diagnostics() if d.code == "nul-byte"]
+        found = self.diagnostics() if found is None else found
+        nul = [d.line for d in found if d.code == "nul-byte"]
         if nul:
             where = f"line {nul[0]}" if len(nul) == 1 else f"lines {nul[0]}, ... ({len(nul)} lines)"
             return (f"A NUL byte in {where} (a broken copy?): skipped, kept byte for byte; the rest of the "
                     "file is read. See the Diagnostics tab.")
-        if self.outside_said():
-            out = [d.line for d in self.diagnostics() if d.code == "texture-outside"]
+        if self.outside_said(found):
+            out = [d.line for d in found if d.code == "texture-outside"]
             return (f"{len(out)} map(s) name files outside the library's folder (the first in line {out[0]}), "
                     "which are not read: the preview shows a fallback for them.")
         return None
 
-    def outside_said(self) -> bool:
+    def outside_said(self, found: list | None = None) -> bool:
         """Maps name files outside the folder that this library does not read (app/outside.py)."""
-        return not self.read_outside and any(d.code == "texture-outside" for d in self.diagnostics())
+        found = self.diagnostics() if found is None else found
+        return not self.read_outside and any(d.code == "texture-outside" for d in found)
 
-    def flags(self) -> dict:
-        """Material index -> "error" or "warning" for the materials the check has something to say
-        about, for the list's markers: worked out again when the document changes, except while it
-        keeps changing (a slider dragged) in a library whose check takes more than ``FLAGS_BUSY_S``:
-        then at most every ``FLAGS_EVERY_S``, and once more when the edit settles."""
-        import bisect
+    def checked(self) -> list:
+        """The diagnostics for this frame's panels (call it once a frame): worked out again when the
+        document changes, except while it keeps changing (a slider dragged) in a library whose check
+        takes more than ``FLAGS_BUSY_S``: then at most every ``FLAGS_EVERY_S``, and once more when
+        the edit settles."""
         import time
 
         data = self.library.doc.write()
+        key = (data, self.folder, self.read_outside)
         checked, found, seen, when, cost = self.library.flags_for
-        if checked == data:
+        if checked == key and found is not None:
             return found
         now = time.monotonic()
-        settling = data != seen  # (changed again since the last frame)
-        self.library.flags_for = (checked, found, data, when, cost)
-        if settling and cost > FLAGS_BUSY_S and now - when < FLAGS_EVERY_S:
+        settling = key != seen  # (changed again since the last frame)
+        self.library.flags_for = (checked, found, key, when, cost)
+        if found is not None and settling and cost > FLAGS_BUSY_S and now - when < FLAGS_EVERY_S:
             return found
+        found = self.diagnostics(data)
+        self.library.flags_for = (key, found, key, now, time.monotonic() - now)
+        return found
+
+    def flags(self, found: list | None = None) -> dict:
+        """Material index -> "error" or "warning" for the materials the check has something to say
+        about, for the list's markers (``found``: this frame's ``checked()``, else checked here)."""
+        import bisect
+
+        found = self.checked() if found is None else found
+        seen, marks = self.library.marks_for
+        if seen is found:
+            return marks
         heads = [m.head.lineno for m in self.materials]
-        found = {}
-        for d in self.diagnostics(data):
+        marks = {}
+        for d in found:
             i = bisect.bisect_right(heads, d.line) - 1
             if i >= 0:
-                found[i] = "error" if d.is_error or found.get(i) == "error" else "warning"
-        self.library.flags_for = (data, found, data, now, time.monotonic() - now)
-        return found
+                marks[i] = "error" if d.is_error or marks.get(i) == "error" else "warning"
+        self.library.marks_for = (found, marks)
+        return marks
 
     def material_text(self) -> str:
         """The raw MTL text of the selected material's block."""
