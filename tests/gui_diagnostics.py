@@ -4,43 +4,27 @@ Usage: python gui_diagnostics.py LIB.mtl RESULT.json.  It opens LIB.mtl (a missi
 line with a NUL byte), shows the Diagnostics tab, clicks the missing texture's diagnostic and
 records what the tab listed, what the click selected, the list's markers and the banner."""
 
-import json
 import sys
 
-from imgui_bundle import hello_imgui, imgui
+from imgui_bundle import hello_imgui
 
-from mtlstudio.app import main as app
-
-lib, result_path = sys.argv[1], sys.argv[2]
-result = {}
+from gui_run import run_steps
 
 
-def register(ed):
-    te = imgui.test_engine
-    engine = hello_imgui.get_imgui_test_engine()
-    test = te.register_test(engine, "diagnostics", "tab-markers-banner")
-
-    def run(ctx):
-        st = ed.state
-        hello_imgui.get_runner_params().docking_params.focus_dockable_window("Diagnostics")
-        ctx.yield_(3)
-        found = st.diagnostics()
-        result["codes"] = [d.code for d in found]
-        result["flags"] = {st.materials[i].name: f for i, f in st.flags().items()}
-        result["banner"] = st.banner()
-        k, d = next((k, d) for k, d in enumerate(found) if d.code == "texture-missing")
-        label = f"{d.line}:{d.col}: {d.severity}: {d.message} [{d.code}]".replace("/", "\\\\/")
-        ctx.set_ref("Diagnostics")
-        ctx.item_click(f"**/{label}##{k}")
-        ctx.yield_(2)
-        result["selected"] = st.material.name
-        result["completed"] = True
-        hello_imgui.get_runner_params().app_shall_exit = True
-
-    test.test_func = run
-    te.queue_test(engine, test)
+def steps(ctx, ed, result):
+    st = ed.state
+    hello_imgui.get_runner_params().docking_params.focus_dockable_window("Diagnostics")
+    ctx.yield_(3)
+    found = st.diagnostics()
+    result["codes"] = [d.code for d in found]
+    result["flags"] = {st.materials[i].name: f for i, f in st.flags().items()}
+    result["banner"] = st.banner()
+    k, d = next((k, d) for k, d in enumerate(found) if d.code == "texture-missing")
+    label = f"{d.line}:{d.col}: {d.severity}: {d.message} [{d.code}]".replace("/", "\\/")
+    ctx.set_ref("Diagnostics")
+    ctx.item_click(f"**/{label}##{k}")
+    ctx.yield_(2)
+    result["selected"] = st.material.name
 
 
-app.run(lib, register_tests=register, frames=600)
-with open(result_path, "w") as f:
-    json.dump(result, f)
+run_steps(sys.argv[1], sys.argv[2], steps)

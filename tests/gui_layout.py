@@ -2,54 +2,40 @@
 
 Usage: python gui_layout.py LIB.mtl RESULT.json WIDTH HEIGHT SCALE.  It opens the editor on
 LIB.mtl at WIDTH x HEIGHT with the UI scale SCALE (1.0 = 100 %), shows each panel in turn (both
-tabs of the docked pairs) with a textured material selected, and lists every item whose
-content (its widest row, labels included) is wider than the window, and every combo whose shown
-text is wider than the combo."""
+tabs of the docked pairs) with a textured material selected and the comparison on, and lists
+every panel whose content (its widest row, labels included) is wider than the panel.  (Combo
+choices too long for their combo are cut with an ellipsis by construction: panels.fitted_combo.)"""
 
-import json
 import sys
 
 from imgui_bundle import hello_imgui, imgui
 
-from mtlstudio.app import main as app
+from gui_run import run_steps
 
 lib, result_path, width, height, scale = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), \
     float(sys.argv[5])
 WINDOWS = ("Materials", "Lights", "Viewport", "Inspector", "Render settings", "MTL text", "Diagnostics")
-result = {"clipped": [], "windows": {}}
 
 
-def register(ed):
-    te = imgui.test_engine
-    engine = hello_imgui.get_imgui_test_engine()
-    test = te.register_test(engine, "layout", "nothing-cut-off")
-
-    def run(ctx):
-        ed.set_ui_scale(scale)
-        ed.state.view.split = True  # (the comparison's combo shown too)
+def steps(ctx, ed, result):
+    result.update(clipped=[], windows={})
+    ed.set_ui_scale(scale)
+    ed.state.view.split = True  # (the comparison's combo shown too)
+    ctx.yield_(3)
+    ctx.set_ref("Materials")
+    ctx.item_click("**/checker_wood##3")
+    ctx.yield_(2)
+    docking = hello_imgui.get_runner_params().docking_params
+    for name in WINDOWS:
+        docking.focus_dockable_window(name)
         ctx.yield_(3)
-        ctx.set_ref("Materials")
-        ctx.item_click("**/checker_wood##3")
-        ctx.yield_(2)
-        docking = hello_imgui.get_runner_params().docking_params
-        for name in WINDOWS:
-            docking.focus_dockable_window(name)
-            ctx.yield_(3)
-            win = imgui.internal.find_window_by_name(name)
-            # the widest row the window's content asked for (labels included) against the width it has
-            wanted, has = win.content_size_ideal.x, win.work_rect.max.x - win.work_rect.min.x
-            result["windows"][name] = [wanted, has]
-            if wanted > has + 1.0:
-                result["clipped"].append([name, wanted - has])
-        result["combos"] = ed.combo_overflow if hasattr(ed, "combo_overflow") else None
-        result["scale"] = ed.ui_scale
-        result["completed"] = True
-        hello_imgui.get_runner_params().app_shall_exit = True
-
-    test.test_func = run
-    te.queue_test(engine, test)
+        win = imgui.internal.find_window_by_name(name)
+        # the widest row the window's content asked for (labels included) against the width it has
+        wanted, has = win.content_size_ideal.x, win.work_rect.max.x - win.work_rect.min.x
+        result["windows"][name] = [wanted, has]
+        if wanted > has + 1.0:
+            result["clipped"].append([name, wanted - has])
+    result["scale"] = ed.ui_scale
 
 
-app.run(lib, register_tests=register, frames=600, size=(width, height))
-with open(result_path, "w") as f:
-    json.dump(result, f)
+run_steps(lib, result_path, steps, size=(width, height))

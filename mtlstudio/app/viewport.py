@@ -49,7 +49,7 @@ class Viewport:
         self.file_thumb_budget = 0
         self.dragging_light = None  # (light, panel) whose handle is being dragged in the picture
         self.picture = None  # (x, y, size) of the first picture on the screen, as last drawn
-        self.pressed_at = None  # where a press on the model began (a click picks, a drag orbits)
+        self.pressed_at = None  # (x, y, panel x, panel y) of a press on the model (a click picks, a drag orbits)
 
     def invalidate(self) -> None:
         """Draw again at the next frame."""
@@ -73,8 +73,8 @@ class Viewport:
 
     def file_thumbnail(self, path: str, size: int) -> None:
         """A picture of an image file for the file browser (reduced as it is read; at most
-        ``FILE_THUMBS_A_FRAME`` new files read a frame, so a folder of large images fills in over
-        frames), or a blank square while it waits or cannot be read."""
+        ``file_thumb_budget`` new files read a frame, which the editor sets each frame, so a folder
+        of large images fills in over frames), or a blank square while it waits or cannot be read."""
         from imgui_bundle import imgui
 
         from mtlstudio.images import read_image
@@ -212,10 +212,10 @@ class Viewport:
 
         io = imgui.get_io()
         if imgui.is_item_hovered() and imgui.is_mouse_clicked(0) and self.dragging_light is None:
-            self.pressed_at = (io.mouse_pos.x, io.mouse_pos.y)
-        if self.pressed_at is None or not imgui.is_mouse_released(0):
+            self.pressed_at = (io.mouse_pos.x, io.mouse_pos.y, pos.x, pos.y)  # (and the panel pressed in)
+        if self.pressed_at is None or self.pressed_at[2:] != (pos.x, pos.y) or not imgui.is_mouse_released(0):
             return
-        (x0, y0), self.pressed_at = self.pressed_at, None
+        (x0, y0, _, _), self.pressed_at = self.pressed_at, None
         if abs(io.mouse_pos.x - x0) > 3 or abs(io.mouse_pos.y - y0) > 3:
             return  # (it was a drag: the orbit)
         parts = self.model(state.view.model, state.view.up_axis)
